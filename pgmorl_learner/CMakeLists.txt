@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.10)
+project(pgmorl_learner)
+find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
+catkin_package(CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
+include_directories(${catkin_INCLUDE_DIRS})

@@ -1,0 +1,15 @@
+# Statistics of one finished generation of the evolution node.
+std_msgs/Header header
+uint32 generation          # 0 = warm-up [-]
+uint32 num_generations     # total generations planned [-]
+uint64 total_env_steps     # environment steps done so far [steps]
+uint64 budget_env_steps    # environment steps of the whole run [steps]
+uint32 population_size     # policies in the performance buffer [-]
+uint32 archive_size        # points in the external archive [-]
+uint32 num_tasks           # tasks trained in this generation [-]
+float64 hypervolume        # archive hypervolume [objective units^m]
+float64 sparsity           # archive sparsity [objective units^2]
+float64 rl_seconds         # wall time spent training this generation's tasks [s]
+float64 selection_seconds  # wall time spent on task selection (prediction fits + greedy) [s]
+float64 elapsed_seconds    # wall time since the run started [s]
+float64 eta_seconds        # estimated wall time left [s]

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian packages pgmorl needs (idempotent; a no-op in ~1 s when all are present).
+# Usage: scripts/install_deps.sh [--bench]   (--bench adds python3-torch for ../shared/bench/torch_ref)
+set -euo pipefail
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+PKGS=(
+  build-essential cmake git
+  catkin libroscpp-dev ros-message-generation ros-message-runtime
+  libstd-msgs-dev ros-std-msgs librosbag-dev python3-rosbag
+  librostest-dev python3-rostest python3-roslaunch rosbash
+  python3-rostopic python3-rosservice python3-rosnode python3-rosmsg
+  libactionlib-dev ros-actionlib-msgs python3-actionlib-msgs
+  libvisualization-msgs-dev ros-visualization-msgs python3-visualization-msgs
+  libgtest-dev libeigen3-dev libnlopt-cxx-dev
+  libmujoco-dev libqhull-dev
+  python3-matplotlib python3-numpy
+)
+if [[ "${1:-}" == "--bench" ]]; then PKGS+=(python3-torch); fi
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install_deps: all ${#PKGS[@]} packages present"
+  exit 0
+fi
+echo "install_deps: installing ${#missing[@]} packages: ${missing[*]}"
+SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO=sudo
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install_deps: done"

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The whole test suite: set-up, build, build the tests, run them with ctest.
+# The verdict is ctest's (catkin_make run_tests always exits 0, ros_stack.md P2).
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+"$PGMORL_REPO/scripts/build.sh"
+cd "$PGMORL_WS"
+catkin_make tests
+source devel/setup.bash
+ctest --test-dir build --output-on-failure "$@"
