@@ -1,0 +1,30 @@
+# MO-Humanoid-v2: PGMORL settings (supplement Tables 2-3, implementation_facts.md §3-§4, §9).
+problem: MO-Humanoid-v2
+profile_paper:               # the paper's budget
+  env_steps_per_task: 20000000     # environment steps per task over the whole run (Table 2 env_steps)
+  warmup_iterations: 200      # m_w
+  update_iterations: 40      # m_t
+evolution:
+  num_tasks: 6              # n tasks per generation
+  delta_weight: 0.2           # warm-up simplex grid step
+  min_weight: 0.0
+  max_weight: 1.0
+  pbuffer_num: 100            # P_num (m=3: number of simplex directions)
+  pbuffer_size: 2            # P_size
+  num_weight_candidates: 7   # K
+  sparsity_weight: 1.0        # alpha in HV - alpha*S (paper's notation: -alpha)
+ppo:
+  num_steps: 2048            # steps per env per iteration
+  num_envs: 8            # env copies per task
+  lr: 3.0e-4
+  lr_decay: true
+  gamma: 0.99
+  gae_lambda: 0.95
+  num_mini_batch: 32
+  ppo_epoch: 10
+  clip_param: 0.2
+  entropy_coef: 0.0
+  value_loss_coef: 0.5
+  max_grad_norm: 0.5
+  adam_eps: 1.0e-5
+eval_episodes: 6         # deterministic evaluation episodes per snapshot
