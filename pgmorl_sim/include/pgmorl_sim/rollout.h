@@ -1,0 +1,132 @@
+#pragma once
+// Vectorised rollouts in process: a small thread pool, RolloutSession (E envs of one problem,
+// one mjData each sharing one mjModel, batched policy forward, observation normaliser updated
+// with each batch then applied, Gaussian action noise from a seeded Rng, auto-reset, episodes
+// continuing across collect() calls) and deterministic policy evaluation (§2 of the spec).
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pgmorl/network.h"
+#include "pgmorl/policy_state.h"
+#include "pgmorl/rng.h"
+#include "pgmorl/running_stats.h"
+#include "pgmorl_sim/env.h"
+
+namespace pgmorl_sim {
+
+// A rollout of E envs for T steps, time-major (index t * E + e); twin of pgmorl_msgs/TrajectoryBatch.
+struct Trajectory {
+  int num_envs = 0, steps_per_env = 0, obs_dim = 0, act_dim = 0, obj_dim = 0;
+  std::vector<float> observations;        // normalised obs fed to the policy, T*E*obs_dim [-]
+  std::vector<float> actions;             // sampled unclipped actions, T*E*act_dim [action units]
+  std::vector<float> log_probs;           // log-probability of each action, T*E [nats]
+  std::vector<double> rewards;            // raw objective reward vectors, T*E*obj_dim [objective units]
+  std::vector<uint8_t> terminated;        // 1: episode ended by the termination rule (or instability), T*E
+  std::vector<uint8_t> truncated;         // 1: step reached the time limit (may also be terminated), T*E
+  std::vector<uint8_t> unstable;          // 1: physics went non-finite, env was reset, T*E
+  std::vector<float> final_observations;  // normalised obs after the last step, E*obs_dim [-]
+  std::vector<double> episode_objectives; // sums of episodes completed in this rollout, K*obj_dim
+  std::vector<uint32_t> episode_lengths;  // lengths of those K episodes [steps]
+  pgmorl::RunningMeanStd obs_stats;       // observation statistics after the rollout's updates
+  // Sizes all arrays for (E, T, dims) and clears the episode lists (no allocation when unchanged).
+  void resize(int E, int T, int obs, int act, int obj);
+  // Throws std::invalid_argument("Trajectory::validate: ...") naming the array and both sizes.
+  void validate() const;
+};
+
+// Fixed set of worker threads running parallelFor jobs; the calling thread takes part.
+// Not re-entrant: one parallelFor at a time, from one thread.
+class ThreadPool {
+ public:
+  // num_threads total threads including the caller (>= 1; 1 = run inline).
+  explicit ThreadPool(int num_threads);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+  int numThreads() const { return static_cast<int>(workers_.size()) + 1; }
+  // Calls fn(i) for i in [0, n), statically split into contiguous chunks; returns when all are
+  // done. Exceptions thrown by fn are rethrown here (the first one).
+  void parallelFor(int n, const std::function<void(int)>& fn);
+
+ private:
+  void workerLoop(int id);
+  std::vector<std::thread> workers_;
+  std::mutex mu_;
+  std::condition_variable cv_start_, cv_done_;
+  const std::function<void(int)>* job_ = nullptr;
+  int job_n_ = 0;
+  uint64_t generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+  std::exception_ptr error_;
+};
+
+// Accumulated wall time of a session's rollout phases [s].
+struct RolloutTiming {
+  double physics = 0.0;  // parallel env stepping (mj_step + env bookkeeping)
+  double policy = 0.0;   // normalisation, batched actor forward, sampling, log-probs
+  int64_t env_steps = 0; // env steps collected [steps]
+};
+
+class RolloutSession {
+ public:
+  // E envs of `problem` (registry name); env e is reset with env_seed + e. `model` may be shared
+  // (loaded from the registry when null). Throws std::invalid_argument for E < 1 or threads < 1.
+  RolloutSession(const std::string& problem, int num_envs, uint64_t env_seed, int num_threads = 1,
+                 std::shared_ptr<const mjModel> model = nullptr);
+  ~RolloutSession();
+  // Collects T steps per env with the Gaussian policy (shape, actor params), noise from
+  // Rng(noise_seed). The first call resets every env (the reset batch updates obs_rms). obs_rms
+  // is updated with every batch of raw observations before that batch is normalised (clip 10).
+  // Throws std::invalid_argument when shape does not fit the problem (naming both numbers).
+  void collect(const pgmorl::NetShape& shape, const float* actor_params, pgmorl::RunningMeanStd& obs_rms,
+               int steps_per_env, uint64_t noise_seed, Trajectory& out);
+  // Convenience: uses policy.actor and updates policy.obs_rms.
+  void collect(pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed, Trajectory& out);
+  int numEnvs() const { return num_envs_; }
+  const ProblemInfo& info() const { return info_; }
+  bool started() const { return started_; }
+  const RolloutTiming& timing() const { return timing_; }
+  void resetTiming() { timing_ = RolloutTiming(); }
+
+ private:
+  void checkShape(const pgmorl::NetShape& shape, const pgmorl::RunningMeanStd& obs_rms) const;
+  ProblemInfo info_;
+  int num_envs_;
+  uint64_t env_seed_;
+  std::shared_ptr<const mjModel> model_;
+  std::vector<std::unique_ptr<Env>> envs_;
+  std::unique_ptr<ThreadPool> pool_;
+  bool started_ = false;
+  std::vector<double> raw_obs_;       // E x obs_dim current raw observations
+  std::vector<float> norm_obs_;       // E x obs_dim current normalised observations
+  std::vector<double> actions_d_;     // E x act_dim actions passed to the envs
+  std::vector<float> mean_;           // E x act_dim policy means
+  std::vector<double> ep_sum_;        // E x obj_dim running objective sums of current episodes
+  std::vector<uint32_t> ep_len_;      // E current episode lengths
+  std::vector<StepResult> results_;   // E step results
+  pgmorl::MlpCache cache_;
+  pgmorl::Rng rng_;
+  RolloutTiming timing_;
+};
+
+// Result of evaluate(): mean and per-episode raw undiscounted objective sums.
+struct EvalResult {
+  std::vector<double> mean_objectives;     // obj_dim [objective units]
+  std::vector<double> episode_objectives;  // episodes*obj_dim [objective units]
+  std::vector<uint32_t> episode_lengths;   // episodes [steps]
+};
+
+// Deterministic evaluation (spec §2): for k = 0..episodes-1 a fresh env reset with seed + k,
+// Gaussian mean action, frozen policy.obs_rms (clip 10), raw undiscounted objective sums up to
+// the time limit. Throws std::invalid_argument on episodes < 1 or a shape mismatch.
+EvalResult evaluate(const pgmorl::PolicyState& policy, const std::string& problem, int episodes, uint64_t seed,
+                    std::shared_ptr<const mjModel> model = nullptr);
+
+}  // namespace pgmorl_sim
