@@ -1,0 +1,17 @@
+#pragma once
+// Evenly spaced weight grids on the probability simplex (implementation_facts §4). ROS-free,
+// pure functions.
+#include <vector>
+
+namespace pgmorl {
+
+// Depth-first enumeration of the reference's weight grid: every component but the last runs
+// min_weight, min_weight + delta, ... by repeated floating-point addition while
+// w < max_weight + delta/2 and (sum of earlier components) + w < 1 + delta/2; the last component
+// is 1 - (sum of the others), unchecked. Lexicographic order, exact reference doubles, e.g.
+// m = 2, delta = 0.2 -> 6 weights; m = 3, delta = 0.25 -> 15; m = 3, delta = 1/19 -> 210.
+// Throws std::invalid_argument if m < 1, delta <= 0 or non-finite, or min_weight > max_weight.
+std::vector<std::vector<double>> simplexWeightGrid(int m, double delta, double min_weight = 0.0,
+                                                   double max_weight = 1.0);
+
+}  // namespace pgmorl
