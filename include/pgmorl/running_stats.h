@@ -22,7 +22,7 @@ class RunningMeanStd {
   // Throws std::invalid_argument("RunningMeanStd::validate: ...") unless mean/var sizes equal
   // dim, all values are finite, var >= 0 and count > 0.
   void validate() const;
-  // Bit-exact equality of mean, var and count.
+  // Value equality of mean, var and count.
   bool operator==(const RunningMeanStd& o) const;
 
   std::vector<double> mean, var;  // [unit], [unit^2]; dim() entries each
