@@ -1,5 +1,80 @@
 cmake_minimum_required(VERSION 3.10)
 project(pgmorl_sim)
+# pgmorl_envs: the ROS-free environment library (seven MO MuJoCo problems + vectorised rollouts).
+# sim_node (ROS shell) lives in the marked block at the end.
+
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs roscpp)
-catkin_package(CATKIN_DEPENDS pgmorl pgmorl_msgs roscpp)
-include_directories(${catkin_INCLUDE_DIRS})
+find_package(mujoco REQUIRED)
+find_package(Threads REQUIRED)
+
+# absolute path of libmujoco, exported so downstream packages that include env.h also link MuJoCo
+get_target_property(PGMORL_SIM_MUJOCO_LIB mujoco::mujoco LOCATION)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES pgmorl_envs ${PGMORL_SIM_MUJOCO_LIB}
+  CATKIN_DEPENDS pgmorl pgmorl_msgs roscpp)
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+
+# ---- pgmorl_envs (ROS-free: MuJoCo + pgmorl_core) ----
+file(GLOB PGMORL_ENVS_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(pgmorl_envs ${PGMORL_ENVS_SOURCES})
+target_include_directories(pgmorl_envs PUBLIC include ${pgmorl_INCLUDE_DIRS})
+target_link_libraries(pgmorl_envs PUBLIC ${pgmorl_LIBRARIES} mujoco::mujoco Threads::Threads)
+# compile-time default model folder; PGMORL_MODEL_DIR overrides it at run time
+target_compile_definitions(pgmorl_envs PRIVATE PGMORL_SIM_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# ---- benchmarks (bench/<name>.cpp -> <name>) ----
+file(GLOB PGMORL_SIM_BENCHES CONFIGURE_DEPENDS bench/*.cpp)
+foreach(src ${PGMORL_SIM_BENCHES})
+  get_filename_component(n ${src} NAME_WE)
+  add_executable(${n} ${src})
+  target_link_libraries(${n} pgmorl_envs)
+endforeach()
+
+install(TARGETS pgmorl_envs
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # every test/unit/test_*.cpp is one ROS-free gtest linked to pgmorl_envs
+  file(GLOB PGMORL_SIM_UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
+  foreach(src ${PGMORL_SIM_UNIT_TESTS})
+    get_filename_component(n ${src} NAME_WE)
+    pgmorl_add_gtest(sim_${n} ${src} LIBS pgmorl_envs)
+  endforeach()
+endif()
+
+# ==== BEGIN sim_node block (owned by the "ros" engineer: node targets, rostests) ====
+# pgmorl_sim_ros: Trajectory <-> pgmorl_msgs/TrajectoryBatch converter (also used by pgmorl_learner,
+# which links this target by name: catkin_make configures all packages in one CMake project).
+add_library(pgmorl_sim_ros src/conversions.cpp)
+target_include_directories(pgmorl_sim_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(pgmorl_sim_ros PUBLIC pgmorl_envs ${catkin_LIBRARIES})
+add_dependencies(pgmorl_sim_ros ${catkin_EXPORTED_TARGETS})
+# the service logic (NodeHandle-free) and the node
+add_library(pgmorl_sim_server src/sim_server.cpp)
+target_link_libraries(pgmorl_sim_server PUBLIC pgmorl_sim_ros)
+add_executable(sim_node src/sim_node.cpp)
+target_link_libraries(sim_node PRIVATE pgmorl_sim_server)
+# the service benchmark is globbed above with pgmorl_envs; it also needs ROS
+if(TARGET bench_sim_service)
+  target_link_libraries(bench_sim_service PRIVATE pgmorl_sim_ros)
+  add_dependencies(bench_sim_service ${catkin_EXPORTED_TARGETS})
+endif()
+install(TARGETS pgmorl_sim_ros pgmorl_sim_server sim_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  pgmorl_add_gtest(test_sim_conversions test/test_sim_conversions.cpp LIBS pgmorl_sim_ros)
+  add_rostest_gtest(test_sim_node test/sim_node.test test/test_sim_node.cpp)
+  target_link_libraries(test_sim_node pgmorl_sim_ros)
+  add_dependencies(test_sim_node sim_node)
+endif()
+# ==== END sim_node block ====

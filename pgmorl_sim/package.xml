@@ -2,7 +2,7 @@
 <package format="2">
   <name>pgmorl_sim</name>
   <version>0.1.0</version>
-  <description>The seven multi-objective MuJoCo benchmark problems (ROS-free library) and sim_node.</description>
+  <description>The seven multi-objective MuJoCo benchmark problems (ROS-free library pgmorl_envs) and sim_node.</description>
   <maintainer email="dev@example.com">pgmorl developers</maintainer>
   <license>MIT</license>
   <buildtool_depend>catkin</buildtool_depend>

@@ -1,0 +1,110 @@
+// The seven multi-objective MuJoCo problems of PGMORL (ROS-free: MuJoCo 2.2.2 + std).
+// Objectives by index (reward vector order), as in the reference:
+//   MO-HalfCheetah-v2  0 forward speed      1 energy efficiency
+//   MO-Hopper-v2       0 running speed      1 jumping height
+//   MO-Hopper-v3       0 running speed      1 jumping height      2 energy efficiency
+//   MO-Swimmer-v2      0 forward speed      1 energy efficiency
+//   MO-Ant-v2          0 x-axis speed       1 y-axis speed
+//   MO-Walker2d-v2     0 forward speed      1 energy efficiency
+//   MO-Humanoid-v2     0 forward speed      1 energy efficiency
+// Formulas: ../shared/spec/implementation_facts.md §1; models: pgmorl_sim/models/*.xml.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pgmorl_sim {
+
+// Static description of one problem (one registry entry).
+struct ProblemInfo {
+  std::string name;                        // registry name, e.g. "MO-Hopper-v2"
+  std::string model_file;                  // MJCF file name in pgmorl_sim/models/
+  int obs_dim = 0, act_dim = 0, obj_dim = 0;  // observation / action / objective sizes
+  std::vector<std::string> objective_names;   // obj_dim display names
+  std::vector<double> action_low, action_high;  // act_dim env clipping bounds [action units]
+                                                // (Humanoid: ctrlrange, applied by MuJoCo only)
+  int horizon = 0;                         // time limit [steps] (500, Humanoid 1000)
+  int frame_skip = 0; double dt = 0.0;     // mj_step calls per env step; dt = timestep * frame_skip [s]
+  int num_envs = 0; double gamma = 0.0;    // PPO defaults for the problem (4 / 0.995; Humanoid 8 / 0.99)
+};
+
+// Outcome flags of one env step. terminated: the problem's own end condition (or unstable);
+// truncated: the time limit was reached without termination; unstable: NaN/Inf state,
+// MuJoCo warning or MuJoCo error during the step (then terminated is also true).
+struct StepResult { bool terminated = false; bool truncated = false; bool unstable = false; };
+
+// One environment: one mjData on a shared read-only mjModel. Not thread-safe (one thread
+// at a time per Env; different Envs on one model may step concurrently). Allocation-free step.
+class Env {
+ public:
+  virtual ~Env();
+  Env(const Env&) = delete;
+  Env& operator=(const Env&) = delete;
+
+  const ProblemInfo& info() const;                 // this env's registry entry
+  // Starts an episode: MuJoCo reset to the model's initial state (Humanoid: + uniform
+  // ±0.01 noise on qpos and qvel drawn from `seed`; other problems ignore seed). Writes obs_dim values.
+  void reset(uint64_t seed, double* obs);
+  // One env step (frame_skip mj_step calls) with action[act_dim]; writes obs[obs_dim] and
+  // reward[obj_dim]. No auto-reset: after a step with terminated or truncated set, call reset()
+  // before stepping again (else std::logic_error). Non-finite action: std::invalid_argument.
+  // On an unstable step the non-finite obs/reward entries are written as 0.
+  StepResult step(const double* action, double* obs, double* reward);
+  int episodeStep() const;                         // env steps since the last reset
+  // Complete simulator + episode state (time, qpos, qvel, act, ctrl, qacc_warmstart, progress
+  // tracker, episode counters); setState restores it bit-exactly (size mismatch: std::invalid_argument).
+  void getState(std::vector<double>& s) const;
+  void setState(const std::vector<double>& s);
+
+  const mjModel* model() const;                    // the shared model (read-only)
+  const mjData* data() const;                      // this env's data (read-only view, for tests/tools)
+
+ protected:
+  Env(const ProblemInfo& info, std::shared_ptr<const mjModel> model);
+  // Problem hooks. The data holds the state directly after the last mj_step (derived fields
+  // from the last forward pass inside the step, as in the reference).
+  virtual void writeObs(double* obs) const = 0;                 // obs[obs_dim]
+  virtual void readProgress(double* p) const = 0;               // p[2]: tracked position(s) [m]
+  // reward[obj_dim] from the applied action a[act_dim] (after env clipping) and the tracked
+  // positions before/after the step.
+  virtual void computeReward(const double* a, const double* before, const double* after,
+                             double* reward) const = 0;
+  virtual bool isTerminated() const = 0;                        // problem end condition
+  virtual bool envClipsAction() const { return true; }          // false: raw action to ctrl (Humanoid)
+  virtual bool resetNoise() const { return false; }             // true: ±0.01 reset noise (Humanoid)
+
+  const ProblemInfo& info_;
+  std::shared_ptr<const mjModel> model_;
+  const mjModel* m_;
+  mjData* d_;
+
+ private:
+  bool stateFinite() const;
+  void sanitize(double* obs, double* reward) const;
+  std::vector<double> action_;      // act_dim, the applied action (preallocated)
+  double progress_[2] = {0.0, 0.0}; // tracked positions after the last step / reset
+  int episode_step_ = 0;
+  bool started_ = false;            // reset() was called
+  bool ended_ = false;              // last step terminated / truncated
+};
+
+const std::vector<ProblemInfo>& registry();                    // all seven problems
+const ProblemInfo& problemInfo(const std::string& name);       // throws std::invalid_argument naming it
+// Loads info.model_file from $PGMORL_MODEL_DIR or the package's models/ folder; RAII (mj_deleteModel);
+// throws std::runtime_error naming the path on a missing file or a compile error.
+std::shared_ptr<const mjModel> loadModel(const ProblemInfo&);
+// New env of problem `name` on `model` (nullptr: loadModel). Throws std::invalid_argument for an
+// unknown name or a model whose sizes do not fit the problem.
+std::unique_ptr<Env> makeEnv(const std::string& name, std::shared_ptr<const mjModel> model = nullptr);
+
+// Directory the models are loaded from [path] ($PGMORL_MODEL_DIR if set, else the compile-time default).
+std::string modelDir();
+// Installs MuJoCo error/warning handlers that never exit the process (errors throw
+// std::runtime_error; warnings are counted per thread). Idempotent; called by loadModel/makeEnv.
+void installMujocoHandlers();
+
+}  // namespace pgmorl_sim

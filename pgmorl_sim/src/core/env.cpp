@@ -1,0 +1,222 @@
+// Env base class (reset/step/state), MuJoCo handlers, model loading, registry, factory.
+#include "pgmorl_sim/env.h"
+
+#include "problems.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+
+#ifndef PGMORL_SIM_MODEL_DIR
+#define PGMORL_SIM_MODEL_DIR "models"
+#endif
+
+namespace pgmorl_sim {
+
+namespace {
+
+// Thrown by the MuJoCo error handler; caught by Env::step (unstable step).
+struct MujocoError : std::runtime_error {
+  explicit MujocoError(const std::string& m) : std::runtime_error(m) {}
+};
+
+thread_local int t_warnings = 0;           // MuJoCo warnings seen by this thread
+std::atomic<int> g_printed{0};             // warnings printed to stderr (first few only)
+
+void onMujocoError(const char* msg) { throw MujocoError(std::string("MuJoCo error: ") + msg); }
+
+void onMujocoWarning(const char* msg) {
+  ++t_warnings;
+  if (g_printed.fetch_add(1) < 5) std::fprintf(stderr, "[pgmorl_sim] MuJoCo warning: %s\n", msg);
+}
+
+}  // namespace
+
+void installMujocoHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = onMujocoError;
+    mju_user_warning = onMujocoWarning;
+  });
+}
+
+// ---------------------------------------------------------------- Env
+
+Env::Env(const ProblemInfo& info, std::shared_ptr<const mjModel> model)
+    : info_(info), model_(std::move(model)), m_(model_.get()), d_(nullptr) {
+  installMujocoHandlers();
+  d_ = mj_makeData(m_);
+  if (!d_) throw std::runtime_error("Env::Env: mj_makeData failed for " + info_.name);
+  action_.assign(info_.act_dim, 0.0);
+}
+
+Env::~Env() { mj_deleteData(d_); }
+
+const ProblemInfo& Env::info() const { return info_; }
+int Env::episodeStep() const { return episode_step_; }
+const mjModel* Env::model() const { return m_; }
+const mjData* Env::data() const { return d_; }
+
+void Env::reset(uint64_t seed, double* obs) {
+  mj_resetData(m_, d_);  // qpos0, zero qvel/ctrl/warmstart, time 0 (as gym's sim.reset())
+  if (resetNoise()) {
+    // uniform [-0.01, 0.01) on every qpos then every qvel entry; 53-bit doubles from mt19937_64
+    std::mt19937_64 gen(seed);
+    auto u = [&gen] { return -0.01 + 0.02 * (static_cast<double>(gen() >> 11) * 0x1.0p-53); };
+    for (int i = 0; i < m_->nq; ++i) d_->qpos[i] += u();
+    for (int i = 0; i < m_->nv; ++i) d_->qvel[i] += u();
+  }
+  mj_forward(m_, d_);
+  readProgress(progress_);
+  episode_step_ = 0;
+  started_ = true;
+  ended_ = false;
+  writeObs(obs);
+}
+
+bool Env::stateFinite() const {
+  for (int i = 0; i < m_->nq; ++i) if (!std::isfinite(d_->qpos[i])) return false;
+  for (int i = 0; i < m_->nv; ++i) if (!std::isfinite(d_->qvel[i])) return false;
+  for (int i = 0; i < m_->nv; ++i) if (!std::isfinite(d_->qacc[i])) return false;
+  return true;
+}
+
+void Env::sanitize(double* obs, double* reward) const {
+  for (int i = 0; i < info_.obs_dim; ++i) if (!std::isfinite(obs[i])) obs[i] = 0.0;
+  for (int i = 0; i < info_.obj_dim; ++i) reward[i] = 0.0;
+}
+
+StepResult Env::step(const double* action, double* obs, double* reward) {
+  if (!started_) throw std::logic_error("Env::step: " + info_.name + ": call reset() before the first step");
+  if (ended_)
+    throw std::logic_error("Env::step: " + info_.name + ": episode ended (terminated/truncated); call reset()");
+  const bool clip = envClipsAction();
+  for (int i = 0; i < info_.act_dim; ++i) {
+    double a = action[i];
+    if (!std::isfinite(a))
+      throw std::invalid_argument("Env::step: " + info_.name + ": action[" + std::to_string(i) + "] is not finite");
+    if (clip) a = std::min(std::max(a, info_.action_low[i]), info_.action_high[i]);
+    action_[i] = a;
+    d_->ctrl[i] = a;
+  }
+  const double before[2] = {progress_[0], progress_[1]};
+  StepResult r;
+  for (int w = 0; w < mjNWARNING; ++w) d_->warning[w].number = 0;
+  t_warnings = 0;
+  try {
+    for (int k = 0; k < info_.frame_skip; ++k) {
+      mj_step(m_, d_);
+      if (t_warnings) { r.unstable = true; break; }
+    }
+  } catch (const MujocoError&) {
+    r.unstable = true;
+  }
+  if (!r.unstable) {
+    for (int w = 0; w < mjNWARNING; ++w) if (d_->warning[w].number) r.unstable = true;
+    if (!stateFinite()) r.unstable = true;
+  }
+  ++episode_step_;
+  if (r.unstable) {
+    writeObs(obs);
+    sanitize(obs, reward);
+    mj_resetData(m_, d_);  // leave the data usable (also releases the MuJoCo stack after an error)
+    r.terminated = true;
+    ended_ = true;
+    return r;
+  }
+  double after[2] = {0.0, 0.0};
+  readProgress(after);
+  computeReward(action_.data(), before, after, reward);
+  progress_[0] = after[0];
+  progress_[1] = after[1];
+  writeObs(obs);
+  r.terminated = isTerminated();
+  r.truncated = !r.terminated && episode_step_ >= info_.horizon;
+  ended_ = r.terminated || r.truncated;
+  return r;
+}
+
+// layout: time | qpos nq | qvel nv | act na | ctrl nu | qacc_warmstart nv | progress 2 |
+//         episode_step | started | ended
+static size_t stateSize(const mjModel* m) {
+  return 1 + m->nq + m->nv + m->na + m->nu + m->nv + 2 + 3;
+}
+
+void Env::getState(std::vector<double>& s) const {
+  s.resize(stateSize(m_));
+  double* p = s.data();
+  *p++ = d_->time;
+  p = std::copy(d_->qpos, d_->qpos + m_->nq, p);
+  p = std::copy(d_->qvel, d_->qvel + m_->nv, p);
+  p = std::copy(d_->act, d_->act + m_->na, p);
+  p = std::copy(d_->ctrl, d_->ctrl + m_->nu, p);
+  p = std::copy(d_->qacc_warmstart, d_->qacc_warmstart + m_->nv, p);
+  *p++ = progress_[0];
+  *p++ = progress_[1];
+  *p++ = episode_step_;
+  *p++ = started_ ? 1.0 : 0.0;
+  *p++ = ended_ ? 1.0 : 0.0;
+}
+
+void Env::setState(const std::vector<double>& s) {
+  if (s.size() != stateSize(m_))
+    throw std::invalid_argument("Env::setState: " + info_.name + ": state has " + std::to_string(s.size()) +
+                                " values, expected " + std::to_string(stateSize(m_)));
+  const double* p = s.data();
+  d_->time = *p++;
+  std::copy(p, p + m_->nq, d_->qpos); p += m_->nq;
+  std::copy(p, p + m_->nv, d_->qvel); p += m_->nv;
+  std::copy(p, p + m_->na, d_->act); p += m_->na;
+  std::copy(p, p + m_->nu, d_->ctrl); p += m_->nu;
+  std::copy(p, p + m_->nv, d_->qacc_warmstart); p += m_->nv;
+  progress_[0] = *p++;
+  progress_[1] = *p++;
+  episode_step_ = static_cast<int>(*p++);
+  started_ = *p++ != 0.0;
+  ended_ = *p++ != 0.0;
+  // derived fields (xpos, cinert, ...) are recomputed by the next mj_step; no mj_forward here
+  // because it would overwrite qacc_warmstart (and reset a non-finite state before step sees it)
+}
+
+// ---------------------------------------------------------------- loading, registry
+
+std::string modelDir() {
+  const char* env = std::getenv("PGMORL_MODEL_DIR");
+  if (env && *env) return env;
+  return PGMORL_SIM_MODEL_DIR;
+}
+
+std::shared_ptr<const mjModel> loadModel(const ProblemInfo& info) {
+  installMujocoHandlers();
+  const std::string path = modelDir() + "/" + info.model_file;
+  if (!std::ifstream(path).good())
+    throw std::runtime_error("loadModel: model file not found: " + path + " (problem " + info.name +
+                             "; set PGMORL_MODEL_DIR to the folder holding the models)");
+  char err[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
+  if (!m) throw std::runtime_error("loadModel: cannot compile " + path + ": " + err);
+  return std::shared_ptr<const mjModel>(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
+}
+
+const ProblemInfo& problemInfo(const std::string& name) {
+  for (const auto& p : registry()) if (p.name == name) return p;
+  std::string known;
+  for (const auto& p : registry()) known += (known.empty() ? "" : ", ") + p.name;
+  throw std::invalid_argument("problemInfo: unknown problem '" + name + "' (known: " + known + ")");
+}
+
+std::unique_ptr<Env> makeEnv(const std::string& name, std::shared_ptr<const mjModel> model) {
+  const ProblemInfo& info = problemInfo(name);
+  if (!model) model = loadModel(info);
+  checkModel(info, model.get());
+  return createEnv(info, std::move(model));
+}
+
+}  // namespace pgmorl_sim

@@ -1,0 +1,248 @@
+// The seven PGMORL problems: registry entries and observation / reward / termination rules
+// (../shared/spec/implementation_facts.md §1, models.md §0). All quantities are read directly
+// after the last mj_step of an env step, without an extra mj_forward (as the reference does).
+#include "problems.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pgmorl_sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double sumSq(const double* a, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s += a[i] * a[i];
+  return s;
+}
+
+double clip10(double v) { return std::min(std::max(v, -10.0), 10.0); }
+
+// qpos[from:] then qvel, optionally clipped to [-10, 10]
+void qposQvelObs(const mjModel* m, const mjData* d, int from, bool clip_vel, double* obs) {
+  int k = 0;
+  for (int i = from; i < m->nq; ++i) obs[k++] = d->qpos[i];
+  for (int i = 0; i < m->nv; ++i) obs[k++] = clip_vel ? clip10(d->qvel[i]) : d->qvel[i];
+}
+
+ProblemInfo makeInfo(const char* name, const char* file, int obs, int act, std::vector<std::string> objs,
+                     std::vector<double> lo, std::vector<double> hi, int horizon, int frame_skip,
+                     double timestep, int num_envs, double gamma) {
+  ProblemInfo p;
+  p.name = name;
+  p.model_file = file;
+  p.obs_dim = obs;
+  p.act_dim = act;
+  p.obj_dim = static_cast<int>(objs.size());
+  p.objective_names = std::move(objs);
+  p.action_low = std::move(lo);
+  p.action_high = std::move(hi);
+  p.horizon = horizon;
+  p.frame_skip = frame_skip;
+  p.dt = timestep * frame_skip;
+  p.num_envs = num_envs;
+  p.gamma = gamma;
+  return p;
+}
+
+std::vector<double> fill(int n, double v) { return std::vector<double>(n, v); }
+
+// ------------------------------------------------------------------ problems
+
+// MO-HalfCheetah-v2: f = (min(4, v) + 1, 4 - |a|^2 + 1); ends when |pitch| >= 50 deg.
+class HalfCheetah : public Env {
+ public:
+  HalfCheetah(const ProblemInfo& i, std::shared_ptr<const mjModel> m) : Env(i, std::move(m)) {}
+ protected:
+  void writeObs(double* obs) const override { qposQvelObs(m_, d_, 1, false, obs); }
+  void readProgress(double* p) const override { p[0] = d_->qpos[0]; p[1] = 0.0; }
+  void computeReward(const double* a, const double* b, const double* e, double* r) const override {
+    const double v = (e[0] - b[0]) / info_.dt;
+    r[0] = std::min(4.0, v) + 1.0;
+    r[1] = 4.0 - sumSq(a, info_.act_dim) + 1.0;
+  }
+  bool isTerminated() const override { return !(std::abs(d_->qpos[2]) < 50.0 * kPi / 180.0); }
+};
+
+// MO-Hopper-v2 (2 objectives, with 2e-4 control cost) and MO-Hopper-v3 (3 objectives).
+class Hopper : public Env {
+ public:
+  Hopper(const ProblemInfo& info, std::shared_ptr<const mjModel> m, bool v3)
+      : Env(info, std::move(m)), v3_(v3) {}
+ protected:
+  void writeObs(double* obs) const override { qposQvelObs(m_, d_, 1, true, obs); }
+  void readProgress(double* p) const override { p[0] = d_->qpos[0]; p[1] = 0.0; }
+  void computeReward(const double* a, const double* b, const double* e, double* r) const override {
+    const double v = (e[0] - b[0]) / info_.dt;
+    const double h = d_->qpos[1];
+    const double sq = sumSq(a, info_.act_dim);
+    if (v3_) {
+      r[0] = 1.5 * v + 1.0;
+      r[1] = 12.0 * (h - 1.25) + 1.0;
+      r[2] = 4.0 - sq + 1.0;
+    } else {
+      const double common = 1.0 - 2e-4 * sq;
+      r[0] = 1.5 * v + common;
+      r[1] = 12.0 * (h - 1.25) + common;
+    }
+  }
+  bool isTerminated() const override {
+    const double* q = d_->qpos;
+    const double lim = 90.0 * kPi / 180.0;
+    return !(q[1] > 0.4 && std::abs(q[2]) < lim && std::abs(q[3]) < lim && std::abs(q[4]) < lim &&
+             std::abs(q[5]) < lim);
+  }
+ private:
+  bool v3_;
+};
+
+// MO-Swimmer-v2: f = (v, 0.3 - 0.15 |a|^2); never ends.
+class Swimmer : public Env {
+ public:
+  Swimmer(const ProblemInfo& i, std::shared_ptr<const mjModel> m) : Env(i, std::move(m)) {}
+ protected:
+  void writeObs(double* obs) const override { qposQvelObs(m_, d_, 2, false, obs); }
+  void readProgress(double* p) const override { p[0] = d_->qpos[0]; p[1] = 0.0; }
+  void computeReward(const double* a, const double* b, const double* e, double* r) const override {
+    r[0] = (e[0] - b[0]) / info_.dt;
+    r[1] = 0.3 - 0.15 * sumSq(a, info_.act_dim);
+  }
+  bool isTerminated() const override { return false; }
+};
+
+// MO-Ant-v2: torso frame origin (xpos) speed in x and y, each + 1 - 0.5 |a|^2; ends only
+// on a non-finite state (handled as unstable by Env::step).
+class Ant : public Env {
+ public:
+  Ant(const ProblemInfo& i, std::shared_ptr<const mjModel> m) : Env(i, std::move(m)) {}
+ protected:
+  void writeObs(double* obs) const override { qposQvelObs(m_, d_, 2, false, obs); }
+  void readProgress(double* p) const override { p[0] = d_->xpos[3 * 1 + 0]; p[1] = d_->xpos[3 * 1 + 1]; }
+  void computeReward(const double* a, const double* b, const double* e, double* r) const override {
+    const double other = -0.5 * sumSq(a, info_.act_dim) + 1.0;
+    r[0] = (e[0] - b[0]) / info_.dt + other;
+    r[1] = (e[1] - b[1]) / info_.dt + other;
+  }
+  bool isTerminated() const override { return false; }
+};
+
+// MO-Walker2d-v2: f = (v + 1, 4 - |a|^2 + 1); Gym's height/pitch rule.
+class Walker2d : public Env {
+ public:
+  Walker2d(const ProblemInfo& i, std::shared_ptr<const mjModel> m) : Env(i, std::move(m)) {}
+ protected:
+  void writeObs(double* obs) const override { qposQvelObs(m_, d_, 1, true, obs); }
+  void readProgress(double* p) const override { p[0] = d_->qpos[0]; p[1] = 0.0; }
+  void computeReward(const double* a, const double* b, const double* e, double* r) const override {
+    r[0] = (e[0] - b[0]) / info_.dt + 1.0;
+    r[1] = 4.0 - sumSq(a, info_.act_dim) + 1.0;
+  }
+  bool isTerminated() const override {
+    const double h = d_->qpos[1], ang = d_->qpos[2];
+    return !(h > 0.8 && h < 2.0 && ang > -1.0 && ang < 1.0);
+  }
+};
+
+// MO-Humanoid-v2: whole-body COM speed f0 = 1.25 v + 3; f1 = 3 - 4 |ctrl|^2 + 3 with the raw
+// (unclipped) action; obs 376 = qpos[2:], qvel, cinert, cvel, qfrc_actuator, cfrc_ext (the last
+// stays 0: mj_step does not run mj_rnePostConstraint, as in the reference); reset noise ±0.01.
+class Humanoid : public Env {
+ public:
+  Humanoid(const ProblemInfo& i, std::shared_ptr<const mjModel> m) : Env(i, std::move(m)) {}
+ protected:
+  void writeObs(double* obs) const override {
+    int k = 0;
+    for (int i = 2; i < m_->nq; ++i) obs[k++] = d_->qpos[i];
+    for (int i = 0; i < m_->nv; ++i) obs[k++] = d_->qvel[i];
+    for (int i = 0; i < 10 * m_->nbody; ++i) obs[k++] = d_->cinert[i];
+    for (int i = 0; i < 6 * m_->nbody; ++i) obs[k++] = d_->cvel[i];
+    for (int i = 0; i < m_->nv; ++i) obs[k++] = d_->qfrc_actuator[i];
+    for (int i = 0; i < 6 * m_->nbody; ++i) obs[k++] = d_->cfrc_ext[i];
+  }
+  void readProgress(double* p) const override {
+    double mx = 0.0, ms = 0.0;
+    for (int b = 0; b < m_->nbody; ++b) {
+      mx += m_->body_mass[b] * d_->xipos[3 * b];
+      ms += m_->body_mass[b];
+    }
+    p[0] = mx / ms;
+    p[1] = 0.0;
+  }
+  void computeReward(const double* a, const double* b, const double* e, double* r) const override {
+    r[0] = 1.25 * (e[0] - b[0]) / info_.dt + 3.0;
+    r[1] = 3.0 - 4.0 * sumSq(a, info_.act_dim) + 3.0;
+  }
+  bool isTerminated() const override { return d_->qpos[2] < 1.0 || d_->qpos[2] > 2.0; }
+  bool envClipsAction() const override { return false; }
+  bool resetNoise() const override { return true; }
+};
+
+struct Sizes { const char* name; int nq, nv, nu, nbody; };
+constexpr Sizes kSizes[] = {
+    {"MO-HalfCheetah-v2", 9, 9, 6, 8}, {"MO-Hopper-v2", 6, 6, 3, 5},  {"MO-Hopper-v3", 6, 6, 3, 5},
+    {"MO-Swimmer-v2", 5, 5, 2, 4},     {"MO-Ant-v2", 15, 14, 8, 14},  {"MO-Walker2d-v2", 9, 9, 6, 8},
+    {"MO-Humanoid-v2", 24, 23, 17, 14}};
+
+}  // namespace
+
+const std::vector<ProblemInfo>& registry() {
+  static const std::vector<ProblemInfo> r = [] {
+    const std::vector<std::string> speed_energy = {"Forward Speed", "Energy Efficiency"};
+    std::vector<ProblemInfo> v;
+    v.push_back(makeInfo("MO-HalfCheetah-v2", "half_cheetah.xml", 17, 6, speed_energy, fill(6, -1), fill(6, 1),
+                         500, 5, 0.01, 4, 0.995));
+    v.push_back(makeInfo("MO-Hopper-v2", "hopper.xml", 11, 3, {"Running Speed", "Jumping Height"}, {-2, -2, -4},
+                         {2, 2, 4}, 500, 5, 0.002, 4, 0.995));
+    v.push_back(makeInfo("MO-Hopper-v3", "hopper.xml", 11, 3,
+                         {"Running Speed", "Jumping Height", "Energy Efficiency"}, {-2, -2, -4}, {2, 2, 4}, 500, 5,
+                         0.002, 4, 0.995));
+    v.push_back(makeInfo("MO-Swimmer-v2", "swimmer.xml", 8, 2, speed_energy, fill(2, -1), fill(2, 1), 500, 4, 0.01,
+                         4, 0.995));
+    v.push_back(makeInfo("MO-Ant-v2", "ant.xml", 27, 8, {"X-Axis Speed", "Y-Axis Speed"}, fill(8, -1), fill(8, 1),
+                         500, 5, 0.01, 4, 0.995));
+    v.push_back(makeInfo("MO-Walker2d-v2", "walker2d.xml", 17, 6, speed_energy, fill(6, -1), fill(6, 1), 500, 4,
+                         0.002, 4, 0.995));
+    v.push_back(makeInfo("MO-Humanoid-v2", "humanoid.xml", 376, 17, speed_energy, fill(17, -0.4), fill(17, 0.4),
+                         1000, 5, 0.003, 8, 0.99));
+    return v;
+  }();
+  return r;
+}
+
+void checkModel(const ProblemInfo& info, const mjModel* m) {
+  for (const auto& s : kSizes) {
+    if (info.name != s.name) continue;
+    auto bad = [&](const char* what, int got, int want) {
+      if (got != want)
+        throw std::invalid_argument("makeEnv: model for " + info.name + " has " + what + " = " +
+                                    std::to_string(got) + ", expected " + std::to_string(want));
+    };
+    bad("nq", m->nq, s.nq);
+    bad("nv", m->nv, s.nv);
+    bad("nu", m->nu, s.nu);
+    bad("nbody", m->nbody, s.nbody);
+    const double ts = info.dt / info.frame_skip;
+    if (std::abs(m->opt.timestep - ts) > 1e-12 * ts)
+      throw std::invalid_argument("makeEnv: model for " + info.name + " has timestep " +
+                                  std::to_string(m->opt.timestep) + ", expected " + std::to_string(ts));
+    return;
+  }
+  throw std::invalid_argument("makeEnv: no size table for problem " + info.name);
+}
+
+std::unique_ptr<Env> createEnv(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
+  const std::string& n = info.name;
+  if (n == "MO-HalfCheetah-v2") return std::unique_ptr<Env>(new HalfCheetah(info, std::move(model)));
+  if (n == "MO-Hopper-v2") return std::unique_ptr<Env>(new Hopper(info, std::move(model), false));
+  if (n == "MO-Hopper-v3") return std::unique_ptr<Env>(new Hopper(info, std::move(model), true));
+  if (n == "MO-Swimmer-v2") return std::unique_ptr<Env>(new Swimmer(info, std::move(model)));
+  if (n == "MO-Ant-v2") return std::unique_ptr<Env>(new Ant(info, std::move(model)));
+  if (n == "MO-Walker2d-v2") return std::unique_ptr<Env>(new Walker2d(info, std::move(model)));
+  if (n == "MO-Humanoid-v2") return std::unique_ptr<Env>(new Humanoid(info, std::move(model)));
+  throw std::invalid_argument("makeEnv: no environment class for problem " + n);
+}
+
+}  // namespace pgmorl_sim
