@@ -13,17 +13,25 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pgmorl_core
-  CATKIN_DEPENDS pgmorl_msgs
+  LIBRARIES pgmorl_core pgmorl_ros
+  CATKIN_DEPENDS roscpp pgmorl_msgs
   DEPENDS EIGEN3
   CFG_EXTRAS pgmorl-extras.cmake)
 
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
+# catkin headers are added per target (pgmorl_ros only), so pgmorl_core cannot pick up ROS by accident
 
 # ---- core library (ROS-free: Eigen + std only) ----
 file(GLOB PGMORL_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_core ${PGMORL_CORE_SOURCES})
 target_link_libraries(pgmorl_core Eigen3::Eigen)
+
+# ---- ROS converter library: core types <-> pgmorl_msgs (the only root code that sees ROS) ----
+file(GLOB PGMORL_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
+add_library(pgmorl_ros ${PGMORL_ROS_SOURCES})
+target_include_directories(pgmorl_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(pgmorl_ros pgmorl_core ${catkin_LIBRARIES})
+add_dependencies(pgmorl_ros ${catkin_EXPORTED_TARGETS})
 
 # ---- command-line tools (tools/<name>.cpp -> pgmorl_<name>) and benchmarks (bench/<name>.cpp) ----
 file(GLOB PGMORL_TOOLS CONFIGURE_DEPENDS tools/*.cpp)
@@ -39,7 +47,7 @@ foreach(src ${PGMORL_BENCHES})
   target_link_libraries(${n} pgmorl_core)
 endforeach()
 
-install(TARGETS pgmorl_core
+install(TARGETS pgmorl_core pgmorl_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
@@ -54,4 +62,9 @@ if(CATKIN_ENABLE_TESTING)
       target_link_libraries(${n} pgmorl_core)
     endif()
   endforeach()
+  # ROS-linked tests (converters) live under test/ros/ and link pgmorl_ros
+  catkin_add_gtest(test_ros_conversions test/ros/test_ros_conversions.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(TARGET test_ros_conversions)
+    target_link_libraries(test_ros_conversions pgmorl_ros)
+  endif()
 endif()
