@@ -1,0 +1,121 @@
+#include <pgmorl_sim/conversions.h>
+
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <pgmorl/ros/conversions.h>
+
+namespace pgmorl_sim
+{
+namespace
+{
+void setHeader(const Trajectory& in, pgmorl_msgs::TrajectoryBatch& out)
+{
+  out.num_envs = static_cast<uint32_t>(in.num_envs);
+  out.steps_per_env = static_cast<uint32_t>(in.steps_per_env);
+  out.obs_dim = static_cast<uint32_t>(in.obs_dim);
+  out.act_dim = static_cast<uint32_t>(in.act_dim);
+  out.obj_dim = static_cast<uint32_t>(in.obj_dim);
+  pgmorl::toMsg(in.obs_stats, out.obs_stats);
+}
+
+template <typename V>
+void checkSize(const V& v, size_t n, const char* field)
+{
+  if (v.size() != n)
+  {
+    std::ostringstream os;
+    os << "pgmorl_sim::fromMsg: TrajectoryBatch." << field << " has " << v.size() << " values, expected " << n;
+    throw std::invalid_argument(os.str());
+  }
+}
+
+// Checks every array of the message against its declared sizes before anything is taken.
+void checkBatch(const pgmorl_msgs::TrajectoryBatch& in)
+{
+  const size_t n = static_cast<size_t>(in.num_envs) * in.steps_per_env;
+  checkSize(in.observations, n * in.obs_dim, "observations");
+  checkSize(in.actions, n * in.act_dim, "actions");
+  checkSize(in.log_probs, n, "log_probs");
+  checkSize(in.rewards, n * in.obj_dim, "rewards");
+  checkSize(in.terminated, n, "terminated");
+  checkSize(in.truncated, n, "truncated");
+  checkSize(in.unstable, n, "unstable");
+  checkSize(in.final_observations, static_cast<size_t>(in.num_envs) * in.obs_dim, "final_observations");
+  checkSize(in.episode_objectives, in.episode_lengths.size() * in.obj_dim, "episode_objectives");
+}
+
+void setSizes(const pgmorl_msgs::TrajectoryBatch& in, Trajectory& out)
+{
+  out.num_envs = static_cast<int>(in.num_envs);
+  out.steps_per_env = static_cast<int>(in.steps_per_env);
+  out.obs_dim = static_cast<int>(in.obs_dim);
+  out.act_dim = static_cast<int>(in.act_dim);
+  out.obj_dim = static_cast<int>(in.obj_dim);
+  out.obs_stats = pgmorl::fromMsg(in.obs_stats, static_cast<int>(in.obs_dim));
+}
+}  // namespace
+
+void toMsg(const Trajectory& in, pgmorl_msgs::TrajectoryBatch& out)
+{
+  setHeader(in, out);
+  out.observations = in.observations;
+  out.actions = in.actions;
+  out.log_probs = in.log_probs;
+  out.rewards = in.rewards;
+  out.terminated = in.terminated;
+  out.truncated = in.truncated;
+  out.unstable = in.unstable;
+  out.final_observations = in.final_observations;
+  out.episode_objectives = in.episode_objectives;
+  out.episode_lengths = in.episode_lengths;
+}
+
+void toMsg(Trajectory&& in, pgmorl_msgs::TrajectoryBatch& out)
+{
+  setHeader(in, out);
+  out.observations = std::move(in.observations);
+  out.actions = std::move(in.actions);
+  out.log_probs = std::move(in.log_probs);
+  out.rewards = std::move(in.rewards);
+  out.terminated = std::move(in.terminated);
+  out.truncated = std::move(in.truncated);
+  out.unstable = std::move(in.unstable);
+  out.final_observations = std::move(in.final_observations);
+  out.episode_objectives = std::move(in.episode_objectives);
+  out.episode_lengths = std::move(in.episode_lengths);
+}
+
+void fromMsg(const pgmorl_msgs::TrajectoryBatch& in, Trajectory& out)
+{
+  checkBatch(in);
+  setSizes(in, out);
+  out.observations = in.observations;
+  out.actions = in.actions;
+  out.log_probs = in.log_probs;
+  out.rewards = in.rewards;
+  out.terminated = in.terminated;
+  out.truncated = in.truncated;
+  out.unstable = in.unstable;
+  out.final_observations = in.final_observations;
+  out.episode_objectives = in.episode_objectives;
+  out.episode_lengths = in.episode_lengths;
+}
+
+void fromMsg(pgmorl_msgs::TrajectoryBatch&& in, Trajectory& out)
+{
+  checkBatch(in);
+  setSizes(in, out);
+  out.observations = std::move(in.observations);
+  out.actions = std::move(in.actions);
+  out.log_probs = std::move(in.log_probs);
+  out.rewards = std::move(in.rewards);
+  out.terminated = std::move(in.terminated);
+  out.truncated = std::move(in.truncated);
+  out.unstable = std::move(in.unstable);
+  out.final_observations = std::move(in.final_observations);
+  out.episode_objectives = std::move(in.episode_objectives);
+  out.episode_lengths = std::move(in.episode_lengths);
+}
+}  // namespace pgmorl_sim

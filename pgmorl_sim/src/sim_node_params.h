@@ -1,0 +1,58 @@
+// Reads SimServerParams from a node's private namespace (~problem, ~num_threads, ~seed,
+// ~max_envs, ~max_steps, ~max_sessions, ~max_episodes); shared by sim_node and the benchmark.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <ros/ros.h>
+
+#include "sim_server.h"
+
+namespace pgmorl_sim
+{
+// Fills params from rosparam; throws std::invalid_argument naming the missing or invalid key.
+inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
+{
+  SimServerParams p;
+  if (!pnh.getParam("problem", p.problem))
+    throw std::invalid_argument("sim_node: required parameter " + pnh.resolveName("problem") + " is missing");
+  auto readInt = [&](const char* key, int& value) {
+    if (pnh.hasParam(key) && !pnh.getParam(key, value))
+      throw std::invalid_argument(std::string("sim_node: parameter ") + pnh.resolveName(key) + " is not an integer");
+  };
+  int seed = 0;
+  readInt("num_threads", p.num_threads);
+  readInt("seed", seed);
+  readInt("max_envs", p.max_envs);
+  readInt("max_steps", p.max_steps);
+  readInt("max_sessions", p.max_sessions);
+  readInt("max_episodes", p.max_episodes);
+  if (seed < 0)
+    throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("seed") + " is negative");
+  p.seed = static_cast<uint64_t>(seed);
+  const std::string why = p.validate();
+  if (!why.empty())
+    throw std::invalid_argument("sim_node: invalid parameters: " + why);
+  return p;
+}
+
+// Advertises the five services of `server` under `nh` (info, reset, step, rollout, evaluate).
+// The returned servers must be kept alive.
+inline std::vector<ros::ServiceServer> advertiseSimServices(ros::NodeHandle& nh, SimServer& server)
+{
+  using namespace pgmorl_msgs;
+  std::vector<ros::ServiceServer> s;
+  s.push_back(nh.advertiseService<SimInfo::Request, SimInfo::Response>(
+      "info", [&server](SimInfo::Request& q, SimInfo::Response& r) { return server.info(q, r); }));
+  s.push_back(nh.advertiseService<SimReset::Request, SimReset::Response>(
+      "reset", [&server](SimReset::Request& q, SimReset::Response& r) { return server.reset(q, r); }));
+  s.push_back(nh.advertiseService<SimStep::Request, SimStep::Response>(
+      "step", [&server](SimStep::Request& q, SimStep::Response& r) { return server.step(q, r); }));
+  s.push_back(nh.advertiseService<Rollout::Request, Rollout::Response>(
+      "rollout", [&server](Rollout::Request& q, Rollout::Response& r) { return server.rollout(q, r); }));
+  s.push_back(nh.advertiseService<Evaluate::Request, Evaluate::Response>(
+      "evaluate", [&server](Evaluate::Request& q, Evaluate::Response& r) { return server.evaluate(q, r); }));
+  return s;
+}
+}  // namespace pgmorl_sim

@@ -1,0 +1,289 @@
+#include "sim_server.h"
+
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <utility>
+
+#include <pgmorl/ros/conversions.h>
+#include <pgmorl_sim/conversions.h>
+
+namespace pgmorl_sim
+{
+namespace
+{
+constexpr uint32_t kMaxHidden = 512;  // widest hidden layer a request may declare [-]
+
+template <typename... Args>
+std::string str(const Args&... args)
+{
+  std::ostringstream os;
+  (os << ... << args);
+  return os.str();
+}
+
+// Sets success/message on any response type.
+template <typename Res>
+bool answer(Res& res, const std::string& error)
+{
+  res.success = error.empty();
+  res.message = error.empty() ? "ok" : error;
+  return true;
+}
+
+std::string checkProblem(const std::string& requested, const std::string& served)
+{
+  if (requested != served)
+    return str("request is for problem '", requested, "' but this node serves '", served, "'");
+  return "";
+}
+}  // namespace
+
+std::string SimServerParams::validate() const
+{
+  if (problem.empty())
+    return "problem is empty";
+  if (num_threads < 1 || num_threads > 256)
+    return str("num_threads is ", num_threads, ", expected 1..256");
+  if (max_envs < 1)
+    return str("max_envs is ", max_envs, ", expected >= 1");
+  if (max_steps < 1)
+    return str("max_steps is ", max_steps, ", expected >= 1");
+  if (max_sessions < 1)
+    return str("max_sessions is ", max_sessions, ", expected >= 1");
+  if (max_episodes < 1)
+    return str("max_episodes is ", max_episodes, ", expected >= 1");
+  return "";
+}
+
+SimServer::SimServer(const SimServerParams& params) : params_(params)
+{
+  const std::string why = params_.validate();
+  if (!why.empty())
+    throw std::invalid_argument("SimServer::SimServer: " + why);
+  info_ = problemInfo(params_.problem);  // throws naming an unknown problem
+  model_ = loadModel(info_);
+}
+
+SimServer::~SimServer() = default;
+
+size_t SimServer::numSessions() const
+{
+  std::lock_guard<std::mutex> lock(mu_);
+  return single_.size() + vector_.size();
+}
+
+std::string SimServer::canOpenSession() const
+{
+  const size_t open = single_.size() + vector_.size();
+  if (open >= static_cast<size_t>(params_.max_sessions))
+    return str("too many sessions: ", open, " open, the limit is ", params_.max_sessions,
+               " (close one with close_session)");
+  return "";
+}
+
+pgmorl::NetShape SimServer::policyShape() const
+{
+  pgmorl::NetShape s;
+  s.obs_dim = info_.obs_dim;
+  s.act_dim = info_.act_dim;
+  s.obj_dim = info_.obj_dim;
+  return s;
+}
+
+bool SimServer::info(pgmorl_msgs::SimInfo::Request&, pgmorl_msgs::SimInfo::Response& res)
+{
+  res.problem = info_.name;
+  res.obs_dim = static_cast<uint32_t>(info_.obs_dim);
+  res.act_dim = static_cast<uint32_t>(info_.act_dim);
+  res.obj_dim = static_cast<uint32_t>(info_.obj_dim);
+  res.objective_names = info_.objective_names;
+  res.action_low = info_.action_low;
+  res.action_high = info_.action_high;
+  res.horizon = static_cast<uint32_t>(info_.horizon);
+  res.frame_skip = static_cast<uint32_t>(info_.frame_skip);
+  res.dt = info_.dt;
+  res.num_threads = static_cast<uint32_t>(params_.num_threads);
+  res.max_envs = static_cast<uint32_t>(params_.max_envs);
+  res.max_steps = static_cast<uint32_t>(params_.max_steps);
+  return answer(res, "");
+}
+
+bool SimServer::reset(pgmorl_msgs::SimReset::Request& req, pgmorl_msgs::SimReset::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mu_);
+  try
+  {
+    uint32_t id = req.session_id;
+    if (id == 0)
+    {
+      const std::string why = canOpenSession();
+      if (!why.empty())
+        return answer(res, why);
+      SingleSession s;
+      s.env = makeEnv(info_.name, model_);
+      id = next_id_++;
+      single_.emplace(id, std::move(s));
+    }
+    auto it = single_.find(id);
+    if (it == single_.end())
+      return answer(res, vector_.count(id) ? str("session ", id, " is a rollout session, not a single-env one")
+                                           : str("unknown session ", id));
+    res.observation.assign(static_cast<size_t>(info_.obs_dim), 0.0);
+    it->second.env->reset(req.seed + params_.seed, res.observation.data());
+    it->second.episode_over = false;
+    res.session_id = id;
+    return answer(res, "");
+  }
+  catch (const std::exception& e)
+  {
+    res.observation.clear();
+    return answer(res, str("reset failed: ", e.what()));
+  }
+}
+
+bool SimServer::step(pgmorl_msgs::SimStep::Request& req, pgmorl_msgs::SimStep::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = single_.find(req.session_id);
+  if (it == single_.end())
+    return answer(res, vector_.count(req.session_id)
+                           ? str("session ", req.session_id, " is a rollout session, not a single-env one")
+                           : str("unknown session ", req.session_id, " (create one with reset, session_id 0)"));
+  if (req.action.size() != static_cast<size_t>(info_.act_dim))
+    return answer(res, str("action has ", req.action.size(), " values but ", info_.name, " has act_dim ",
+                           info_.act_dim));
+  for (size_t i = 0; i < req.action.size(); ++i)
+    if (!std::isfinite(req.action[i]))
+      return answer(res, str("action[", i, "] is not finite"));
+  SingleSession& s = it->second;
+  if (s.episode_over)
+    return answer(res, str("session ", req.session_id, ": the episode is over, call reset first"));
+  try
+  {
+    res.observation.assign(static_cast<size_t>(info_.obs_dim), 0.0);
+    res.reward.assign(static_cast<size_t>(info_.obj_dim), 0.0);
+    const StepResult r = s.env->step(req.action.data(), res.observation.data(), res.reward.data());
+    res.terminated = r.terminated;
+    res.truncated = r.truncated;
+    res.unstable = r.unstable;
+    res.episode_step = static_cast<uint32_t>(s.env->episodeStep());
+    s.episode_over = r.terminated || r.truncated || r.unstable;
+    return answer(res, "");
+  }
+  catch (const std::exception& e)
+  {
+    s.episode_over = true;
+    return answer(res, str("step failed: ", e.what()));
+  }
+}
+
+bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mu_);
+  res.session_id = req.session_id;
+  std::string why = checkProblem(req.problem, info_.name);
+  if (!why.empty())
+    return answer(res, why);
+  if (req.num_envs < 1 || req.num_envs > static_cast<uint32_t>(params_.max_envs))
+    return answer(res, str("num_envs is ", req.num_envs, ", expected 1..", params_.max_envs));
+  if (req.steps_per_env < 1)
+    return answer(res, "steps_per_env is 0, expected >= 1");
+  const uint64_t total = static_cast<uint64_t>(req.num_envs) * req.steps_per_env;
+  if (total > static_cast<uint64_t>(params_.max_steps))
+    return answer(res, str("num_envs * steps_per_env is ", req.num_envs, " * ", req.steps_per_env, " = ", total,
+                           " steps, the limit is ", params_.max_steps));
+  pgmorl::NetShape shape = policyShape();
+  if (req.policy.hidden_dim < 1 || req.policy.hidden_dim > kMaxHidden)
+    return answer(res, str("policy hidden_dim is ", req.policy.hidden_dim, ", expected 1..", kMaxHidden));
+  shape.hidden = static_cast<int>(req.policy.hidden_dim);
+  why = pgmorl::checkActorMsg(req.policy, shape);
+  if (!why.empty())
+    return answer(res, why);
+
+  RolloutSession* session = nullptr;
+  uint32_t id = req.session_id;
+  if (id == 0)
+  {
+    why = canOpenSession();
+    if (!why.empty())
+      return answer(res, why);
+  }
+  else
+  {
+    auto it = vector_.find(id);
+    if (it == vector_.end())
+      return answer(res, single_.count(id) ? str("session ", id, " is a single-env session, not a rollout one")
+                                           : str("unknown session ", id, " (use session_id 0 for a new one)"));
+    if (it->second->numEnvs() != static_cast<int>(req.num_envs))
+      return answer(res, str("session ", id, " has ", it->second->numEnvs(), " envs but the request asks for ",
+                             req.num_envs));
+    session = it->second.get();
+  }
+  try
+  {
+    if (session == nullptr)
+    {
+      auto created = std::make_unique<RolloutSession>(info_.name, static_cast<int>(req.num_envs),
+                                                      req.env_seed + params_.seed, params_.num_threads, model_);
+      session = created.get();
+      id = next_id_++;
+      vector_.emplace(id, std::move(created));
+    }
+    res.session_id = id;
+    pgmorl::RunningMeanStd obs_rms = pgmorl::fromMsg(req.policy.obs_stats, shape.obs_dim);
+    Trajectory traj;
+    session->collect(shape, req.policy.actor_params.data(), obs_rms, static_cast<int>(req.steps_per_env), req.seed,
+                     traj);
+    toMsg(std::move(traj), res.batch);
+  }
+  catch (const std::exception& e)
+  {
+    vector_.erase(id);  // its envs may be half-stepped: drop the session rather than continue it
+    res.batch = pgmorl_msgs::TrajectoryBatch();
+    return answer(res, str("rollout failed (session ", id, " closed): ", e.what()));
+  }
+  if (req.close_session)
+    vector_.erase(id);
+  return answer(res, "");
+}
+
+bool SimServer::evaluate(pgmorl_msgs::Evaluate::Request& req, pgmorl_msgs::Evaluate::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string why = checkProblem(req.problem, info_.name);
+  if (!why.empty())
+    return answer(res, why);
+  if (req.num_episodes < 1 || req.num_episodes > static_cast<uint32_t>(params_.max_episodes))
+    return answer(res, str("num_episodes is ", req.num_episodes, ", expected 1..", params_.max_episodes));
+  pgmorl::NetShape shape = policyShape();
+  if (req.policy.hidden_dim < 1 || req.policy.hidden_dim > kMaxHidden)
+    return answer(res, str("policy hidden_dim is ", req.policy.hidden_dim, ", expected 1..", kMaxHidden));
+  shape.hidden = static_cast<int>(req.policy.hidden_dim);
+  why = pgmorl::checkActorMsg(req.policy, shape);
+  if (!why.empty())
+    return answer(res, why);
+  try
+  {
+    // Evaluation needs the actor and the frozen observation statistics only; the rest is sized
+    // so the state is well-formed.
+    pgmorl::PolicyState policy;
+    policy.shape = shape;
+    policy.actor = req.policy.actor_params;
+    policy.critic.assign(pgmorl::VectorCritic::numParams(shape), 0.0f);
+    policy.adam_m.assign(policy.actor.size() + policy.critic.size(), 0.0f);
+    policy.adam_v = policy.adam_m;
+    policy.obs_rms = pgmorl::fromMsg(req.policy.obs_stats, shape.obs_dim);
+    policy.obj_rms = pgmorl::RunningMeanStd(shape.obj_dim);
+    EvalResult r = pgmorl_sim::evaluate(policy, info_.name, static_cast<int>(req.num_episodes), req.seed + params_.seed, model_);
+    res.mean_objectives = std::move(r.mean_objectives);
+    res.episode_objectives = std::move(r.episode_objectives);
+    res.episode_lengths = std::move(r.episode_lengths);
+    return answer(res, "");
+  }
+  catch (const std::exception& e)
+  {
+    return answer(res, str("evaluate failed: ", e.what()));
+  }
+}
+}  // namespace pgmorl_sim
