@@ -1,0 +1,120 @@
+<!-- MO-Humanoid-v2 robot (Gym humanoid), written from ../shared/spec/models.md §6 and §7. Body
+     inertials are explicit (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns, in body
+     axes about the COM); geoms carry only collision. -->
+<mujoco model="humanoid">
+  <compiler angle="degree" coordinate="local" inertiafromgeom="false"/>
+  <option integrator="RK4" iterations="50" solver="PGS" timestep="0.003"/>
+  <default>
+    <joint armature="1" damping="1" limited="true"/>
+    <geom conaffinity="1" condim="1" contype="1" margin="0.001"/>
+    <motor ctrllimited="true" ctrlrange="-0.4 0.4"/>
+  </default>
+  <worldbody>
+    <light cutoff="100" diffuse="1 1 1" dir="-0 0 -1.3" directional="true" exponent="1" pos="0 0 1.3" specular=".1 .1 .1"/>
+    <geom name="floor" type="plane" pos="0 0 0" size="100 100 0.125" condim="3" friction="1 0.1 0.1" rgba="0.8 0.9 0.8 1"/>
+    <body name="torso" pos="0 0 1.4">
+      <camera name="track" mode="trackcom" pos="0 -4 0" xyaxes="1 0 0 0 0 1"/>
+      <inertial pos="-0.002446206116 0 0.04036240091" mass="8.32207893936" fullinertia="0.1590557953 0.147625106 0.03321646309 0 -0.003264580847 2.572268139e-18"/>
+      <joint name="root" type="free" pos="0 0 0" armature="0" damping="0" limited="false"/>
+      <geom name="torso1" type="capsule" fromto="0 -0.07 0 0 0.07 0" size="0.07"/>
+      <geom name="head" type="sphere" pos="0 0 0.19" size="0.09"/>
+      <geom name="uwaist" type="capsule" fromto="-0.01 -0.06 -0.12 -0.01 0.06 -0.12" size="0.06"/>
+      <body name="lwaist" pos="-0.01 0 -0.26" quat="1 0 -0.002 0">
+        <inertial pos="0 0 0" mass="2.03575203953" fullinertia="0.007328707342 0.003664353671 0.007328707342 0 0 8.136499632e-19"/>
+        <geom name="lwaist" type="capsule" fromto="0 -0.06 0 0 0.06 0" size="0.06"/>
+        <joint name="abdomen_z" type="hinge" axis="0 0 1" pos="0 0 0.065" range="-45 45" stiffness="20" damping="5" armature="0.02"/>
+        <joint name="abdomen_y" type="hinge" axis="0 1 0" pos="0 0 0.065" range="-75 30" stiffness="10" damping="5" armature="0.02"/>
+        <body name="pelvis" pos="0 0 -0.165" quat="1 0 -0.002 0">
+          <inertial pos="-0.02 0 0" mass="5.85278711364" fullinertia="0.03765293043 0.02370378781 0.03765293043 0 0 3.097331862e-18"/>
+          <joint name="abdomen_x" type="hinge" axis="1 0 0" pos="0 0 0.1" range="-35 35" stiffness="10" damping="5" armature="0.02"/>
+          <geom name="butt" type="capsule" fromto="-0.02 -0.07 0 -0.02 0.07 0" size="0.09"/>
+          <body name="right_thigh" pos="0 -0.1 -0.04">
+            <inertial pos="0 0.005 -0.17" mass="4.52555625775" fullinertia="0.0644581175 0.06440944669 0.008194672064 0 0 0.001654807219"/>
+            <joint name="right_hip_x" type="hinge" axis="1 0 0" pos="0 0 0" range="-25 5" stiffness="10" damping="5" armature="0.01"/>
+            <joint name="right_hip_z" type="hinge" axis="0 0 1" pos="0 0 0" range="-60 35" stiffness="10" damping="5" armature="0.01"/>
+            <joint name="right_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" range="-110 20" stiffness="20" damping="5" armature="0.008"/>
+            <geom name="right_thigh1" type="capsule" fromto="0 0 0 0 0.01 -0.34" size="0.06"/>
+            <body name="right_shin" pos="0 0.01 -0.403">
+              <inertial pos="0 0 -0.15" mass="2.63249442248" fullinertia="0.02830019254 0.02830019254 0.003160309554 0 0 0"/>
+              <joint name="right_knee" type="hinge" axis="0 -1 0" pos="0 0 0.02" range="-160 -2" armature="0.006"/>
+              <geom name="right_shin1" type="capsule" fromto="0 0 0 0 0 -0.3" size="0.049"/>
+              <body name="right_foot" pos="0 0 -0.45">
+                <inertial pos="0 0 0.1" mass="1.76714586764" fullinertia="0.003976078202 0.003976078202 0.003976078202 0 0 0"/>
+                <geom name="right_foot" type="sphere" pos="0 0 0.1" size="0.075"/>
+              </body>
+            </body>
+          </body>
+          <body name="left_thigh" pos="0 0.1 -0.04">
+            <inertial pos="0 -0.005 -0.17" mass="4.52555625775" fullinertia="0.0644581175 0.06440944669 0.008194672064 0 0 -0.001654807219"/>
+            <joint name="left_hip_x" type="hinge" axis="-1 0 0" pos="0 0 0" range="-25 5" stiffness="10" damping="5" armature="0.01"/>
+            <joint name="left_hip_z" type="hinge" axis="0 0 -1" pos="0 0 0" range="-60 35" stiffness="10" damping="5" armature="0.01"/>
+            <joint name="left_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" range="-110 20" stiffness="20" damping="5" armature="0.01"/>
+            <geom name="left_thigh1" type="capsule" fromto="0 0 0 0 -0.01 -0.34" size="0.06"/>
+            <body name="left_shin" pos="0 -0.01 -0.403">
+              <inertial pos="0 0 -0.15" mass="2.63249442248" fullinertia="0.02830019254 0.02830019254 0.003160309554 0 0 0"/>
+              <joint name="left_knee" type="hinge" axis="0 -1 0" pos="0 0 0.02" range="-160 -2" stiffness="1" armature="0.006"/>
+              <geom name="left_shin1" type="capsule" fromto="0 0 0 0 0 -0.3" size="0.049"/>
+              <body name="left_foot" pos="0 0 -0.45">
+                <inertial pos="0 0 0.1" mass="1.76714586764" fullinertia="0.003976078202 0.003976078202 0.003976078202 0 0 0"/>
+                <geom name="left_foot" type="sphere" pos="0 0 0.1" size="0.075"/>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+      <body name="right_upper_arm" pos="0 -0.17 0.06">
+        <inertial pos="0.08 -0.08 -0.08" mass="1.59405984156" fullinertia="0.009756553989 0.009756553989 0.009756553989 0.004240653058 0.004240653058 -0.004240653058"/>
+        <joint name="right_shoulder1" type="hinge" axis="2 1 1" pos="0 0 0" range="-85 60" stiffness="1" armature="0.0068"/>
+        <joint name="right_shoulder2" type="hinge" axis="0 -1 1" pos="0 0 0" range="-85 60" stiffness="1" armature="0.0051"/>
+        <geom name="right_uarm1" type="capsule" fromto="0 0 0 0.16 -0.16 -0.16" size="0.04 0.16"/>
+        <body name="right_lower_arm" pos="0.18 -0.18 -0.18">
+          <inertial pos="0.1101339925 0.1101339925 0.1101339925" mass="1.19834313058" fullinertia="0.008747700724 0.008747700724 0.008747700724 -0.004064568839 -0.004064568839 -0.004064568839"/>
+          <joint name="right_elbow" type="hinge" axis="0 -1 1" pos="0 0 0" range="-90 50" stiffness="0" armature="0.0028"/>
+          <geom name="right_larm" type="capsule" fromto="0.01 0.01 0.01 0.17 0.17 0.17" size="0.031"/>
+          <geom name="right_hand" type="sphere" pos="0.18 0.18 0.18" size="0.04"/>
+        </body>
+      </body>
+      <body name="left_upper_arm" pos="0 0.17 0.06">
+        <inertial pos="0.08 0.08 -0.08" mass="1.59405984156" fullinertia="0.009756553989 0.009756553989 0.009756553989 -0.004240653058 0.004240653058 0.004240653058"/>
+        <joint name="left_shoulder1" type="hinge" axis="2 -1 1" pos="0 0 0" range="-60 85" stiffness="1" armature="0.0068"/>
+        <joint name="left_shoulder2" type="hinge" axis="0 1 1" pos="0 0 0" range="-60 85" stiffness="1" armature="0.0051"/>
+        <geom name="left_uarm1" type="capsule" fromto="0 0 0 0.16 0.16 -0.16" size="0.04 0.16"/>
+        <body name="left_lower_arm" pos="0.18 0.18 -0.18">
+          <inertial pos="0.1101339925 -0.1101339925 0.1101339925" mass="1.19834313058" fullinertia="0.008747700724 0.008747700724 0.008747700724 0.004064568839 -0.004064568839 0.004064568839"/>
+          <joint name="left_elbow" type="hinge" axis="0 -1 -1" pos="0 0 0" range="-90 50" stiffness="0" armature="0.0028"/>
+          <geom name="left_larm" type="capsule" fromto="0.01 -0.01 0.01 0.17 -0.17 0.17" size="0.031"/>
+          <geom name="left_hand" type="sphere" pos="0.18 -0.18 0.18" size="0.04"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <tendon>
+    <fixed name="left_hipknee">
+      <joint coef="-1" joint="left_hip_y"/>
+      <joint coef="1" joint="left_knee"/>
+    </fixed>
+    <fixed name="right_hipknee">
+      <joint coef="-1" joint="right_hip_y"/>
+      <joint coef="1" joint="right_knee"/>
+    </fixed>
+  </tendon>
+  <actuator>
+    <motor name="abdomen_y" joint="abdomen_y" gear="100"/>
+    <motor name="abdomen_z" joint="abdomen_z" gear="100"/>
+    <motor name="abdomen_x" joint="abdomen_x" gear="100"/>
+    <motor name="right_hip_x" joint="right_hip_x" gear="100"/>
+    <motor name="right_hip_z" joint="right_hip_z" gear="100"/>
+    <motor name="right_hip_y" joint="right_hip_y" gear="300"/>
+    <motor name="right_knee" joint="right_knee" gear="200"/>
+    <motor name="left_hip_x" joint="left_hip_x" gear="100"/>
+    <motor name="left_hip_z" joint="left_hip_z" gear="100"/>
+    <motor name="left_hip_y" joint="left_hip_y" gear="300"/>
+    <motor name="left_knee" joint="left_knee" gear="200"/>
+    <motor name="right_shoulder1" joint="right_shoulder1" gear="25"/>
+    <motor name="right_shoulder2" joint="right_shoulder2" gear="25"/>
+    <motor name="right_elbow" joint="right_elbow" gear="25"/>
+    <motor name="left_shoulder1" joint="left_shoulder1" gear="25"/>
+    <motor name="left_shoulder2" joint="left_shoulder2" gear="25"/>
+    <motor name="left_elbow" joint="left_elbow" gear="25"/>
+  </actuator>
+</mujoco>
