@@ -62,7 +62,7 @@ add_executable(sim_node src/sim_node.cpp)
 target_link_libraries(sim_node PRIVATE pgmorl_sim_server)
 # the service benchmark is globbed above with pgmorl_envs; it also needs ROS
 if(TARGET bench_sim_service)
-  target_link_libraries(bench_sim_service PRIVATE pgmorl_sim_ros)
+  target_link_libraries(bench_sim_service pgmorl_sim_ros)
   add_dependencies(bench_sim_service ${catkin_EXPORTED_TARGETS})
 endif()
 install(TARGETS pgmorl_sim_ros pgmorl_sim_server sim_node
