@@ -11,7 +11,7 @@
 namespace pgmorl {
 
 // Parses a front. Every data line must hold the same number (>= 1) of finite numbers. On a
-// malformed line throws std::invalid_argument("parseFront: <source>:<line>: <reason>") naming
+// malformed line throws std::invalid_argument("parseFront: <source> line <n>: <reason>") naming
 // the 1-based line number and the offending token (not a number, NaN/inf, wrong column count).
 Front parseFront(std::istream& in, const std::string& source = "input");
 Front parseFrontString(const std::string& text, const std::string& source = "input");

@@ -60,7 +60,8 @@ Front parseFront(std::istream& in, const std::string& source) {
     if (hash != std::string::npos) line.erase(hash);
     line = trim(line);
     if (line.empty()) continue;
-    const std::string where = "parseFront: " + source + ":" + std::to_string(lineno) + ": ";
+    const std::string where =
+        "parseFront: " + source + " line " + std::to_string(lineno) + ": ";
     Objectives p;
     for (const std::string& tok : fields(line)) {
       double v = 0.0;
