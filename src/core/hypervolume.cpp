@@ -114,17 +114,18 @@ class Staircase {
 // 3-D: sweep objective 3 downwards; the 2-D area of the points seen so far, times the gap to the
 // next objective-3 level, is one slice of the volume. Uses the first three entries of each row.
 double sweep3d(const double* pts, std::size_t n, int stride) {
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return pts[a * stride + 2] > pts[b * stride + 2]; });
+  struct P3 {
+    double x, y, z;
+  };
+  std::vector<P3> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = {pts[i * stride], pts[i * stride + 1], pts[i * stride + 2]};
+  std::sort(v.begin(), v.end(), [](const P3& a, const P3& b) { return a.z > b.z; });
   Staircase st;
   double volume = 0.0;
   for (std::size_t r = 0; r < n; ++r) {
-    const double* p = pts + order[r] * stride;
-    st.insert(p[0], p[1]);
-    const double z_next = r + 1 < n ? pts[order[r + 1] * stride + 2] : 0.0;
-    volume += st.area() * (p[2] - z_next);
+    st.insert(v[r].x, v[r].y);
+    const double z_next = r + 1 < n ? v[r + 1].z : 0.0;
+    volume += st.area() * (v[r].z - z_next);
   }
   return volume;
 }
