@@ -55,8 +55,10 @@ class Env {
   // On an unstable step the non-finite obs/reward entries are written as 0.
   StepResult step(const double* action, double* obs, double* reward);
   int episodeStep() const;                         // env steps since the last reset
-  // Complete simulator + episode state (time, qpos, qvel, act, ctrl, qacc_warmstart, progress
-  // tracker, episode counters); setState restores it bit-exactly (size mismatch: std::invalid_argument).
+  // Complete simulator + episode state, layout: time, qpos[nq], qvel[nv], act[na], ctrl[nu],
+  // qacc_warmstart[nv], progress[2] (tracked positions), episode_step, started, ended.
+  // setState restores it bit-exactly (size mismatch: std::invalid_argument); the next step is
+  // then identical to the step the saved env would have taken.
   void getState(std::vector<double>& s) const;
   void setState(const std::vector<double>& s);
 

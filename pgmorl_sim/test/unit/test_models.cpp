@@ -1,0 +1,206 @@
+// Every model compiles and matches the check table of models.md §7: sizes, qpos0, body masses,
+// COMs and inertias (MuJoCo 2.0 capsule rule, explicit inertials), joint ranges, gears and
+// ctrlranges; the collision geoms reproduce the table's MuJoCo-2.2.2 inertia-from-geoms column.
+#include "check_table.h"
+#include "pgmorl_sim/env.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+using pgmorl_sim::loadModel;
+using pgmorl_sim::problemInfo;
+
+namespace {
+
+std::array<double, 3> sorted3(const double* v) {
+  std::array<double, 3> a = {v[0], v[1], v[2]};
+  std::sort(a.begin(), a.end());
+  return a;
+}
+
+int bodyId(const mjModel* m, const char* name, int index) {
+  // unnamed bodies in the table are written "(unnamed id N)"; fall back to the tree index
+  int id = mj_name2id(m, mjOBJ_BODY, name);
+  return id >= 0 ? id : index;
+}
+
+// Loads the model file with inertia from geoms switched on (MuJoCo 2.2.2 exact capsule rule).
+mjModel* loadWithGeomInertia(const std::string& file) {
+  std::ifstream in(pgmorl_sim::modelDir() + "/" + file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  const std::string off = "inertiafromgeom=\"false\"";
+  size_t p = xml.find(off);
+  if (p == std::string::npos) return nullptr;
+  xml.replace(p, off.size(), "inertiafromgeom=\"true\"");
+  const std::string path = "/tmp/pgmorl_sim_geominertia_" + std::to_string(getpid()) + "_" + file;
+  std::ofstream(path) << xml;
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
+  std::remove(path.c_str());
+  EXPECT_NE(m, nullptr) << err;
+  return m;
+}
+
+}  // namespace
+
+TEST(Models, SizesAndQpos0MatchCheckTable) {
+  for (const auto& t : check_table::models()) {
+    SCOPED_TRACE(t.problem);
+    auto m = loadModel(problemInfo(t.problem));
+    EXPECT_EQ(m->nq, t.nq);
+    EXPECT_EQ(m->nv, t.nv);
+    EXPECT_EQ(m->nu, t.nu);
+    EXPECT_EQ(m->nbody, t.nbody);
+    EXPECT_EQ(m->ngeom, t.ngeom);
+    EXPECT_EQ(m->njnt, t.njnt);
+    EXPECT_EQ(m->ntendon, t.ntendon);
+    EXPECT_DOUBLE_EQ(m->opt.timestep, t.timestep);
+    ASSERT_EQ(static_cast<int>(t.qpos0.size()), m->nq);
+    for (int i = 0; i < m->nq; ++i) EXPECT_NEAR(m->qpos0[i], t.qpos0[i], 1e-12) << "qpos0[" << i << "]";
+  }
+}
+
+TEST(Models, BodyInertialsFollowMujoco20Rule) {
+  for (const auto& t : check_table::models()) {
+    SCOPED_TRACE(t.problem);
+    auto m = loadModel(problemInfo(t.problem));
+    ASSERT_EQ(static_cast<int>(t.bodies.size()), m->nbody - 1);
+    double total = 0.0;
+    for (int b = 0; b < m->nbody; ++b) total += m->body_mass[b];
+    EXPECT_NEAR(total, t.total20, 1e-10 * t.total20);
+    for (size_t k = 0; k < t.bodies.size(); ++k) {
+      const auto& tb = t.bodies[k];
+      SCOPED_TRACE(tb.name);
+      const int b = bodyId(m.get(), tb.name, static_cast<int>(k) + 1);
+      EXPECT_NEAR(m->body_mass[b], tb.mass20, 1e-10 * tb.mass20);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(m->body_ipos[3 * b + i], tb.com20[i], 1e-9);
+      const auto got = sorted3(m->body_inertia + 3 * b), want = sorted3(tb.inertia20);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(got[i], want[i], 1e-9 * want[2]);
+      // full inertia in body axes = R diag(I) R^T with R from body_iquat
+      double R[9];
+      mju_quat2Mat(R, m->body_iquat + 4 * b);
+      double full[3][3];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          full[r][c] = 0.0;
+          for (int j = 0; j < 3; ++j) full[r][c] += R[3 * r + j] * m->body_inertia[3 * b + j] * R[3 * c + j];
+        }
+      const double want_full[6] = {tb.full20[0], tb.full20[1], tb.full20[2], tb.full20[3], tb.full20[4], tb.full20[5]};
+      const double got_full[6] = {full[0][0], full[1][1], full[2][2], full[0][1], full[0][2], full[1][2]};
+      for (int i = 0; i < 6; ++i) EXPECT_NEAR(got_full[i], want_full[i], 1e-9 * want[2]) << "full inertia " << i;
+    }
+  }
+}
+
+TEST(Models, HopperMassesEqualHandComputedMujoco20CapsuleRule) {
+  // capsule radius r, half-length h -> cylinder of length L = 2h + r: m = rho pi r^2 L,
+  // Ixx = Iyy = m (3 r^2 + L^2) / 12, Izz = m r^2 / 2 (about the capsule axis)
+  auto m = loadModel(problemInfo("MO-Hopper-v2"));
+  const double r[4] = {0.05, 0.05, 0.04, 0.06}, h[4] = {0.2, 0.225, 0.25, 0.195};
+  for (int k = 0; k < 4; ++k) {
+    const double L = 2 * h[k] + r[k];
+    const double mass = 1000.0 * M_PI * r[k] * r[k] * L;
+    const double ia = mass * r[k] * r[k] / 2, it = mass * (3 * r[k] * r[k] + L * L) / 12;
+    EXPECT_NEAR(m->body_mass[k + 1], mass, 1e-10 * mass) << "body " << k + 1;
+    const auto got = sorted3(m->body_inertia + 3 * (k + 1));
+    EXPECT_NEAR(got[0], ia, 1e-9 * it);
+    EXPECT_NEAR(got[1], it, 1e-9 * it);
+    EXPECT_NEAR(got[2], it, 1e-9 * it);
+  }
+}
+
+TEST(Models, CollisionGeomsReproduceMujoco222GeomInertiaColumn) {
+  for (const auto& t : check_table::models()) {
+    SCOPED_TRACE(t.problem);
+    mjModel* m = loadWithGeomInertia(problemInfo(t.problem).model_file);
+    ASSERT_NE(m, nullptr);
+    double total = 0.0;
+    for (int b = 0; b < m->nbody; ++b) total += m->body_mass[b];
+    // the reference HalfCheetah rescales its total mass to 14 kg (settotalmass)
+    const double scale = std::string(t.problem) == "MO-HalfCheetah-v2" ? 14.0 / total : 1.0;
+    EXPECT_NEAR(total * scale, t.total222, 1e-10 * t.total222);
+    for (size_t k = 0; k < t.bodies.size(); ++k) {
+      const auto& tb = t.bodies[k];
+      SCOPED_TRACE(tb.name);
+      const int b = bodyId(m, tb.name, static_cast<int>(k) + 1);
+      EXPECT_NEAR(m->body_mass[b] * scale, tb.mass222, 1e-10 * tb.mass222);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(m->body_ipos[3 * b + i], tb.com222[i], 1e-9);
+    }
+    mj_deleteModel(m);
+  }
+}
+
+TEST(Models, JointRangesGearsAndCtrlRanges) {
+  for (const auto& t : check_table::models()) {
+    SCOPED_TRACE(t.problem);
+    auto m = loadModel(problemInfo(t.problem));
+    ASSERT_EQ(static_cast<int>(t.joints.size()), m->njnt);
+    for (size_t k = 0; k < t.joints.size(); ++k) {
+      const auto& tj = t.joints[k];
+      SCOPED_TRACE(tj.name);
+      const int j = mj_name2id(m.get(), mjOBJ_JOINT, tj.name);
+      ASSERT_EQ(j, static_cast<int>(k));  // qpos order
+      EXPECT_EQ(m->jnt_limited[j], tj.limited);
+      if (tj.limited) {
+        EXPECT_NEAR(m->jnt_range[2 * j], tj.lo, 1e-10);
+        EXPECT_NEAR(m->jnt_range[2 * j + 1], tj.hi, 1e-10);
+      }
+    }
+    ASSERT_EQ(static_cast<int>(t.actuators.size()), m->nu);
+    for (int a = 0; a < m->nu; ++a) {
+      const auto& ta = t.actuators[a];
+      SCOPED_TRACE(ta.joint);
+      EXPECT_EQ(m->actuator_trntype[a], mjTRN_JOINT);
+      EXPECT_EQ(m->actuator_trnid[2 * a], mj_name2id(m.get(), mjOBJ_JOINT, ta.joint));
+      EXPECT_DOUBLE_EQ(m->actuator_gear[6 * a], ta.gear);
+      EXPECT_EQ(m->actuator_ctrllimited[a], 1);
+      EXPECT_DOUBLE_EQ(m->actuator_ctrlrange[2 * a], ta.lo);
+      EXPECT_DOUBLE_EQ(m->actuator_ctrlrange[2 * a + 1], ta.hi);
+      // the problem's action bounds are the ctrlrange
+      const auto& info = problemInfo(t.problem);
+      EXPECT_DOUBLE_EQ(info.action_low[a], ta.lo);
+      EXPECT_DOUBLE_EQ(info.action_high[a], ta.hi);
+    }
+  }
+}
+
+TEST(Models, OptionsAsWritten) {
+  auto hop = loadModel(problemInfo("MO-Hopper-v2"));
+  EXPECT_EQ(hop->opt.integrator, mjINT_RK4);
+  auto hc = loadModel(problemInfo("MO-HalfCheetah-v2"));
+  EXPECT_EQ(hc->opt.integrator, mjINT_EULER);
+  auto sw = loadModel(problemInfo("MO-Swimmer-v2"));
+  EXPECT_EQ(sw->opt.collision, mjCOL_PAIR);
+  EXPECT_DOUBLE_EQ(sw->opt.density, 4000.0);
+  EXPECT_DOUBLE_EQ(sw->opt.viscosity, 0.1);
+  auto hu = loadModel(problemInfo("MO-Humanoid-v2"));
+  EXPECT_EQ(hu->opt.solver, mjSOL_PGS);
+  EXPECT_EQ(hu->opt.iterations, 50);
+  EXPECT_EQ(hu->opt.integrator, mjINT_RK4);
+}
+
+TEST(Models, MissingModelFileNamesThePath) {
+  setenv("PGMORL_MODEL_DIR", "/nonexistent_pgmorl_models", 1);
+  try {
+    loadModel(problemInfo("MO-Ant-v2"));
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent_pgmorl_models/ant.xml"), std::string::npos) << e.what();
+  }
+  unsetenv("PGMORL_MODEL_DIR");
+  EXPECT_NO_THROW(loadModel(problemInfo("MO-Ant-v2")));
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
