@@ -4,6 +4,7 @@
 // with each batch then applied, Gaussian action noise from a seeded Rng, auto-reset, episodes
 // continuing across collect() calls) and deterministic policy evaluation (§2 of the spec).
 #include <condition_variable>
+#include <exception>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -111,6 +112,9 @@ class RolloutSession {
   std::vector<double> ep_sum_;        // E x obj_dim running objective sums of current episodes
   std::vector<uint32_t> ep_len_;      // E current episode lengths
   std::vector<StepResult> results_;   // E step results
+  std::vector<double> finished_sum_;  // E x obj_dim sums of episodes that ended on the current step
+  std::vector<uint32_t> finished_len_;  // E lengths of those episodes (0: none ended)
+  std::vector<uint64_t> episodes_done_; // E episodes finished per env (reset seed env_seed + e + E*k)
   pgmorl::MlpCache cache_;
   pgmorl::Rng rng_;
   RolloutTiming timing_;

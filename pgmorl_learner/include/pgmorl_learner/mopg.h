@@ -1,0 +1,170 @@
+#pragma once
+// MOPG: the vector-value PPO learner of PGMORL (supplement A.1, implementation_facts.md §3),
+// ROS-free. The caller owns the loop: MopgLearner::iterate() runs one PPO iteration (rollout,
+// per-objective reward scaling, GAE per objective, scalarised normalised advantages, 10 epochs of
+// clipped-surrogate + clipped vector value loss with Adam) and evaluates the new policy.
+// Networks float32 (pgmorl/network.h), returns and advantages in double.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pgmorl/network.h"
+#include "pgmorl/policy_state.h"
+#include "pgmorl/rng.h"
+#include "pgmorl/running_stats.h"
+#include "pgmorl_sim/env.h"
+#include "pgmorl_sim/rollout.h"
+
+namespace pgmorl_learner {
+
+// Hyper-parameters of one learner (defaults = the reference's forced settings, §3).
+struct MopgConfig {
+  double lr = 3e-4;              // initial Adam learning rate [-]
+  double lr_decay_ratio = 1.0;   // lr_j = lr * (1 - j * ratio / total_iterations) [-]
+  int total_iterations = 976;    // T_total of the linear decay (global iterations of the whole run) [-]
+  double adam_beta1 = 0.9;       // Adam first-moment decay [-]
+  double adam_beta2 = 0.999;     // Adam second-moment decay [-]
+  double adam_eps = 1e-5;        // Adam epsilon [-]
+  double gamma = 0.995;          // discount (also of the objective normaliser's return) [-]
+  double gae_lambda = 0.95;      // GAE lambda [-]
+  double clip_coef = 0.2;        // PPO ratio clip and value clip (normalised units) [-]
+  double value_loss_coef = 0.5;  // coefficient of the (already 0.5-scaled) value loss [-]
+  double entropy_coef = 0.0;     // entropy bonus coefficient [-]
+  double max_grad_norm = 0.5;    // global gradient-norm clip [-]
+  double reward_clip = 10.0;     // clip of the scaled objective rewards [-]
+  int steps_per_env = 2048;      // rollout length per env per iteration [steps]
+  int num_envs = 4;              // envs per task (Humanoid 8) [-]
+  int epochs = 10;               // PPO epochs per iteration [-]
+  int minibatches = 32;          // minibatches per epoch (size = steps*envs/minibatches, drop-last) [-]
+  int eval_episodes = 1;         // deterministic evaluation episodes (Humanoid 6) [-]
+  int num_threads = 1;           // threads of the in-process rollout (env stepping) [-]
+  // The reference's settings for a problem (num_envs, gamma, eval episodes) and its T_total.
+  static MopgConfig forProblem(const pgmorl_sim::ProblemInfo& info, int total_iterations);
+  // Throws std::invalid_argument("MopgConfig::validate: <field> ...") on an invalid value.
+  void validate() const;
+};
+
+// What one iterate() did.
+struct IterationReport {
+  uint32_t global_iteration = 0;        // j used for the lr schedule and the random streams [-]
+  double learning_rate = 0.0;           // lr of this iteration [-]
+  double policy_loss = 0.0;             // mean clipped-surrogate loss over the last epoch [-]
+  double value_loss = 0.0;              // mean clipped value loss (0.5 * mean max(...)) over the last epoch [-]
+  double approx_kl = 0.0;               // mean of (ratio - 1) - log ratio over the last epoch [nats]
+  double clip_fraction = 0.0;           // fraction of |ratio - 1| > clip over the last epoch [-]
+  double grad_norm = 0.0;               // mean pre-clip global gradient norm over the last epoch [-]
+  uint64_t env_steps = 0;               // rollout steps of this iteration [steps]
+  double env_steps_per_sec = 0.0;       // env_steps / (rollout + update + eval wall time) [steps/s]
+  double rollout_seconds = 0.0, update_seconds = 0.0, eval_seconds = 0.0;  // wall time [s]
+  std::vector<double> objectives;       // evaluated mean objective vector (raw, undiscounted) [objective units]
+  std::vector<uint32_t> eval_lengths;   // evaluation episode lengths [steps]
+  std::vector<double> train_episode_objectives;  // sums of training episodes completed in the rollout, K*obj_dim
+};
+
+// Collects steps_per_env steps per env with policy (actor + obs_rms); must fill out completely,
+// including out.obs_stats (the updated observation statistics). Episodes must continue across calls.
+using RolloutFn = std::function<void(const pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed,
+                                     pgmorl_sim::Trajectory& out)>;
+// Deterministic evaluation of policy over `episodes` episodes, episode k reset with seed + k.
+using EvalFn = std::function<pgmorl_sim::EvalResult(const pgmorl::PolicyState& policy, int episodes, uint64_t seed)>;
+
+// ---------------- building blocks (public for tests) ----------------
+
+// One Adam step (torch semantics) on n parameters: m,v updated in place, `step` is the new step
+// count (>= 1); p -= lr / (1 - b1^step) * m / (sqrt(v) / sqrt(1 - b2^step) + eps).
+void adamStep(float* p, const float* g, float* m, float* v, size_t n, uint64_t step, double lr, double beta1,
+              double beta2, double eps);
+
+// Per-objective reward scaling of the reference's VecNormalize, applied post hoc in step order:
+// for each step t: G_e <- gamma * G_e + r_te; obj_rms.update(G over envs); out_te = clip(r_te /
+// sqrt(var + 1e-8), +-clip); G_e <- 0 where the step ended the episode. G persists across calls.
+class RewardScaler {
+ public:
+  RewardScaler(int num_envs, int obj_dim, double gamma, double clip);
+  // rewards / done flags of a Trajectory (T*E*obj_dim, T*E); writes T*E*obj_dim scaled rewards.
+  void scale(const pgmorl_sim::Trajectory& traj, pgmorl::RunningMeanStd& obj_rms, std::vector<double>& out);
+  const std::vector<double>& returns() const { return g_; }  // current G, E x obj_dim
+ private:
+  int num_envs_, obj_dim_;
+  double gamma_, clip_;
+  std::vector<double> g_;
+};
+
+// GAE per objective (time-major arrays, index t*E+e; obj_dim m values each). values: V(s_t)
+// (T*E*m), last_values: V(final obs) (E*m). done_t = terminated|truncated|unstable ends the episode
+// (no bootstrap across it); at a truncated step the accumulator is zeroed so returns = values there
+// (ikostrikov proper time limits). Writes returns (T*E*m) and advantages = returns - values.
+void computeGae(int T, int E, int m, const double* rewards, const double* values, const double* last_values,
+                const uint8_t* terminated, const uint8_t* truncated, const uint8_t* unstable, double gamma,
+                double lambda, double* returns, double* advantages);
+
+// Minibatch statistics of the actor loss.
+struct ActorStats {
+  double policy_loss = 0, approx_kl = 0, clip_fraction = 0, entropy = 0;
+};
+// Clipped-surrogate loss  -mean(min(r A, clip(r, 1-c, 1+c) A)) - entropy_coef * mean entropy  of the
+// Gaussian actor on a minibatch of B rows (obs B x obs_dim, actions B x act_dim, old_logp B, adv B);
+// returns it and, if grad != nullptr, ADDS its gradient (numParams(shape) floats) to grad.
+double actorLoss(const pgmorl::NetShape& shape, const float* actor, const float* obs, const float* actions,
+                 const float* old_logp, const float* adv, int B, double clip, double entropy_coef,
+                 pgmorl::MlpCache& cache, std::vector<float>& scratch, float* grad, ActorStats* stats);
+// value_coef * 0.5 * mean over B rows and m objectives of max((V - R)^2, (V_old + clip(V - V_old, +-c) - R)^2)
+// (returns R and V_old B x m, normalised units); returns it and, if grad != nullptr, ADDS its gradient.
+// *value_loss (if given) receives the unscaled 0.5 * mean max(...).
+double criticLoss(const pgmorl::NetShape& shape, const float* critic, const float* obs, const float* returns,
+                  const float* old_values, int B, double clip, double value_coef, pgmorl::MlpCache& cache,
+                  std::vector<float>& scratch, float* grad, double* value_loss);
+
+// ---------------- the learner ----------------
+class MopgLearner {
+ public:
+  // A task: `state` (inherited whole, validated against the problem), scalarisation `weight`
+  // (obj_dim entries), env seed of the task. Rollouts: `rollout` if given, else an in-process
+  // RolloutSession (cfg.num_envs envs, cfg.num_threads threads); evaluation likewise.
+  // Throws std::invalid_argument naming both numbers when dims or weight length do not fit.
+  MopgLearner(const MopgConfig& cfg, const std::string& problem, pgmorl::PolicyState state,
+              std::vector<double> weight, uint64_t env_seed, RolloutFn rollout = nullptr, EvalFn eval = nullptr,
+              std::shared_ptr<const mjModel> model = nullptr);
+  ~MopgLearner();
+  // One PPO iteration with global iteration index j (lr schedule; noise and minibatch streams
+  // seeded with j, as the reference reseeds torch with j), then the evaluation. Learner thread only.
+  IterationReport iterate(uint32_t global_iteration);
+  const pgmorl::PolicyState& state() const { return state_; }
+  const std::vector<double>& weight() const { return weight_; }
+  const MopgConfig& config() const { return cfg_; }
+  const pgmorl_sim::ProblemInfo& info() const { return info_; }
+  // The in-process session (nullptr when an injected rollout function is used).
+  pgmorl_sim::RolloutSession* session() { return session_.get(); }
+  // The last rollout (for tests and tools).
+  const pgmorl_sim::Trajectory& lastTrajectory() const { return traj_; }
+  // The normalised per-objective returns / scalar advantages of the last update (for tests).
+  const std::vector<double>& lastReturns() const { return returns_; }
+  const std::vector<double>& lastAdvantages() const { return scalar_adv_; }
+
+ private:
+  void update(IterationReport& rep, uint32_t j);
+  MopgConfig cfg_;
+  pgmorl_sim::ProblemInfo info_;
+  pgmorl::PolicyState state_;
+  std::vector<double> weight_;
+  uint64_t env_seed_;
+  std::shared_ptr<const mjModel> model_;
+  std::unique_ptr<pgmorl_sim::RolloutSession> session_;
+  RolloutFn rollout_;
+  EvalFn eval_;
+  RewardScaler scaler_;
+  pgmorl::Rng rng_;
+  pgmorl_sim::Trajectory traj_;
+  // update buffers (sized once)
+  std::vector<double> norm_rewards_, values_, last_values_, returns_, gae_adv_, scalar_adv_;
+  std::vector<float> vals_f_, last_vals_f_;
+  std::vector<float> ret_f_, vold_f_, adv_f_;
+  std::vector<int> perm_;
+  std::vector<float> mb_obs_, mb_act_, mb_logp_, mb_adv_, mb_ret_, mb_vold_;
+  std::vector<float> grad_, scratch_a_, scratch_c_;
+  pgmorl::MlpCache cache_a_, cache_c_;
+};
+
+}  // namespace pgmorl_learner
