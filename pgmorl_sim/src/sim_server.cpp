@@ -185,10 +185,17 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
   std::string why = checkProblem(req.problem, info_.name);
   if (!why.empty())
     return answer(res, why);
+  if (req.close_session && req.steps_per_env == 0)
+  {
+    // close-only request: frees an existing session without stepping it
+    if (vector_.erase(req.session_id) == 0)
+      return answer(res, str("unknown session ", req.session_id, " (nothing to close)"));
+    return answer(res, "");
+  }
   if (req.num_envs < 1 || req.num_envs > static_cast<uint32_t>(params_.max_envs))
     return answer(res, str("num_envs is ", req.num_envs, ", expected 1..", params_.max_envs));
   if (req.steps_per_env < 1)
-    return answer(res, "steps_per_env is 0, expected >= 1");
+    return answer(res, "steps_per_env is 0, expected >= 1 (0 only with close_session)");
   const uint64_t total = static_cast<uint64_t>(req.num_envs) * req.steps_per_env;
   if (total > static_cast<uint64_t>(params_.max_steps))
     return answer(res, str("num_envs * steps_per_env is ", req.num_envs, " * ", req.steps_per_env, " = ", total,

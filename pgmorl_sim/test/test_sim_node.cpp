@@ -204,11 +204,15 @@ TEST(SimNode, RolloutMatchesTheLibraryAcrossCalls)
   }
   EXPECT_GT(episodes, 0) << "900 steps of a random hopper should finish episodes";
 
-  // close the session; afterwards its id is unknown
-  pgmorl_msgs::Rollout closing = rolloutRequest(remote, id, 3, 10, 7);
+  // close the session without stepping it (steps_per_env 0); afterwards its id is unknown
+  pgmorl_msgs::Rollout closing = rolloutRequest(remote, id, 3, 0, 7);
   closing.request.close_session = true;
   ASSERT_TRUE(client.call(closing));
   EXPECT_TRUE(closing.response.success) << closing.response.message;
+  EXPECT_TRUE(closing.response.batch.observations.empty());
+  ASSERT_TRUE(client.call(closing));
+  EXPECT_FALSE(closing.response.success);
+  EXPECT_TRUE(contains(closing.response.message, "nothing to close")) << closing.response.message;
   pgmorl_msgs::Rollout after = rolloutRequest(remote, id, 3, 10, 7);
   ASSERT_TRUE(client.call(after));
   EXPECT_FALSE(after.response.success);
