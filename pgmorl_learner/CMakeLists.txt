@@ -39,4 +39,22 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ==== BEGIN learner_node block (owned by the "ros" engineer: node targets, rostests) ====
+# pgmorl_ros (root) and pgmorl_sim_ros (pgmorl_sim) are linked by target name (one CMake project).
+add_library(pgmorl_learner_server src/learner_server.cpp)
+target_include_directories(pgmorl_learner_server PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(pgmorl_learner_server PUBLIC pgmorl_mopg pgmorl_sim_ros ${catkin_LIBRARIES})
+add_dependencies(pgmorl_learner_server ${catkin_EXPORTED_TARGETS})
+add_executable(learner_node src/learner_node.cpp)
+target_link_libraries(learner_node PRIVATE pgmorl_learner_server)
+install(TARGETS pgmorl_learner_server learner_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_learner_node test/learner_node.test test/test_learner_node.cpp)
+  target_link_libraries(test_learner_node pgmorl_sim_ros ${catkin_LIBRARIES})
+  add_dependencies(test_learner_node learner_node sim_node)
+endif()
 # ==== END learner_node block ====

@@ -1,0 +1,261 @@
+#include "learner_server.h"
+
+#include <cmath>
+#include <exception>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <pgmorl/ros/conversions.h>
+#include <pgmorl_sim/conversions.h>
+
+namespace pgmorl_learner
+{
+namespace
+{
+template <typename... Args>
+std::string str(const Args&... args)
+{
+  std::ostringstream os;
+  (os << ... << args);
+  return os.str();
+}
+
+const ros::M_string kNoDelay = {{"tcp_nodelay", "1"}};
+}  // namespace
+
+std::string LearnerServerParams::validate() const
+{
+  if (problem.empty())
+    return "problem is empty";
+  if (!in_process && sim_node.empty())
+    return "sim_node is empty (needed unless in_process is true)";
+  if (num_threads < 1 || num_threads > 256)
+    return str("num_threads is ", num_threads, ", expected 1..256");
+  if (!(service_timeout > 0.0))
+    return str("service_timeout is ", service_timeout, ", expected > 0");
+  if (max_retries < 0)
+    return str("max_retries is ", max_retries, ", expected >= 0");
+  return "";
+}
+
+// ---------------- SimClient ----------------
+
+SimClient::SimClient(const LearnerServerParams& params, const pgmorl_sim::ProblemInfo& info, int num_envs,
+                     uint64_t env_seed)
+  : params_(params), problem_(info.name), num_envs_(num_envs), env_seed_(env_seed)
+{
+  rollout_client_ = nh_.serviceClient<pgmorl_msgs::Rollout>(params_.sim_node + "/rollout", true, kNoDelay);
+  eval_client_ = nh_.serviceClient<pgmorl_msgs::Evaluate>(params_.sim_node + "/evaluate", true, kNoDelay);
+}
+
+SimClient::~SimClient()
+{
+  if (session_id_ == 0)
+    return;
+  pgmorl_msgs::Rollout srv;
+  srv.request.problem = problem_;
+  srv.request.session_id = session_id_;
+  srv.request.num_envs = static_cast<uint32_t>(num_envs_);
+  srv.request.steps_per_env = 0;
+  srv.request.close_session = true;
+  if (rollout_client_.isValid() && rollout_client_.call(srv) && srv.response.success)
+    return;
+  ROS_WARN("learner: could not close session %u on %s: %s", session_id_, params_.sim_node.c_str(),
+           srv.response.message.c_str());
+}
+
+template <typename Srv>
+void SimClient::call(ros::ServiceClient& client, const std::string& name, Srv& srv)
+{
+  const std::string service = params_.sim_node + "/" + name;
+  for (int attempt = 0;; ++attempt)
+  {
+    if (client.isValid() && client.call(srv))
+      return;
+    if (attempt >= params_.max_retries)
+      throw std::runtime_error(str("service ", service, " failed after ", attempt, " reconnect attempts"));
+    ROS_WARN("learner: call to %s failed, reconnecting (attempt %d of %d)", service.c_str(), attempt + 1,
+             params_.max_retries);
+    if (!ros::service::waitForService(service, ros::Duration(params_.service_timeout)))
+      continue;
+    client = nh_.serviceClient<Srv>(service, true, kNoDelay);
+    ++reconnects_;
+  }
+}
+
+void SimClient::rollout(const pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed,
+                        pgmorl_sim::Trajectory& out)
+{
+  pgmorl_msgs::Rollout srv;
+  srv.request.problem = problem_;
+  srv.request.session_id = session_id_;
+  srv.request.num_envs = static_cast<uint32_t>(num_envs_);
+  srv.request.steps_per_env = static_cast<uint32_t>(steps_per_env);
+  srv.request.seed = noise_seed;
+  srv.request.env_seed = env_seed_;
+  pgmorl::actorToMsg(policy, srv.request.policy);
+  call(rollout_client_, "rollout", srv);
+  if (!srv.response.success)
+    throw std::runtime_error(str(params_.sim_node, "/rollout: ", srv.response.message));
+  session_id_ = srv.response.session_id;
+  pgmorl_sim::fromMsg(std::move(srv.response.batch), out);
+}
+
+pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::PolicyState& policy, int episodes, uint64_t seed)
+{
+  pgmorl_msgs::Evaluate srv;
+  srv.request.problem = problem_;
+  pgmorl::actorToMsg(policy, srv.request.policy);
+  srv.request.num_episodes = static_cast<uint32_t>(episodes);
+  srv.request.seed = seed;
+  call(eval_client_, "evaluate", srv);
+  if (!srv.response.success)
+    throw std::runtime_error(str(params_.sim_node, "/evaluate: ", srv.response.message));
+  pgmorl_sim::EvalResult r;
+  r.mean_objectives = std::move(srv.response.mean_objectives);
+  r.episode_objectives = std::move(srv.response.episode_objectives);
+  r.episode_lengths = std::move(srv.response.episode_lengths);
+  return r;
+}
+
+// ---------------- goal validation ----------------
+
+std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info)
+{
+  const pgmorl_msgs::PolicyState& p = goal.policy;
+  if (p.obs_dim != static_cast<uint32_t>(info.obs_dim))
+    return str("policy obs_dim is ", p.obs_dim, " but ", info.name, " has obs_dim ", info.obs_dim);
+  if (p.act_dim != static_cast<uint32_t>(info.act_dim))
+    return str("policy act_dim is ", p.act_dim, " but ", info.name, " has act_dim ", info.act_dim);
+  if (p.obj_dim != static_cast<uint32_t>(info.obj_dim))
+    return str("policy obj_dim is ", p.obj_dim, " but ", info.name, " has ", info.obj_dim, " objectives");
+  if (goal.weight.size() != static_cast<size_t>(info.obj_dim))
+    return str("weight has ", goal.weight.size(), " entries but ", info.name, " has ", info.obj_dim, " objectives");
+  double sum = 0.0;
+  for (size_t i = 0; i < goal.weight.size(); ++i)
+  {
+    if (!std::isfinite(goal.weight[i]) || goal.weight[i] < 0.0)
+      return str("weight[", i, "] is ", goal.weight[i], ", expected a finite value >= 0");
+    sum += goal.weight[i];
+  }
+  if (std::fabs(sum - 1.0) > 1e-6)
+    return str("weight sums to ", sum, ", expected 1");
+  if (goal.iterations == 0)
+    return "iterations is 0, expected > 0";
+  if (goal.total_iterations == 0)
+    return "total_iterations is 0, expected > 0";
+  const uint64_t last = static_cast<uint64_t>(goal.global_iteration_offset) + goal.iterations;
+  if (last > goal.total_iterations)
+    return str("global_iteration_offset + iterations is ", goal.global_iteration_offset, " + ", goal.iterations, " = ",
+               last, ", more than total_iterations ", goal.total_iterations);
+  for (uint32_t s : goal.snapshot_iterations)
+    if (s < 1 || s > goal.iterations)
+      return str("snapshot iteration ", s, " is outside 1..", goal.iterations);
+  return "";
+}
+
+// ---------------- LearnerServer ----------------
+
+LearnerServer::LearnerServer(ros::NodeHandle& nh, const LearnerServerParams& params, const std::string& action_name)
+  : params_(params)
+  , info_(pgmorl_sim::problemInfo(params.problem))
+  , server_(nh, action_name, [this](const pgmorl_msgs::TaskGoalConstPtr& g) { execute(g); }, false)
+{
+  const std::string why = params_.validate();
+  if (!why.empty())
+    throw std::invalid_argument("LearnerServer: " + why);
+  if (params_.in_process)
+    model_ = pgmorl_sim::loadModel(info_);
+  server_.start();
+}
+
+void LearnerServer::execute(const pgmorl_msgs::TaskGoalConstPtr& goal)
+{
+  pgmorl_msgs::TaskResult result;
+  result.task_id = goal->task_id;
+  auto abort = [&](const std::string& why) {
+    result.success = false;
+    result.message = why;
+    ROS_WARN("learner: task %lu aborted: %s", static_cast<unsigned long>(goal->task_id), why.c_str());
+    server_.setAborted(result, why);
+  };
+  const std::string why = validateGoal(*goal, info_);
+  if (!why.empty())
+    return abort(why);
+  try
+  {
+    pgmorl::PolicyState state = pgmorl::fromMsg(goal->policy);
+    MopgConfig cfg = MopgConfig::forProblem(info_, static_cast<int>(goal->total_iterations));
+    if (goal->steps_per_env > 0)
+      cfg.steps_per_env = static_cast<int>(goal->steps_per_env);
+    if (goal->num_envs > 0)
+      cfg.num_envs = static_cast<int>(goal->num_envs);
+    cfg.num_threads = params_.num_threads;
+    cfg.validate();
+
+    std::unique_ptr<SimClient> sim;
+    RolloutFn rollout;
+    EvalFn eval;
+    if (!params_.in_process)
+    {
+      sim = std::make_unique<SimClient>(params_, info_, cfg.num_envs, goal->seed);
+      SimClient* s = sim.get();
+      rollout = [s](const pgmorl::PolicyState& p, int T, uint64_t seed, pgmorl_sim::Trajectory& out) {
+        s->rollout(p, T, seed, out);
+      };
+      eval = [s](const pgmorl::PolicyState& p, int n, uint64_t seed) { return s->evaluate(p, n, seed); };
+    }
+    MopgLearner learner(cfg, info_.name, std::move(state), goal->weight, goal->seed, rollout, eval, model_);
+
+    std::set<uint32_t> wanted(goal->snapshot_iterations.begin(), goal->snapshot_iterations.end());
+    wanted.insert(goal->iterations);
+    for (uint32_t i = 1; i <= goal->iterations; ++i)
+    {
+      if (server_.isPreemptRequested() || !ros::ok())
+      {
+        result.success = false;
+        result.message = str("preempted after ", i - 1, " of ", goal->iterations, " iterations");
+        server_.setPreempted(result, result.message);
+        return;
+      }
+      const uint32_t j = goal->global_iteration_offset + i - 1;
+      const IterationReport rep = learner.iterate(j);
+      result.env_steps += rep.env_steps;
+
+      pgmorl_msgs::Snapshot snap;
+      snap.iteration = i;
+      snap.global_iteration = j;
+      snap.objectives = rep.objectives;
+      snap.episode_lengths.assign(rep.eval_lengths.begin(), rep.eval_lengths.end());
+      if (wanted.count(i) || goal->feedback_policy)
+        pgmorl::toMsg(learner.state(), snap.policy);
+
+      pgmorl_msgs::TaskFeedback fb;
+      fb.task_id = goal->task_id;
+      fb.snapshot = snap;
+      if (!goal->feedback_policy)
+        fb.snapshot.policy = pgmorl_msgs::PolicyState();
+      fb.policy_loss = rep.policy_loss;
+      fb.value_loss = rep.value_loss;
+      fb.approx_kl = rep.approx_kl;
+      fb.clip_fraction = rep.clip_fraction;
+      fb.env_steps_per_sec = rep.env_steps_per_sec;
+      fb.learning_rate = rep.learning_rate;
+      server_.publishFeedback(fb);
+      if (wanted.count(i))
+        result.snapshots.push_back(std::move(snap));
+    }
+    result.success = true;
+    result.message = str("trained ", goal->iterations, " iterations, ", result.env_steps, " env steps");
+    if (sim && sim->reconnects() > 0)
+      result.message += str(" (", sim->reconnects(), " sim_node reconnects)");
+    server_.setSucceeded(result, result.message);
+  }
+  catch (const std::exception& e)
+  {
+    abort(e.what());
+  }
+}
+}  // namespace pgmorl_learner

@@ -1,0 +1,81 @@
+// learner_node's logic: an actionlib SimpleActionServer on pgmorl_msgs/Task that trains one task
+// at a time with pgmorl_learner::MopgLearner. Rollouts and evaluations go through a sim_node's
+// services (SimClient: persistent clients, reconnect on failure) or, with in_process, through
+// the simulator library. Thread rules: goals run in the action server's execute thread; the
+// caller must spin (ros::spin / AsyncSpinner) for the service clients and the action server.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <actionlib/server/simple_action_server.h>
+#include <ros/ros.h>
+
+#include <pgmorl_learner/mopg.h>
+#include <pgmorl_msgs/Evaluate.h>
+#include <pgmorl_msgs/Rollout.h>
+#include <pgmorl_msgs/TaskAction.h>
+
+namespace pgmorl_learner
+{
+// Parameters of one learner_node (rosparam names = field names, in the node's private namespace).
+struct LearnerServerParams
+{
+  std::string problem;              // registry name of the problem trained (required)
+  bool in_process = false;          // true: simulate in this process, false: through sim_node
+  std::string sim_node = "/sim_node";  // namespace of the sim_node services (rollout, evaluate, info)
+  int num_threads = 1;              // env-stepping threads of in-process rollouts [-]
+  double service_timeout = 30.0;    // wait for a (re)appearing sim_node service [s]
+  int max_retries = 3;              // reconnect attempts per failed service call [-]
+  // "" when usable, otherwise the first bad field and its value.
+  std::string validate() const;
+};
+
+// Service-backed rollouts and evaluations for one task (one vector session on the sim_node).
+// Satisfies pgmorl_learner::RolloutFn / EvalFn. Throws std::runtime_error with the node's
+// message when a call fails after the retries or the node answers success=false.
+class SimClient
+{
+public:
+  SimClient(const LearnerServerParams& params, const pgmorl_sim::ProblemInfo& info, int num_envs, uint64_t env_seed);
+  // Closes the session on the sim_node (best effort).
+  ~SimClient();
+  void rollout(const pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed, pgmorl_sim::Trajectory& out);
+  pgmorl_sim::EvalResult evaluate(const pgmorl::PolicyState& policy, int episodes, uint64_t seed);
+  // Service calls that failed at the transport level and were retried after a reconnect [-].
+  int reconnects() const { return reconnects_; }
+
+private:
+  template <typename Srv>
+  void call(ros::ServiceClient& client, const std::string& name, Srv& srv);
+  LearnerServerParams params_;
+  std::string problem_;
+  int num_envs_;
+  uint64_t env_seed_;
+  uint32_t session_id_ = 0;
+  ros::NodeHandle nh_;
+  ros::ServiceClient rollout_client_, eval_client_;
+  int reconnects_ = 0;
+};
+
+// Checks a goal against the problem; "" if it can be trained, otherwise a message naming the
+// field and both numbers (dimensions, weight length, weight sign/sum, iterations, snapshots).
+std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info);
+
+class LearnerServer
+{
+public:
+  // Advertises the action `action_name` under nh. Throws std::invalid_argument for bad params.
+  LearnerServer(ros::NodeHandle& nh, const LearnerServerParams& params, const std::string& action_name = "task");
+  const LearnerServerParams& params() const { return params_; }
+
+private:
+  void execute(const pgmorl_msgs::TaskGoalConstPtr& goal);
+  LearnerServerParams params_;
+  pgmorl_sim::ProblemInfo info_;
+  std::shared_ptr<const mjModel> model_;  // in-process only
+  actionlib::SimpleActionServer<pgmorl_msgs::TaskAction> server_;
+};
+}  // namespace pgmorl_learner

@@ -1,0 +1,257 @@
+// rostest client of learner_node (see learner_node.test): a small MO-Hopper-v2 task through the
+// sim_node-backed learner checked against hand-computed facts (iterations, learning rates, Adam
+// steps, env steps), the same task on the in-process learner giving bit-identical snapshots,
+// invalid goals aborted with messages naming both numbers, and cancellation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+#include <actionlib/client/simple_action_client.h>
+#include <ros/ros.h>
+
+#include <pgmorl/policy_state.h>
+#include <pgmorl/ros/conversions.h>
+#include <pgmorl_msgs/TaskAction.h>
+
+namespace
+{
+using Client = actionlib::SimpleActionClient<pgmorl_msgs::TaskAction>;
+using State = actionlib::SimpleClientGoalState;
+
+pgmorl::NetShape hopperShape()
+{
+  pgmorl::NetShape s;
+  s.obs_dim = 11;
+  s.act_dim = 3;
+  s.obj_dim = 2;
+  return s;
+}
+
+pgmorl_msgs::TaskGoal smallGoal(uint32_t iterations, uint32_t total)
+{
+  pgmorl_msgs::TaskGoal g;
+  g.task_id = 7;
+  pgmorl::toMsg(pgmorl::PolicyState::fresh(hopperShape(), 3), g.policy);
+  g.weight = {0.5, 0.5};
+  g.iterations = iterations;
+  g.global_iteration_offset = 0;
+  g.total_iterations = total;
+  g.seed = 1;
+  g.snapshot_iterations = {1};
+  g.steps_per_env = 64;
+  g.num_envs = 2;
+  return g;
+}
+
+struct TaskRun
+{
+  State state = State::LOST;
+  pgmorl_msgs::TaskResult result;
+  std::vector<pgmorl_msgs::TaskFeedback> feedback;
+};
+
+// Sends the goal, collects all feedback and waits for the end. cancel_after > 0: cancels the goal
+// once that many feedback messages arrived.
+TaskRun runGoal(Client& client, const pgmorl_msgs::TaskGoal& goal, double timeout = 120.0, size_t cancel_after = 0)
+{
+  TaskRun run;
+  std::mutex mu;
+  client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                  [&](const pgmorl_msgs::TaskFeedbackConstPtr& fb) {
+                    std::lock_guard<std::mutex> lock(mu);
+                    run.feedback.push_back(*fb);
+                  });
+  if (cancel_after > 0)
+  {
+    const ros::Time start = ros::Time::now();
+    while (ros::ok() && (ros::Time::now() - start).toSec() < timeout)
+    {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (run.feedback.size() >= cancel_after)
+          break;
+      }
+      ros::Duration(0.01).sleep();
+    }
+    client.cancelGoal();
+  }
+  EXPECT_TRUE(client.waitForResult(ros::Duration(timeout)));
+  run.state = client.getState();
+  if (client.getResult())
+    run.result = *client.getResult();
+  ros::Duration(0.1).sleep();  // late feedback messages
+  std::lock_guard<std::mutex> lock(mu);
+  return run;
+}
+
+template <typename T>
+bool sameBits(const std::vector<T>& a, const std::vector<T>& b)
+{
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+Client& serviceLearner()
+{
+  static Client c("/learner_node/task", true);
+  return c;
+}
+Client& inProcessLearner()
+{
+  static Client c("/learner_inproc/task", true);
+  return c;
+}
+
+TaskRun g_service_run;  // the small task on the sim_node-backed learner (used by two tests)
+}  // namespace
+
+TEST(LearnerNode, WrongWeightLengthIsRejected)
+{
+  pgmorl_msgs::TaskGoal g = smallGoal(2, 10);
+  g.weight = {0.2, 0.3, 0.5};
+  const TaskRun run = runGoal(serviceLearner(), g);
+  EXPECT_EQ(run.state, State::ABORTED);
+  EXPECT_FALSE(run.result.success);
+  EXPECT_EQ(run.result.task_id, 7u);
+  EXPECT_TRUE(run.feedback.empty());
+  const std::string& m = run.result.message;
+  EXPECT_NE(m.find("weight has 3 entries"), std::string::npos) << m;
+  EXPECT_NE(m.find("2 objectives"), std::string::npos) << m;
+}
+
+TEST(LearnerNode, OtherInvalidGoalsAreRejected)
+{
+  auto expectAborted = [](const pgmorl_msgs::TaskGoal& g, std::initializer_list<const char*> parts) {
+    const TaskRun run = runGoal(serviceLearner(), g);
+    EXPECT_EQ(run.state, State::ABORTED);
+    for (const char* part : parts)
+      EXPECT_NE(run.result.message.find(part), std::string::npos) << "'" << part << "' not in " << run.result.message;
+  };
+  pgmorl_msgs::TaskGoal g = smallGoal(2, 10);
+  g.weight = {1.2, -0.2};
+  expectAborted(g, {"weight[1]", "-0.2"});
+  g = smallGoal(2, 10);
+  g.weight = {0.5, 0.6};
+  expectAborted(g, {"sums to 1.1"});
+  g = smallGoal(0, 10);
+  expectAborted(g, {"iterations is 0"});
+  g = smallGoal(2, 10);
+  g.global_iteration_offset = 9;
+  expectAborted(g, {"9 + 2 = 11", "total_iterations 10"});
+  g = smallGoal(2, 10);
+  pgmorl_msgs::PolicyState ant;
+  pgmorl::NetShape s = hopperShape();
+  s.obs_dim = 27;
+  pgmorl::toMsg(pgmorl::PolicyState::fresh(s, 1), g.policy);
+  expectAborted(g, {"obs_dim is 27", "11"});
+  g = smallGoal(2, 10);
+  g.policy.critic_params.pop_back();
+  expectAborted(g, {"critic_params"});
+  g = smallGoal(2, 10);
+  g.snapshot_iterations = {3};
+  expectAborted(g, {"snapshot iteration 3"});
+}
+
+TEST(LearnerNode, SmallTaskThroughSimNode)
+{
+  const pgmorl_msgs::TaskGoal goal = smallGoal(2, 10);
+  g_service_run = runGoal(serviceLearner(), goal);
+  const TaskRun& run = g_service_run;
+  ASSERT_EQ(run.state, State::SUCCEEDED) << run.result.message;
+  EXPECT_TRUE(run.result.success);
+  EXPECT_EQ(run.result.task_id, 7u);
+  EXPECT_EQ(run.result.env_steps, 2u * 64u * 2u);
+  // feedback after every iteration, learning rate 3e-4 * (1 - j / 10)
+  ASSERT_EQ(run.feedback.size(), 2u);
+  for (uint32_t i = 0; i < 2; ++i)
+  {
+    const pgmorl_msgs::TaskFeedback& fb = run.feedback[i];
+    EXPECT_EQ(fb.task_id, 7u);
+    EXPECT_EQ(fb.snapshot.iteration, i + 1);
+    EXPECT_EQ(fb.snapshot.global_iteration, i);
+    EXPECT_NEAR(fb.learning_rate, 3e-4 * (1.0 - i / 10.0), 1e-12);
+    ASSERT_EQ(fb.snapshot.objectives.size(), 2u);
+    EXPECT_TRUE(std::isfinite(fb.snapshot.objectives[0]) && std::isfinite(fb.snapshot.objectives[1]));
+    ASSERT_EQ(fb.snapshot.episode_lengths.size(), 1u);
+    EXPECT_GE(fb.snapshot.episode_lengths[0], 1.0);
+    EXPECT_LE(fb.snapshot.episode_lengths[0], 500.0);
+    EXPECT_TRUE(fb.snapshot.policy.actor_params.empty());  // feedback_policy was false
+    EXPECT_TRUE(std::isfinite(fb.policy_loss) && std::isfinite(fb.value_loss));
+    EXPECT_GE(fb.clip_fraction, 0.0);
+    EXPECT_LE(fb.clip_fraction, 1.0);
+    EXPECT_GT(fb.env_steps_per_sec, 0.0);
+  }
+  // result: the requested snapshot (1) and the last one (2), with full, valid policy states
+  ASSERT_EQ(run.result.snapshots.size(), 2u);
+  const pgmorl::PolicyState initial = pgmorl::fromMsg(goal.policy);
+  for (uint32_t i = 0; i < 2; ++i)
+  {
+    const pgmorl_msgs::Snapshot& s = run.result.snapshots[i];
+    EXPECT_EQ(s.iteration, i + 1);
+    EXPECT_TRUE(sameBits(s.objectives, run.feedback[i].snapshot.objectives));
+    const pgmorl::PolicyState p = pgmorl::fromMsg(s.policy);
+    // 10 epochs x 32 minibatches of Adam steps per iteration
+    EXPECT_EQ(p.adam_step, 320u * (i + 1));
+    EXPECT_NEAR(p.learning_rate, 3e-4 * (1.0 - i / 10.0), 1e-12);
+    EXPECT_FALSE(sameBits(p.actor, initial.actor));
+    EXPECT_FALSE(sameBits(p.critic, initial.critic));
+    // the observation statistics saw the reset batch and 64 step batches of 2 envs per iteration
+    EXPECT_GT(p.obs_rms.count, 128.0 * (i + 1));
+  }
+}
+
+TEST(LearnerNode, InProcessGivesTheSameResult)
+{
+  ASSERT_EQ(g_service_run.state, State::SUCCEEDED);
+  const TaskRun run = runGoal(inProcessLearner(), smallGoal(2, 10));
+  ASSERT_EQ(run.state, State::SUCCEEDED) << run.result.message;
+  ASSERT_EQ(run.result.snapshots.size(), g_service_run.result.snapshots.size());
+  for (size_t i = 0; i < run.result.snapshots.size(); ++i)
+  {
+    const pgmorl_msgs::Snapshot& a = run.result.snapshots[i];
+    const pgmorl_msgs::Snapshot& b = g_service_run.result.snapshots[i];
+    EXPECT_TRUE(sameBits(a.objectives, b.objectives)) << "snapshot " << i;
+    EXPECT_TRUE(sameBits(a.episode_lengths, b.episode_lengths));
+    EXPECT_TRUE(pgmorl::fromMsg(a.policy) == pgmorl::fromMsg(b.policy)) << "snapshot " << i;
+  }
+  EXPECT_EQ(run.result.env_steps, g_service_run.result.env_steps);
+  ASSERT_EQ(run.feedback.size(), g_service_run.feedback.size());
+  for (size_t i = 0; i < run.feedback.size(); ++i)
+  {
+    EXPECT_EQ(run.feedback[i].policy_loss, g_service_run.feedback[i].policy_loss);
+    EXPECT_EQ(run.feedback[i].value_loss, g_service_run.feedback[i].value_loss);
+    EXPECT_EQ(run.feedback[i].approx_kl, g_service_run.feedback[i].approx_kl);
+  }
+}
+
+TEST(LearnerNode, CancellationStopsCleanly)
+{
+  pgmorl_msgs::TaskGoal g = smallGoal(50, 50);
+  g.snapshot_iterations.clear();
+  const TaskRun run = runGoal(serviceLearner(), g, 120.0, 1);
+  EXPECT_EQ(run.state, State::PREEMPTED) << run.result.message;
+  EXPECT_FALSE(run.result.success);
+  EXPECT_NE(run.result.message.find("preempted after"), std::string::npos) << run.result.message;
+  EXPECT_GE(run.feedback.size(), 1u);
+  EXPECT_LT(run.feedback.size(), 50u);
+  // the learner still serves goals afterwards
+  const TaskRun again = runGoal(serviceLearner(), smallGoal(1, 10));
+  EXPECT_EQ(again.state, State::SUCCEEDED) << again.result.message;
+  EXPECT_EQ(again.result.snapshots.size(), 1u);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_learner_node");
+  ros::NodeHandle keep;  // ros_stack.md P5
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  if (!serviceLearner().waitForServer(ros::Duration(60.0)) || !inProcessLearner().waitForServer(ros::Duration(60.0)))
+  {
+    ADD_FAILURE() << "learner action servers did not come up";
+    return 1;
+  }
+  return RUN_ALL_TESTS();
+}
