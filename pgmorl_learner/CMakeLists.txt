@@ -16,15 +16,14 @@ target_include_directories(pgmorl_mopg PUBLIC include)
 target_link_libraries(pgmorl_mopg PUBLIC pgmorl_envs)
 
 # ---- benchmark program (bench/bench_mopg.cpp) ----
-if(EXISTS ${PROJECT_SOURCE_DIR}/bench/bench_mopg.cpp)
 add_executable(bench_mopg bench/bench_mopg.cpp)
 target_link_libraries(bench_mopg pgmorl_mopg)
 # ../shared/bench/torch_ref relative to the repository root (optional at run time)
-get_filename_component(PGMORL_REPO_ROOT "${PROJECT_SOURCE_DIR}/.." REALPATH)
+get_filename_component(PGMORL_LEARNER_DIR "${PROJECT_SOURCE_DIR}" REALPATH)
+get_filename_component(PGMORL_REPO_ROOT "${PGMORL_LEARNER_DIR}" DIRECTORY)
 target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
-endif()
 
-install(TARGETS pgmorl_mopg
+install(TARGETS pgmorl_mopg bench_mopg
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -41,7 +40,7 @@ endif()
 # ==== BEGIN learner_node block (owned by the "ros" engineer: node targets, rostests) ====
 # pgmorl_ros (root) and pgmorl_sim_ros (pgmorl_sim) are linked by target name (one CMake project).
 add_library(pgmorl_learner_server src/learner_server.cpp)
-target_include_directories(pgmorl_learner_server PUBLIC include ${catkin_INCLUDE_DIRS})
+target_include_directories(pgmorl_learner_server PUBLIC include src ${catkin_INCLUDE_DIRS})
 target_link_libraries(pgmorl_learner_server PUBLIC pgmorl_mopg pgmorl_sim_ros ${catkin_LIBRARIES})
 add_dependencies(pgmorl_learner_server ${catkin_EXPORTED_TARGETS})
 add_executable(learner_node src/learner_node.cpp)
@@ -54,7 +53,7 @@ install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_learner_node test/learner_node.test test/test_learner_node.cpp)
-  target_link_libraries(test_learner_node pgmorl_sim_ros ${catkin_LIBRARIES})
+  target_link_libraries(test_learner_node pgmorl_learner_server pgmorl_sim_server ${catkin_LIBRARIES})
   add_dependencies(test_learner_node learner_node sim_node)
 endif()
 # ==== END learner_node block ====

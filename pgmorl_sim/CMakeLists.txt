@@ -46,6 +46,8 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(n ${src} NAME_WE)
     pgmorl_add_gtest(sim_${n} ${src} LIBS pgmorl_envs)
   endforeach()
+  # vectorised rollouts and evaluation (rollout.h, written by the "learner" engineer)
+  pgmorl_add_gtest(test_rollout test/test_rollout.cpp LIBS pgmorl_envs)
 endif()
 
 # ==== BEGIN sim_node block (owned by the "ros" engineer: node targets, rostests) ====
@@ -58,6 +60,7 @@ add_dependencies(pgmorl_sim_ros ${catkin_EXPORTED_TARGETS})
 # the service logic (NodeHandle-free) and the node
 add_library(pgmorl_sim_server src/sim_server.cpp)
 target_link_libraries(pgmorl_sim_server PUBLIC pgmorl_sim_ros)
+target_include_directories(pgmorl_sim_server PUBLIC src)  # sim_server.h for in-process servers in tests
 add_executable(sim_node src/sim_node.cpp)
 target_link_libraries(sim_node PRIVATE pgmorl_sim_server)
 # the service benchmark is globbed above with pgmorl_envs; it also needs ROS

@@ -14,6 +14,11 @@
 #include <pgmorl/policy_state.h>
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_msgs/TaskAction.h>
+#include <pgmorl_sim/rollout.h>
+
+#include "learner_server.h"
+#include "sim_server.h"
+#include "sim_node_params.h"
 
 namespace
 {
@@ -239,6 +244,49 @@ TEST(LearnerNode, CancellationStopsCleanly)
   const TaskRun again = runGoal(serviceLearner(), smallGoal(1, 10));
   EXPECT_EQ(again.state, State::SUCCEEDED) << again.result.message;
   EXPECT_EQ(again.result.snapshots.size(), 1u);
+}
+
+TEST(LearnerNode, SimClientReconnectsAfterTheServiceRestarts)
+{
+  // A SimServer in this process under /restarting_sim; its services are taken down and advertised
+  // again between two rollouts, which breaks the client's persistent connections.
+  pgmorl_sim::SimServerParams sp;
+  sp.problem = "MO-Hopper-v2";
+  sp.num_threads = 1;
+  pgmorl_sim::SimServer server(sp);
+  ros::NodeHandle nh("/restarting_sim");
+  auto services = pgmorl_sim::advertiseSimServices(nh, server);
+
+  pgmorl_learner::LearnerServerParams lp;
+  lp.problem = "MO-Hopper-v2";
+  lp.sim_node = "/restarting_sim";
+  lp.service_timeout = 10.0;
+  const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo("MO-Hopper-v2");
+  pgmorl::PolicyState remote = pgmorl::PolicyState::fresh(hopperShape(), 5);
+  pgmorl::PolicyState local = remote;
+  pgmorl_sim::RolloutSession session("MO-Hopper-v2", 2, 9, 1);
+  {
+    pgmorl_learner::SimClient client(lp, info, 2, 9);
+    for (int call = 0; call < 2; ++call)
+    {
+      if (call == 1)
+      {
+        for (auto& s : services)
+          s.shutdown();
+        services = pgmorl_sim::advertiseSimServices(nh, server);
+      }
+      pgmorl_sim::Trajectory got, expected;
+      client.rollout(remote, 50, 30 + call, got);
+      session.collect(local, 50, 30 + call, expected);
+      remote.obs_rms = got.obs_stats;
+      EXPECT_TRUE(sameBits(got.observations, expected.observations)) << "call " << call;
+      EXPECT_TRUE(sameBits(got.rewards, expected.rewards)) << "call " << call;
+    }
+    EXPECT_EQ(client.reconnects(), 1);
+    EXPECT_EQ(server.numSessions(), 1u);
+  }
+  // the client closed its session when it went away
+  EXPECT_EQ(server.numSessions(), 0u);
 }
 
 int main(int argc, char** argv)
