@@ -13,6 +13,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Humanoid energy term: false = raw policy output (implementation_facts.md §1.7, the task's
+// choice); true = ctrl clamped to ±0.4, which is what MuJoCo 2.0 left in data.ctrl after a step
+// (mujoco_versions.md, 2.2.1 row), i.e. what the reference's data.ctrl read actually held.
+constexpr bool kHumanoidEnergyFromClampedCtrl = false;
+
 double sumSq(const double* a, int n) {
   double s = 0.0;
   for (int i = 0; i < n; ++i) s += a[i] * a[i];
@@ -173,7 +178,13 @@ class Humanoid : public Env {
   }
   void computeReward(const double* a, const double* b, const double* e, double* r) const override {
     r[0] = 1.25 * (e[0] - b[0]) / info_.dt + 3.0;
-    r[1] = 3.0 - 4.0 * sumSq(a, info_.act_dim) + 3.0;
+    double sq = 0.0;
+    for (int i = 0; i < info_.act_dim; ++i) {
+      const double c = kHumanoidEnergyFromClampedCtrl
+                           ? std::min(std::max(a[i], info_.action_low[i]), info_.action_high[i]) : a[i];
+      sq += c * c;
+    }
+    r[1] = 3.0 - 4.0 * sq + 3.0;
   }
   bool isTerminated() const override { return d_->qpos[2] < 1.0 || d_->qpos[2] > 2.0; }
   bool envClipsAction() const override { return false; }
