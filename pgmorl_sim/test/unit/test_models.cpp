@@ -118,6 +118,79 @@ TEST(Models, HopperMassesEqualHandComputedMujoco20CapsuleRule) {
   }
 }
 
+TEST(Models, ExplicitInertialsEqualMujoco20RuleRecomputedFromTheGeoms) {
+  // Second method for the 2.0-rule columns: rebuild every body's mass, COM and full inertia from
+  // its compiled collision geoms (sizes and poses in the body frame) with the pre-2.1.1 rule
+  // (capsule = cylinder of length 2h + r; sphere exact) and compare with the explicit inertials.
+  struct Density { const char* problem; double rho; };
+  const Density dens[] = {{"MO-HalfCheetah-v2", 1000}, {"MO-Hopper-v2", 1000}, {"MO-Swimmer-v2", 1000},
+                          {"MO-Ant-v2", 5},            {"MO-Walker2d-v2", 1500}, {"MO-Humanoid-v2", 1000}};
+  for (const auto& dn : dens) {
+    SCOPED_TRACE(dn.problem);
+    auto m = loadModel(problemInfo(dn.problem));
+    std::vector<double> mass(m->nbody, 0.0), com(3 * m->nbody, 0.0), inertia(9 * m->nbody, 0.0);
+    // pass 1: masses and COMs
+    for (int g = 0; g < m->ngeom; ++g) {
+      const int b = m->geom_bodyid[g];
+      if (b == 0) continue;
+      const double r = m->geom_size[3 * g], h = m->geom_size[3 * g + 1];
+      double mg = 0.0;
+      if (m->geom_type[g] == mjGEOM_CAPSULE) mg = dn.rho * M_PI * r * r * (2 * h + r);
+      else if (m->geom_type[g] == mjGEOM_SPHERE) mg = dn.rho * 4.0 / 3.0 * M_PI * r * r * r;
+      else FAIL() << "unexpected geom type " << m->geom_type[g];
+      mass[b] += mg;
+      for (int i = 0; i < 3; ++i) com[3 * b + i] += mg * m->geom_pos[3 * g + i];
+    }
+    for (int b = 1; b < m->nbody; ++b)
+      for (int i = 0; i < 3; ++i) com[3 * b + i] /= mass[b];
+    // pass 2: inertia about the body COM in body axes (rotated geom inertia + parallel axis)
+    for (int g = 0; g < m->ngeom; ++g) {
+      const int b = m->geom_bodyid[g];
+      if (b == 0) continue;
+      const double r = m->geom_size[3 * g], h = m->geom_size[3 * g + 1];
+      double mg, I[3];
+      if (m->geom_type[g] == mjGEOM_CAPSULE) {
+        const double L = 2 * h + r;
+        mg = dn.rho * M_PI * r * r * L;
+        I[0] = I[1] = mg * (3 * r * r + L * L) / 12.0;
+        I[2] = mg * r * r / 2.0;
+      } else {
+        mg = dn.rho * 4.0 / 3.0 * M_PI * r * r * r;
+        I[0] = I[1] = I[2] = 0.4 * mg * r * r;
+      }
+      double R[9];
+      mju_quat2Mat(R, m->geom_quat + 4 * g);
+      double dv[3];
+      for (int i = 0; i < 3; ++i) dv[i] = m->geom_pos[3 * g + i] - com[3 * b + i];
+      const double d2 = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          double v = 0.0;
+          for (int k = 0; k < 3; ++k) v += R[3 * i + k] * I[k] * R[3 * j + k];
+          v += mg * ((i == j ? d2 : 0.0) - dv[i] * dv[j]);
+          inertia[9 * b + 3 * i + j] += v;
+        }
+    }
+    double total = 0.0;
+    for (int b = 1; b < m->nbody; ++b) total += mass[b];
+    const double scale = std::string(dn.problem) == "MO-HalfCheetah-v2" ? 14.0 / total : 1.0;  // settotalmass
+    for (int b = 1; b < m->nbody; ++b) {
+      SCOPED_TRACE(b);
+      EXPECT_NEAR(m->body_mass[b], scale * mass[b], 1e-10 * m->body_mass[b]);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(m->body_ipos[3 * b + i], com[3 * b + i], 1e-9);
+      double R[9];
+      mju_quat2Mat(R, m->body_iquat + 4 * b);
+      const double imax = std::max({m->body_inertia[3 * b], m->body_inertia[3 * b + 1], m->body_inertia[3 * b + 2]});
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          double v = 0.0;
+          for (int k = 0; k < 3; ++k) v += R[3 * i + k] * m->body_inertia[3 * b + k] * R[3 * j + k];
+          EXPECT_NEAR(v, scale * inertia[9 * b + 3 * i + j], 1e-9 * imax) << "I(" << i << "," << j << ")";
+        }
+    }
+  }
+}
+
 TEST(Models, CollisionGeomsReproduceMujoco222GeomInertiaColumn) {
   for (const auto& t : check_table::models()) {
     SCOPED_TRACE(t.problem);
