@@ -1,5 +1,46 @@
 cmake_minimum_required(VERSION 3.10)
 project(pgmorl_evolution)
+# pgmorl_evolution_core: the ROS-free PGMORL library (schedule, optimisation graph, prediction
+# model with NLopt, task selection, baselines). evolution_node (ROS shell) goes in the marked
+# block at the end.
+
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_learner roscpp actionlib rosbag)
-catkin_package(CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_learner roscpp actionlib rosbag)
-include_directories(${catkin_INCLUDE_DIRS})
+find_package(NLopt REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES pgmorl_evolution_core
+  CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_learner roscpp actionlib rosbag)
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+
+# ---- pgmorl_evolution_core (ROS-free: pgmorl_core + NLopt) ----
+file(GLOB PGMORL_EVOLUTION_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(pgmorl_evolution_core ${PGMORL_EVOLUTION_CORE_SOURCES})
+target_include_directories(pgmorl_evolution_core PUBLIC include ${pgmorl_INCLUDE_DIRS})
+target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} PRIVATE ${NLOPT_LIBRARIES})
+
+# ---- benchmarks (bench/<name>.cpp -> <name>) ----
+file(GLOB PGMORL_EVOLUTION_BENCHES CONFIGURE_DEPENDS bench/*.cpp)
+foreach(src ${PGMORL_EVOLUTION_BENCHES})
+  get_filename_component(n ${src} NAME_WE)
+  add_executable(${n} ${src})
+  target_link_libraries(${n} pgmorl_evolution_core)
+endforeach()
+
+install(TARGETS pgmorl_evolution_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # every test/unit/test_*.cpp is one ROS-free gtest linked to pgmorl_evolution_core
+  file(GLOB PGMORL_EVOLUTION_UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
+  foreach(src ${PGMORL_EVOLUTION_UNIT_TESTS})
+    get_filename_component(n ${src} NAME_WE)
+    pgmorl_add_gtest(evo_${n} ${src} LIBS pgmorl_evolution_core)
+  endforeach()
+endif()
+
+# ==== BEGIN evolution_node block (node targets, launch-level rostests) ====
+# ==== END evolution_node block ====

@@ -1,0 +1,232 @@
+// Prediction model fit (implementation_facts §5) with NLopt.
+#include "pgmorl_evolution/prediction.h"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pgmorl_evolution {
+
+double HyperbolicParams::operator()(double x) const { return A * std::tanh(a * (x - b) / 2.0) + c; }
+
+FitBounds referenceBounds(const std::vector<double>& ys) {
+  FitBounds b;
+  if (!ys.empty()) {
+    const auto mm = std::minmax_element(ys.begin(), ys.end());
+    b.hi[0] = std::clamp(*mm.second - *mm.first, 1.0, 500.0);
+  }
+  return b;
+}
+
+double softL1Cost(const HyperbolicParams& p, const std::vector<double>& xs,
+                  const std::vector<double>& ys, const std::vector<double>& ss, double f_scale,
+                  double* grad) {
+  const double c2 = f_scale * f_scale;
+  double cost = 0.0;
+  if (grad) std::fill(grad, grad + 4, 0.0);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const double u = p.a * (xs[i] - p.b) / 2.0;
+    const double t = std::tanh(u);
+    const double r = ss[i] * (p.A * t + p.c - ys[i]);
+    const double z = r * r / c2;
+    const double root = std::sqrt(1.0 + z);
+    cost += c2 * (root - 1.0);
+    if (grad) {
+      // d cost / d r = r / sqrt(1 + z); d r / d theta = s * d f / d theta
+      const double g = r / root * ss[i];
+      const double sech2 = 1.0 - t * t;
+      grad[0] += g * t;
+      grad[1] += g * p.A * sech2 * (xs[i] - p.b) / 2.0;
+      grad[2] += g * -p.A * sech2 * p.a / 2.0;
+      grad[3] += g;
+    }
+  }
+  return cost;
+}
+
+namespace {
+
+struct FitData {
+  const std::vector<double>* xs;
+  const std::vector<double>* ys;
+  const std::vector<double>* ss;
+  double f_scale;
+  int evaluations = 0;
+};
+
+double objective(const std::vector<double>& x, std::vector<double>& grad, void* data) {
+  auto* d = static_cast<FitData*>(data);
+  ++d->evaluations;
+  const HyperbolicParams p{x[0], x[1], x[2], x[3]};
+  return softL1Cost(p, *d->xs, *d->ys, *d->ss, d->f_scale, grad.empty() ? nullptr : grad.data());
+}
+
+}  // namespace
+
+FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>& ys,
+                        const std::vector<double>& ss, double f_scale) {
+  if (xs.size() != ys.size() || xs.size() != ss.size()) {
+    throw std::invalid_argument("fitHyperbolic: " + std::to_string(xs.size()) + " x, " +
+                                std::to_string(ys.size()) + " y and " + std::to_string(ss.size()) +
+                                " importance values");
+  }
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    if (!std::isfinite(xs[i]) || !std::isfinite(ys[i]) || !std::isfinite(ss[i])) {
+      throw std::invalid_argument("fitHyperbolic: sample " + std::to_string(i) + " is not finite");
+    }
+  }
+  if (!(f_scale > 0.0)) throw std::invalid_argument("fitHyperbolic: f_scale must be > 0");
+  FitResult res;
+  if (xs.empty()) {
+    res.message = "no samples";
+    return res;
+  }
+  const FitBounds bounds = referenceBounds(ys);
+  std::vector<double> lo(bounds.lo, bounds.lo + 4), hi(bounds.hi, bounds.hi + 4);
+  std::vector<double> x = {1.0, 1.0, 1.0, 1.0};
+  for (int k = 0; k < 4; ++k) {  // strictly inside, as scipy's trf does (rstep 1e-10)
+    if (x[k] >= hi[k]) x[k] = hi[k] - 1e-10 * std::max(1.0, std::fabs(hi[k]));
+    if (x[k] <= lo[k]) x[k] = lo[k] + 1e-10 * std::max(1.0, std::fabs(lo[k]));
+  }
+  FitData data{&xs, &ys, &ss, f_scale};
+  nlopt::opt opt(nlopt::LD_LBFGS, 4);
+  opt.set_lower_bounds(lo);
+  opt.set_upper_bounds(hi);
+  opt.set_min_objective(objective, &data);
+  opt.set_xtol_rel(1e-10);
+  opt.set_ftol_rel(1e-12);
+  opt.set_maxeval(2000);
+  double f = 0.0;
+  bool solver_ok = true;
+  try {
+    const nlopt::result r = opt.optimize(x, f);
+    res.message = "nlopt result " + std::to_string(static_cast<int>(r));
+  } catch (const nlopt::roundoff_limited&) {
+    res.message = "nlopt roundoff-limited (accepted: x is the best point found)";
+  } catch (const std::exception& e) {
+    solver_ok = false;
+    res.message = std::string("nlopt failed: ") + e.what();
+  }
+  res.evaluations = data.evaluations;
+  res.params = {x[0], x[1], x[2], x[3]};
+  res.cost = softL1Cost(res.params, xs, ys, ss, f_scale);
+  const bool finite = std::isfinite(res.cost) && std::all_of(x.begin(), x.end(), [](double v) {
+    return std::isfinite(v);
+  });
+  res.ok = solver_ok && finite;
+  if (solver_ok && !finite) res.message = "non-finite solution";
+  return res;
+}
+
+PredictionSamples collectSamples(const OptGraph& graph, int node, double tau) {
+  const GraphNode& c = graph.node(node);
+  const int m = graph.objDim();
+  PredictionSamples out;
+  for (const GraphNode& n : graph.nodes()) {
+    bool near = true;
+    for (int k = 0; k < m && near; ++k) {
+      near = std::fabs(n.objectives[k] - c.objectives[k]) < tau * std::fabs(c.objectives[k]);
+    }
+    if (!near) continue;
+    for (int j : n.children) {
+      const GraphNode& child = graph.node(j);
+      out.weights.push_back(sumNormalized(child.weight));
+      out.deltas.push_back(child.delta);
+      out.neighbours.push_back(n.objectives);
+    }
+  }
+  return out;
+}
+
+int countDistinctWeights(const std::vector<std::vector<double>>& weights, double tol) {
+  int count = 0;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    bool repeat = false;
+    for (std::size_t j = 0; j < i && !repeat; ++j) {
+      double d2 = 0.0;
+      for (std::size_t k = 0; k < weights[i].size(); ++k) {
+        d2 += (weights[i][k] - weights[j][k]) * (weights[i][k] - weights[j][k]);
+      }
+      repeat = std::sqrt(d2) < tol;
+    }
+    if (!repeat) ++count;
+  }
+  return count;
+}
+
+Predictor Predictor::build(const OptGraph& graph, int node, const PredictionConfig& cfg) {
+  Predictor p;
+  const GraphNode& c = graph.node(node);
+  const int m = graph.objDim();
+  p.base_ = c.objectives;
+  double tau = cfg.tau0, sigma = cfg.sigma0;
+  PredictionSamples s;
+  for (int attempt = 0;; ++attempt) {
+    s = collectSamples(graph, node, tau);
+    p.num_distinct_ = countDistinctWeights(s.weights, cfg.distinct_tol);
+    if (p.num_distinct_ >= cfg.min_distinct || attempt >= cfg.max_doublings) break;
+    tau *= 2.0;
+    sigma *= 2.0;
+  }
+  p.tau_ = tau;
+  p.sigma_ = sigma;
+  p.num_samples_ = static_cast<int>(s.weights.size());
+  if (s.weights.empty()) {
+    p.status_ = Status::kFailed;
+    p.message_ = "no training samples within tau = " + std::to_string(tau);
+    return p;
+  }
+  // importance of each sample: exp(-0.5 (d / sigma)^2), d = |(F_i - F_c) / |F_c||
+  std::vector<double> imp(s.weights.size());
+  for (std::size_t i = 0; i < imp.size(); ++i) {
+    double d2 = 0.0;
+    for (int k = 0; k < m; ++k) {
+      const double rel = (s.neighbours[i][k] - c.objectives[k]) / std::fabs(c.objectives[k]);
+      d2 += rel * rel;
+    }
+    imp[i] = std::exp(-0.5 * d2 / (sigma * sigma));
+  }
+  if (*std::max_element(imp.begin(), imp.end()) <= 0.0) {
+    p.status_ = Status::kFailed;
+    p.message_ = "all importance weights are zero";
+    return p;
+  }
+  for (int k = 0; k < m; ++k) {
+    std::vector<double> xs(imp.size()), ys(imp.size());
+    for (std::size_t i = 0; i < imp.size(); ++i) {
+      xs[i] = s.weights[i][k];
+      ys[i] = s.deltas[i][k];
+    }
+    p.fits_.push_back(fitHyperbolic(xs, ys, imp, cfg.f_scale));
+    if (!p.fits_.back().ok) {
+      p.status_ = Status::kFailed;
+      p.message_ = "fit of objective " + std::to_string(k) + " failed: " + p.fits_.back().message;
+      return p;
+    }
+  }
+  if (p.num_distinct_ >= cfg.min_distinct) {
+    p.status_ = Status::kOk;
+  } else {
+    p.status_ = Status::kRelaxed;
+    p.message_ = "only " + std::to_string(p.num_distinct_) + " distinct weights at tau = " +
+                 std::to_string(tau);
+  }
+  return p;
+}
+
+pgmorl::Objectives Predictor::predict(const std::vector<double>& weight) const {
+  if (weight.size() != base_.size()) {
+    throw std::invalid_argument("Predictor::predict: weight has " + std::to_string(weight.size()) +
+                                " entries, the model " + std::to_string(base_.size()));
+  }
+  pgmorl::Objectives f = base_;
+  if (status_ == Status::kFailed) return f;
+  const std::vector<double> w = sumNormalized(weight);
+  for (std::size_t k = 0; k < f.size(); ++k) f[k] += fits_[k].params(w[k]);
+  return f;
+}
+
+}  // namespace pgmorl_evolution
