@@ -1,0 +1,172 @@
+// Benchmark: env-steps/s of one full MOPG iteration (rollout + update + evaluation) on MO-Hopper-v2
+// and MO-Hopper-v3, with a breakdown (mj_step / env stepping, policy forward + sampling, PPO
+// update, evaluation), the share of the bare mj_step limit (frame_skip x mj_step on the same model,
+// one thread) and, when ../shared/bench/torch_ref exists, the PyTorch reference run in the same
+// process session on the same model file, with the ratio ours/torch.
+// Usage: bench_mopg [--iters N] [--threads K] [--no-torch] [--torch-dir DIR]
+#include <mujoco/mujoco.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+#include "pgmorl/policy_state.h"
+#include "pgmorl/rng.h"
+#include "pgmorl_learner/mopg.h"
+#include "pgmorl_sim/env.h"
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Bare physics limit: frame_skip x mj_step per env step with random controls in ctrlrange, reset
+// (mj_resetData + mj_forward) after the hopper termination rule or the 500-step limit. env steps/s.
+double bareLimit(const mjModel* m, int frame_skip, int env_steps) {
+  mjData* d = mj_makeData(m);
+  mj_resetData(m, d);
+  mj_forward(m, d);
+  pgmorl::Rng rng(1);
+  int len = 0;
+  auto t0 = Clock::now();
+  for (int s = 0; s < env_steps; ++s) {
+    for (int a = 0; a < m->nu; ++a) {
+      const double lo = m->actuator_ctrlrange[2 * a], hi = m->actuator_ctrlrange[2 * a + 1];
+      d->ctrl[a] = lo + (hi - lo) * rng.uniform();
+    }
+    for (int k = 0; k < frame_skip; ++k) mj_step(m, d);
+    ++len;
+    bool alive = d->qpos[1] > 0.4;
+    for (int j = 2; j < 6; ++j) alive = alive && std::abs(d->qpos[j]) < M_PI / 2;
+    if (!alive || len >= 500) {
+      mj_resetData(m, d);
+      mj_forward(m, d);
+      len = 0;
+    }
+  }
+  const double sec = since(t0);
+  mj_deleteData(d);
+  return env_steps / sec;
+}
+
+// Crude JSON lookup: the number after "key": that follows `section` in the file text.
+double jsonNumber(const std::string& text, const std::string& section, const std::string& key) {
+  size_t p = text.find("\"" + section + "\"");
+  if (p == std::string::npos) return NAN;
+  p = text.find("\"" + key + "\"", p);
+  if (p == std::string::npos) return NAN;
+  p = text.find(':', p);
+  return std::strtod(text.c_str() + p + 1, nullptr);
+}
+
+struct Ours {
+  double steps_per_s = 0, rollout = 0, physics = 0, policy = 0, update = 0, eval = 0, total = 0;
+  int eval_len = 0;
+};
+
+Ours runOurs(const std::string& problem, int iters, int threads) {
+  const auto& info = pgmorl_sim::problemInfo(problem);
+  pgmorl_learner::MopgConfig cfg = pgmorl_learner::MopgConfig::forProblem(info, 976);
+  cfg.num_threads = threads;
+  pgmorl::PolicyState st =
+      pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64}, 0);
+  std::vector<double> w(info.obj_dim, 1.0 / info.obj_dim);
+  pgmorl_learner::MopgLearner learner(cfg, problem, st, w, 0);
+  learner.iterate(0);  // warm-up (first-touch allocations)
+  Ours o;
+  learner.session()->resetTiming();
+  for (int j = 1; j <= iters; ++j) {
+    const pgmorl_learner::IterationReport r = learner.iterate(j);
+    o.rollout += r.rollout_seconds;
+    o.update += r.update_seconds;
+    o.eval += r.eval_seconds;
+    o.eval_len += r.eval_lengths[0];
+  }
+  o.physics = learner.session()->timing().physics;
+  o.policy = learner.session()->timing().policy;
+  o.total = o.rollout + o.update + o.eval;
+  o.steps_per_s = static_cast<double>(iters) * cfg.steps_per_env * cfg.num_envs / o.total;
+  o.rollout /= iters;
+  o.update /= iters;
+  o.eval /= iters;
+  o.physics /= iters;
+  o.policy /= iters;
+  o.total /= iters;
+  o.eval_len /= iters;
+  return o;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int iters = 3, threads = 1;
+  bool torch = true;
+  std::string torch_dir = PGMORL_TORCH_REF_DIR;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--iters" && i + 1 < argc) iters = std::atoi(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (a == "--no-torch") torch = false;
+    else if (a == "--torch-dir" && i + 1 < argc) torch_dir = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: %s [--iters N] [--threads K] [--no-torch] [--torch-dir DIR]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (iters < 1 || threads < 1) {
+    std::fprintf(stderr, "bench_mopg: --iters and --threads must be >= 1\n");
+    return 2;
+  }
+  struct stat sb;
+  const bool have_torch = torch && stat((torch_dir + "/mopg_bench.py").c_str(), &sb) == 0;
+  if (torch && !have_torch) std::printf("# torch_ref not found at %s: skipping the PyTorch comparison\n", torch_dir.c_str());
+  std::printf("# bench_mopg: %d timed iterations after 1 warm-up, 2048 x 4 env steps each, %d rollout thread(s)\n",
+              iters, threads);
+  for (const std::string problem : {"MO-Hopper-v2", "MO-Hopper-v3"}) {
+    const auto& info = pgmorl_sim::problemInfo(problem);
+    auto model = pgmorl_sim::loadModel(info);
+    const double limit = bareLimit(model.get(), info.frame_skip, 40000);
+    const Ours o = runOurs(problem, iters, threads);
+    const double n = 8192.0;
+    std::printf("\n%s  (model %s/%s)\n", problem.c_str(), pgmorl_sim::modelDir().c_str(), info.model_file.c_str());
+    std::printf("  bare mj_step limit (%d x mj_step, 1 thread): %.0f env steps/s (%.2f us per env step)\n",
+                info.frame_skip, limit, 1e6 / limit);
+    std::printf("  ours: iteration %.3f s -> %.0f env steps/s = %.1f%% of the bare limit\n", o.total, o.steps_per_s,
+                100.0 * o.steps_per_s / limit);
+    std::printf("    rollout %.3f s (env stepping %.3f s = %.2f us/step, policy+sampling+normalise %.3f s = %.2f us/step)\n",
+                o.rollout, o.physics, 1e6 * o.physics / n, o.policy, 1e6 * o.policy / n);
+    std::printf("    update  %.3f s (GAE + 10 epochs x 32 minibatches of 256)\n", o.update);
+    std::printf("    eval    %.3f s (1 deterministic episode, mean length %d)\n", o.eval, o.eval_len);
+    std::printf("    rollout alone: %.0f env steps/s = %.1f%% of the bare limit\n", n / o.rollout,
+                100.0 * n / o.rollout / limit);
+    if (have_torch) {
+      const std::string xml = pgmorl_sim::modelDir() + "/" + info.model_file;
+      const std::string json = "/tmp/bench_mopg_torch_" + std::to_string(info.obj_dim) + ".json";
+      std::remove(json.c_str());
+      const std::string cmd = "cd '" + torch_dir + "' && /usr/bin/python3 mopg_bench.py --xml '" + xml + "' --m " +
+                              std::to_string(info.obj_dim) + " --iters " + std::to_string(iters) +
+                              " --raw-steps 0 --json " + json + " > /tmp/bench_mopg_torch.log 2>&1";
+      const int rc = std::system(cmd.c_str());
+      std::ifstream f(json);
+      std::stringstream ss;
+      ss << f.rdbuf();
+      const double t_sps = jsonNumber(ss.str(), "median", "env_steps_per_s");
+      const double t_roll = jsonNumber(ss.str(), "median", "rollout_s");
+      const double t_upd = jsonNumber(ss.str(), "median", "update_s");
+      const double t_eval = jsonNumber(ss.str(), "median", "eval_s");
+      if (rc != 0 || !std::isfinite(t_sps)) {
+        std::printf("  torch_ref failed (rc %d), see /tmp/bench_mopg_torch.log\n", rc);
+      } else {
+        std::printf("  torch_ref (float64, 1 thread, median): rollout %.3f s, update %.3f s, eval %.3f s -> %.0f env steps/s\n",
+                    t_roll, t_upd, t_eval, t_sps);
+        std::printf("  RATIO ours/torch: %.2fx (iteration), rollout %.2fx, update %.2fx  [%d rollout thread(s) vs 1]\n",
+                    o.steps_per_s / t_sps, t_roll / o.rollout, t_upd / o.update, threads);
+      }
+    }
+  }
+  return 0;
+}
