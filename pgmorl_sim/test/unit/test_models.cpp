@@ -2,6 +2,7 @@
 // COMs and inertias (MuJoCo 2.0 capsule rule, explicit inertials), joint ranges, gears and
 // ctrlranges; the collision geoms reproduce the table's MuJoCo-2.2.2 inertia-from-geoms column.
 #include "check_table.h"
+#include "contact_table.h"
 #include "pgmorl_sim/env.h"
 
 #include <gtest/gtest.h>
@@ -242,6 +243,43 @@ TEST(Models, JointRangesGearsAndCtrlRanges) {
       const auto& info = problemInfo(t.problem);
       EXPECT_DOUBLE_EQ(info.action_low[a], ta.lo);
       EXPECT_DOUBLE_EQ(info.action_high[a], ta.hi);
+    }
+  }
+}
+
+TEST(Models, GeomContactParametersAndJointDynamicsMatchSpec) {
+  for (const auto& t : contact_table::models()) {
+    SCOPED_TRACE(t.problem);
+    auto m = loadModel(problemInfo(t.problem));
+    ASSERT_EQ(static_cast<int>(t.geoms.size()), m->ngeom - 1);
+    std::vector<contact_table::Geom> all = {t.floor};
+    all.insert(all.end(), t.geoms.begin(), t.geoms.end());
+    for (const auto& tg : all) {
+      const int g = tg.index;  // geom id: floor 0, then the robot's geoms in body order
+      SCOPED_TRACE("geom " + std::to_string(g));
+      EXPECT_EQ(m->geom_bodyid[g] == 0, g == 0);
+      for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(m->geom_friction[3 * g + i], tg.friction[i]);
+      EXPECT_EQ(m->geom_condim[g], tg.condim);
+      EXPECT_EQ(m->geom_contype[g], tg.contype);
+      EXPECT_EQ(m->geom_conaffinity[g], tg.conaffinity);
+      EXPECT_DOUBLE_EQ(m->geom_margin[g], tg.margin);
+      EXPECT_DOUBLE_EQ(m->geom_gap[g], 0.0);
+      for (int i = 0; i < 2; ++i) EXPECT_DOUBLE_EQ(m->geom_solref[mjNREF * g + i], tg.solref[i]);
+      for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(m->geom_solimp[mjNIMP * g + i], tg.solimp[i]);
+      if (g > 0) {
+        for (int i = 0; i < 2; ++i) EXPECT_NEAR(m->geom_size[3 * g + i], tg.size[i], 5e-9);
+      }
+    }
+    for (const auto& tj : t.joints) {
+      SCOPED_TRACE(tj.name);
+      const int j = mj_name2id(m.get(), mjOBJ_JOINT, tj.name);
+      ASSERT_GE(j, 0);
+      EXPECT_DOUBLE_EQ(m->jnt_stiffness[j], tj.stiffness);
+      const int ndof = m->jnt_type[j] == mjJNT_FREE ? 6 : 1;
+      for (int k = 0; k < ndof; ++k) {
+        EXPECT_DOUBLE_EQ(m->dof_damping[m->jnt_dofadr[j] + k], tj.damping);
+        EXPECT_DOUBLE_EQ(m->dof_armature[m->jnt_dofadr[j] + k], tj.armature);
+      }
     }
   }
 }
