@@ -92,32 +92,57 @@ FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>
     if (x[k] <= lo[k]) x[k] = lo[k] + 1e-10 * std::max(1.0, std::fabs(lo[k]));
   }
   FitData data{&xs, &ys, &ss, f_scale};
-  nlopt::opt opt(nlopt::LD_LBFGS, 4);
-  opt.set_lower_bounds(lo);
-  opt.set_upper_bounds(hi);
-  opt.set_min_objective(objective, &data);
-  opt.set_xtol_rel(1e-10);
-  opt.set_ftol_rel(1e-12);
-  opt.set_maxeval(2000);
-  double f = 0.0;
-  bool solver_ok = true;
-  try {
-    const nlopt::result r = opt.optimize(x, f);
-    res.message = "nlopt result " + std::to_string(static_cast<int>(r));
-  } catch (const nlopt::roundoff_limited&) {
-    res.message = "nlopt roundoff-limited (accepted: x is the best point found)";
-  } catch (const std::exception& e) {
-    solver_ok = false;
-    res.message = std::string("nlopt failed: ") + e.what();
+  // Largest violation of the bound-constrained first-order optimality conditions at p.
+  auto kktResidual = [&](const std::vector<double>& p) {
+    double g[4];
+    softL1Cost({p[0], p[1], p[2], p[3]}, xs, ys, ss, f_scale, g);
+    double worst = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const double eps = 1e-8 * std::max(1.0, std::fabs(lo[k]) + std::fabs(hi[k]));
+      double v = std::fabs(g[k]);
+      if (p[k] - lo[k] <= eps) v = std::max(0.0, -g[k]);       // at the lower bound
+      else if (hi[k] - p[k] <= eps) v = std::max(0.0, g[k]);  // at the upper bound
+      worst = std::max(worst, v);
+    }
+    return worst;
+  };
+  // gradient scale of the problem: d cost / d c with every residual at its data value
+  double scale = 1.0;
+  for (std::size_t i = 0; i < xs.size(); ++i) scale += std::fabs(ss[i]) * (1.0 + std::fabs(ys[i]));
+  const double kkt_tol = 1e-6 * scale;
+  auto finite = [](const std::vector<double>& p) {
+    return std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); });
+  };
+  // L-BFGS first; if it stops with an error or short of optimality, SLSQP from where it ended
+  std::string stops;
+  for (nlopt::algorithm alg : {nlopt::LD_LBFGS, nlopt::LD_SLSQP}) {
+    nlopt::opt opt(alg, 4);
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(objective, &data);
+    opt.set_xtol_rel(1e-10);
+    opt.set_ftol_rel(1e-12);
+    opt.set_maxeval(2000);
+    std::vector<double> trial = x;
+    double f = 0.0;
+    const char* name = alg == nlopt::LD_LBFGS ? "LBFGS" : "SLSQP";
+    try {
+      const nlopt::result r = opt.optimize(trial, f);
+      stops += std::string(stops.empty() ? "" : ", ") + name + " result " + std::to_string(int(r));
+    } catch (const std::exception& e) {
+      stops += std::string(stops.empty() ? "" : ", ") + name + " stopped: " + e.what();
+    }
+    for (int k = 0; k < 4 && finite(trial); ++k) trial[k] = std::clamp(trial[k], lo[k], hi[k]);
+    if (finite(trial)) x = trial;
+    if (finite(x) && kktResidual(x) <= kkt_tol) break;
   }
   res.evaluations = data.evaluations;
   res.params = {x[0], x[1], x[2], x[3]};
   res.cost = softL1Cost(res.params, xs, ys, ss, f_scale);
-  const bool finite = std::isfinite(res.cost) && std::all_of(x.begin(), x.end(), [](double v) {
-    return std::isfinite(v);
-  });
-  res.ok = solver_ok && finite;
-  if (solver_ok && !finite) res.message = "non-finite solution";
+  const double kkt = finite(x) ? kktResidual(x) : INFINITY;
+  res.ok = std::isfinite(res.cost) && kkt <= kkt_tol;
+  res.message = (res.ok ? "converged (" : "not converged (") + stops +
+                "; KKT residual " + std::to_string(kkt) + ", tolerance " + std::to_string(kkt_tol) + ")";
   return res;
 }
 

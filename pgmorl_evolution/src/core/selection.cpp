@@ -139,6 +139,10 @@ std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Ca
     double best_score = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       if (used[i]) continue;
+      const auto& pred = candidates[i].prediction;
+      if (!std::all_of(pred.begin(), pred.end(), [](double v) { return std::isfinite(v); })) {
+        continue;  // a NaN/inf prediction has a NaN score: never picked
+      }
       const double s = frontQuality(inserted(ep, candidates[i].prediction), alpha);
       if (std::isnan(s)) continue;
       if (best < 0 || s > best_score) {

@@ -1,0 +1,235 @@
+// Optimisation graph and prediction model (implementation_facts §5): the fit recovers known
+// parameters from noisy data, its cost equals an independent soft-l1 evaluation, its gradient
+// matches finite differences, and the relaxation terminates on degenerate data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "pgmorl_evolution/opt_graph.h"
+#include "pgmorl_evolution/prediction.h"
+
+using namespace pgmorl_evolution;
+
+namespace {
+
+// Independent soft-l1 cost, written from scipy's definition: 0.5 * sum C^2 rho((r/C)^2) with
+// rho(z) = 2 (sqrt(1 + z) - 1), r_i = s_i (model(x_i) - y_i), model written with exponentials.
+double referenceCost(double A, double a, double b, double c, const std::vector<double>& xs,
+                     const std::vector<double>& ys, const std::vector<double>& ss, double C) {
+  double total = 0.0;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const double e = std::exp(a * (xs[i] - b));
+    const double f = A * (e - 1.0) / (e + 1.0) + c;
+    const double r = ss[i] * (f - ys[i]);
+    const double z = (r / C) * (r / C);
+    total += 0.5 * C * C * 2.0 * (std::sqrt(1.0 + z) - 1.0);
+  }
+  return total;
+}
+
+}  // namespace
+
+TEST(OptGraph, NodesParentsDeltasAndNormalisation) {
+  OptGraph g(2);
+  const int root = g.addNode({3, 4}, {1, 2}, -1);
+  const int a = g.addNode({1, 0}, {2, 5}, root);
+  const int b = g.addNode({0.5, 0.5}, {0.5, 1}, a);
+  EXPECT_EQ(g.size(), 3);
+  EXPECT_DOUBLE_EQ(g.node(root).weight[0], 0.6);
+  EXPECT_DOUBLE_EQ(g.node(root).weight[1], 0.8);
+  EXPECT_EQ(g.node(root).delta, (std::vector<double>{0, 0}));
+  EXPECT_EQ(g.node(a).delta, (std::vector<double>{1, 3}));
+  EXPECT_EQ(g.node(b).delta, (std::vector<double>{-1.5, -4}));
+  EXPECT_EQ(g.node(root).children, (std::vector<int>{a}));
+  EXPECT_EQ(g.node(a).children, (std::vector<int>{b}));
+  EXPECT_NEAR(g.node(b).weight[0], std::sqrt(0.5), 1e-15);
+  EXPECT_THROW(g.addNode({1, 1}, {1, 1}, 7), std::invalid_argument);
+  EXPECT_THROW(g.addNode({1, 1, 1}, {1, 1}, -1), std::invalid_argument);
+  EXPECT_THROW(g.addNode({0, 0}, {1, 1}, -1), std::invalid_argument);
+  EXPECT_THROW(g.addNode({1, 0}, {NAN, 1}, -1), std::invalid_argument);
+  EXPECT_THROW(g.node(3), std::out_of_range);
+}
+
+TEST(Fit, CostEqualsIndependentSoftL1AndGradientMatchesFiniteDifferences) {
+  std::mt19937_64 gen(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> xs(25), ys(25), ss(25);
+  for (int i = 0; i < 25; ++i) {
+    xs[i] = u(gen);
+    ys[i] = 40.0 * (u(gen) - 0.5);  // residuals around and beyond C = 20: both regimes
+    ss[i] = 0.2 + u(gen);
+  }
+  const HyperbolicParams p{2.5, 3.0, 0.3, -1.0};
+  double grad[4];
+  const double cost = softL1Cost(p, xs, ys, ss, 20.0, grad);
+  EXPECT_NEAR(cost, referenceCost(2.5, 3.0, 0.3, -1.0, xs, ys, ss, 20.0), 1e-9 * cost);
+  double q[4] = {p.A, p.a, p.b, p.c};
+  for (int k = 0; k < 4; ++k) {
+    const double h = 1e-6;
+    double qp[4], qm[4];
+    std::copy(q, q + 4, qp);
+    std::copy(q, q + 4, qm);
+    qp[k] += h;
+    qm[k] -= h;
+    const double fd = (softL1Cost({qp[0], qp[1], qp[2], qp[3]}, xs, ys, ss, 20.0) -
+                       softL1Cost({qm[0], qm[1], qm[2], qm[3]}, xs, ys, ss, 20.0)) /
+                      (2 * h);
+    EXPECT_NEAR(grad[k], fd, 1e-5 * std::max(1.0, std::fabs(fd))) << "parameter " << k;
+  }
+}
+
+TEST(Fit, RecoversKnownParametersFromNoisyData) {
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  const HyperbolicParams truth{3.0, 8.0, 0.5, 1.0};
+  std::vector<double> xs, ys, ss;
+  for (int i = 0; i < 60; ++i) {
+    xs.push_back(u(gen));
+    ys.push_back(truth(xs.back()) + noise(gen));
+    ss.push_back(1.0);
+  }
+  const FitResult r = fitHyperbolic(xs, ys, ss);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_NEAR(r.params.A, 3.0, 0.1);
+  EXPECT_NEAR(r.params.a, 8.0, 0.5);
+  EXPECT_NEAR(r.params.b, 0.5, 0.02);
+  EXPECT_NEAR(r.params.c, 1.0, 0.05);
+  // its reported cost is the independent soft-l1 cost at the solution, and no worse than truth
+  const double indep = referenceCost(r.params.A, r.params.a, r.params.b, r.params.c, xs, ys, ss, 20.0);
+  EXPECT_NEAR(r.cost, indep, 1e-12 + 1e-9 * indep);
+  EXPECT_LE(r.cost, referenceCost(3.0, 8.0, 0.5, 1.0, xs, ys, ss, 20.0) * (1 + 1e-9));
+  // a local optimum within the bounds: small feasible perturbations do not lower the cost
+  const FitBounds bd = referenceBounds(ys);
+  double best[4] = {r.params.A, r.params.a, r.params.b, r.params.c};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_GE(best[k], bd.lo[k]);
+    EXPECT_LE(best[k], bd.hi[k]);
+    for (double step : {-1e-3, 1e-3}) {
+      double q[4];
+      std::copy(best, best + 4, q);
+      q[k] = std::clamp(q[k] + step, bd.lo[k], bd.hi[k]);
+      EXPECT_GE(softL1Cost({q[0], q[1], q[2], q[3]}, xs, ys, ss, 20.0), r.cost * (1 - 1e-9));
+    }
+  }
+}
+
+TEST(Fit, ImportanceWeightsAndBounds) {
+  // half the samples follow model P, half model Q; importance 1 on P, 1e-3 on Q: fit follows P
+  const HyperbolicParams P{2.0, 6.0, 0.4, 0.5}, Q{1.0, 2.0, -1.0, 5.0};
+  std::vector<double> xs, ys, ss;
+  for (int i = 0; i <= 20; ++i) {
+    const double x = i / 20.0;
+    xs.push_back(x), ys.push_back(P(x)), ss.push_back(1.0);
+    xs.push_back(x), ys.push_back(Q(x)), ss.push_back(1e-3);
+  }
+  const FitResult r = fitHyperbolic(xs, ys, ss);
+  ASSERT_TRUE(r.ok) << r.message;
+  for (double x : {0.1, 0.4, 0.8}) EXPECT_NEAR(r.params(x), P(x), 0.05) << x;
+  // the A bound: clip(max y - min y, 1, 500); flat data -> A <= 1
+  const FitBounds b = referenceBounds({2.0, 2.0, 2.1});
+  EXPECT_EQ(b.hi[0], 1.0);
+  EXPECT_EQ(referenceBounds({0.0, 1000.0}).hi[0], 500.0);
+  EXPECT_EQ(referenceBounds({0.0, 7.0}).hi[0], 7.0);
+  // data asking for an amplitude beyond the bound: A sits at its upper bound
+  std::vector<double> xs2, ys2, ss2;
+  for (int i = 0; i <= 20; ++i) {
+    xs2.push_back(i / 20.0);
+    ys2.push_back(i < 10 ? 0.0 : 1.0);  // step of 1 -> A up to 1, but tanh needs A ~ 0.5
+    ss2.push_back(1.0);
+  }
+  const FitResult r2 = fitHyperbolic(xs2, ys2, ss2);
+  ASSERT_TRUE(r2.ok);
+  EXPECT_LE(r2.params.A, 1.0);
+  EXPECT_GE(r2.params.a, 0.1);
+  EXPECT_LE(r2.params.a, 20.0);
+}
+
+TEST(Fit, BadAndEmptyData) {
+  const FitResult r = fitHyperbolic({}, {}, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.message, "no samples");
+  EXPECT_THROW(fitHyperbolic({0.1}, {1.0, 2.0}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(fitHyperbolic({0.1}, {NAN}, {1.0}), std::invalid_argument);
+}
+
+TEST(Samples, NeighbourhoodIsStrictAndRelative) {
+  OptGraph g(2);
+  const int c = g.addNode({1, 1}, {10, 10}, -1);
+  const int near = g.addNode({1, 0}, {10.5, 9.5}, -1);   // within 10 %
+  const int edge = g.addNode({1, 0}, {11.0, 10.0}, -1);  // exactly 10 %: excluded (strict)
+  g.addNode({1, 0}, {12, 12}, c);
+  g.addNode({0, 1}, {11, 13}, near);
+  g.addNode({1, 1}, {11, 11}, edge);
+  const auto s = collectSamples(g, c, 0.1);
+  ASSERT_EQ(s.weights.size(), 2u);
+  EXPECT_EQ(s.weights[0], (std::vector<double>{1, 0}));
+  EXPECT_EQ(s.deltas[0], (std::vector<double>{2, 2}));
+  EXPECT_EQ(s.neighbours[0], (std::vector<double>{10, 10}));
+  EXPECT_EQ(s.weights[1], (std::vector<double>{0, 1}));
+  EXPECT_EQ(s.deltas[1], (std::vector<double>{0.5, 3.5}));
+  EXPECT_EQ(collectSamples(g, c, 0.2).weights.size(), 3u);
+  EXPECT_EQ(countDistinctWeights({{1, 0}, {1 + 5e-6, 0}, {0, 1}, {1, 0}}, 1e-5), 2);
+  EXPECT_EQ(countDistinctWeights({{1, 0}, {1 + 2e-5, 0}}, 1e-5), 2);
+}
+
+TEST(Predictor, LearnsAKnownImprovementModel) {
+  // root F_c = (10, 10); its children, trained with weights (x, 1 - x), improved by
+  // dF = (f1(x), f2(1 - x)) for known f1, f2
+  const HyperbolicParams f1{2.0, 6.0, 0.5, 1.0}, f2{1.5, 5.0, 0.4, 0.5};
+  OptGraph g(2);
+  const int c = g.addNode({1, 1}, {10, 10}, -1);
+  for (int i = 0; i <= 10; ++i) {
+    const double x = i / 10.0;
+    g.addNode({x, 1 - x}, {10 + f1(x), 10 + f2(1 - x)}, c);
+  }
+  const Predictor p = Predictor::build(g, c);
+  EXPECT_EQ(p.status(), Predictor::Status::kOk) << p.message();
+  EXPECT_EQ(p.numDistinct(), 11);
+  EXPECT_DOUBLE_EQ(p.tau(), 0.1);
+  EXPECT_DOUBLE_EQ(p.sigma(), 0.03);
+  for (double x : {0.15, 0.35, 0.65}) {
+    const auto f = p.predict({x, 1 - x});
+    EXPECT_NEAR(f[0], 10 + f1(x), 1e-3) << x;
+    EXPECT_NEAR(f[1], 10 + f2(1 - x), 1e-3) << x;
+    // any positive scale of the weight gives the same prediction (sum-normalised)
+    const auto f_scaled = p.predict({3 * x, 3 * (1 - x)});
+    EXPECT_NEAR(f_scaled[0], f[0], 1e-12);
+  }
+}
+
+TEST(Predictor, RelaxationTerminatesOnDegenerateData) {
+  // F_c has a zero objective: no node is ever within tau |0| = 0 -> no samples at any tau
+  OptGraph g(2);
+  const int c = g.addNode({1, 1}, {5, 0}, -1);
+  g.addNode({1, 0}, {6, 1}, c);
+  const Predictor p = Predictor::build(g, c);
+  EXPECT_EQ(p.status(), Predictor::Status::kFailed);
+  EXPECT_DOUBLE_EQ(p.tau(), 1.6);    // 0.1 doubled 4 times, then stops
+  EXPECT_DOUBLE_EQ(p.sigma(), 0.48);
+  EXPECT_EQ(p.predict({0.5, 0.5}), (std::vector<double>{5, 0}));  // no-change prediction
+  EXPECT_FALSE(p.message().empty());
+  // samples exist but all with one weight: fitted, flagged as relaxed
+  OptGraph h(2);
+  const int d = h.addNode({1, 1}, {5, 5}, -1);
+  for (int i = 0; i < 5; ++i) h.addNode({1, 1}, {5.0 + i, 6.0}, d);
+  const Predictor q = Predictor::build(h, d);
+  EXPECT_EQ(q.status(), Predictor::Status::kRelaxed);
+  EXPECT_EQ(q.numDistinct(), 1);
+  EXPECT_EQ(q.numSamples(), 5);
+  EXPECT_DOUBLE_EQ(q.tau(), 1.6);
+  const auto f = q.predict({1, 1});
+  EXPECT_TRUE(std::isfinite(f[0]) && std::isfinite(f[1]));
+  // a leaf with no history at all
+  OptGraph lone(3);
+  const int e = lone.addNode({1, 1, 1}, {1, 2, 3}, -1);
+  EXPECT_EQ(Predictor::build(lone, e).status(), Predictor::Status::kFailed);
+  EXPECT_THROW(Predictor::build(lone, e).predict({1, 1}), std::invalid_argument);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
