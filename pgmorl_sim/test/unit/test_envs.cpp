@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 using namespace pgmorl_sim;
 
@@ -391,6 +392,67 @@ TEST(Envs, StateSaveRestoreIsBitExactAndTheNextStepsAreIdentical) {
     }
     std::vector<double> bad(saved.size() + 1);
     EXPECT_THROW(a_env->setState(bad), std::invalid_argument);
+  }
+}
+
+TEST(Envs, EnvsSharingOneModelStepConcurrentlyLikeSequentially) {
+  // one read-only mjModel, one mjData per env: two threads give the sequential results bit for bit
+  for (const char* name : {"MO-Hopper-v2", "MO-Humanoid-v2"}) {
+    SCOPED_TRACE(name);
+    const ProblemInfo& p = problemInfo(name);
+    auto model = loadModel(p);
+    auto run = [&](Env& env, uint64_t seed, std::vector<double>& trace) {
+      std::vector<double> obs(p.obs_dim), r(p.obj_dim), a(p.act_dim);
+      std::mt19937_64 g(seed);
+      env.reset(seed, obs.data());
+      for (int t = 0; t < 150; ++t) {
+        randomAction(g, p, a.data());
+        StepResult s = env.step(a.data(), obs.data(), r.data());
+        trace.insert(trace.end(), obs.begin(), obs.end());
+        trace.insert(trace.end(), r.begin(), r.end());
+        if (s.terminated || s.truncated) env.reset(seed + t, obs.data());
+      }
+    };
+    auto e1 = makeEnv(name, model), e2 = makeEnv(name, model);
+    std::vector<double> seq1, seq2, par1, par2;
+    run(*e1, 1, seq1);
+    run(*e2, 2, seq2);
+    std::thread t1([&] { run(*e1, 1, par1); });
+    std::thread t2([&] { run(*e2, 2, par2); });
+    t1.join();
+    t2.join();
+    EXPECT_TRUE(bitsEqual(seq1, par1));
+    EXPECT_TRUE(bitsEqual(seq2, par2));
+    EXPECT_FALSE(bitsEqual(seq1, seq2));
+  }
+}
+
+TEST(Envs, ContactFilteringAsInTheReference) {
+  // Swimmer: collision = predefined pairs and no pairs -> never any contact;
+  // Ant / Walker2d / HalfCheetah: robot geoms touch only the floor
+  for (const char* name : {"MO-Swimmer-v2", "MO-Ant-v2", "MO-Walker2d-v2", "MO-HalfCheetah-v2"}) {
+    SCOPED_TRACE(name);
+    auto env = makeEnv(name);
+    const auto& p = env->info();
+    const mjData* d = env->data();
+    std::vector<double> obs(p.obs_dim), r(p.obj_dim), a(p.act_dim);
+    std::mt19937_64 g(2);
+    env->reset(0, obs.data());
+    int contacts = 0;
+    for (int t = 0; t < 200; ++t) {
+      randomAction(g, p, a.data());
+      StepResult s = env->step(a.data(), obs.data(), r.data());
+      for (int c = 0; c < d->ncon; ++c) {
+        ASSERT_TRUE(d->contact[c].geom1 == 0 || d->contact[c].geom2 == 0) << "robot-robot contact";
+      }
+      contacts += d->ncon;
+      if (s.terminated || s.truncated) env->reset(0, obs.data());
+    }
+    if (std::string(name) == "MO-Swimmer-v2") {
+      EXPECT_EQ(contacts, 0);
+    } else {
+      EXPECT_GT(contacts, 0);
+    }
   }
 }
 
