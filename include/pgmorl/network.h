@@ -24,11 +24,17 @@ struct NetShape {
 };
 
 // Activations kept by a training forward pass of a 2-hidden-layer tanh MLP (sized on first use,
-// reused without allocation afterwards). One cache per thread.
+// reused without allocation afterwards). One cache per thread. Inputs and weights are copied into
+// aligned storage first so results are bit-identical whatever the callers' buffer alignment.
 struct MlpCache {
+  using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMat w1, w2, w3;         // aligned copies of the weights of the last forward pass
+  Eigen::VectorXf b1, b2, b3;  // aligned copies of the biases
+  Eigen::MatrixXf x;         // in x n aligned copy of the inputs
   Eigen::MatrixXf h1, h2;    // hidden x n post-tanh activations
   Eigen::MatrixXf d1, d2;    // hidden x n backward scratch
-  Eigen::MatrixXf out;       // out x n outputs
+  Eigen::MatrixXf dy;        // out x n aligned copy of the output gradient
+  Eigen::VectorXf gsum;      // bias-gradient scratch
 };
 
 // Size of a 2-hidden-layer tanh MLP's parameters (W1,b1,W2,b2,W3,b3) [floats].
@@ -36,8 +42,8 @@ size_t mlpNumParams(int in, int hidden, int out);
 // y (n x out row-major) = MLP(x) for x (n x in row-major); `cache` keeps the activations.
 void mlpForward(const float* params, int in, int hidden, int out, const float* x, int n,
                 MlpCache& cache, float* y);
-// grad (mlpNumParams floats) += d(sum dy . y)/dparams, using the activations of the last
-// mlpForward on the same x; dy is n x out row-major. Allocation-free after the first call.
+// grad (mlpNumParams floats) += d(sum dy . y)/dparams, using the weights, inputs and activations
+// of the last mlpForward (same params and x); dy is n x out row-major. Allocation-free after the first call.
 void mlpBackward(const float* params, int in, int hidden, int out, const float* x, int n,
                  MlpCache& cache, const float* dy, float* grad);
 

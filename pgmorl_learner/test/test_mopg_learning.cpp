@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "pgmorl/policy_state.h"
 #include "pgmorl_learner/mopg.h"
@@ -17,8 +20,12 @@ using namespace pgmorl_learner;
 
 namespace {
 const char* kProblem = "MO-Hopper-v2";
-constexpr int kIters = 8;                 // PPO iterations of 8192 steps
-constexpr double kThreshold = 0.0;        // required evaluated speed objective after kIters
+// Budget: 20 PPO iterations of 2048 x 4 steps (~17 s here at ~9k env steps/s, 1 thread).
+// Measured on this machine (seed 0, policy seed 0, env seed 0): evaluated speed objective
+// 98.4 (initial) -> 313 (iter 7) -> 429 (iter 15) -> 610 (iter 19). Threshold 400 = 4x the
+// initial value, well below the measured 610 and above anything reached before iteration 14.
+constexpr int kIters = 20;
+constexpr double kThreshold = 400.0;
 pgmorl::PolicyState freshFor(const pgmorl_sim::ProblemInfo& info, uint64_t seed) {
   return pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64}, seed);
 }
@@ -42,6 +49,74 @@ TEST(MopgLearning, HopperSpeedImproves) {
   }
   std::printf("initial speed objective %.2f, best %.2f, last %.2f\n", f0, best, last);
   EXPECT_GT(last, kThreshold) << "initial " << f0;
+  EXPECT_GT(best, 3.0 * f0);
+}
+
+namespace {
+MopgConfig smallConfig(const pgmorl_sim::ProblemInfo& info) {
+  MopgConfig cfg = MopgConfig::forProblem(info, 100);
+  cfg.steps_per_env = 128;  // 512 transitions, minibatches of 16
+  return cfg;
+}
+}  // namespace
+
+TEST(MopgLearner, DeterministicAndSameWithInjectedRollout) {
+  const auto& info = pgmorl_sim::problemInfo(kProblem);
+  const MopgConfig cfg = smallConfig(info);
+  MopgLearner a(cfg, kProblem, freshFor(info, 1), {0.3, 0.7}, 5);
+  MopgLearner b(cfg, kProblem, freshFor(info, 1), {0.3, 0.7}, 5);
+  // injected rollout / evaluation functions (what learner_node does through sim_node's services)
+  auto sess = std::make_shared<pgmorl_sim::RolloutSession>(kProblem, cfg.num_envs, 5, 2);
+  int rollout_calls = 0, eval_calls = 0;
+  RolloutFn roll = [sess, &rollout_calls](const pgmorl::PolicyState& p, int T, uint64_t seed,
+                                          pgmorl_sim::Trajectory& out) {
+    ++rollout_calls;
+    pgmorl::RunningMeanStd rms = p.obs_rms;
+    sess->collect(p.shape, p.actor.data(), rms, T, seed, out);
+  };
+  EvalFn ev = [&eval_calls](const pgmorl::PolicyState& p, int episodes, uint64_t seed) {
+    ++eval_calls;
+    return pgmorl_sim::evaluate(p, kProblem, episodes, seed);
+  };
+  MopgLearner c(cfg, kProblem, freshFor(info, 1), {0.3, 0.7}, 5, roll, ev);
+  EXPECT_EQ(c.session(), nullptr);
+  for (uint32_t j = 10; j < 12; ++j) {
+    const IterationReport ra = a.iterate(j), rb = b.iterate(j), rc = c.iterate(j);
+    EXPECT_EQ(ra.objectives, rb.objectives);
+    EXPECT_EQ(ra.objectives, rc.objectives);
+    EXPECT_EQ(ra.policy_loss, rc.policy_loss);
+    EXPECT_DOUBLE_EQ(ra.learning_rate, 3e-4 * (1.0 - j / 100.0));  // linear decay over the global index
+  }
+  EXPECT_TRUE(a.state() == b.state());
+  EXPECT_TRUE(a.state() == c.state());
+  EXPECT_EQ(rollout_calls, 2);
+  EXPECT_EQ(eval_calls, 2);
+  // the whole state moved: 2 iterations x 10 epochs x 32 minibatches of Adam steps, both normalisers
+  EXPECT_EQ(a.state().adam_step, 2u * 10 * 32);
+  EXPECT_DOUBLE_EQ(a.state().obs_rms.count, 1e-4 + cfg.num_envs + 2.0 * 128 * cfg.num_envs);
+  EXPECT_DOUBLE_EQ(a.state().obj_rms.count, 1e-4 + 2.0 * 128 * cfg.num_envs);
+  // the inherited state continues: a new task from a's state (new weight) starts from its Adam moments
+  MopgLearner d(cfg, kProblem, a.state(), {1.0, 0.0}, 5);
+  d.iterate(12);
+  EXPECT_EQ(d.state().adam_step, 3u * 10 * 32);
+}
+
+TEST(MopgLearner, RejectsMismatchedTasks) {
+  const auto& info = pgmorl_sim::problemInfo(kProblem);
+  const MopgConfig cfg = smallConfig(info);
+  try {
+    MopgLearner bad(cfg, kProblem, freshFor(info, 0), {0.2, 0.3, 0.5}, 0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("weight has 3"), std::string::npos) << m;
+    EXPECT_NE(m.find("2 objectives"), std::string::npos) << m;
+  }
+  const auto& v3 = pgmorl_sim::problemInfo("MO-Hopper-v3");
+  EXPECT_THROW(MopgLearner(cfg, kProblem, freshFor(v3, 0), {0.5, 0.5}, 0), std::invalid_argument);
+  MopgConfig badcfg = cfg;
+  badcfg.minibatches = 0;
+  EXPECT_THROW(MopgLearner(badcfg, kProblem, freshFor(info, 0), {0.5, 0.5}, 0), std::invalid_argument);
 }
 
 int main(int argc, char** argv) {

@@ -1,3 +1,5 @@
+// GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's AVX-512 transpose kernels.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "pgmorl/network.h"
 
 #include <stdexcept>
@@ -35,40 +37,39 @@ size_t mlpNumParams(int in, int hidden, int out) {
 
 void mlpForward(const float* p, int in, int hidden, int out, const float* x, int n, MlpCache& c, float* y) {
   checkDims("mlpForward", in, hidden, out, n);
-  CMapRow w1(p, hidden, in);
+  c.w1 = CMapRow(p, hidden, in);
   p += static_cast<size_t>(hidden) * in;
-  CMapVec b1(p, hidden);
+  c.b1 = CMapVec(p, hidden);
   p += hidden;
-  CMapRow w2(p, hidden, hidden);
+  c.w2 = CMapRow(p, hidden, hidden);
   p += static_cast<size_t>(hidden) * hidden;
-  CMapVec b2(p, hidden);
+  c.b2 = CMapVec(p, hidden);
   p += hidden;
-  CMapRow w3(p, out, hidden);
+  c.w3 = CMapRow(p, out, hidden);
   p += static_cast<size_t>(out) * hidden;
-  CMapVec b3(p, out);
-  CMapCol xm(x, in, n);
+  c.b3 = CMapVec(p, out);
+  c.x = CMapCol(x, in, n);
   c.h1.resize(hidden, n);
   c.h2.resize(hidden, n);
-  c.h1.noalias() = w1 * xm;
-  c.h1.colwise() += b1;
+  c.h1.noalias() = c.w1 * c.x;
+  c.h1.colwise() += c.b1;
   c.h1.array() = c.h1.array().tanh();
-  c.h2.noalias() = w2 * c.h1;
-  c.h2.colwise() += b2;
+  c.h2.noalias() = c.w2 * c.h1;
+  c.h2.colwise() += c.b2;
   c.h2.array() = c.h2.array().tanh();
-  MapCol ym(y, out, n);
-  ym.noalias() = w3 * c.h2;
-  ym.colwise() += b3;
+  c.dy.resize(out, n);  // used as the aligned output buffer here, overwritten by mlpBackward
+  c.dy.noalias() = c.w3 * c.h2;
+  c.dy.colwise() += c.b3;
+  MapCol(y, out, n) = c.dy;
 }
 
 void mlpBackward(const float* p, int in, int hidden, int out, const float* x, int n, MlpCache& c, const float* dy,
                  float* g) {
+  (void)p;
+  (void)x;
   checkDims("mlpBackward", in, hidden, out, n);
-  if (c.h1.rows() != hidden || c.h1.cols() != n || c.h2.cols() != n)
+  if (c.h1.rows() != hidden || c.h1.cols() != n || c.h2.cols() != n || c.x.rows() != in || c.w3.rows() != out)
     throw std::invalid_argument("mlpBackward: cache does not hold a forward pass of " + std::to_string(n) + " samples");
-  const float* w2p = p + static_cast<size_t>(hidden) * in + hidden;
-  const float* w3p = w2p + static_cast<size_t>(hidden) * hidden + hidden;
-  CMapRow w2(w2p, hidden, hidden);
-  CMapRow w3(w3p, out, hidden);
   MapRow gw1(g, hidden, in);
   g += static_cast<size_t>(hidden) * in;
   MapVec gb1(g, hidden);
@@ -80,20 +81,22 @@ void mlpBackward(const float* p, int in, int hidden, int out, const float* x, in
   MapRow gw3(g, out, hidden);
   g += static_cast<size_t>(out) * hidden;
   MapVec gb3(g, out);
-  CMapCol xm(x, in, n);
-  CMapCol dym(dy, out, n);
-  gw3.noalias() += dym * c.h2.transpose();
-  gb3 += dym.rowwise().sum();
+  c.dy = CMapCol(dy, out, n);
+  gw3.noalias() += c.dy * c.h2.transpose();
+  c.gsum = c.dy.rowwise().sum();  // into aligned storage: summation order independent of grad alignment
+  gb3 += c.gsum;
   c.d2.resize(hidden, n);
   c.d1.resize(hidden, n);
-  c.d2.noalias() = w3.transpose() * dym;
+  c.d2.noalias() = c.w3.transpose() * c.dy;
   c.d2.array() *= (1.0f - c.h2.array().square());
   gw2.noalias() += c.d2 * c.h1.transpose();
-  gb2 += c.d2.rowwise().sum();
-  c.d1.noalias() = w2.transpose() * c.d2;
+  c.gsum = c.d2.rowwise().sum();  // into aligned storage: summation order independent of grad alignment
+  gb2 += c.gsum;
+  c.d1.noalias() = c.w2.transpose() * c.d2;
   c.d1.array() *= (1.0f - c.h1.array().square());
-  gw1.noalias() += c.d1 * xm.transpose();
-  gb1 += c.d1.rowwise().sum();
+  gw1.noalias() += c.d1 * c.x.transpose();
+  c.gsum = c.d1.rowwise().sum();  // into aligned storage: summation order independent of grad alignment
+  gb1 += c.gsum;
 }
 
 // ---------------- GaussianActor ----------------
