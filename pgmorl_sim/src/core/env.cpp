@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <random>
@@ -73,7 +72,13 @@ void Env::reset(uint64_t seed, double* obs) {
     for (int i = 0; i < m_->nq; ++i) d_->qpos[i] += u();
     for (int i = 0; i < m_->nv; ++i) d_->qvel[i] += u();
   }
-  mj_forward(m_, d_);
+  try {
+    mj_forward(m_, d_);
+  } catch (const MujocoError& e) {
+    mj_resetData(m_, d_);  // release the MuJoCo stack the interrupted call held
+    started_ = false;
+    throw std::runtime_error("Env::reset: " + info_.name + ": " + e.what());
+  }
   readProgress(progress_);
   episode_step_ = 0;
   started_ = true;
