@@ -22,8 +22,12 @@ target_link_libraries(bench_mopg pgmorl_mopg)
 get_filename_component(PGMORL_LEARNER_DIR "${PROJECT_SOURCE_DIR}" REALPATH)
 get_filename_component(PGMORL_REPO_ROOT "${PGMORL_LEARNER_DIR}" DIRECTORY)
 target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
+# learning parity against torch_ref (issue 7)
+add_executable(bench_parity bench/bench_parity.cpp)
+target_link_libraries(bench_parity pgmorl_mopg)
+target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
 
-install(TARGETS pgmorl_mopg bench_mopg
+install(TARGETS pgmorl_mopg bench_mopg bench_parity
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -103,6 +103,7 @@ Ours runOurs(const std::string& problem, int iters, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   int iters = 3, threads = 1;
   bool torch = true;
   std::string torch_dir = PGMORL_TORCH_REF_DIR;
@@ -129,20 +130,14 @@ int main(int argc, char** argv) {
   for (const std::string problem : {"MO-Hopper-v2", "MO-Hopper-v3"}) {
     const auto& info = pgmorl_sim::problemInfo(problem);
     auto model = pgmorl_sim::loadModel(info);
-    const double limit = bareLimit(model.get(), info.frame_skip, 40000);
-    const Ours o = runOurs(problem, iters, threads);
+    // ours and the bare limit are measured before and after the torch run; the means are reported
+    // (the machine is shared: this interleaving keeps the comparison fair under changing load)
+    const double limit1 = bareLimit(model.get(), info.frame_skip, 40000);
+    Ours o = runOurs(problem, iters, threads);
     const double n = 8192.0;
     std::printf("\n%s  (model %s/%s)\n", problem.c_str(), pgmorl_sim::modelDir().c_str(), info.model_file.c_str());
-    std::printf("  bare mj_step limit (%d x mj_step, 1 thread): %.0f env steps/s (%.2f us per env step)\n",
-                info.frame_skip, limit, 1e6 / limit);
-    std::printf("  ours: iteration %.3f s -> %.0f env steps/s = %.1f%% of the bare limit\n", o.total, o.steps_per_s,
-                100.0 * o.steps_per_s / limit);
-    std::printf("    rollout %.3f s (env stepping %.3f s = %.2f us/step, policy+sampling+normalise %.3f s = %.2f us/step)\n",
-                o.rollout, o.physics, 1e6 * o.physics / n, o.policy, 1e6 * o.policy / n);
-    std::printf("    update  %.3f s (GAE + 10 epochs x 32 minibatches of 256)\n", o.update);
-    std::printf("    eval    %.3f s (1 deterministic episode, mean length %d)\n", o.eval, o.eval_len);
-    std::printf("    rollout alone: %.0f env steps/s = %.1f%% of the bare limit\n", n / o.rollout,
-                100.0 * n / o.rollout / limit);
+    double t_sps = NAN, t_roll = NAN, t_upd = NAN, t_eval = NAN;
+    int rc = -1;
     if (have_torch) {
       const std::string xml = pgmorl_sim::modelDir() + "/" + info.model_file;
       const std::string json = "/tmp/bench_mopg_torch_" + std::to_string(info.obj_dim) + ".json";
@@ -150,14 +145,38 @@ int main(int argc, char** argv) {
       const std::string cmd = "cd '" + torch_dir + "' && /usr/bin/python3 mopg_bench.py --xml '" + xml + "' --m " +
                               std::to_string(info.obj_dim) + " --iters " + std::to_string(iters) +
                               " --raw-steps 0 --json " + json + " > /tmp/bench_mopg_torch.log 2>&1";
-      const int rc = std::system(cmd.c_str());
+      rc = std::system(cmd.c_str());
       std::ifstream f(json);
       std::stringstream ss;
       ss << f.rdbuf();
-      const double t_sps = jsonNumber(ss.str(), "median", "env_steps_per_s");
-      const double t_roll = jsonNumber(ss.str(), "median", "rollout_s");
-      const double t_upd = jsonNumber(ss.str(), "median", "update_s");
-      const double t_eval = jsonNumber(ss.str(), "median", "eval_s");
+      t_sps = jsonNumber(ss.str(), "median", "env_steps_per_s");
+      t_roll = jsonNumber(ss.str(), "median", "rollout_s");
+      t_upd = jsonNumber(ss.str(), "median", "update_s");
+      t_eval = jsonNumber(ss.str(), "median", "eval_s");
+    }
+    const Ours o2 = runOurs(problem, iters, threads);
+    const double limit2 = bareLimit(model.get(), info.frame_skip, 40000);
+    const double limit = 0.5 * (limit1 + limit2);
+    std::printf("  ours before/after torch: %.0f / %.0f env steps/s; bare limit before/after: %.0f / %.0f\n",
+                o.steps_per_s, o2.steps_per_s, limit1, limit2);
+    o.steps_per_s = 0.5 * (o.steps_per_s + o2.steps_per_s);
+    o.rollout = 0.5 * (o.rollout + o2.rollout);
+    o.physics = 0.5 * (o.physics + o2.physics);
+    o.policy = 0.5 * (o.policy + o2.policy);
+    o.update = 0.5 * (o.update + o2.update);
+    o.eval = 0.5 * (o.eval + o2.eval);
+    o.total = 0.5 * (o.total + o2.total);
+    std::printf("  bare mj_step limit (%d x mj_step, 1 thread): %.0f env steps/s (%.2f us per env step)\n",
+                info.frame_skip, limit, 1e6 / limit);
+    std::printf("  ours: iteration %.3f s -> %.0f env steps/s = %.1f%% of the bare limit\n", o.total, o.steps_per_s,
+                100.0 * o.steps_per_s / limit);
+    std::printf("    rollout %.3f s (env stepping %.3f s = %.2f us/step, policy+sampling+normalise %.3f s = %.2f us/step)\n",
+                o.rollout, o.physics, 1e6 * o.physics / n, o.policy, 1e6 * o.policy / n);
+    std::printf("    update  %.3f s (reward scaling + GAE + 10 epochs x 32 minibatches of 256)\n", o.update);
+    std::printf("    eval    %.3f s (1 deterministic episode, mean length %d)\n", o.eval, o.eval_len);
+    std::printf("    rollout alone: %.0f env steps/s = %.1f%% of the bare limit\n", n / o.rollout,
+                100.0 * n / o.rollout / limit);
+    if (have_torch) {
       if (rc != 0 || !std::isfinite(t_sps)) {
         std::printf("  torch_ref failed (rc %d), see /tmp/bench_mopg_torch.log\n", rc);
       } else {

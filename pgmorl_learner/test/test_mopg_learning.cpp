@@ -20,10 +20,11 @@ using namespace pgmorl_learner;
 
 namespace {
 const char* kProblem = "MO-Hopper-v2";
-// Budget: 20 PPO iterations of 2048 x 4 steps (~17 s here at ~9k env steps/s, 1 thread).
-// Measured on this machine (seed 0, policy seed 0, env seed 0): evaluated speed objective
-// 98.4 (initial) -> 313 (iter 7) -> 429 (iter 15) -> 610 (iter 19). Threshold 400 = 4x the
-// initial value, well below the measured 610 and above anything reached before iteration 14.
+// Budget: 20 PPO iterations of 2048 x 4 steps (17-28 s here at 4k-10k env steps/s, 1 thread).
+// Measured on this machine (policy seed 0, env seed 0): the evaluated speed objective goes
+// 98.4 (initial) -> 338 (iter 5) -> 394 (iter 12) -> 567 (iter 15) -> 1032 (iter 19); an earlier
+// build with a different float summation order gave 98.4 -> 313 -> 429 (iter 15) -> 610 (iter 19).
+// Threshold 400 (about 4x the initial value) sits well below both final values.
 constexpr int kIters = 20;
 constexpr double kThreshold = 400.0;
 pgmorl::PolicyState freshFor(const pgmorl_sim::ProblemInfo& info, uint64_t seed) {
