@@ -33,6 +33,14 @@ foreach(src ${PGMORL_SIM_BENCHES})
   target_link_libraries(${n} pgmorl_envs)
 endforeach()
 
+# ---- tools (tools/<name>.cpp -> pgmorl_sim_<name>) ----
+file(GLOB PGMORL_SIM_TOOLS CONFIGURE_DEPENDS tools/*.cpp)
+foreach(src ${PGMORL_SIM_TOOLS})
+  get_filename_component(n ${src} NAME_WE)
+  add_executable(pgmorl_sim_${n} ${src})
+  target_link_libraries(pgmorl_sim_${n} mujoco::mujoco)
+endforeach()
+
 install(TARGETS pgmorl_envs
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

@@ -1,5 +1,6 @@
 <!-- MO-Ant-v2 robot, written from ../shared/spec/models.md §4 and §7. Body inertials are explicit
-     (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns); geoms carry only collision.
+     (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns; full double precision from
+     tools/mj20_inertials.cpp); geoms carry only collision.
      The unused custom numeric "init_qpos" of the reference file is omitted (nothing reads it). -->
 <mujoco model="ant">
   <compiler angle="degree" coordinate="local" inertiafromgeom="false"/>
@@ -13,60 +14,60 @@
     <geom name="floor" type="plane" pos="0 0 0" size="300 300 300" condim="3" conaffinity="1" rgba="0.8 0.9 0.8 1"/>
     <body name="torso" pos="0 0 0.75">
       <camera name="track" mode="trackcom" pos="0 -3 0.3" xyaxes="1 0 0 0 0 1"/>
-      <inertial pos="0 0 0" mass="0.327249234749" fullinertia="0.008181230869 0.008181230869 0.008181230869 0 0 0"/>
+      <inertial pos="0 0 0" mass="0.3272492347489368" fullinertia="0.00818123086872342 0.00818123086872342 0.00818123086872342 0 0 0"/>
       <geom name="torso_geom" type="sphere" pos="0 0 0" size="0.25"/>
       <joint name="root" type="free" pos="0 0 0" armature="0" damping="0" limited="false" margin="0.01"/>
       <body name="front_left_leg" pos="0 0 0">
-        <inertial pos="0.1 0.1 0" mass="0.0364769279974" fullinertia="0.000287643123 0.000287643123 0.0004585600765 -0.0001709169534 0 0"/>
+        <inertial pos="0.1 0.1 0" mass="0.03647692799740342" fullinertia="0.0002876431230346004 0.0002876431230346004 0.00045856007647750976 -0.00017091695344290938 1.7941510381789742e-20 1.7941510381789742e-20"/>
         <geom name="aux_1_geom" type="capsule" fromto="0 0 0 0.2 0.2 0" size="0.08"/>
         <body name="aux_1" pos="0.2 0.2 0">
-          <inertial pos="0.1 0.1 0" mass="0.0364769279974" fullinertia="0.000287643123 0.000287643123 0.0004585600765 -0.0001709169534 0 0"/>
+          <inertial pos="0.1 0.1 0" mass="0.03647692799740342" fullinertia="0.0002876431230346004 0.0002876431230346004 0.00045856007647750976 -0.00017091695344290938 1.7941510381789742e-20 1.7941510381789742e-20"/>
           <joint name="hip_1" type="hinge" axis="0 0 1" pos="0 0 0" range="-30 30"/>
           <geom name="left_leg_geom" type="capsule" fromto="0 0 0 0.2 0.2 0" size="0.08"/>
           <body pos="0.2 0.2 0">
-            <inertial pos="0.2 0.2 0" mass="0.0649113788016" fullinertia="0.0012833782 0.0012833782 0.002359039988 -0.001075661788 0 0"/>
+            <inertial pos="0.2 0.2 0" mass="0.06491137880161697" fullinertia="0.0012833782001687632 0.0012833782001687632 0.002359039988172352 -0.0010756617880035887 2.0053373588283134e-19 2.0053373588283134e-19"/>
             <joint name="ankle_1" type="hinge" axis="-1 1 0" pos="0 0 0" range="30 70"/>
             <geom name="left_ankle_geom" type="capsule" fromto="0 0 0 0.4 0.4 0" size="0.08"/>
           </body>
         </body>
       </body>
       <body name="front_right_leg" pos="0 0 0">
-        <inertial pos="-0.1 0.1 0" mass="0.0364769279974" fullinertia="0.000287643123 0.000287643123 0.0004585600765 0.0001709169534 0 0"/>
+        <inertial pos="-0.1 0.1 0" mass="0.03647692799740342" fullinertia="0.0002876431230346004 0.0002876431230346004 0.00045856007647750976 0.00017091695344290938 -1.7941510381789742e-20 1.7941510381789742e-20"/>
         <geom name="aux_2_geom" type="capsule" fromto="0 0 0 -0.2 0.2 0" size="0.08"/>
         <body name="aux_2" pos="-0.2 0.2 0">
-          <inertial pos="-0.1 0.1 0" mass="0.0364769279974" fullinertia="0.000287643123 0.000287643123 0.0004585600765 0.0001709169534 0 0"/>
+          <inertial pos="-0.1 0.1 0" mass="0.03647692799740342" fullinertia="0.0002876431230346004 0.0002876431230346004 0.00045856007647750976 0.00017091695344290938 -1.7941510381789742e-20 1.7941510381789742e-20"/>
           <joint name="hip_2" type="hinge" axis="0 0 1" pos="0 0 0" range="-30 30"/>
           <geom name="right_leg_geom" type="capsule" fromto="0 0 0 -0.2 0.2 0" size="0.08"/>
           <body pos="-0.2 0.2 0">
-            <inertial pos="-0.2 0.2 0" mass="0.0649113788016" fullinertia="0.0012833782 0.0012833782 0.002359039988 0.001075661788 0 0"/>
+            <inertial pos="-0.2 0.2 0" mass="0.06491137880161697" fullinertia="0.0012833782001687632 0.0012833782001687632 0.002359039988172352 0.0010756617880035887 -2.0053373588283134e-19 2.0053373588283134e-19"/>
             <joint name="ankle_2" type="hinge" axis="1 1 0" pos="0 0 0" range="-70 -30"/>
             <geom name="right_ankle_geom" type="capsule" fromto="0 0 0 -0.4 0.4 0" size="0.08"/>
           </body>
         </body>
       </body>
       <body name="back_leg" pos="0 0 0">
-        <inertial pos="-0.1 -0.1 0" mass="0.0364769279974" fullinertia="0.000287643123 0.000287643123 0.0004585600765 -0.0001709169534 0 0"/>
+        <inertial pos="-0.1 -0.1 0" mass="0.03647692799740342" fullinertia="0.0002876431230346004 0.0002876431230346004 0.00045856007647750976 -0.00017091695344290938 -1.7941510381789742e-20 -1.7941510381789742e-20"/>
         <geom name="aux_3_geom" type="capsule" fromto="0 0 0 -0.2 -0.2 0" size="0.08"/>
         <body name="aux_3" pos="-0.2 -0.2 0">
-          <inertial pos="-0.1 -0.1 0" mass="0.0364769279974" fullinertia="0.000287643123 0.000287643123 0.0004585600765 -0.0001709169534 0 0"/>
+          <inertial pos="-0.1 -0.1 0" mass="0.03647692799740342" fullinertia="0.0002876431230346004 0.0002876431230346004 0.00045856007647750976 -0.00017091695344290938 -1.7941510381789742e-20 -1.7941510381789742e-20"/>
           <joint name="hip_3" type="hinge" axis="0 0 1" pos="0 0 0" range="-30 30"/>
           <geom name="back_leg_geom" type="capsule" fromto="0 0 0 -0.2 -0.2 0" size="0.08"/>
           <body pos="-0.2 -0.2 0">
-            <inertial pos="-0.2 -0.2 0" mass="0.0649113788016" fullinertia="0.0012833782 0.0012833782 0.002359039988 -0.001075661788 0 0"/>
+            <inertial pos="-0.2 -0.2 0" mass="0.06491137880161697" fullinertia="0.0012833782001687632 0.0012833782001687632 0.002359039988172352 -0.0010756617880035887 -2.0053373588283134e-19 -2.0053373588283134e-19"/>
             <joint name="ankle_3" type="hinge" axis="-1 1 0" pos="0 0 0" range="-70 -30"/>
             <geom name="third_ankle_geom" type="capsule" fromto="0 0 0 -0.4 -0.4 0" size="0.08"/>
           </body>
         </body>
       </body>
       <body name="right_back_leg" pos="0 0 0">
-        <inertial pos="0.1 -0.1 0" mass="0.0364769279974" fullinertia="0.000287643123 0.000287643123 0.0004585600765 0.0001709169534 0 0"/>
+        <inertial pos="0.1 -0.1 0" mass="0.03647692799740342" fullinertia="0.0002876431230346004 0.0002876431230346004 0.00045856007647750976 0.00017091695344290938 1.7941510381789742e-20 -1.7941510381789742e-20"/>
         <geom name="aux_4_geom" type="capsule" fromto="0 0 0 0.2 -0.2 0" size="0.08"/>
         <body name="aux_4" pos="0.2 -0.2 0">
-          <inertial pos="0.1 -0.1 0" mass="0.0364769279974" fullinertia="0.000287643123 0.000287643123 0.0004585600765 0.0001709169534 0 0"/>
+          <inertial pos="0.1 -0.1 0" mass="0.03647692799740342" fullinertia="0.0002876431230346004 0.0002876431230346004 0.00045856007647750976 0.00017091695344290938 1.7941510381789742e-20 -1.7941510381789742e-20"/>
           <joint name="hip_4" type="hinge" axis="0 0 1" pos="0 0 0" range="-30 30"/>
           <geom name="rightback_leg_geom" type="capsule" fromto="0 0 0 0.2 -0.2 0" size="0.08"/>
           <body pos="0.2 -0.2 0">
-            <inertial pos="0.2 -0.2 0" mass="0.0649113788016" fullinertia="0.0012833782 0.0012833782 0.002359039988 0.001075661788 0 0"/>
+            <inertial pos="0.2 -0.2 0" mass="0.06491137880161697" fullinertia="0.0012833782001687632 0.0012833782001687632 0.002359039988172352 0.0010756617880035887 2.0053373588283134e-19 -2.0053373588283134e-19"/>
             <joint name="ankle_4" type="hinge" axis="1 1 0" pos="0 0 0" range="30 70"/>
             <geom name="fourth_ankle_geom" type="capsule" fromto="0 0 0 0.4 -0.4 0" size="0.08"/>
           </body>

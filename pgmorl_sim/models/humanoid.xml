@@ -1,6 +1,6 @@
 <!-- MO-Humanoid-v2 robot (Gym humanoid), written from ../shared/spec/models.md §6 and §7. Body
-     inertials are explicit (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns, in body
-     axes about the COM); geoms carry only collision. -->
+     inertials are explicit (MuJoCo 2.0 capsule rule = check-table "2.0-rule" columns, in body axes
+     about the COM; full double precision from tools/mj20_inertials.cpp); geoms carry only collision. -->
 <mujoco model="humanoid">
   <compiler angle="degree" coordinate="local" inertiafromgeom="false"/>
   <option integrator="RK4" iterations="50" solver="PGS" timestep="0.003"/>
@@ -14,48 +14,48 @@
     <geom name="floor" type="plane" pos="0 0 0" size="100 100 0.125" condim="3" friction="1 0.1 0.1" rgba="0.8 0.9 0.8 1"/>
     <body name="torso" pos="0 0 1.4">
       <camera name="track" mode="trackcom" pos="0 -4 0" xyaxes="1 0 0 0 0 1"/>
-      <inertial pos="-0.002446206116 0 0.04036240091" mass="8.32207893936" fullinertia="0.1590557953 0.147625106 0.03321646309 0 -0.003264580847 2.572268139e-18"/>
+      <inertial pos="-0.0024462061155152886 0 0.040362400906002266" mass="8.322078939359361" fullinertia="0.15905579528842298 0.14762510597100828 0.033216463086121625 0 -0.003264580847077099 2.572268138596386e-18"/>
       <joint name="root" type="free" pos="0 0 0" armature="0" damping="0" limited="false"/>
       <geom name="torso1" type="capsule" fromto="0 -0.07 0 0 0.07 0" size="0.07"/>
       <geom name="head" type="sphere" pos="0 0 0.19" size="0.09"/>
       <geom name="uwaist" type="capsule" fromto="-0.01 -0.06 -0.12 -0.01 0.06 -0.12" size="0.06"/>
       <body name="lwaist" pos="-0.01 0 -0.26" quat="1 0 -0.002 0">
-        <inertial pos="0 0 0" mass="2.03575203953" fullinertia="0.007328707342 0.003664353671 0.007328707342 0 0 8.136499632e-19"/>
+        <inertial pos="0 0 0" mass="2.0357520395261854" fullinertia="0.007328707342294267 0.0036643536711471335 0.007328707342294267 0 0 8.136499632154534e-19"/>
         <geom name="lwaist" type="capsule" fromto="0 -0.06 0 0 0.06 0" size="0.06"/>
         <joint name="abdomen_z" type="hinge" axis="0 0 1" pos="0 0 0.065" range="-45 45" stiffness="20" damping="5" armature="0.02"/>
         <joint name="abdomen_y" type="hinge" axis="0 1 0" pos="0 0 0.065" range="-75 30" stiffness="10" damping="5" armature="0.02"/>
         <body name="pelvis" pos="0 0 -0.165" quat="1 0 -0.002 0">
-          <inertial pos="-0.02 0 0" mass="5.85278711364" fullinertia="0.03765293043 0.02370378781 0.03765293043 0 0 3.097331862e-18"/>
+          <inertial pos="-0.02 0 0" mass="5.852787113637784" fullinertia="0.037652930431069744 0.02370378781023302 0.037652930431069744 0 0 3.097331862286606e-18"/>
           <joint name="abdomen_x" type="hinge" axis="1 0 0" pos="0 0 0.1" range="-35 35" stiffness="10" damping="5" armature="0.02"/>
           <geom name="butt" type="capsule" fromto="-0.02 -0.07 0 -0.02 0.07 0" size="0.09"/>
           <body name="right_thigh" pos="0 -0.1 -0.04">
-            <inertial pos="0 0.005 -0.17" mass="4.52555625775" fullinertia="0.0644581175 0.06440944669 0.008194672064 0 0 0.001654807219"/>
+            <inertial pos="0 0.005 -0.17" mass="4.525556257747776" fullinertia="0.06445811749522441 0.0644094466946788 0.00819467206449161 0 0 0.0016548072185509652"/>
             <joint name="right_hip_x" type="hinge" axis="1 0 0" pos="0 0 0" range="-25 5" stiffness="10" damping="5" armature="0.01"/>
             <joint name="right_hip_z" type="hinge" axis="0 0 1" pos="0 0 0" range="-60 35" stiffness="10" damping="5" armature="0.01"/>
             <joint name="right_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" range="-110 20" stiffness="20" damping="5" armature="0.008"/>
             <geom name="right_thigh1" type="capsule" fromto="0 0 0 0 0.01 -0.34" size="0.06"/>
             <body name="right_shin" pos="0 0.01 -0.403">
-              <inertial pos="0 0 -0.15" mass="2.63249442248" fullinertia="0.02830019254 0.02830019254 0.003160309554 0 0 0"/>
+              <inertial pos="0 0 -0.15" mass="2.6324944224829134" fullinertia="0.028300192539832143 0.028300192539832143 0.003160309554190738 0 0 0"/>
               <joint name="right_knee" type="hinge" axis="0 -1 0" pos="0 0 0.02" range="-160 -2" armature="0.006"/>
               <geom name="right_shin1" type="capsule" fromto="0 0 0 0 0 -0.3" size="0.049"/>
               <body name="right_foot" pos="0 0 -0.45">
-                <inertial pos="0 0 0.1" mass="1.76714586764" fullinertia="0.003976078202 0.003976078202 0.003976078202 0 0 0"/>
+                <inertial pos="0 0 0.1" mass="1.7671458676442586" fullinertia="0.003976078202199582 0.003976078202199582 0.003976078202199582 0 0 0"/>
                 <geom name="right_foot" type="sphere" pos="0 0 0.1" size="0.075"/>
               </body>
             </body>
           </body>
           <body name="left_thigh" pos="0 0.1 -0.04">
-            <inertial pos="0 -0.005 -0.17" mass="4.52555625775" fullinertia="0.0644581175 0.06440944669 0.008194672064 0 0 -0.001654807219"/>
+            <inertial pos="0 -0.005 -0.17" mass="4.525556257747776" fullinertia="0.06445811749522441 0.0644094466946788 0.00819467206449161 0 0 -0.0016548072185509652"/>
             <joint name="left_hip_x" type="hinge" axis="-1 0 0" pos="0 0 0" range="-25 5" stiffness="10" damping="5" armature="0.01"/>
             <joint name="left_hip_z" type="hinge" axis="0 0 -1" pos="0 0 0" range="-60 35" stiffness="10" damping="5" armature="0.01"/>
             <joint name="left_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" range="-110 20" stiffness="20" damping="5" armature="0.01"/>
             <geom name="left_thigh1" type="capsule" fromto="0 0 0 0 -0.01 -0.34" size="0.06"/>
             <body name="left_shin" pos="0 -0.01 -0.403">
-              <inertial pos="0 0 -0.15" mass="2.63249442248" fullinertia="0.02830019254 0.02830019254 0.003160309554 0 0 0"/>
+              <inertial pos="0 0 -0.15" mass="2.6324944224829134" fullinertia="0.028300192539832143 0.028300192539832143 0.003160309554190738 0 0 0"/>
               <joint name="left_knee" type="hinge" axis="0 -1 0" pos="0 0 0.02" range="-160 -2" stiffness="1" armature="0.006"/>
               <geom name="left_shin1" type="capsule" fromto="0 0 0 0 0 -0.3" size="0.049"/>
               <body name="left_foot" pos="0 0 -0.45">
-                <inertial pos="0 0 0.1" mass="1.76714586764" fullinertia="0.003976078202 0.003976078202 0.003976078202 0 0 0"/>
+                <inertial pos="0 0 0.1" mass="1.7671458676442586" fullinertia="0.003976078202199582 0.003976078202199582 0.003976078202199582 0 0 0"/>
                 <geom name="left_foot" type="sphere" pos="0 0 0.1" size="0.075"/>
               </body>
             </body>
@@ -63,24 +63,24 @@
         </body>
       </body>
       <body name="right_upper_arm" pos="0 -0.17 0.06">
-        <inertial pos="0.08 -0.08 -0.08" mass="1.59405984156" fullinertia="0.009756553989 0.009756553989 0.009756553989 0.004240653058 0.004240653058 -0.004240653058"/>
+        <inertial pos="0.07999999999999999 -0.07999999999999999 -0.07999999999999999" mass="1.5940598415616258" fullinertia="0.009756553988711898 0.009756553988711898 0.009756553988711896 0.004240653057731296 0.004240653057731299 -0.004240653057731299"/>
         <joint name="right_shoulder1" type="hinge" axis="2 1 1" pos="0 0 0" range="-85 60" stiffness="1" armature="0.0068"/>
         <joint name="right_shoulder2" type="hinge" axis="0 -1 1" pos="0 0 0" range="-85 60" stiffness="1" armature="0.0051"/>
         <geom name="right_uarm1" type="capsule" fromto="0 0 0 0.16 -0.16 -0.16" size="0.04 0.16"/>
         <body name="right_lower_arm" pos="0.18 -0.18 -0.18">
-          <inertial pos="0.1101339925 0.1101339925 0.1101339925" mass="1.19834313058" fullinertia="0.008747700724 0.008747700724 0.008747700724 -0.004064568839 -0.004064568839 -0.004064568839"/>
+          <inertial pos="0.11013399247995337 0.11013399247995337 0.11013399247995337" mass="1.1983431305833827" fullinertia="0.008747700723514162 0.008747700723514162 0.008747700723514162 -0.004064568839429195 -0.004064568839429194 -0.004064568839429195"/>
           <joint name="right_elbow" type="hinge" axis="0 -1 1" pos="0 0 0" range="-90 50" stiffness="0" armature="0.0028"/>
           <geom name="right_larm" type="capsule" fromto="0.01 0.01 0.01 0.17 0.17 0.17" size="0.031"/>
           <geom name="right_hand" type="sphere" pos="0.18 0.18 0.18" size="0.04"/>
         </body>
       </body>
       <body name="left_upper_arm" pos="0 0.17 0.06">
-        <inertial pos="0.08 0.08 -0.08" mass="1.59405984156" fullinertia="0.009756553989 0.009756553989 0.009756553989 -0.004240653058 0.004240653058 0.004240653058"/>
+        <inertial pos="0.07999999999999999 0.07999999999999999 -0.07999999999999999" mass="1.5940598415616258" fullinertia="0.009756553988711898 0.009756553988711898 0.009756553988711896 -0.004240653057731296 0.004240653057731299 0.004240653057731299"/>
         <joint name="left_shoulder1" type="hinge" axis="2 -1 1" pos="0 0 0" range="-60 85" stiffness="1" armature="0.0068"/>
         <joint name="left_shoulder2" type="hinge" axis="0 1 1" pos="0 0 0" range="-60 85" stiffness="1" armature="0.0051"/>
         <geom name="left_uarm1" type="capsule" fromto="0 0 0 0.16 0.16 -0.16" size="0.04 0.16"/>
         <body name="left_lower_arm" pos="0.18 0.18 -0.18">
-          <inertial pos="0.1101339925 -0.1101339925 0.1101339925" mass="1.19834313058" fullinertia="0.008747700724 0.008747700724 0.008747700724 0.004064568839 -0.004064568839 0.004064568839"/>
+          <inertial pos="0.11013399247995337 -0.11013399247995337 0.11013399247995337" mass="1.1983431305833827" fullinertia="0.008747700723514162 0.008747700723514162 0.008747700723514162 0.004064568839429195 -0.004064568839429194 0.004064568839429195"/>
           <joint name="left_elbow" type="hinge" axis="0 -1 -1" pos="0 0 0" range="-90 50" stiffness="0" armature="0.0028"/>
           <geom name="left_larm" type="capsule" fromto="0.01 -0.01 0.01 0.17 -0.17 0.17" size="0.031"/>
           <geom name="left_hand" type="sphere" pos="0.18 -0.18 0.18" size="0.04"/>

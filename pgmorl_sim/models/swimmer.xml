@@ -1,5 +1,6 @@
 <!-- MO-Swimmer-v2 robot, written from ../shared/spec/models.md §3 and §7. Body inertials are
-     explicit (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns); they also set the
+     explicit (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns; full double precision from
+     tools/mj20_inertials.cpp); they also set the
      inertia boxes of the fluid model (density 4000, viscosity 0.1). Collision = predefined pairs
      and no pairs are defined, so the swimmer has no contacts at all. -->
 <mujoco model="swimmer">
@@ -14,17 +15,17 @@
     <geom name="floor" type="plane" pos="0 0 -0.1" size="40 40 0.1" condim="3" conaffinity="1" rgba="0.8 0.9 0.8 1"/>
     <body name="torso" pos="0 0 0">
       <camera name="track" mode="trackcom" pos="0 -3 3" xyaxes="1 0 0 0 1 1"/>
-      <inertial pos="1 0 0" mass="34.5575191895" fullinertia="0.1727875959 3.57094365 3.57094365 0 -7.545422184e-16 0"/>
+      <inertial pos="1 0 0" mass="34.55751918948773" fullinertia="0.17278759594743864 3.5709436495803994 3.5709436495803994 0 -7.545422184025343e-16 0"/>
       <geom type="capsule" fromto="1.5 0 0 0.5 0 0" size="0.1" density="1000"/>
       <joint name="slider1" type="slide" axis="1 0 0" pos="0 0 0"/>
       <joint name="slider2" type="slide" axis="0 1 0" pos="0 0 0"/>
       <joint name="rot" type="hinge" axis="0 0 1" pos="0 0 0"/>
       <body name="mid" pos="0.5 0 0">
-        <inertial pos="-0.5 0 0" mass="34.5575191895" fullinertia="0.1727875959 3.57094365 3.57094365 0 -7.545422184e-16 0"/>
+        <inertial pos="-0.5 0 0" mass="34.55751918948773" fullinertia="0.17278759594743864 3.5709436495803994 3.5709436495803994 0 -7.545422184025343e-16 0"/>
         <geom type="capsule" fromto="0 0 0 -1 0 0" size="0.1" density="1000"/>
         <joint name="rot2" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-100 100"/>
         <body name="back" pos="-1 0 0">
-          <inertial pos="-0.5 0 0" mass="34.5575191895" fullinertia="0.1727875959 3.57094365 3.57094365 0 -7.545422184e-16 0"/>
+          <inertial pos="-0.5 0 0" mass="34.55751918948773" fullinertia="0.17278759594743864 3.5709436495803994 3.5709436495803994 0 -7.545422184025343e-16 0"/>
           <geom type="capsule" fromto="0 0 0 -1 0 0" size="0.1" density="1000"/>
           <joint name="rot3" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-100 100"/>
         </body>

@@ -122,7 +122,8 @@ TEST(Models, HopperMassesEqualHandComputedMujoco20CapsuleRule) {
 TEST(Models, ExplicitInertialsEqualMujoco20RuleRecomputedFromTheGeoms) {
   // Second method for the 2.0-rule columns: rebuild every body's mass, COM and full inertia from
   // its compiled collision geoms (sizes and poses in the body frame) with the pre-2.1.1 rule
-  // (capsule = cylinder of length 2h + r; sphere exact) and compare with the explicit inertials.
+  // (capsule = cylinder of length 2h + r; sphere exact) and compare with the explicit inertials
+  // (written at full double precision, so the tolerances are round-off level).
   struct Density { const char* problem; double rho; };
   const Density dens[] = {{"MO-HalfCheetah-v2", 1000}, {"MO-Hopper-v2", 1000}, {"MO-Swimmer-v2", 1000},
                           {"MO-Ant-v2", 5},            {"MO-Walker2d-v2", 1500}, {"MO-Humanoid-v2", 1000}};
@@ -177,8 +178,8 @@ TEST(Models, ExplicitInertialsEqualMujoco20RuleRecomputedFromTheGeoms) {
     const double scale = std::string(dn.problem) == "MO-HalfCheetah-v2" ? 14.0 / total : 1.0;  // settotalmass
     for (int b = 1; b < m->nbody; ++b) {
       SCOPED_TRACE(b);
-      EXPECT_NEAR(m->body_mass[b], scale * mass[b], 1e-10 * m->body_mass[b]);
-      for (int i = 0; i < 3; ++i) EXPECT_NEAR(m->body_ipos[3 * b + i], com[3 * b + i], 1e-9);
+      EXPECT_NEAR(m->body_mass[b], scale * mass[b], 1e-14 * m->body_mass[b]);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(m->body_ipos[3 * b + i], com[3 * b + i], 1e-14);
       double R[9];
       mju_quat2Mat(R, m->body_iquat + 4 * b);
       const double imax = std::max({m->body_inertia[3 * b], m->body_inertia[3 * b + 1], m->body_inertia[3 * b + 2]});
@@ -186,7 +187,7 @@ TEST(Models, ExplicitInertialsEqualMujoco20RuleRecomputedFromTheGeoms) {
         for (int j = 0; j < 3; ++j) {
           double v = 0.0;
           for (int k = 0; k < 3; ++k) v += R[3 * i + k] * m->body_inertia[3 * b + k] * R[3 * j + k];
-          EXPECT_NEAR(v, scale * inertia[9 * b + 3 * i + j], 1e-9 * imax) << "I(" << i << "," << j << ")";
+          EXPECT_NEAR(v, scale * inertia[9 * b + 3 * i + j], 1e-12 * imax) << "I(" << i << "," << j << ")";
         }
     }
   }
