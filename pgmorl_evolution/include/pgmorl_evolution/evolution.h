@@ -1,0 +1,117 @@
+#pragma once
+// One PGMORL run as a state machine the caller drives stage by stage (Algorithm 4 of the
+// supplement; implementation_facts §4-§9): warm-up tasks, then after each stage the caller
+// reports every task's per-iteration snapshots and receives the next tasks. Policies are opaque
+// ids owned by the caller (the node maps them to policy states). ROS-free; not thread-safe.
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "pgmorl/pareto.h"
+#include "pgmorl/performance_buffer.h"
+#include "pgmorl_evolution/opt_graph.h"
+#include "pgmorl_evolution/prediction.h"
+#include "pgmorl_evolution/schedule.h"
+#include "pgmorl_evolution/selection.h"
+
+namespace pgmorl_evolution {
+
+enum class Algorithm { kPgmorl, kRa, kPfa, kMoead, kRandom };
+// "pgmorl" (or "prediction-guided"), "ra", "pfa", "moead", "random"; throws
+// std::invalid_argument naming an unknown one.
+Algorithm parseAlgorithm(const std::string& name);
+std::string algorithmName(Algorithm a);
+
+struct EvolutionConfig {
+  int obj_dim = 2;                 // m
+  int num_tasks = 6;               // n (must equal the warm-up grid size for RA/PFA)
+  double delta_weight = 0.2;       // warm-up grid step
+  double min_weight = 0.0;         // weight range (grid and RANDOM)
+  double max_weight = 1.0;
+  int pbuffer_num = 100;           // P_num
+  int pbuffer_size = 2;            // P_size
+  int num_weight_candidates = 7;   // K
+  double sparsity_alpha = 1.0;     // alpha of HV - alpha S
+  Algorithm algorithm = Algorithm::kPgmorl;
+  uint64_t seed = 0;               // selection RNG (3-D candidate shuffles, RANDOM)
+  Schedule schedule;               // warm-up and generation lengths
+  PredictionConfig prediction;     // neighbourhood / fit settings
+
+  // Settings of a registry problem (§4, §11.3); throws on an unknown problem.
+  static EvolutionConfig fromProblem(const ProblemSettings& p, Algorithm a, uint64_t seed);
+};
+
+// One task handed to a learner: train parent_policy with weight for `iterations` PPO iterations.
+struct Task {
+  int index = 0;                   // position in this stage's task list
+  int64_t parent_policy = -1;      // caller's id of the policy to continue
+  int parent_node = -1;            // its optimisation-graph node
+  std::vector<double> weight;      // sums to 1, m entries
+  int iterations = 0;              // PPO iterations of this stage
+  pgmorl::Objectives prediction;   // predicted objectives (PGMORL only, else empty)
+};
+
+// Result of one PPO iteration of a task: the snapshot's policy id and evaluated objectives.
+struct Snapshot {
+  int64_t policy_id = -1;
+  pgmorl::Objectives objectives;   // F [objective units], m entries
+};
+
+// A population member.
+struct Member {
+  int64_t policy_id = -1;
+  int node = -1;                   // optimisation-graph node
+  pgmorl::Objectives objectives;
+};
+
+class Evolution {
+ public:
+  // Throws std::invalid_argument on inconsistent settings (sizes, an empty schedule, PFA with
+  // m != 2, RA/PFA with num_tasks != grid size).
+  explicit Evolution(const EvolutionConfig& cfg);
+
+  // Starts the warm-up: root_policies[k] is the fresh policy for grid weight k and
+  // root_objectives[k] its evaluated F (they become graph roots, not archive/population members).
+  // Returns the warm-up tasks. Throws std::invalid_argument on size mismatches or if called twice.
+  std::vector<Task> start(const std::vector<int64_t>& root_policies, const pgmorl::Front& root_objectives);
+
+  // Ends the running stage: snapshots[t] are task t's per-iteration snapshots in order (exactly
+  // task.iterations). Every snapshot is offered to the archive; the ones at multiples of
+  // update_iter become offspring (graph nodes chained per task, population candidates); the
+  // population is rebuilt; then the next tasks are chosen (empty when the budget is spent).
+  // Throws std::invalid_argument (state unchanged) on a count or size mismatch.
+  std::vector<Task> finishStage(const std::vector<std::vector<Snapshot>>& snapshots);
+
+  int stage() const { return stage_; }  // stages finished so far (0 = warm-up running)
+  int iterationsDone() const { return iterations_done_; }
+  bool done() const { return started_ && tasks_.empty(); }
+  const std::vector<Task>& tasks() const { return tasks_; }  // tasks of the running stage
+  const OptGraph& graph() const { return graph_; }
+  const pgmorl::ParetoArchive& archive() const { return archive_; }
+  const std::vector<Member>& population() const { return population_; }
+  // Offspring objectives of the last finished stage, task by task (reference's offsprings.txt).
+  const pgmorl::Front& lastOffspring() const { return last_offspring_; }
+  // Notes of the last selection (failed or relaxed prediction fits, too few candidates).
+  const std::vector<std::string>& notes() const { return notes_; }
+  const EvolutionConfig& config() const { return cfg_; }
+
+ private:
+  std::vector<Task> selectNext(const std::vector<int64_t>& last_policy, const std::vector<int>& last_node);
+
+  EvolutionConfig cfg_;
+  std::vector<std::vector<double>> grid_;  // warm-up weights
+  OptGraph graph_;
+  pgmorl::ParetoArchive archive_;
+  pgmorl::PerformanceBuffer buffer_;
+  std::vector<Member> population_;
+  std::vector<Task> tasks_;
+  pgmorl::Front last_offspring_;
+  std::vector<std::string> notes_;
+  std::mt19937_64 rng_;
+  bool started_ = false;
+  int stage_ = 0;
+  int iterations_done_ = 0;
+};
+
+}  // namespace pgmorl_evolution

@@ -1,0 +1,282 @@
+// PGMORL run state machine (supplement Algorithm 4; implementation_facts §4-§9).
+#include "pgmorl_evolution/evolution.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "pgmorl/weights.h"
+
+namespace pgmorl_evolution {
+
+Algorithm parseAlgorithm(const std::string& name) {
+  if (name == "pgmorl" || name == "prediction-guided") return Algorithm::kPgmorl;
+  if (name == "ra") return Algorithm::kRa;
+  if (name == "pfa") return Algorithm::kPfa;
+  if (name == "moead") return Algorithm::kMoead;
+  if (name == "random") return Algorithm::kRandom;
+  throw std::invalid_argument("parseAlgorithm: unknown algorithm '" + name +
+                              "' (pgmorl, ra, pfa, moead, random)");
+}
+
+std::string algorithmName(Algorithm a) {
+  switch (a) {
+    case Algorithm::kPgmorl: return "pgmorl";
+    case Algorithm::kRa: return "ra";
+    case Algorithm::kPfa: return "pfa";
+    case Algorithm::kMoead: return "moead";
+    case Algorithm::kRandom: return "random";
+  }
+  return "?";
+}
+
+EvolutionConfig EvolutionConfig::fromProblem(const ProblemSettings& p, Algorithm a, uint64_t seed) {
+  EvolutionConfig c;
+  c.obj_dim = p.obj_dim;
+  c.num_tasks = p.num_tasks;
+  c.delta_weight = p.delta_weight;
+  c.pbuffer_num = p.pbuffer_num;
+  c.pbuffer_size = p.pbuffer_size;
+  c.num_weight_candidates = p.num_weight_candidates;
+  c.sparsity_alpha = p.sparsity_alpha;
+  c.algorithm = a;
+  c.seed = seed;
+  c.schedule = makeSchedule(p);
+  return c;
+}
+
+Evolution::Evolution(const EvolutionConfig& cfg)
+    : cfg_(cfg),
+      grid_(pgmorl::simplexWeightGrid(cfg.obj_dim, cfg.delta_weight, cfg.min_weight, cfg.max_weight)),
+      graph_(cfg.obj_dim),
+      archive_(cfg.obj_dim),
+      buffer_(cfg.obj_dim, cfg.pbuffer_num, cfg.pbuffer_size),
+      rng_(cfg.seed) {
+  if (cfg.num_tasks < 1) {
+    throw std::invalid_argument("Evolution::Evolution: num_tasks must be >= 1, got " +
+                                std::to_string(cfg.num_tasks));
+  }
+  if (static_cast<int>(grid_.size()) != cfg.num_tasks) {
+    throw std::invalid_argument("Evolution::Evolution: the warm-up grid (m = " +
+                                std::to_string(cfg.obj_dim) + ", delta " +
+                                std::to_string(cfg.delta_weight) + ") has " +
+                                std::to_string(grid_.size()) + " weights but num_tasks is " +
+                                std::to_string(cfg.num_tasks));
+  }
+  if (cfg.algorithm == Algorithm::kPfa && cfg.obj_dim != 2) {
+    throw std::invalid_argument("Evolution::Evolution: PFA needs 2 objectives, got " +
+                                std::to_string(cfg.obj_dim));
+  }
+  if (cfg.schedule.total_iters < 1 || cfg.schedule.warmup_iters < 1 || cfg.schedule.update_iter < 1) {
+    throw std::invalid_argument("Evolution::Evolution: empty schedule (use makeSchedule)");
+  }
+  if (cfg.num_weight_candidates < 2) {
+    throw std::invalid_argument("Evolution::Evolution: num_weight_candidates must be >= 2");
+  }
+}
+
+std::vector<Task> Evolution::start(const std::vector<int64_t>& root_policies,
+                                   const pgmorl::Front& root_objectives) {
+  if (started_) throw std::invalid_argument("Evolution::start: already started");
+  if (root_policies.size() != grid_.size() || root_objectives.size() != grid_.size()) {
+    throw std::invalid_argument("Evolution::start: " + std::to_string(root_policies.size()) +
+                                " root policies and " + std::to_string(root_objectives.size()) +
+                                " root objective vectors for " + std::to_string(grid_.size()) +
+                                " warm-up weights");
+  }
+  for (std::size_t k = 0; k < root_objectives.size(); ++k) {
+    if (static_cast<int>(root_objectives[k].size()) != cfg_.obj_dim) {
+      throw std::invalid_argument("Evolution::start: root " + std::to_string(k) + " has " +
+                                  std::to_string(root_objectives[k].size()) +
+                                  " objectives, expected " + std::to_string(cfg_.obj_dim));
+    }
+  }
+  tasks_.clear();
+  for (std::size_t k = 0; k < grid_.size(); ++k) {
+    Task t;
+    t.index = static_cast<int>(k);
+    t.parent_policy = root_policies[k];
+    t.parent_node = graph_.addNode(grid_[k], root_objectives[k], -1);
+    t.weight = grid_[k];
+    t.iterations = cfg_.schedule.warmup_iters;
+    tasks_.push_back(std::move(t));
+  }
+  started_ = true;
+  return tasks_;
+}
+
+std::vector<Task> Evolution::finishStage(const std::vector<std::vector<Snapshot>>& snapshots) {
+  if (!started_ || tasks_.empty()) throw std::invalid_argument("Evolution::finishStage: no stage is running");
+  if (snapshots.size() != tasks_.size()) {
+    throw std::invalid_argument("Evolution::finishStage: results for " +
+                                std::to_string(snapshots.size()) + " tasks, " +
+                                std::to_string(tasks_.size()) + " are running");
+  }
+  for (std::size_t t = 0; t < tasks_.size(); ++t) {
+    if (static_cast<int>(snapshots[t].size()) != tasks_[t].iterations) {
+      throw std::invalid_argument("Evolution::finishStage: task " + std::to_string(t) + " has " +
+                                  std::to_string(snapshots[t].size()) + " snapshots, expected " +
+                                  std::to_string(tasks_[t].iterations));
+    }
+    for (const Snapshot& s : snapshots[t]) {
+      if (static_cast<int>(s.objectives.size()) != cfg_.obj_dim) {
+        throw std::invalid_argument("Evolution::finishStage: a snapshot of task " + std::to_string(t) +
+                                    " has " + std::to_string(s.objectives.size()) +
+                                    " objectives, expected " + std::to_string(cfg_.obj_dim));
+      }
+      for (double v : s.objectives) {
+        if (!std::isfinite(v)) {
+          throw std::invalid_argument("Evolution::finishStage: a snapshot of task " +
+                                      std::to_string(t) + " has a non-finite objective");
+        }
+      }
+    }
+  }
+  // archive: every snapshot, task by task
+  pgmorl::Front all;
+  std::vector<int64_t> ids;
+  for (const auto& task_snaps : snapshots) {
+    for (const Snapshot& s : task_snaps) {
+      all.push_back(s.objectives);
+      ids.push_back(s.policy_id);
+    }
+  }
+  archive_.update(all, ids);
+  // offspring: graph nodes chained per task; population candidates
+  std::vector<Member> candidates = population_;
+  last_offspring_.clear();
+  std::vector<int64_t> last_policy(tasks_.size());
+  std::vector<int> last_node(tasks_.size());
+  for (std::size_t t = 0; t < tasks_.size(); ++t) {
+    int node = tasks_[t].parent_node;
+    for (int it : offspringIterations(tasks_[t].iterations, cfg_.schedule.update_iter)) {
+      const Snapshot& s = snapshots[t][it - 1];
+      node = graph_.addNode(tasks_[t].weight, s.objectives, node);
+      candidates.push_back({s.policy_id, node, s.objectives});
+      last_offspring_.push_back(s.objectives);
+    }
+    last_policy[t] = snapshots[t].back().policy_id;
+    last_node[t] = node;
+  }
+  pgmorl::Front cand_f;
+  std::vector<int64_t> cand_ids;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    cand_f.push_back(candidates[i].objectives);
+    cand_ids.push_back(static_cast<int64_t>(i));
+  }
+  buffer_.rebuild(cand_f, cand_ids);
+  std::vector<Member> pop;
+  for (int64_t i : buffer_.populationIds()) pop.push_back(candidates[i]);
+  population_ = std::move(pop);
+  iterations_done_ += tasks_.front().iterations;
+  ++stage_;
+  tasks_ = selectNext(last_policy, last_node);
+  return tasks_;
+}
+
+std::vector<Task> Evolution::selectNext(const std::vector<int64_t>& last_policy,
+                                        const std::vector<int>& last_node) {
+  notes_.clear();
+  const int g = stage_ - 1;  // index of the next generation
+  if (g >= cfg_.schedule.numGenerations()) return {};
+  const int iters = cfg_.schedule.generation_lengths[g];
+  std::vector<Task> out;
+  auto fromPopulation = [&](const std::vector<TaskChoice>& choices) {
+    for (const TaskChoice& c : choices) {
+      Task t;
+      t.index = static_cast<int>(out.size());
+      t.parent_policy = population_[c.member].policy_id;
+      t.parent_node = population_[c.member].node;
+      t.weight = c.weight;
+      t.iterations = iters;
+      out.push_back(std::move(t));
+    }
+  };
+  auto fromLastPolicies = [&](const std::vector<TaskChoice>& choices) {
+    for (const TaskChoice& c : choices) {
+      Task t;
+      t.index = static_cast<int>(out.size());
+      t.parent_policy = last_policy[c.member];
+      t.parent_node = last_node[c.member];
+      t.weight = c.weight;
+      t.iterations = iters;
+      out.push_back(std::move(t));
+    }
+  };
+  switch (cfg_.algorithm) {
+    case Algorithm::kRa:
+      if (last_policy.size() != grid_.size()) {
+        notes_.push_back("RA: " + std::to_string(last_policy.size()) + " tasks ran, grid has " +
+                         std::to_string(grid_.size()));
+      }
+      fromLastPolicies(selectRa(std::vector<std::vector<double>>(
+          grid_.begin(), grid_.begin() + std::min(grid_.size(), last_policy.size()))));
+      break;
+    case Algorithm::kPfa: {
+      std::vector<std::vector<double>> grid(grid_.begin(),
+                                            grid_.begin() + std::min(grid_.size(), last_policy.size()));
+      fromLastPolicies(selectPfa(grid, cfg_.delta_weight, iterations_done_, cfg_.schedule.update_iter,
+                                 cfg_.schedule.warmup_iters, cfg_.schedule.total_iters));
+      break;
+    }
+    case Algorithm::kMoead:
+    case Algorithm::kRandom:
+    case Algorithm::kPgmorl: {
+      if (population_.empty()) {
+        notes_.push_back("empty population: no tasks");
+        return {};
+      }
+      if (cfg_.algorithm == Algorithm::kMoead) {
+        pgmorl::Front f;
+        for (const auto& m : population_) f.push_back(m.objectives);
+        fromPopulation(selectMoead(f, grid_));
+        break;
+      }
+      if (cfg_.algorithm == Algorithm::kRandom) {
+        fromPopulation(selectRandom(static_cast<int>(population_.size()), cfg_.num_tasks, cfg_.obj_dim,
+                                    cfg_.min_weight, cfg_.max_weight, rng_));
+        break;
+      }
+      // PGMORL: candidates per member with one prediction fit each, then greedy selection
+      const auto grid3 = cfg_.obj_dim >= 3
+                             ? pgmorl::simplexWeightGrid(cfg_.obj_dim, cfg_.delta_weight / 2.0)
+                             : std::vector<std::vector<double>>{};
+      std::vector<Candidate> cands;
+      for (std::size_t i = 0; i < population_.size(); ++i) {
+        const GraphNode& node = graph_.node(population_[i].node);
+        std::vector<std::vector<double>> tried;
+        for (int ch : node.children) tried.push_back(graph_.node(ch).weight);
+        const auto weights =
+            cfg_.obj_dim == 2
+                ? candidateWeights2d(node.weight, tried, cfg_.num_weight_candidates)
+                : candidateWeights3d(node.weight, tried, cfg_.num_weight_candidates, grid3, rng_);
+        const Predictor pred = Predictor::build(graph_, population_[i].node, cfg_.prediction);
+        if (pred.status() != Predictor::Status::kOk) {
+          notes_.push_back("member " + std::to_string(i) + " (policy " +
+                           std::to_string(population_[i].policy_id) + "): " + pred.message());
+        }
+        for (const auto& w : weights) cands.push_back({static_cast<int>(i), w, pred.predict(w)});
+      }
+      const auto picks = greedySelect(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha);
+      if (static_cast<int>(picks.size()) < cfg_.num_tasks) {
+        notes_.push_back("Too few candidates: " + std::to_string(picks.size()) + " of " +
+                         std::to_string(cfg_.num_tasks) + " tasks");
+      }
+      for (int p : picks) {
+        const Candidate& c = cands[p];
+        Task t;
+        t.index = static_cast<int>(out.size());
+        t.parent_policy = population_[c.member].policy_id;
+        t.parent_node = population_[c.member].node;
+        t.weight = c.weight;
+        t.iterations = iters;
+        t.prediction = c.prediction;
+        out.push_back(std::move(t));
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace pgmorl_evolution

@@ -1,0 +1,206 @@
+// The run state machine end to end on a synthetic learner whose policies move towards the
+// point of a known concave front (a sphere octant of radius 10) that maximises w . F, for every
+// algorithm, m = 2 and 3; plus the stage bookkeeping of §4 and bad reports.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+#include "pgmorl/hypervolume.h"
+#include "pgmorl_evolution/evolution.h"
+
+using namespace pgmorl_evolution;
+
+namespace {
+
+// Synthetic learner: a policy is its objective vector; one iteration with weight w moves it a
+// quarter of the way towards 10 w/|w|.
+class FakeLearner {
+ public:
+  int64_t fresh(const pgmorl::Objectives& f) {
+    store_[next_] = f;
+    return next_++;
+  }
+  std::vector<Snapshot> train(const Task& t) {
+    pgmorl::Objectives f = store_.at(t.parent_policy);
+    double n = 0;
+    for (double w : t.weight) n += w * w;
+    n = std::sqrt(n);
+    std::vector<Snapshot> out;
+    for (int i = 0; i < t.iterations; ++i) {
+      for (std::size_t k = 0; k < f.size(); ++k) f[k] += 0.25 * (10.0 * t.weight[k] / n - f[k]);
+      const int64_t id = fresh(f);
+      out.push_back({id, f});
+    }
+    return out;
+  }
+  const pgmorl::Objectives& objectives(int64_t id) const { return store_.at(id); }
+
+ private:
+  std::map<int64_t, pgmorl::Objectives> store_;
+  int64_t next_ = 0;
+};
+
+EvolutionConfig smallConfig(int m, Algorithm a, double total_iters) {
+  EvolutionConfig c;
+  c.obj_dim = m;
+  c.num_tasks = m == 2 ? 6 : 15;
+  c.delta_weight = m == 2 ? 0.2 : 0.25;
+  c.pbuffer_num = m == 2 ? 100 : 20;
+  c.sparsity_alpha = m == 2 ? 1.0 : 1e6;
+  c.algorithm = a;
+  c.seed = 7;
+  c.schedule = makeSchedule(total_iters * 2048, 2048, 1, 4, 2);
+  return c;
+}
+
+struct RunSummary {
+  double hv_after_warmup = 0, hv_final = 0;
+  int stages = 0;
+};
+
+RunSummary runAll(const EvolutionConfig& cfg) {
+  FakeLearner learner;
+  Evolution evo(cfg);
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> u(0.5, 1.5);
+  std::vector<int64_t> roots;
+  pgmorl::Front root_f;
+  for (int k = 0; k < cfg.num_tasks; ++k) {
+    pgmorl::Objectives f(cfg.obj_dim);
+    for (auto& v : f) v = u(gen);
+    roots.push_back(learner.fresh(f));
+    root_f.push_back(f);
+  }
+  std::vector<Task> tasks = evo.start(roots, root_f);
+  EXPECT_EQ(static_cast<int>(tasks.size()), cfg.num_tasks);
+  RunSummary s;
+  while (!tasks.empty()) {
+    std::vector<std::vector<Snapshot>> results;
+    std::set<int64_t> last_ids;
+    for (const Task& t : tasks) {
+      results.push_back(learner.train(t));
+      last_ids.insert(results.back().back().policy_id);
+    }
+    const int nodes_before = evo.graph().size();
+    const int expected_offspring =
+        static_cast<int>(tasks.size()) * static_cast<int>(offspringIterations(tasks[0].iterations, 2).size());
+    tasks = evo.finishStage(results);
+    ++s.stages;
+    EXPECT_EQ(evo.graph().size() - nodes_before, expected_offspring);
+    EXPECT_EQ(static_cast<int>(evo.lastOffspring().size()), expected_offspring);
+    // archive: non-dominated, sorted by objective 1, ids are snapshots with those objectives
+    const auto& entries = evo.archive().entries();
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      EXPECT_EQ(learner.objectives(entries[i].id), entries[i].objectives);
+      if (i) {
+        EXPECT_LE(entries[i - 1].objectives[0], entries[i].objectives[0]);
+      }
+      for (std::size_t j = 0; j < entries.size(); ++j) {
+        EXPECT_FALSE(pgmorl::dominates(entries[j].objectives, entries[i].objectives));
+      }
+    }
+    // population members are graph nodes with the member's objectives
+    for (const Member& m : evo.population()) {
+      EXPECT_EQ(evo.graph().node(m.node).objectives, m.objectives);
+      EXPECT_EQ(learner.objectives(m.policy_id), m.objectives);
+    }
+    const double hv = pgmorl::hypervolume(evo.archive().objectives());
+    if (s.stages == 1) s.hv_after_warmup = hv;
+    s.hv_final = hv;
+    // next tasks: right length, weights on the simplex, known parents
+    const int g = s.stages - 1;
+    for (const Task& t : tasks) {
+      EXPECT_EQ(t.iterations, cfg.schedule.generation_lengths[g]);
+      double sum = 0;
+      for (double w : t.weight) sum += w;
+      EXPECT_NEAR(sum, 1.0, 1e-12);
+      EXPECT_EQ(learner.objectives(t.parent_policy), evo.graph().node(t.parent_node).objectives);
+      if (cfg.algorithm == Algorithm::kRa || cfg.algorithm == Algorithm::kPfa) {
+        EXPECT_TRUE(last_ids.count(t.parent_policy)) << "RA/PFA continue each task's last policy";
+      } else {
+        bool in_pop = false;
+        for (const Member& m : evo.population()) in_pop = in_pop || m.policy_id == t.parent_policy;
+        EXPECT_TRUE(in_pop);
+      }
+      EXPECT_EQ(t.prediction.empty(), cfg.algorithm != Algorithm::kPgmorl);
+    }
+  }
+  EXPECT_TRUE(evo.done());
+  EXPECT_EQ(evo.iterationsDone(), cfg.schedule.total_iters);
+  return s;
+}
+
+}  // namespace
+
+TEST(Evolution, EveryAlgorithmRunsToTheBudgetAndImprovesTheFront) {
+  for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kRa, Algorithm::kPfa, Algorithm::kMoead,
+                      Algorithm::kRandom}) {
+    const auto cfg = smallConfig(2, a, 12);  // warm-up 4, generations 2, 2, 2, 2
+    ASSERT_EQ(cfg.schedule.numGenerations(), 4);
+    const RunSummary s = runAll(cfg);
+    EXPECT_EQ(s.stages, 5) << algorithmName(a);
+    EXPECT_GT(s.hv_final, s.hv_after_warmup) << algorithmName(a);
+    EXPECT_LT(s.hv_final, M_PI / 4 * 100.0) << algorithmName(a);  // inside the quarter disc
+  }
+}
+
+TEST(Evolution, ThreeObjectivesAndATruncatedLastGeneration) {
+  for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kMoead}) {
+    const auto cfg = smallConfig(3, a, 9);  // warm-up 4, generations 2, 2, 1 (no offspring)
+    ASSERT_EQ(cfg.schedule.generation_lengths, (std::vector<int>{2, 2, 1}));
+    const RunSummary s = runAll(cfg);
+    EXPECT_EQ(s.stages, 4);
+    EXPECT_GT(s.hv_final, s.hv_after_warmup);
+  }
+  EXPECT_THROW(Evolution(smallConfig(3, Algorithm::kPfa, 9)), std::invalid_argument);
+}
+
+TEST(Evolution, WarmUpBookkeepingAndBadReports) {
+  FakeLearner learner;
+  Evolution evo(smallConfig(2, Algorithm::kPgmorl, 12));
+  std::vector<int64_t> roots;
+  pgmorl::Front rf;
+  for (int k = 0; k < 6; ++k) {
+    rf.push_back({1.0, 1.0});
+    roots.push_back(learner.fresh(rf.back()));
+  }
+  EXPECT_THROW(evo.start({1, 2}, rf), std::invalid_argument);
+  const auto tasks = evo.start(roots, rf);
+  EXPECT_THROW(evo.start(roots, rf), std::invalid_argument);
+  ASSERT_EQ(tasks.size(), 6u);
+  EXPECT_EQ(tasks[3].weight, (std::vector<double>{0.6000000000000001, 0.3999999999999999}));
+  EXPECT_EQ(tasks[0].iterations, 4);
+  EXPECT_EQ(evo.graph().size(), 6);  // roots only
+  EXPECT_EQ(evo.archive().size(), 0u);
+  std::vector<std::vector<Snapshot>> res;
+  for (const Task& t : tasks) res.push_back(learner.train(t));
+  auto bad = res;
+  bad[2].pop_back();
+  EXPECT_THROW(evo.finishStage(bad), std::invalid_argument);
+  bad = res;
+  bad[0][1].objectives = {1.0};
+  EXPECT_THROW(evo.finishStage(bad), std::invalid_argument);
+  bad = res;
+  bad.pop_back();
+  EXPECT_THROW(evo.finishStage(bad), std::invalid_argument);
+  EXPECT_EQ(evo.stage(), 0);  // unchanged by the rejected reports
+  const auto next = evo.finishStage(res);
+  EXPECT_EQ(evo.stage(), 1);
+  EXPECT_EQ(evo.iterationsDone(), 4);
+  EXPECT_EQ(evo.graph().size(), 6 + 12);  // 2 offspring per task (iterations 2 and 4)
+  // offspring chain: the first offspring's parent is the root, the second's the first
+  const GraphNode& second = evo.graph().node(evo.graph().size() - 1);
+  EXPECT_EQ(evo.graph().node(second.parent).parent, 5);
+  EXPECT_FALSE(next.empty());
+  EXPECT_THROW(parseAlgorithm("nsga"), std::invalid_argument);
+  EXPECT_EQ(parseAlgorithm("prediction-guided"), Algorithm::kPgmorl);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
