@@ -26,6 +26,13 @@ foreach(src ${PGMORL_EVOLUTION_BENCHES})
   get_filename_component(n ${src} NAME_WE)
   add_executable(${n} ${src})
   target_link_libraries(${n} pgmorl_evolution_core)
+  # benchmarks also drive the real learner (bench_selection): by target inside one catkin_make
+  # project, else through the exported library
+  if(TARGET pgmorl_mopg)
+    target_link_libraries(${n} pgmorl_mopg)
+  else()
+    target_link_libraries(${n} ${pgmorl_learner_LIBRARIES})
+  endif()
 endforeach()
 
 install(TARGETS pgmorl_evolution_core

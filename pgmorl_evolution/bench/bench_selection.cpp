@@ -1,0 +1,116 @@
+// Benchmark: PGMORL task-selection time per generation against RL time per generation on
+// MO-Hopper-v3 (supplement A.3: selection should be negligible), measured in one run.
+// RL: real MopgLearner iterations (MuJoCo rollout + PPO update + evaluation) of one task, times
+// update_iter (40) per task; the 15 tasks of a generation run in parallel on n learners, so the
+// generation's RL wall time is 40 x t_iter x ceil(15 / learners).
+// Selection: Evolution::finishStage (archive + population update, one prediction fit per member,
+// K = 7 candidates each, greedy HV - 1e6 S over 15 picks) on a state grown by a synthetic learner
+// over the Hopper-v3 schedule until the population is full (sphere-octant front, radius 1000).
+// Usage: bench_selection [--iters N (RL iterations timed, default 2)] [--generations G (default 3)]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "pgmorl/policy_state.h"
+#include "pgmorl_evolution/evolution.h"
+#include "pgmorl_learner/mopg.h"
+#include "pgmorl_sim/env.h"
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Synthetic learner: one iteration moves F a fraction towards 1000 w/|w| plus noise.
+struct FakeLearner {
+  std::map<int64_t, pgmorl::Objectives> store;
+  int64_t next = 0;
+  std::mt19937_64 gen{1};
+  int64_t fresh(const pgmorl::Objectives& f) {
+    store[next] = f;
+    return next++;
+  }
+  std::vector<pgmorl_evolution::Snapshot> train(const pgmorl_evolution::Task& t) {
+    std::normal_distribution<double> noise(0.0, 5.0);
+    pgmorl::Objectives f = store.at(t.parent_policy);
+    double n = 0;
+    for (double w : t.weight) n += w * w;
+    n = std::sqrt(n);
+    std::vector<pgmorl_evolution::Snapshot> out;
+    for (int i = 0; i < t.iterations; ++i) {
+      for (std::size_t k = 0; k < f.size(); ++k) {
+        f[k] += 0.02 * (1000.0 * t.weight[k] / n - f[k]) + noise(gen);
+        f[k] = std::max(f[k], 1.0);
+      }
+      out.push_back({fresh(f), f});
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int rl_iters = 2, gens = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--iters")) rl_iters = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--generations")) gens = std::atoi(argv[i + 1]);
+  }
+  const std::string problem = "MO-Hopper-v3";
+  const auto& ps = pgmorl_evolution::problemSettings(problem);
+  const auto schedule = pgmorl_evolution::makeSchedule(ps);
+
+  // ---- RL: real MOPG iterations of one task ----
+  const auto& info = pgmorl_sim::problemInfo(problem);
+  auto mcfg = pgmorl_learner::MopgConfig::forProblem(info, schedule.total_iters);
+  pgmorl::PolicyState st =
+      pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64}, 0);
+  pgmorl_learner::MopgLearner learner(mcfg, problem, st, std::vector<double>(3, 1.0 / 3.0), 0);
+  learner.iterate(0);  // first-touch allocations
+  const auto t0 = Clock::now();
+  for (int j = 1; j <= rl_iters; ++j) learner.iterate(j);
+  const double t_iter = since(t0) / rl_iters;
+
+  // ---- selection on a grown Hopper-v3 state ----
+  auto cfg = pgmorl_evolution::EvolutionConfig::fromProblem(ps, pgmorl_evolution::Algorithm::kPgmorl, 0);
+  pgmorl_evolution::Evolution evo(cfg);
+  FakeLearner fake;
+  std::vector<int64_t> roots;
+  pgmorl::Front rf;
+  std::mt19937_64 g(2);
+  std::uniform_real_distribution<double> u(5.0, 20.0);
+  for (int k = 0; k < cfg.num_tasks; ++k) {
+    rf.push_back({u(g), u(g), u(g)});
+    roots.push_back(fake.fresh(rf.back()));
+  }
+  auto tasks = evo.start(roots, rf);
+  std::printf("MO-Hopper-v3 task selection vs RL per generation (n = %d tasks, K = %d, alpha = %g)\n",
+              cfg.num_tasks, cfg.num_weight_candidates, cfg.sparsity_alpha);
+  std::printf("RL: %.3f s per MOPG iteration (%d timed, %d env steps each, 1 thread), %d iterations per task "
+              "per generation\n",
+              t_iter, rl_iters, mcfg.steps_per_env * mcfg.num_envs, schedule.update_iter);
+  std::printf("%5s %8s %8s %10s %14s %12s %12s %12s\n", "stage", "archive", "pop", "tasks",
+              "select [s]", "RL 15 lrn", "RL 2 lrn", "sel/RL(2)");
+  double worst_ratio = 0.0;
+  for (int stage = 0; !tasks.empty() && stage < 1 + gens + 2; ++stage) {
+    std::vector<std::vector<pgmorl_evolution::Snapshot>> res;
+    for (const auto& t : tasks) res.push_back(fake.train(t));
+    const auto s0 = Clock::now();
+    tasks = evo.finishStage(res);
+    const double sel = since(s0);
+    if (stage < 2) continue;  // let the population fill first
+    const double rl15 = schedule.update_iter * t_iter;                              // 15 learners
+    const double rl2 = schedule.update_iter * t_iter * std::ceil(cfg.num_tasks / 2.0);  // 2 learners
+    worst_ratio = std::max(worst_ratio, sel / rl2);
+    std::printf("%5d %8zu %8zu %10zu %14.3f %12.1f %12.1f %11.2f%%\n", stage, evo.archive().size(),
+                evo.population().size(), tasks.size(), sel, rl15, rl2, 100.0 * sel / rl2);
+  }
+  std::printf("worst selection / RL (2 learners, this machine) = %.2f%%; / RL (15 learners) = %.2f%%\n",
+              100.0 * worst_ratio, 100.0 * worst_ratio * std::ceil(cfg.num_tasks / 2.0));
+  return 0;
+}
