@@ -92,6 +92,8 @@ class Evolution {
   const std::vector<Member>& population() const { return population_; }
   // Offspring objectives of the last finished stage, task by task (reference's offsprings.txt).
   const pgmorl::Front& lastOffspring() const { return last_offspring_; }
+  // Objectives of every snapshot of the last finished stage, task by task, iteration order.
+  const pgmorl::Front& lastSnapshots() const { return last_snapshots_; }
   // Notes of the last selection (failed or relaxed prediction fits, too few candidates).
   const std::vector<std::string>& notes() const { return notes_; }
   const EvolutionConfig& config() const { return cfg_; }
@@ -107,6 +109,7 @@ class Evolution {
   std::vector<Member> population_;
   std::vector<Task> tasks_;
   pgmorl::Front last_offspring_;
+  pgmorl::Front last_snapshots_;
   std::vector<std::string> notes_;
   std::mt19937_64 rng_;
   bool started_ = false;

@@ -142,6 +142,7 @@ std::vector<Task> Evolution::finishStage(const std::vector<std::vector<Snapshot>
     }
   }
   archive_.update(all, ids);
+  last_snapshots_ = all;
   // offspring: graph nodes chained per task; population candidates
   std::vector<Member> candidates = population_;
   last_offspring_.clear();
