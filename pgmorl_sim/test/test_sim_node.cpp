@@ -106,8 +106,10 @@ TEST(SimNode, ResetAndStepMatchTheLibrary)
   env->reset(3, obs.data());
   EXPECT_TRUE(sameBits(r.response.observation, obs));
 
-  // 40 steps with a fixed action pattern; every response bit-identical to the local env
-  for (int t = 0; t < 40; ++t)
+  // a fixed action pattern until the episode ends (at the latest by the 500-step time limit);
+  // every response bit-identical to the local env
+  bool ended = false;
+  for (int t = 0; t < 500 && !ended; ++t)
   {
     pgmorl_msgs::SimStep s;
     s.request.session_id = id;
@@ -123,14 +125,15 @@ TEST(SimNode, ResetAndStepMatchTheLibrary)
     EXPECT_EQ(s.response.episode_step, static_cast<uint32_t>(t + 1));
     if (lr.terminated || lr.truncated)
     {
+      ended = true;
       // stepping an ended episode is refused until the next reset
       pgmorl_msgs::SimStep again = s;
       ASSERT_TRUE(step.call(again));
       EXPECT_FALSE(again.response.success);
       EXPECT_TRUE(contains(again.response.message, "reset")) << again.response.message;
-      break;
     }
   }
+  EXPECT_TRUE(ended);
 
   // failure paths
   pgmorl_msgs::SimStep bad;
