@@ -96,7 +96,19 @@ void SimClient::rollout(const pgmorl::PolicyState& policy, int steps_per_env, ui
   srv.request.seed = noise_seed;
   srv.request.env_seed = env_seed_;
   pgmorl::actorToMsg(policy, srv.request.policy);
+  const int reconnects_before = reconnects_;
   call(rollout_client_, "rollout", srv);
+  if (!srv.response.success && session_id_ != 0 && reconnects_ > reconnects_before)
+  {
+    // the sim_node came back without our session (restarted): continue on a new session, whose
+    // envs start new episodes
+    ROS_WARN("learner: %s lost session %u (%s); opening a new one", params_.sim_node.c_str(), session_id_,
+             srv.response.message.c_str());
+    srv.request.session_id = 0;
+    session_id_ = 0;
+    ++sessions_lost_;
+    call(rollout_client_, "rollout", srv);
+  }
   if (!srv.response.success)
     throw std::runtime_error(str(params_.sim_node, "/rollout: ", srv.response.message));
   session_id_ = srv.response.session_id;

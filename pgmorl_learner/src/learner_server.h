@@ -34,8 +34,10 @@ struct LearnerServerParams
 };
 
 // Service-backed rollouts and evaluations for one task (one vector session on the sim_node).
-// Satisfies pgmorl_learner::RolloutFn / EvalFn. Throws std::runtime_error with the node's
-// message when a call fails after the retries or the node answers success=false.
+// Satisfies pgmorl_learner::RolloutFn / EvalFn. A call that fails at the transport level is
+// retried after reconnecting (max_retries); if the node came back without the session, a new
+// session is opened (its episodes restart). Throws std::runtime_error with the node's message
+// when a call still fails or the node answers success=false.
 class SimClient
 {
 public:
@@ -46,6 +48,8 @@ public:
   pgmorl_sim::EvalResult evaluate(const pgmorl::PolicyState& policy, int episodes, uint64_t seed);
   // Service calls that failed at the transport level and were retried after a reconnect [-].
   int reconnects() const { return reconnects_; }
+  // Sessions the sim_node forgot (it restarted) and that were replaced by new ones [-].
+  int sessionsLost() const { return sessions_lost_; }
 
 private:
   template <typename Srv>
@@ -58,6 +62,7 @@ private:
   ros::NodeHandle nh_;
   ros::ServiceClient rollout_client_, eval_client_;
   int reconnects_ = 0;
+  int sessions_lost_ = 0;
 };
 
 // Checks a goal against the problem; "" if it can be trained, otherwise a message naming the

@@ -283,10 +283,34 @@ TEST(LearnerNode, SimClientReconnectsAfterTheServiceRestarts)
       EXPECT_TRUE(sameBits(got.rewards, expected.rewards)) << "call " << call;
     }
     EXPECT_EQ(client.reconnects(), 1);
+    EXPECT_EQ(client.sessionsLost(), 0);
     EXPECT_EQ(server.numSessions(), 1u);
   }
   // the client closed its session when it went away
   EXPECT_EQ(server.numSessions(), 0u);
+
+  // a restarted node (new SimServer) no longer knows the session: the client opens a new one,
+  // which starts exactly like a fresh session in process
+  {
+    pgmorl_learner::SimClient client(lp, info, 2, 9);
+    pgmorl_sim::Trajectory got;
+    client.rollout(remote, 20, 1, got);
+    for (auto& s : services)
+      s.shutdown();
+    pgmorl_sim::SimServer restarted(sp);
+    services = pgmorl_sim::advertiseSimServices(nh, restarted);
+    pgmorl::PolicyState fresh_local = remote;
+    client.rollout(remote, 20, 2, got);
+    pgmorl_sim::RolloutSession again("MO-Hopper-v2", 2, 9, 1);
+    pgmorl_sim::Trajectory expected;
+    again.collect(fresh_local, 20, 2, expected);
+    EXPECT_TRUE(sameBits(got.observations, expected.observations));
+    EXPECT_EQ(client.reconnects(), 1);
+    EXPECT_EQ(client.sessionsLost(), 1);
+    EXPECT_EQ(restarted.numSessions(), 1u);
+    for (auto& s : services)
+      s.shutdown();
+  }
 }
 
 int main(int argc, char** argv)
