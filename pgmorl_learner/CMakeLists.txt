@@ -49,7 +49,10 @@ target_link_libraries(pgmorl_learner_server PUBLIC pgmorl_mopg pgmorl_sim_ros ${
 add_dependencies(pgmorl_learner_server ${catkin_EXPORTED_TARGETS})
 add_executable(learner_node src/learner_node.cpp)
 target_link_libraries(learner_node PRIVATE pgmorl_learner_server)
-install(TARGETS pgmorl_learner_server learner_node
+add_executable(bench_learner_node bench/bench_learner_node.cpp)
+target_link_libraries(bench_learner_node PRIVATE pgmorl_sim_ros ${catkin_LIBRARIES})
+add_dependencies(bench_learner_node ${catkin_EXPORTED_TARGETS})
+install(TARGETS pgmorl_learner_server learner_node bench_learner_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
