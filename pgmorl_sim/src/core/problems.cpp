@@ -13,10 +13,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Humanoid energy term: false = raw policy output (implementation_facts.md §1.7, the task's
-// choice); true = ctrl clamped to ±0.4, which is what MuJoCo 2.0 left in data.ctrl after a step
-// (mujoco_versions.md, 2.2.1 row), i.e. what the reference's data.ctrl read actually held.
-constexpr bool kHumanoidEnergyFromClampedCtrl = false;
+// Humanoid energy term. The reference reads data.ctrl after mj_step; MuJoCo 2.0 clamped ctrl to
+// ctrlrange (±0.4) in place, 2.2.2 no longer does (mujoco_versions.md, 2.2.1 row). We reproduce
+// the reference's runtime, so the term uses the clamped control (true). false would use the raw
+// policy output, as implementation_facts.md §1.7 reads the code without the engine's side effect.
+constexpr bool kHumanoidEnergyFromClampedCtrl = true;
 
 double sumSq(const double* a, int n) {
   double s = 0.0;

@@ -58,7 +58,10 @@ std::vector<double> handReward(const std::string& n, const mjData* d, const doub
   if (n == "MO-Swimmer-v2") return {v, 0.3 - 0.15 * sq};
   if (n == "MO-Ant-v2") return {v - 0.5 * sq + 1.0, (e[1] - b[1]) / dt - 0.5 * sq + 1.0};
   if (n == "MO-Walker2d-v2") return {v + 1.0, 4.0 - sq + 1.0};
-  return {1.25 * v + 3.0, 3.0 - 4.0 * sq + 3.0};  // Humanoid, a = raw ctrl
+  // Humanoid: the energy term sees the control clamped to ctrlrange ±0.4, as MuJoCo 2.0 left it in data.ctrl
+  double sqc = 0;
+  for (int i = 0; i < na; ++i) sqc += std::pow(std::min(0.4, std::max(-0.4, a[i])), 2);
+  return {1.25 * v + 3.0, 3.0 - 4.0 * sqc + 3.0};
 }
 
 bool handTerminated(const std::string& n, const mjData* d) {
@@ -196,13 +199,13 @@ TEST(Envs, ActionClippingEntersEnergyTerms) {
     EXPECT_DOUBLE_EQ(r[2], 4.0 - 24.0 + 1.0);
     EXPECT_EQ(env->data()->ctrl[2], 4.0);
   }
-  {  // Humanoid: no env clipping; energy from the raw action, MuJoCo clamps the force internally
+  {  // Humanoid: no env clipping (ctrl keeps the raw action); the energy term uses the ±0.4 clamp
     auto env = makeEnv("MO-Humanoid-v2");
     std::vector<double> obs(376), a(17, 1.0);
     double r[2];
     env->reset(0, obs.data());
     env->step(a.data(), obs.data(), r);
-    EXPECT_DOUBLE_EQ(r[1], 3.0 - 4.0 * 17.0 + 3.0);
+    EXPECT_DOUBLE_EQ(r[1], 3.0 - 4.0 * 17.0 * 0.4 * 0.4 + 3.0);
     EXPECT_EQ(env->data()->ctrl[0], 1.0);
     // the motor force (gain 1, before the gear) uses MuJoCo's internally clamped ctrl 0.4
     EXPECT_NEAR(env->data()->actuator_force[0], 0.4, 1e-12);
