@@ -80,6 +80,9 @@ class Evolution {
   // task.iterations). Every snapshot is offered to the archive; the ones at multiples of
   // update_iter become offspring (graph nodes chained per task, population candidates); the
   // population is rebuilt; then the next tasks are chosen (empty when the budget is spent).
+  // PGMORL: members whose prediction fit failed (Predictor::Status::kFailed) are not scored;
+  // their candidates (prediction = no change) only fill up the tasks if the greedy selection
+  // ran out, and notes() says so.
   // Throws std::invalid_argument (state unchanged) on a count or size mismatch.
   std::vector<Task> finishStage(const std::vector<std::vector<Snapshot>>& snapshots);
 

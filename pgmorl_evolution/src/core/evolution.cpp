@@ -242,7 +242,8 @@ std::vector<Task> Evolution::selectNext(const std::vector<int64_t>& last_policy,
       const auto grid3 = cfg_.obj_dim >= 3
                              ? pgmorl::simplexWeightGrid(cfg_.obj_dim, cfg_.delta_weight / 2.0)
                              : std::vector<std::vector<double>>{};
-      std::vector<Candidate> cands;
+      std::vector<Candidate> cands;     // members with a usable prediction model
+      std::vector<Candidate> fallback;  // members whose fit failed: only to fill up the tasks
       for (std::size_t i = 0; i < population_.size(); ++i) {
         const GraphNode& node = graph_.node(population_[i].node);
         std::vector<std::vector<double>> tried;
@@ -254,24 +255,33 @@ std::vector<Task> Evolution::selectNext(const std::vector<int64_t>& last_policy,
         const Predictor pred = Predictor::build(graph_, population_[i].node, cfg_.prediction);
         if (pred.status() != Predictor::Status::kOk) {
           notes_.push_back("member " + std::to_string(i) + " (policy " +
-                           std::to_string(population_[i].policy_id) + "): " + pred.message());
+                           std::to_string(population_[i].policy_id) + "): " + pred.message() +
+                           (pred.status() == Predictor::Status::kFailed
+                                ? " -> candidates only used to fill up the tasks"
+                                : ""));
         }
-        for (const auto& w : weights) cands.push_back({static_cast<int>(i), w, pred.predict(w)});
+        auto& dest = pred.status() == Predictor::Status::kFailed ? fallback : cands;
+        for (const auto& w : weights) dest.push_back({static_cast<int>(i), w, pred.predict(w)});
       }
-      const auto picks = greedySelect(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha);
-      if (static_cast<int>(picks.size()) < cfg_.num_tasks) {
-        notes_.push_back("Too few candidates: " + std::to_string(picks.size()) + " of " +
+      std::vector<const Candidate*> chosen;
+      for (int p : greedySelect(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha)) {
+        chosen.push_back(&cands[p]);
+      }
+      for (std::size_t f = 0; f < fallback.size() && static_cast<int>(chosen.size()) < cfg_.num_tasks; ++f) {
+        chosen.push_back(&fallback[f]);
+      }
+      if (static_cast<int>(chosen.size()) < cfg_.num_tasks) {
+        notes_.push_back("Too few candidates: " + std::to_string(chosen.size()) + " of " +
                          std::to_string(cfg_.num_tasks) + " tasks");
       }
-      for (int p : picks) {
-        const Candidate& c = cands[p];
+      for (const Candidate* c : chosen) {
         Task t;
         t.index = static_cast<int>(out.size());
-        t.parent_policy = population_[c.member].policy_id;
-        t.parent_node = population_[c.member].node;
-        t.weight = c.weight;
+        t.parent_policy = population_[c->member].policy_id;
+        t.parent_node = population_[c->member].node;
+        t.weight = c->weight;
         t.iterations = iters;
-        t.prediction = c.prediction;
+        t.prediction = c->prediction;
         out.push_back(std::move(t));
       }
       break;

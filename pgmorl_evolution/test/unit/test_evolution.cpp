@@ -200,6 +200,38 @@ TEST(Evolution, WarmUpBookkeepingAndBadReports) {
   EXPECT_EQ(parseAlgorithm("prediction-guided"), Algorithm::kPgmorl);
 }
 
+TEST(Evolution, MembersWithAFailedPredictionAreNotScored) {
+  // Task 5 (weight (1,0)) ends the warm-up at F = (6, 1e-6): it enters the population (its own
+  // angle bucket) but no node with children lies within tau = 1.6 of it in objective 2, so its
+  // prediction fit fails (noted); the 6 tasks come from the other members.
+  Evolution evo(smallConfig(2, Algorithm::kPgmorl, 12));
+  std::vector<int64_t> roots = {0, 1, 2, 3, 4, 5};
+  const pgmorl::Front rf(6, {1.0, 1.0});
+  const auto tasks = evo.start(roots, rf);
+  std::vector<std::vector<Snapshot>> res;
+  int64_t id = 100;
+  int64_t failed_policy = -1;
+  for (const Task& t : tasks) {
+    std::vector<Snapshot> s;
+    for (int i = 1; i <= t.iterations; ++i) {
+      pgmorl::Objectives f = {1.0 + t.weight[0] * i, 1.0 + t.weight[1] * i};
+      if (t.index == 5) f = i <= 2 ? pgmorl::Objectives{5.0, 1e-3} : pgmorl::Objectives{6.0, 1e-6};
+      s.push_back({id++, f});
+    }
+    if (t.index == 5) failed_policy = s.back().policy_id;
+    res.push_back(s);
+  }
+  const auto next = evo.finishStage(res);
+  bool member = false;
+  for (const Member& m : evo.population()) member = member || m.policy_id == failed_policy;
+  ASSERT_TRUE(member);
+  bool noted = false;
+  for (const auto& n : evo.notes()) noted = noted || n.find("only used to fill up") != std::string::npos;
+  EXPECT_TRUE(noted);
+  ASSERT_EQ(next.size(), 6u);
+  for (const Task& t : next) EXPECT_NE(t.parent_policy, failed_policy);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
