@@ -23,6 +23,16 @@ std::string str(const Args&... args)
 }
 
 const ros::M_string kNoDelay = {{"tcp_nodelay", "1"}};
+
+std::string formatVector(const std::vector<double>& v)
+{
+  std::ostringstream os;
+  os << "(";
+  for (size_t i = 0; i < v.size(); ++i)
+    os << (i ? ", " : "") << v[i];
+  os << ")";
+  return os.str();
+}
 }  // namespace
 
 std::string LearnerServerParams::validate() const
@@ -235,6 +245,10 @@ void LearnerServer::execute(const pgmorl_msgs::TaskGoalConstPtr& goal)
       const uint32_t j = goal->global_iteration_offset + i - 1;
       const IterationReport rep = learner.iterate(j);
       result.env_steps += rep.env_steps;
+      ROS_INFO("learner: task %lu iteration %u/%u (j %u): rollout %.3f s, update %.3f s, evaluation %.3f s, "
+               "%.0f env-steps/s, objectives %s",
+               static_cast<unsigned long>(goal->task_id), i, goal->iterations, j, rep.rollout_seconds,
+               rep.update_seconds, rep.eval_seconds, rep.env_steps_per_sec, formatVector(rep.objectives).c_str());
 
       pgmorl_msgs::Snapshot snap;
       snap.iteration = i;
