@@ -4,6 +4,11 @@ profile_paper:               # the paper's budget
   env_steps_per_task: 5000000     # environment steps per task over the whole run (Table 2 env_steps)
   warmup_iterations: 80      # m_w
   update_iterations: 20      # m_t
+profile_quick:               # short run for this 2-core machine (not the paper's budget): 60 iterations of 512 x 4 env steps
+  env_steps_per_task: 122880
+  warmup_iterations: 30
+  update_iterations: 10
+  steps_per_env: 512          # rollout length per env per iteration (paper: ppo/num_steps)
 evolution:
   num_tasks: 6              # n tasks per generation
   delta_weight: 0.2           # warm-up simplex grid step

@@ -50,4 +50,22 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ==== BEGIN evolution_node block (node targets, launch-level rostests) ====
+# Owned by engineer "evo". pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) by target name (one CMake project).
+add_executable(evolution_node src/evolution_node.cpp)
+target_link_libraries(evolution_node PRIVATE pgmorl_evolution_core pgmorl_ros pgmorl_envs ${catkin_LIBRARIES})
+add_dependencies(evolution_node ${catkin_EXPORTED_TARGETS})
+install(TARGETS evolution_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # tiny real run: sim_node + 2 learners + evolution_node + rosbag record; front and bag checked
+  add_rostest_gtest(test_evolution_node test/evolution_node.test test/test_evolution_node.cpp)
+  target_link_libraries(test_evolution_node pgmorl_evolution_core ${catkin_LIBRARIES})
+  add_dependencies(test_evolution_node evolution_node learner_node sim_node)
+  # bad parameters: the node binary run as a child process must fail cleanly, writing nothing
+  add_rostest_gtest(test_evolution_args test/evolution_args.test test/test_evolution_args.cpp)
+  target_link_libraries(test_evolution_args ${catkin_LIBRARIES})
+  target_compile_definitions(test_evolution_args PRIVATE EVOLUTION_NODE_BIN="$<TARGET_FILE:evolution_node>")
+  add_dependencies(test_evolution_args evolution_node)
+endif()
 # ==== END evolution_node block ====

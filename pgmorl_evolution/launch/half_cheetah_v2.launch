@@ -1,0 +1,24 @@
+<launch>
+  <!-- PGMORL on MO-HalfCheetah-v2: roslaunch pgmorl_evolution half_cheetah_v2.launch [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random]
+       [seed:=0] [num_tasks:=N] [num_learners:=2] [in_process:=false] [output_dir:=...] [record:=true] -->
+  <arg name="profile" default="quick"/>
+  <arg name="algorithm" default="pgmorl"/>
+  <arg name="seed" default="0"/>
+  <arg name="num_tasks" default=""/>
+  <arg name="num_learners" default="2"/>
+  <arg name="in_process" default="false"/>
+  <arg name="record" default="true"/>
+  <arg name="output_dir" default="$(env HOME)/pgmorl_runs/half_cheetah_v2_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
+  <include file="$(dirname)/pgmorl_run.launch.xml">
+    <arg name="config_name" value="half_cheetah_v2"/>
+    <arg name="problem" value="MO-HalfCheetah-v2"/>
+    <arg name="profile" value="$(arg profile)"/>
+    <arg name="algorithm" value="$(arg algorithm)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="num_tasks" value="$(arg num_tasks)"/>
+    <arg name="num_learners" value="$(arg num_learners)"/>
+    <arg name="in_process" value="$(arg in_process)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="output_dir" value="$(arg output_dir)"/>
+  </include>
+</launch>

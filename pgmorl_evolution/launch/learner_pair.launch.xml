@@ -1,0 +1,16 @@
+<launch>
+  <!-- Learner k (/learner_k, action /learner_k/task) and, unless in_process, its sim_node /sim_k. -->
+  <arg name="k"/>
+  <arg name="problem"/>
+  <arg name="in_process" default="false"/>
+  <node unless="$(arg in_process)" pkg="pgmorl_sim" type="sim_node" name="sim_$(arg k)" required="true">
+    <param name="problem" value="$(arg problem)"/>
+    <param name="num_threads" value="1"/>
+  </node>
+  <node pkg="pgmorl_learner" type="learner_node" name="learner_$(arg k)" required="true">
+    <param name="problem" value="$(arg problem)"/>
+    <param name="in_process" value="$(arg in_process)"/>
+    <param name="sim_node" value="/sim_$(arg k)"/>
+    <param name="num_threads" value="1"/>
+  </node>
+</launch>

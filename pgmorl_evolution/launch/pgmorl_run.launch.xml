@@ -1,0 +1,41 @@
+<launch>
+  <!-- One PGMORL run, shared by the per-problem launch files: sim_node per learner (unless
+       in_process), num_learners learner_nodes (1..8), evolution_node, rosbag record of the
+       /pgmorl topics into <output_dir>/front.bag. -->
+  <arg name="config_name"/>                        <!-- config/<config_name>.yaml, e.g. hopper_v3 -->
+  <arg name="problem"/>                            <!-- registry name, e.g. MO-Hopper-v3 -->
+  <arg name="config" default="$(find pgmorl)/config/$(arg config_name).yaml"/>
+  <arg name="algorithm" default="pgmorl"/>         <!-- pgmorl | ra | pfa | moead | random -->
+  <arg name="seed" default="0"/>
+  <arg name="num_tasks" default=""/>               <!-- empty: the config's evolution/num_tasks -->
+  <arg name="profile" default="quick"/>            <!-- quick | paper (Table 2) -->
+  <arg name="output_dir" default="$(env HOME)/pgmorl_runs/$(arg config_name)_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
+  <arg name="num_learners" default="2"/>           <!-- 1..8; default = the 2 cores of this machine -->
+  <arg name="in_process" default="false"/>         <!-- true: learners simulate in process, no sim_nodes -->
+  <arg name="record" default="true"/>
+  <arg name="wait_subscribers" default="$(eval 1 if record else 0)"/>  <!-- front subscribers awaited before training -->
+
+  <!-- learner k: action /learner_k/task, rollouts through /sim_k -->
+  <group if="$(eval num_learners >= 1)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="0"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
+  <group if="$(eval num_learners >= 2)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="1"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
+  <group if="$(eval num_learners >= 3)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="2"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
+  <group if="$(eval num_learners >= 4)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="3"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
+  <group if="$(eval num_learners >= 5)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="4"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
+  <group if="$(eval num_learners >= 6)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="5"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
+  <group if="$(eval num_learners >= 7)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="6"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
+  <group if="$(eval num_learners >= 8)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="7"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
+
+  <node pkg="pgmorl_evolution" type="evolution_node" name="evolution_node" output="screen" required="true">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="algorithm" value="$(arg algorithm)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="num_tasks" value="$(arg num_tasks)" if="$(eval num_tasks != '')"/>
+    <param name="profile" value="$(arg profile)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <rosparam param="learners" subst_value="true">$(eval str(['/learner_%d/task' % i for i in range(int(num_learners))]))</rosparam>
+    <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="pgmorl_evolution" type="record_front.sh" name="front_recorder"
+        args="$(arg output_dir) front.bag"/>
+</launch>

@@ -1,0 +1,144 @@
+// rostest client of evolution_args.test: evolution_node (the real binary, run as a child
+// process against this test's master) must refuse bad parameters at start: exit status 1, a
+// message naming the offending key, and no output folder created.
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+namespace
+{
+struct Outcome
+{
+  int status = -1;     // exit status of the node
+  std::string output;  // its stdout + stderr
+};
+
+// Runs evolution_node as /<ns> (its private namespace = the case's namespace).
+Outcome runNode(const std::string& ns)
+{
+  const std::string cmd = std::string(EVOLUTION_NODE_BIN) + " __name:=" + ns + " 2>&1";
+  Outcome o;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe)
+    return o;
+  std::array<char, 512> buf;
+  while (fgets(buf.data(), buf.size(), pipe))
+    o.output += buf.data();
+  const int st = pclose(pipe);
+  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return o;
+}
+
+bool exists(const std::string& p)
+{
+  struct stat st;
+  return stat(p.c_str(), &st) == 0;
+}
+
+std::string outDir(const std::string& ns)
+{
+  return "/tmp/pgmorl_evolution_args_" + std::to_string(getpid()) + "/" + ns;
+}
+
+// Common valid settings of a case (the config itself is loaded by the .test file).
+void setValid(const std::string& ns)
+{
+  ros::param::set("/" + ns + "/output_dir", outDir(ns));
+  ros::param::set("/" + ns + "/profile", std::string("quick"));
+  ros::param::set("/" + ns + "/learners", std::vector<std::string>{ "/learner_0/task" });
+  ros::param::set("/" + ns + "/server_timeout", 1.0);
+}
+
+void expectRefused(const std::string& ns, const std::vector<std::string>& must_contain)
+{
+  const Outcome o = runNode(ns);
+  EXPECT_EQ(o.status, 1) << o.output;
+  for (const auto& s : must_contain)
+    EXPECT_NE(o.output.find(s), std::string::npos) << "message lacks '" << s << "': " << o.output;
+  EXPECT_FALSE(exists(outDir(ns))) << "refused run created " << outDir(ns);
+}
+}  // namespace
+
+TEST(EvolutionNodeArgs, UnknownProblem)
+{
+  setValid("evo_unknown_problem");
+  ros::param::set("/evo_unknown_problem/problem", std::string("MO-Foo-v0"));
+  expectRefused("evo_unknown_problem", { "/evo_unknown_problem/problem", "MO-Foo-v0" });
+}
+
+TEST(EvolutionNodeArgs, NegativeBudget)
+{
+  setValid("evo_negative_budget");
+  ros::param::set("/evo_negative_budget/profile_quick/env_steps_per_task", -5000.0);
+  expectRefused("evo_negative_budget", { "/evo_negative_budget/profile_quick/env_steps_per_task", "positive" });
+}
+
+TEST(EvolutionNodeArgs, UnknownAlgorithm)
+{
+  setValid("evo_bad_algorithm");
+  ros::param::set("/evo_bad_algorithm/algorithm", std::string("nsga2"));
+  expectRefused("evo_bad_algorithm", { "/evo_bad_algorithm/algorithm", "nsga2" });
+}
+
+TEST(EvolutionNodeArgs, MissingProfile)
+{
+  setValid("evo_missing_profile");
+  ros::param::set("/evo_missing_profile/profile", std::string("fast"));
+  expectRefused("evo_missing_profile", { "/evo_missing_profile/profile_fast", "missing" });
+}
+
+TEST(EvolutionNodeArgs, NegativeTaskCount)
+{
+  setValid("evo_negative_tasks");
+  ros::param::set("/evo_negative_tasks/num_tasks", -2);
+  expectRefused("evo_negative_tasks", { "/evo_negative_tasks/num_tasks", "-2" });
+}
+
+TEST(EvolutionNodeArgs, PfaNeedsTheGridSize)
+{
+  // PFA/RA need n = warm-up grid size (6 for m = 2): the library's check reaches the user
+  setValid("evo_pfa_tasks");
+  ros::param::set("/evo_pfa_tasks/algorithm", std::string("pfa"));
+  ros::param::set("/evo_pfa_tasks/num_tasks", 4);
+  expectRefused("evo_pfa_tasks", { "num_tasks" });
+}
+
+TEST(EvolutionNodeArgs, MissingConfigKey)
+{
+  setValid("evo_missing_key");
+  ros::param::del("/evo_missing_key/evolution/pbuffer_size");
+  expectRefused("evo_missing_key", { "/evo_missing_key/evolution/pbuffer_size", "missing" });
+}
+
+TEST(EvolutionNodeArgs, LearnerNotRunning)
+{
+  // valid parameters, but nobody serves the action: refused before anything is written
+  setValid("evo_no_learner");
+  ros::param::set("/evo_no_learner/learners", std::vector<std::string>{ "/nobody/task" });
+  expectRefused("evo_no_learner", { "/nobody/task", "did not appear" });
+}
+
+TEST(EvolutionNodeArgs, ValidCaseIsAccepted)
+{
+  // control: the same settings pass validation (the node then fails only on the missing learner)
+  setValid("evo_no_learner");
+  const Outcome o = runNode("evo_no_learner");
+  EXPECT_EQ(o.output.find("invalid"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("parameter"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("did not appear"), std::string::npos) << o.output;
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_evolution_args");
+  ros::NodeHandle nh;  // starts the connection to the master for ros::param
+  return RUN_ALL_TESTS();
+}
