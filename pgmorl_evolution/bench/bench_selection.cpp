@@ -7,6 +7,7 @@
 // K = 7 candidates each, greedy HV - 1e6 S over 15 picks) on a state grown by a synthetic learner
 // over the Hopper-v3 schedule until the population is full (sphere-octant front, radius 1000).
 // Usage: bench_selection [--iters N (RL iterations timed, default 2)] [--generations G (default 3)]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pgmorl/policy_state.h"
@@ -94,21 +96,43 @@ int main(int argc, char** argv) {
   std::printf("RL: %.3f s per MOPG iteration (%d timed, %d env steps each, 1 thread), %d iterations per task "
               "per generation\n",
               t_iter, rl_iters, mcfg.steps_per_env * mcfg.num_envs, schedule.update_iter);
-  std::printf("%5s %8s %8s %10s %14s %12s %12s %12s\n", "stage", "archive", "pop", "tasks",
-              "select [s]", "RL 15 lrn", "RL 2 lrn", "sel/RL(2)");
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  std::printf("select: finishStage with 1 thread and with %u threads on copies of the same state\n", hw);
+  std::printf("%5s %8s %8s %6s %8s %7s %11s %11s %11s %10s %10s\n", "stage", "archive", "pop", "tasks",
+              "relaxed", "failed", "sel 1t [s]", "sel Nt [s]", "RL 15 lrn", "RL 2 lrn", "selN/RL(2)");
   double worst_ratio = 0.0;
   for (int stage = 0; !tasks.empty() && stage < 1 + gens + 2; ++stage) {
     std::vector<std::vector<pgmorl_evolution::Snapshot>> res;
     for (const auto& t : tasks) res.push_back(fake.train(t));
-    const auto s0 = Clock::now();
+    if (stage < 2) {  // let the population fill first
+      tasks = evo.finishStage(res);
+      continue;
+    }
+    pgmorl_evolution::Evolution single = evo;  // same state, one scoring thread
+    single.setSelectionThreads(1);
+    auto s0 = Clock::now();
+    const auto tasks1 = single.finishStage(res);
+    const double sel1 = since(s0);
+    evo.setSelectionThreads(0);
+    s0 = Clock::now();
     tasks = evo.finishStage(res);
     const double sel = since(s0);
-    if (stage < 2) continue;  // let the population fill first
+    bool same = tasks1.size() == tasks.size();
+    for (std::size_t i = 0; same && i < tasks.size(); ++i) {
+      same = tasks1[i].parent_policy == tasks[i].parent_policy && tasks1[i].weight == tasks[i].weight;
+    }
+    if (!same) std::printf("  (thread count changed the selected tasks!)\n");
     const double rl15 = schedule.update_iter * t_iter;                              // 15 learners
     const double rl2 = schedule.update_iter * t_iter * std::ceil(cfg.num_tasks / 2.0);  // 2 learners
     worst_ratio = std::max(worst_ratio, sel / rl2);
-    std::printf("%5d %8zu %8zu %10zu %14.3f %12.1f %12.1f %11.2f%%\n", stage, evo.archive().size(),
-                evo.population().size(), tasks.size(), sel, rl15, rl2, 100.0 * sel / rl2);
+    int relaxed = 0, failed = 0;  // members whose fit was relaxed / failed (from the notes)
+    for (const auto& n : evo.notes()) {
+      if (n.find("only used to fill up") != std::string::npos) ++failed;
+      else if (n.find("member ") == 0) ++relaxed;
+    }
+    std::printf("%5d %8zu %8zu %6zu %8d %7d %11.3f %11.3f %11.1f %10.1f %9.2f%%\n", stage,
+                evo.archive().size(), evo.population().size(), tasks.size(), relaxed, failed, sel1, sel,
+                rl15, rl2, 100.0 * sel / rl2);
   }
   std::printf("worst selection / RL (2 learners, this machine) = %.2f%%; / RL (15 learners) = %.2f%%\n",
               100.0 * worst_ratio, 100.0 * worst_ratio * std::ceil(cfg.num_tasks / 2.0));

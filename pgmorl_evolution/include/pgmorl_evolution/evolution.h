@@ -37,6 +37,7 @@ struct EvolutionConfig {
   uint64_t seed = 0;               // selection RNG (3-D candidate shuffles, RANDOM)
   Schedule schedule;               // warm-up and generation lengths
   PredictionConfig prediction;     // neighbourhood / fit settings
+  int selection_threads = 0;       // threads scoring candidates (<= 0: all hardware threads)
 
   // Settings of a registry problem (§4, §11.3); throws on an unknown problem.
   static EvolutionConfig fromProblem(const ProblemSettings& p, Algorithm a, uint64_t seed);
@@ -100,6 +101,8 @@ class Evolution {
   // Notes of the last selection (failed or relaxed prediction fits, too few candidates).
   const std::vector<std::string>& notes() const { return notes_; }
   const EvolutionConfig& config() const { return cfg_; }
+  // Threads scoring the greedy candidates from the next selection on (<= 0: all hardware threads).
+  void setSelectionThreads(int n) { cfg_.selection_threads = n; }
 
  private:
   std::vector<Task> selectNext(const std::vector<int64_t>& last_policy, const std::vector<int>& last_node);

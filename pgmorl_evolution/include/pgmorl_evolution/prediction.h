@@ -36,11 +36,13 @@ struct FitResult {
   HyperbolicParams params;  // solution (start point if !ok)
   double cost = 0.0;        // softL1Cost at params
   int evaluations = 0;      // cost evaluations used by the solver
-  bool ok = false;          // false: no data, solver failure or non-finite solution
+  bool ok = false;          // true: a solver converged (success/ftol/xtol) or the KKT residual is
+                            // within tolerance, at a finite point; false: no data or a failed fit
   std::string message;      // why !ok, or the solver's stop reason
 };
 
-// Bounded fit (NLopt LD_LBFGS, analytic gradient) from the start (1, 1, 1, 1) moved strictly
+// Bounded fit (NLopt LD_LBFGS, then LD_SLSQP from its end point if L-BFGS errs or runs out of
+// evaluations short of optimality; analytic gradient) from the start (1, 1, 1, 1) moved strictly
 // inside the bounds, f_scale 20 by default. Throws std::invalid_argument on size mismatches or
 // non-finite data; reports solver problems in the result instead.
 FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>& ys,

@@ -52,9 +52,11 @@ struct Candidate {
 // non-negative union; m >= 3: pgmorl::virtualArchiveInsert with tolerance 1e-5); after each pick
 // its prediction is inserted into EP'. Each candidate at most once; ties go to the first; NaN
 // scores are never picked. Returns candidate indices in pick order (fewer than n if they run
-// out); scores (optional) receives the winning score of each pick.
+// out); scores (optional) receives the winning score of each pick. Candidates are scored on
+// num_threads threads (<= 0: all hardware threads); the result does not depend on it.
 std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Candidate>& candidates,
-                              int n, double alpha, std::vector<double>* scores = nullptr);
+                              int n, double alpha, std::vector<double>* scores = nullptr,
+                              int num_threads = 1);
 
 // RA: task k continues the last policy of task k with the fixed grid weight k (k < grid size).
 std::vector<TaskChoice> selectRa(const std::vector<std::vector<double>>& grid);

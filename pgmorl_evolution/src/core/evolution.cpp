@@ -264,7 +264,8 @@ std::vector<Task> Evolution::selectNext(const std::vector<int64_t>& last_policy,
         for (const auto& w : weights) dest.push_back({static_cast<int>(i), w, pred.predict(w)});
       }
       std::vector<const Candidate*> chosen;
-      for (int p : greedySelect(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha)) {
+      for (int p : greedySelect(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha, nullptr,
+                                    cfg_.selection_threads)) {
         chosen.push_back(&cands[p]);
       }
       for (std::size_t f = 0; f < fallback.size() && static_cast<int>(chosen.size()) < cfg_.num_tasks; ++f) {

@@ -113,8 +113,11 @@ FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>
   auto finite = [](const std::vector<double>& p) {
     return std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); });
   };
-  // L-BFGS first; if it stops with an error or short of optimality, SLSQP from where it ended
+  // L-BFGS first; if it stops with an error or at the evaluation limit without satisfying the
+  // optimality conditions, SLSQP from where it ended. Accepted: a solver's own convergence
+  // (success / ftol / xtol) or a KKT residual within tolerance, at a finite point.
   std::string stops;
+  bool converged = false;
   for (nlopt::algorithm alg : {nlopt::LD_LBFGS, nlopt::LD_SLSQP}) {
     nlopt::opt opt(alg, 4);
     opt.set_lower_bounds(lo);
@@ -129,18 +132,24 @@ FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>
     try {
       const nlopt::result r = opt.optimize(trial, f);
       stops += std::string(stops.empty() ? "" : ", ") + name + " result " + std::to_string(int(r));
+      converged = r == nlopt::SUCCESS || r == nlopt::STOPVAL_REACHED || r == nlopt::FTOL_REACHED ||
+                  r == nlopt::XTOL_REACHED;
     } catch (const std::exception& e) {
       stops += std::string(stops.empty() ? "" : ", ") + name + " stopped: " + e.what();
     }
     for (int k = 0; k < 4 && finite(trial); ++k) trial[k] = std::clamp(trial[k], lo[k], hi[k]);
-    if (finite(trial)) x = trial;
-    if (finite(x) && kktResidual(x) <= kkt_tol) break;
+    if (finite(trial)) {
+      x = trial;
+    } else {
+      converged = false;
+    }
+    if (finite(x) && (converged || kktResidual(x) <= kkt_tol)) break;
   }
   res.evaluations = data.evaluations;
   res.params = {x[0], x[1], x[2], x[3]};
   res.cost = softL1Cost(res.params, xs, ys, ss, f_scale);
   const double kkt = finite(x) ? kktResidual(x) : INFINITY;
-  res.ok = std::isfinite(res.cost) && kkt <= kkt_tol;
+  res.ok = std::isfinite(res.cost) && std::isfinite(kkt) && (converged || kkt <= kkt_tol);
   res.message = (res.ok ? "converged (" : "not converged (") + stops +
                 "; KKT residual " + std::to_string(kkt) + ", tolerance " + std::to_string(kkt_tol) + ")";
   return res;

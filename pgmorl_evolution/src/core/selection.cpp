@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "pgmorl/hypervolume.h"
 #include "pgmorl_evolution/opt_graph.h"
@@ -109,7 +110,7 @@ double frontQuality(const pgmorl::Front& front, double alpha) {
 }
 
 std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Candidate>& candidates,
-                              int n, double alpha, std::vector<double>* scores) {
+                              int n, double alpha, std::vector<double>* scores, int num_threads) {
   if (n < 0) throw std::invalid_argument("greedySelect: n must be >= 0, got " + std::to_string(n));
   std::size_t m = 0;
   if (!archive.empty()) m = archive.front().size();
@@ -134,20 +135,40 @@ std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Ca
     }
     return f;
   };
+  if (num_threads <= 0) num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  num_threads = std::max(1, std::min<int>(num_threads, static_cast<int>(candidates.size())));
+  std::vector<double> score(candidates.size());
   for (int round = 0; round < n; ++round) {
+    // score every unused candidate (in parallel chunks; each writes only its own entries)
+    auto scoreRange = [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        score[i] = std::numeric_limits<double>::quiet_NaN();
+        if (used[i]) continue;
+        const auto& pred = candidates[i].prediction;
+        if (!std::all_of(pred.begin(), pred.end(), [](double v) { return std::isfinite(v); })) {
+          continue;  // a NaN/inf prediction has a NaN score: never picked
+        }
+        score[i] = frontQuality(inserted(ep, pred), alpha);
+      }
+    };
+    if (num_threads == 1) {
+      scoreRange(0, candidates.size());
+    } else {
+      std::vector<std::thread> pool;
+      const std::size_t chunk = (candidates.size() + num_threads - 1) / num_threads;
+      for (int t = 0; t < num_threads; ++t) {
+        const std::size_t b = t * chunk, e = std::min(candidates.size(), b + chunk);
+        if (b < e) pool.emplace_back(scoreRange, b, e);
+      }
+      for (auto& th : pool) th.join();
+    }
     int best = -1;
     double best_score = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < candidates.size(); ++i) {
-      if (used[i]) continue;
-      const auto& pred = candidates[i].prediction;
-      if (!std::all_of(pred.begin(), pred.end(), [](double v) { return std::isfinite(v); })) {
-        continue;  // a NaN/inf prediction has a NaN score: never picked
-      }
-      const double s = frontQuality(inserted(ep, candidates[i].prediction), alpha);
-      if (std::isnan(s)) continue;
-      if (best < 0 || s > best_score) {
+      if (std::isnan(score[i])) continue;
+      if (best < 0 || score[i] > best_score) {  // ties: the first candidate wins
         best = static_cast<int>(i);
-        best_score = s;
+        best_score = score[i];
       }
     }
     if (best < 0) break;

@@ -145,6 +145,31 @@ TEST(Greedy, ThreeObjectivesAndBadPredictions) {
   EXPECT_THROW(greedySelect(ep, {{0, {1, 1}, {1, 1}}}, 1, 0.0), std::invalid_argument);
 }
 
+TEST(Greedy, ThreadCountDoesNotChangeTheResult) {
+  std::mt19937_64 gen(8);
+  std::uniform_real_distribution<double> u(0.0, 10.0);
+  for (int m = 2; m <= 3; ++m) {
+    Front ep;
+    for (int i = 0; i < 60; ++i) {
+      pgmorl::Objectives p(m);
+      for (auto& v : p) v = u(gen);
+      pgmorl::archiveInsert(ep, p);
+    }
+    std::vector<Candidate> cands;
+    for (int i = 0; i < 200; ++i) {
+      pgmorl::Objectives p(m);
+      for (auto& v : p) v = u(gen);
+      cands.push_back({i, std::vector<double>(m, 1.0 / m), p});
+    }
+    std::vector<double> s1, s4;
+    const auto a = greedySelect(ep, cands, 10, 0.5, &s1, 1);
+    const auto b = greedySelect(ep, cands, 10, 0.5, &s4, 4);
+    EXPECT_EQ(a, b) << "m=" << m;
+    EXPECT_EQ(s1, s4) << "m=" << m;
+    EXPECT_EQ(a, greedySelect(ep, cands, 10, 0.5, nullptr, 0));  // all hardware threads
+  }
+}
+
 TEST(Baselines, RaAndPfa) {
   const auto grid = pgmorl::simplexWeightGrid(2, 0.2);
   const auto ra = selectRa(grid);
