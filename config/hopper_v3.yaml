@@ -17,7 +17,7 @@ evolution:
   pbuffer_num: 20            # P_num of the code: simplex step 1/(P_num-1) -> 210 directions (Table 2 lists 210)
   pbuffer_size: 2            # P_size
   num_weight_candidates: 7   # K
-  sparsity_weight: 1.0e6        # alpha in HV - alpha*S (paper's notation: -alpha)
+  sparsity_weight: 1.0e+6       # (signed exponent: YAML 1.1 reads 1.0e6 as a string) alpha in HV - alpha*S (paper's notation: -alpha)
 ppo:
   num_steps: 2048            # steps per env per iteration
   num_envs: 4            # env copies per task

@@ -77,7 +77,18 @@ bool readParam(const ros::NodeHandle& pnh, const std::string& key, T& out, bool 
     return false;
   }
   if (!pnh.getParam(key, out))
-    throw std::invalid_argument("evolution_node: parameter " + pnh.resolveName(key) + " has the wrong type");
+  {
+    XmlRpc::XmlRpcValue v;
+    pnh.getParam(key, v);
+    std::string shown = v.valid() ? v.toXml() : "?";
+    if (shown.size() > 80)
+      shown = shown.substr(0, 80) + "...";
+    throw std::invalid_argument("evolution_node: parameter " + pnh.resolveName(key) + " has the wrong type: " +
+                                shown +
+                                (v.getType() == XmlRpc::XmlRpcValue::TypeString
+                                     ? " (a string; note YAML 1.1 reads 1.0e6 as a string, write 1.0e+6)"
+                                     : ""));
+  }
   return true;
 }
 

@@ -117,6 +117,14 @@ TEST(EvolutionNodeArgs, MissingConfigKey)
   expectRefused("evo_missing_key", { "/evo_missing_key/evolution/pbuffer_size", "missing" });
 }
 
+TEST(EvolutionNodeArgs, WrongType)
+{
+  // YAML 1.1 reads "1.0e6" as a string: the message names the key and shows the value
+  setValid("evo_wrong_type");
+  ros::param::set("/evo_wrong_type/evolution/sparsity_weight", std::string("1.0e6"));
+  expectRefused("evo_wrong_type", { "/evo_wrong_type/evolution/sparsity_weight", "wrong type", "1.0e6" });
+}
+
 TEST(EvolutionNodeArgs, LearnerNotRunning)
 {
   // valid parameters, but nobody serves the action: refused before anything is written
