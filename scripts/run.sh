@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# The main job. Until the evolution graph exists (issue 5) this builds everything and runs the
-# Pareto-core benchmark (hypervolume timing); it will become `roslaunch pgmorl_evolution hopper_v3.launch`.
+# The main job: installs, builds, then runs PGMORL on MO-Hopper-v3 with the quick profile
+# (`roslaunch pgmorl_evolution hopper_v3.launch`; 15 tasks on 2 learners, 100 iterations of 2048 env
+# steps per task). Extra arguments go to roslaunch, e.g. `scripts/run.sh profile:=paper seed:=1`.
+# Output (reference text layout per stage, archive policies + manifest, front.bag):
+# ~/pgmorl_runs/hopper_v3_<profile>/<algorithm>/<seed>/ unless output_dir:=... is given.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 "$PGMORL_REPO/scripts/build.sh"
 source "$PGMORL_WS/devel/setup.bash"
-exec "$PGMORL_WS/devel/lib/pgmorl/bench_hypervolume" "$@"
+exec roslaunch pgmorl_evolution hopper_v3.launch "$@"

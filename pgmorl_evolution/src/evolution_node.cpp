@@ -505,8 +505,11 @@ private:
     if (!mf)
       throw std::runtime_error("evolution_node: cannot write " + manifest);
     mf << "policy_id";
-    for (const auto& n : info_.objective_names)
+    for (std::string n : info_.objective_names)  // "Running Speed" -> obj_Running_Speed
+    {
+      std::replace(n.begin(), n.end(), ' ', '_');
       mf << ",obj_" << n;
+    }
     for (int k = 0; k < p_.evo.obj_dim; ++k)
       mf << ",w" << k + 1;
     mf << ",generation,file\n";
