@@ -1,6 +1,7 @@
 <launch>
   <!-- PGMORL on MO-HalfCheetah-v2: roslaunch pgmorl_evolution half_cheetah_v2.launch [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random]
-       [seed:=0] [num_tasks:=N] [num_learners:=2] [in_process:=false] [output_dir:=...] [record:=true] -->
+       [seed:=0] [num_tasks:=N] [num_learners:=2] [in_process:=false] [output_dir:=...] [record:=true] [config:=FILE] -->
+  <arg name="config" default="$(find pgmorl)/config/half_cheetah_v2.yaml"/>  <!-- problem config (Tables 2-3, profiles) -->
   <arg name="profile" default="quick"/>
   <arg name="algorithm" default="pgmorl"/>
   <arg name="seed" default="0"/>
@@ -11,6 +12,7 @@
   <arg name="output_dir" default="$(env HOME)/pgmorl_runs/half_cheetah_v2_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
   <include file="$(dirname)/pgmorl_run.launch.xml">
     <arg name="config_name" value="half_cheetah_v2"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="problem" value="MO-HalfCheetah-v2"/>
     <arg name="profile" value="$(arg profile)"/>
     <arg name="algorithm" value="$(arg algorithm)"/>
