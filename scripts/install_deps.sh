@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages pgmorl needs (idempotent; a no-op in ~1 s when all are present).
-# Usage: scripts/install_deps.sh [--bench]   (--bench adds python3-torch for ../shared/bench/torch_ref)
+# Usage: scripts/install_deps.sh [--bench] [--rviz]   (--bench: python3-torch for ../shared/bench/torch_ref; --rviz: rviz)
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 PKGS=(
@@ -14,8 +14,15 @@ PKGS=(
   libgtest-dev libeigen3-dev libnlopt-cxx-dev
   libmujoco-dev libqhull-dev
   python3-matplotlib python3-numpy
+  ffmpeg libegl-dev libpng-dev libegl1 libegl-mesa0 libgl1-mesa-dri
 )
-if [[ "${1:-}" == "--bench" ]]; then PKGS+=(python3-torch); fi
+# optional: --bench adds python3-torch (../shared/bench/torch_ref); --rviz adds rviz (viewer, not for CI)
+for a in "$@"; do
+  case "$a" in
+    --bench) PKGS+=(python3-torch) ;;
+    --rviz) PKGS+=(rviz) ;;
+  esac
+done
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
