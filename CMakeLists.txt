@@ -8,13 +8,13 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS roscpp pgmorl_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp pgmorl_msgs visualization_msgs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pgmorl_core pgmorl_ros
-  CATKIN_DEPENDS roscpp pgmorl_msgs
+  CATKIN_DEPENDS roscpp pgmorl_msgs visualization_msgs
   DEPENDS EIGEN3
   CFG_EXTRAS pgmorl-extras.cmake)
 
@@ -47,6 +47,14 @@ foreach(src ${PGMORL_BENCHES})
   target_link_libraries(${n} pgmorl_core)
 endforeach()
 
+# ---- workflow nodes (issue 6): src/nodes/<name>.cpp -> node <name> ----
+add_executable(front_markers src/nodes/front_markers.cpp)
+target_include_directories(front_markers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(front_markers ${catkin_LIBRARIES})
+add_dependencies(front_markers ${catkin_EXPORTED_TARGETS})
+install(TARGETS front_markers RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/pgmorl_plot_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(TARGETS pgmorl_core pgmorl_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -66,5 +74,24 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_ros_conversions test/ros/test_ros_conversions.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   if(TARGET test_ros_conversions)
     target_link_libraries(test_ros_conversions pgmorl_ros)
+  endif()
+  # workflow (issue 6): markers from fronts, bag replay through launch/replay.launch
+  find_package(rostest REQUIRED)
+  find_package(rosbag REQUIRED)
+  add_rostest_gtest(test_front_markers test/ros/front_markers.test test/ros/test_front_markers.cpp)
+  target_include_directories(test_front_markers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_front_markers ${catkin_LIBRARIES})
+  add_dependencies(test_front_markers front_markers)
+  add_rostest_gtest(test_replay test/ros/replay.test test/ros/test_replay.cpp)
+  target_include_directories(test_replay SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})
+  target_link_libraries(test_replay ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
+  add_dependencies(test_replay front_markers)
+  # workflow (issue 6): scripts/pgmorl_plot_bag.py on bags written by the test (no master needed)
+  catkin_add_gtest(test_plot_bag test/ros/test_plot_bag.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(TARGET test_plot_bag)
+    target_include_directories(test_plot_bag SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})
+    target_link_libraries(test_plot_bag ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
+    target_compile_definitions(test_plot_bag PRIVATE PGMORL_PLOT_BAG="${PROJECT_SOURCE_DIR}/scripts/pgmorl_plot_bag.py")
+    add_dependencies(test_plot_bag ${catkin_EXPORTED_TARGETS})
   endif()
 endif()

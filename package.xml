@@ -8,7 +8,10 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
   <depend>pgmorl_msgs</depend>
+  <depend>visualization_msgs</depend>
   <build_depend>eigen</build_depend>
+  <exec_depend>rosbag</exec_depend>
+  <!-- rviz (launch/replay.launch rviz:=true) is optional: scripts/install_deps.sh with the rviz option -->
   <test_depend>rostest</test_depend>
   <test_depend>rosbag</test_depend>
 </package>
