@@ -90,3 +90,31 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_sim_node sim_node)
 endif()
 # ==== END sim_node block ====
+
+# ==== BEGIN workflow block (owned by the "workflow" engineer, issue 6: headless rendering) ====
+# tools/render_policy.cpp is globbed above as pgmorl_sim_render_policy (linked to MuJoCo only);
+# it also needs the envs, EGL (surfaceless Mesa) and libpng.
+if(TARGET pgmorl_sim_render_policy)
+  target_link_libraries(pgmorl_sim_render_policy pgmorl_envs EGL png)
+  if(CATKIN_ENABLE_TESTING)
+    pgmorl_add_gtest(test_render_policy test/test_render_policy.cpp LIBS pgmorl_envs EGL png)
+    if(TARGET test_render_policy)
+      target_compile_definitions(test_render_policy PRIVATE
+        PGMORL_RENDER_POLICY="$<TARGET_FILE:pgmorl_sim_render_policy>")
+      add_dependencies(test_render_policy pgmorl_sim_render_policy)
+    endif()
+  endif()
+endif()
+# run_policy: a saved policy through sim_node's evaluate service (or in process), objectives per episode
+add_executable(run_policy src/run_policy.cpp)
+target_link_libraries(run_policy pgmorl_sim_ros ${catkin_LIBRARIES})
+add_dependencies(run_policy ${catkin_EXPORTED_TARGETS})
+install(TARGETS run_policy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_run_policy test/run_policy.test test/test_run_policy.cpp)
+  target_link_libraries(test_run_policy pgmorl_envs ${catkin_LIBRARIES})
+  target_compile_definitions(test_run_policy PRIVATE PGMORL_RUN_POLICY="$<TARGET_FILE:run_policy>")
+  add_dependencies(test_run_policy run_policy sim_node)
+endif()
+# ==== END workflow block ====
