@@ -273,6 +273,114 @@ double hypervolumeBruteForce(const Front& points, const Objectives& ref) {
   return volume;
 }
 
+double hypervolumeContribution(const Objectives& p, const Front& points, const Objectives& ref) {
+  int m = 0;
+  std::vector<double> flat = shiftedPositive(points, ref, "hypervolumeContribution", m);
+  if (points.empty()) m = static_cast<int>(p.size());
+  if (static_cast<int>(p.size()) != m || (!ref.empty() && ref.size() != p.size())) {
+    throw std::invalid_argument("hypervolumeContribution: p has " + std::to_string(p.size()) +
+                                " objectives, the points (or reference) have " + std::to_string(m));
+  }
+  std::vector<double> q(m);
+  for (int k = 0; k < m; ++k) {
+    if (!std::isfinite(p[k])) {
+      throw std::invalid_argument("hypervolumeContribution: p objective " + std::to_string(k) +
+                                  " is not finite");
+    }
+    q[k] = p[k] - (ref.empty() ? 0.0 : ref[k]);
+  }
+  if (m == 0) return 0.0;
+  ContributionWorkspace ws;
+  return ws.contribution(q.data(), flat.data(), flat.size() / m, m);
+}
+
+double ContributionWorkspace::contribution(const double* p, const double* points, std::size_t n,
+                                           int m) {
+  double vol = 1.0;
+  for (int k = 0; k < m; ++k) {
+    if (!(p[k] > 0.0)) return 0.0;
+    vol *= p[k];
+  }
+  // limit set: min(p, q) of the points strictly above the origin (others have no volume)
+  limit_.clear();
+  std::size_t nl = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* q = points + i * m;
+    bool positive = true;
+    for (int k = 0; k < m && positive; ++k) positive = q[k] > 0.0;
+    if (!positive) continue;
+    for (int k = 0; k < m; ++k) limit_.push_back(std::min(p[k], q[k]));
+    ++nl;
+  }
+  if (nl == 0) return vol;
+  double covered = 0.0;
+  if (m == 1) {
+    for (std::size_t i = 0; i < nl; ++i) covered = std::max(covered, limit_[i]);
+  } else if (m == 2) {
+    pts_.resize(nl);
+    for (std::size_t i = 0; i < nl; ++i) pts_[i] = {limit_[2 * i], limit_[2 * i + 1]};
+    std::sort(pts_.begin(), pts_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    double ymax = 0.0;
+    for (const auto& q : pts_) {
+      if (q.second > ymax) {
+        covered += q.first * (q.second - ymax);
+        ymax = q.second;
+      }
+    }
+  } else if (m == 3) {
+    // sweep objective 3 downwards over a 2-D staircase kept in a sorted vector (x ascending,
+    // y strictly descending); area = union of [0,x]x[0,y] of the points seen so far
+    order_.resize(nl);
+    std::iota(order_.begin(), order_.end(), 0);
+    const double* l = limit_.data();
+    std::sort(order_.begin(), order_.end(),
+              [l](std::size_t a, std::size_t b) { return l[3 * a + 2] > l[3 * b + 2]; });
+    stair_.clear();
+    double area = 0.0;
+    for (std::size_t r = 0; r < nl; ++r) {
+      const double x = l[3 * order_[r]], y = l[3 * order_[r] + 1];
+      auto it = std::upper_bound(stair_.begin(), stair_.end(), x,
+                                 [](double v, const std::pair<double, double>& s) { return v < s.first; });
+      bool covered_pt = it != stair_.end() && it->second >= y;
+      if (!covered_pt && it != stair_.begin()) {
+        const auto pv = std::prev(it);
+        covered_pt = pv->first == x && pv->second >= y;
+      }
+      if (!covered_pt) {
+        double h = it != stair_.end() ? it->second : 0.0;
+        double right = x;
+        double added = 0.0;
+        auto first = it;  // erased range [first, it)
+        while (first != stair_.begin()) {
+          const auto q = std::prev(first);  // q.x <= x
+          added += (right - q->first) * (y - h);
+          if (q->second > y) {  // q stays
+            right = q->first;
+            h = y;
+            break;
+          }
+          right = q->first;
+          h = q->second;
+          first = q;
+        }
+        if (h < y) added += right * (y - h);
+        if (first == it) {
+          stair_.insert(it, {x, y});
+        } else {
+          *first = {x, y};
+          stair_.erase(first + 1, it);
+        }
+        area += added;
+      }
+      const double z_next = r + 1 < nl ? l[3 * order_[r + 1] + 2] : 0.0;
+      covered += area * (l[3 * order_[r] + 2] - z_next);
+    }
+  } else {
+    covered = hvFlat(limit_, nl, m);
+  }
+  return std::max(0.0, vol - covered);
+}
+
 double sparsity(const Front& points) {
   const std::size_t n = points.size();
   if (n == 0) return 0.0;

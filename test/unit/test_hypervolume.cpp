@@ -177,6 +177,94 @@ TEST(Hypervolume, BadInputIsRejectedWithAMessage) {
   EXPECT_THROW(pgmorl::hypervolumeBruteForce(huge), std::invalid_argument);
 }
 
+TEST(HypervolumeContribution, HandComputedCases) {
+  // (2,2) next to the box (1,3): adds 4 - 2 = 2; inside it adds nothing; alone it is its box
+  EXPECT_DOUBLE_EQ(pgmorl::hypervolumeContribution({2, 2}, {{1, 3}}), 2.0);
+  EXPECT_DOUBLE_EQ(pgmorl::hypervolumeContribution({1, 2}, {{1, 3}}), 0.0);
+  EXPECT_DOUBLE_EQ(pgmorl::hypervolumeContribution({2, 3, 4}, {}), 24.0);
+  // 3-D: (2,2,2) against (1,1,3) and (3,1,1): limit boxes (1,1,2), (2,1,1) overlap in (1,1,1)
+  EXPECT_DOUBLE_EQ(pgmorl::hypervolumeContribution({2, 2, 2}, {{1, 1, 3}, {3, 1, 1}}), 8.0 - 3.0);
+  // not strictly above the reference: nothing; the reference shifts everything
+  EXPECT_DOUBLE_EQ(pgmorl::hypervolumeContribution({2, 0, 2}, {}), 0.0);
+  EXPECT_DOUBLE_EQ(pgmorl::hypervolumeContribution({3, 3}, {{2, 4}}, {1, 1}), 4.0 - 2.0);
+  EXPECT_THROW(pgmorl::hypervolumeContribution({1, 1, 1}, {{1, 1}}), std::invalid_argument);
+  EXPECT_THROW(pgmorl::hypervolumeContribution({1, NAN}, {{1, 1}}), std::invalid_argument);
+  EXPECT_THROW(pgmorl::hypervolumeContribution({1, 1}, {}, {0, 0, 0}), std::invalid_argument);
+}
+
+TEST(HypervolumeContribution, EqualsTheDifferenceOfInclusionExclusionVolumes) {
+  std::mt19937_64 gen(4242);
+  std::uniform_int_distribution<int> nd(0, 10);
+  std::uniform_real_distribution<double> rd(-2.0, 2.0);
+  pgmorl::ContributionWorkspace ws;  // reused across sizes and dimensions
+  for (int m = 1; m <= 4; ++m) {
+    for (int t = 0; t < 300; ++t) {
+      Objectives ref(m, 0.0);
+      if (t % 2 == 1) {
+        for (auto& r : ref) r = rd(gen);
+      }
+      Front f = randomFront(gen, nd(gen), m, ref);
+      if (f.size() > 12) f.resize(12);
+      // p: a fresh random point, or (often) one of the front's points or a mix of two
+      Objectives p = randomFront(gen, 1, m, ref).front();
+      if (!f.empty() && t % 3 == 0) p = f[t % f.size()];
+      if (f.size() > 1 && t % 3 == 1) {
+        for (int k = 0; k < m; ++k) p[k] = (k % 2 ? f[0] : f[1])[k];
+      }
+      Front fp = f;
+      fp.push_back(p);
+      const double truth = inclusionExclusion(fp, ref) - inclusionExclusion(f, ref);
+      const std::string tag = "m=" + std::to_string(m) + " case " + std::to_string(t);
+      const double c = pgmorl::hypervolumeContribution(p, f, ref);
+      EXPECT_NEAR(c, truth, 1e-9 * std::max(1.0, inclusionExclusion(fp, ref))) << tag;
+      EXPECT_GE(c, 0.0) << tag;
+      // the workspace on shifted flat points gives the same value
+      std::vector<double> flat;
+      for (const auto& q : f) {
+        for (int k = 0; k < m; ++k) flat.push_back(q[k] - ref[k]);
+      }
+      Objectives ps(m);
+      for (int k = 0; k < m; ++k) ps[k] = p[k] - ref[k];
+      EXPECT_EQ(ws.contribution(ps.data(), flat.data(), f.size(), m), c) << tag;
+    }
+  }
+}
+
+TEST(HypervolumeContribution, LargeFrontsMatchTheHypervolumeDifference) {
+  std::mt19937_64 gen(99);
+  std::normal_distribution<double> nrm(0.0, 1.0);
+  pgmorl::ContributionWorkspace ws;
+  for (int m = 2; m <= 3; ++m) {
+    Front f;
+    auto octant = [&](double radius) {
+      Objectives p(m);
+      double norm = 0.0;
+      for (auto& v : p) {
+        v = std::fabs(nrm(gen));
+        norm += v * v;
+      }
+      for (auto& v : p) v = radius * v / std::sqrt(norm);
+      return p;
+    };
+    for (int i = 0; i < 1500; ++i) f.push_back(octant(1000.0));
+    const double base = pgmorl::hypervolume(f);
+    std::vector<double> flat;
+    for (const auto& q : f) flat.insert(flat.end(), q.begin(), q.end());
+    for (int t = 0; t < 40; ++t) {
+      const Objectives p = octant(t % 2 ? 1010.0 : 995.0);  // outside or mostly inside
+      Front fp = f;
+      fp.push_back(p);
+      const double diff = pgmorl::hypervolume(fp) - base;
+      const double c = ws.contribution(p.data(), flat.data(), f.size(), m);
+      // both sides carry rounding errors of order N * eps * HV
+      EXPECT_NEAR(c, diff, 1e-11 * base) << "m=" << m << " case " << t;
+      if (t % 2) {
+        EXPECT_GT(c, 0.0);
+      }
+    }
+  }
+}
+
 TEST(Sparsity, HandComputedCases) {
   // objective 1 sorted 1,2,4 -> 1 + 4; objective 2 sorted 1,3,5 -> 4 + 4; (5 + 8) / 2
   EXPECT_DOUBLE_EQ(pgmorl::sparsity({{2, 3}, {4, 1}, {1, 5}}), 6.5);
