@@ -5,7 +5,9 @@
 // generation's RL wall time is 40 x t_iter x ceil(15 / learners).
 // Selection: Evolution::finishStage (archive + population update, one prediction fit per member,
 // K = 7 candidates each, greedy HV - 1e6 S over 15 picks) on a state grown by a synthetic learner
-// over the Hopper-v3 schedule until the population is full (sphere-octant front, radius 1000).
+// over the Hopper-v3 schedule until the population is full (sphere-octant front, radius 1000);
+// the greedy step by the reference path and by the fast path on copies of the same state, with
+// the chosen tasks compared (exit status 1 if they differ).
 // Usage: bench_selection [--iters N (RL iterations timed, default 2)] [--generations G (default 3)]
 #include <algorithm>
 #include <chrono>
@@ -97,10 +99,13 @@ int main(int argc, char** argv) {
               "per generation\n",
               t_iter, rl_iters, mcfg.steps_per_env * mcfg.num_envs, schedule.update_iter);
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  std::printf("select: finishStage with 1 thread and with %u threads on copies of the same state\n", hw);
-  std::printf("%5s %8s %8s %6s %8s %7s %11s %11s %11s %10s %10s\n", "stage", "archive", "pop", "tasks",
-              "relaxed", "failed", "sel 1t [s]", "sel Nt [s]", "RL 15 lrn", "RL 2 lrn", "selN/RL(2)");
-  double worst_ratio = 0.0;
+  std::printf("select: finishStage on copies of the same state: reference greedy (1 thread), fast greedy "
+              "(1 thread), fast greedy (%u threads); same tasks checked\n", hw);
+  std::printf("%5s %7s %5s %6s %5s %9s %9s %9s %8s %9s %9s %7s %6s %9s %9s\n", "stage", "archive", "pop",
+              "scored", "tasks", "fits [s]", "ref g [s]", "fast g[s]", "speedup", "sel 1t[s]", "sel Nt[s]",
+              "contrib", "exact", "RL 15 [s]", "sel/RL15");
+  double worst_ratio = 0.0, worst_ref_ratio = 0.0;
+  bool all_same = true;
   for (int stage = 0; !tasks.empty() && stage < 1 + gens + 2; ++stage) {
     std::vector<std::vector<pgmorl_evolution::Snapshot>> res;
     for (const auto& t : tasks) res.push_back(fake.train(t));
@@ -108,33 +113,48 @@ int main(int argc, char** argv) {
       tasks = evo.finishStage(res);
       continue;
     }
-    pgmorl_evolution::Evolution single = evo;  // same state, one scoring thread
-    single.setSelectionThreads(1);
+    pgmorl_evolution::Evolution reference = evo;  // same state, straightforward greedy path
+    reference.setSelectionThreads(1);
+    reference.setReferenceSelection(true);
     auto s0 = Clock::now();
+    const auto tasks_ref = reference.finishStage(res);
+    const double sel_ref = since(s0);
+    pgmorl_evolution::Evolution single = evo;  // same state, fast path on one thread
+    single.setSelectionThreads(1);
+    single.setReferenceSelection(false);
+    s0 = Clock::now();
     const auto tasks1 = single.finishStage(res);
     const double sel1 = since(s0);
     evo.setSelectionThreads(0);
+    evo.setReferenceSelection(false);
     s0 = Clock::now();
     tasks = evo.finishStage(res);
     const double sel = since(s0);
-    bool same = tasks1.size() == tasks.size();
-    for (std::size_t i = 0; same && i < tasks.size(); ++i) {
-      same = tasks1[i].parent_policy == tasks[i].parent_policy && tasks1[i].weight == tasks[i].weight;
+    auto sameTasks = [](const std::vector<pgmorl_evolution::Task>& a, const std::vector<pgmorl_evolution::Task>& b) {
+      bool same = a.size() == b.size();
+      for (std::size_t i = 0; same && i < a.size(); ++i) {
+        same = a[i].parent_policy == b[i].parent_policy && a[i].weight == b[i].weight &&
+               a[i].prediction == b[i].prediction;
+      }
+      return same;
+    };
+    if (!sameTasks(tasks_ref, tasks1) || !sameTasks(tasks_ref, tasks)) {
+      std::printf("  (stage %d: the fast path chose different tasks than the reference!)\n", stage);
+      all_same = false;
     }
-    if (!same) std::printf("  (thread count changed the selected tasks!)\n");
-    const double rl15 = schedule.update_iter * t_iter;                              // 15 learners
-    const double rl2 = schedule.update_iter * t_iter * std::ceil(cfg.num_tasks / 2.0);  // 2 learners
-    worst_ratio = std::max(worst_ratio, sel / rl2);
-    int relaxed = 0, failed = 0;  // members whose fit was relaxed / failed (from the notes)
-    for (const auto& n : evo.notes()) {
-      if (n.find("only used to fill up") != std::string::npos) ++failed;
-      else if (n.find("member ") == 0) ++relaxed;
-    }
-    std::printf("%5d %8zu %8zu %6zu %8d %7d %11.3f %11.3f %11.1f %10.1f %9.2f%%\n", stage,
-                evo.archive().size(), evo.population().size(), tasks.size(), relaxed, failed, sel1, sel,
-                rl15, rl2, 100.0 * sel / rl2);
+    const double g_ref = reference.lastGreedySeconds(), g_fast = single.lastGreedySeconds();
+    const auto& st = single.lastGreedyStats();
+    const double rl15 = schedule.update_iter * t_iter;  // 15 learners, one task each
+    worst_ratio = std::max(worst_ratio, sel1 / rl15);
+    worst_ref_ratio = std::max(worst_ref_ratio, sel_ref / rl15);
+    std::printf("%5d %7zu %5zu %6ld %5zu %9.3f %9.3f %9.4f %7.0fx %9.3f %9.3f %7ld %6ld %9.1f %8.2f%%\n", stage,
+                evo.archive().size(), evo.population().size(), st.scored, tasks.size(), sel1 - g_fast, g_ref,
+                g_fast, g_ref / std::max(g_fast, 1e-9), sel1, sel, st.contributions, st.exact, rl15,
+                100.0 * sel1 / rl15);
   }
-  std::printf("worst selection / RL (2 learners, this machine) = %.2f%%; / RL (15 learners) = %.2f%%\n",
-              100.0 * worst_ratio, 100.0 * worst_ratio * std::ceil(cfg.num_tasks / 2.0));
-  return 0;
+  std::printf("same tasks as the reference path in every stage: %s\n", all_same ? "yes" : "NO");
+  std::printf("worst selection (fast, 1 thread) / RL per generation with 15 learners = %.2f%% (reference path "
+              "%.2f%%); with 2 learners divide by %g\n",
+              100.0 * worst_ratio, 100.0 * worst_ref_ratio, std::ceil(cfg.num_tasks / 2.0));
+  return all_same ? 0 : 1;
 }

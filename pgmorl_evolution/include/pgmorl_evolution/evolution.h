@@ -38,6 +38,7 @@ struct EvolutionConfig {
   Schedule schedule;               // warm-up and generation lengths
   PredictionConfig prediction;     // neighbourhood / fit settings
   int selection_threads = 0;       // threads scoring candidates (<= 0: all hardware threads)
+  bool reference_selection = false;  // greedySelectReference instead of greedySelect (same tasks)
 
   // Settings of a registry problem (§4, §11.3); throws on an unknown problem.
   static EvolutionConfig fromProblem(const ProblemSettings& p, Algorithm a, uint64_t seed);
@@ -103,6 +104,11 @@ class Evolution {
   const EvolutionConfig& config() const { return cfg_; }
   // Threads scoring the greedy candidates from the next selection on (<= 0: all hardware threads).
   void setSelectionThreads(int n) { cfg_.selection_threads = n; }
+  // From the next selection on: the straightforward greedy path (true) or the fast one (false).
+  void setReferenceSelection(bool on) { cfg_.reference_selection = on; }
+  // The last PGMORL selection's greedy step: its counters and wall time [s] (0 before one ran).
+  const GreedyStats& lastGreedyStats() const { return last_greedy_stats_; }
+  double lastGreedySeconds() const { return last_greedy_seconds_; }
 
  private:
   std::vector<Task> selectNext(const std::vector<int64_t>& last_policy, const std::vector<int>& last_node);
@@ -117,6 +123,8 @@ class Evolution {
   pgmorl::Front last_offspring_;
   pgmorl::Front last_snapshots_;
   std::vector<std::string> notes_;
+  GreedyStats last_greedy_stats_;
+  double last_greedy_seconds_ = 0.0;
   std::mt19937_64 rng_;
   bool started_ = false;
   int stage_ = 0;

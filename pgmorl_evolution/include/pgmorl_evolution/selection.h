@@ -47,6 +47,15 @@ struct Candidate {
   pgmorl::Objectives prediction;  // predicted objectives of the offspring
 };
 
+// Counters of one greedySelect call (what its fast path did), for benchmarks and tests.
+struct GreedyStats {
+  int rounds = 0;           // picks made
+  long scored = 0;          // candidate scores formed (as bounds or exactly)
+  long contributions = 0;   // hypervolume contributions computed (cache misses)
+  long exact = 0;           // scores computed by the reference formula (near ties, rare cases)
+  bool reference = false;   // the whole call ran greedySelectReference (m not 2 or 3, extremes)
+};
+
 // Greedy selection of up to n candidates maximising frontQuality of the virtual archive EP'
 // (starting as `archive`) with the candidate's prediction inserted (m = 2: non-dominated,
 // non-negative union; m >= 3: pgmorl::virtualArchiveInsert with tolerance 1e-5); after each pick
@@ -54,9 +63,20 @@ struct Candidate {
 // scores are never picked. Returns candidate indices in pick order (fewer than n if they run
 // out); scores (optional) receives the winning score of each pick. Candidates are scored on
 // num_threads threads (<= 0: all hardware threads); the result does not depend on it.
+// Fast path (m = 2, 3): each candidate's score is bounded from its cached exclusive hypervolume
+// contribution and the sparsity change on per-objective sorted arrays, with rigorous rounding
+// error bounds around the reference's floating-point score; candidates whose bounds reach the
+// best lower bound are rescored exactly as greedySelectReference does, so picks and scores are
+// identical to it. stats (optional) receives the counters.
 std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Candidate>& candidates,
                               int n, double alpha, std::vector<double>* scores = nullptr,
-                              int num_threads = 1);
+                              int num_threads = 1, GreedyStats* stats = nullptr);
+
+// The straightforward greedy selection (same contract): every score inserts the prediction into
+// a copy of EP' and recomputes frontQuality of the whole front. O(candidates x n x N log N).
+std::vector<int> greedySelectReference(const pgmorl::Front& archive,
+                                       const std::vector<Candidate>& candidates, int n, double alpha,
+                                       std::vector<double>* scores = nullptr, int num_threads = 1);
 
 // RA: task k continues the last policy of task k with the fixed grid weight k (k < grid size).
 std::vector<TaskChoice> selectRa(const std::vector<std::vector<double>>& grid);

@@ -2,6 +2,7 @@
 #include "pgmorl_evolution/evolution.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -264,10 +265,21 @@ std::vector<Task> Evolution::selectNext(const std::vector<int64_t>& last_policy,
         for (const auto& w : weights) dest.push_back({static_cast<int>(i), w, pred.predict(w)});
       }
       std::vector<const Candidate*> chosen;
-      for (int p : greedySelect(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha, nullptr,
-                                    cfg_.selection_threads)) {
-        chosen.push_back(&cands[p]);
+      const auto g0 = std::chrono::steady_clock::now();
+      last_greedy_stats_ = GreedyStats{};
+      const std::vector<int> picks =
+          cfg_.reference_selection
+              ? greedySelectReference(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha,
+                                      nullptr, cfg_.selection_threads)
+              : greedySelect(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha, nullptr,
+                             cfg_.selection_threads, &last_greedy_stats_);
+      if (cfg_.reference_selection) {
+        last_greedy_stats_.reference = true;
+        last_greedy_stats_.rounds = static_cast<int>(picks.size());
       }
+      last_greedy_seconds_ =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+      for (int p : picks) chosen.push_back(&cands[p]);
       for (std::size_t f = 0; f < fallback.size() && static_cast<int>(chosen.size()) < cfg_.num_tasks; ++f) {
         chosen.push_back(&fallback[f]);
       }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -35,6 +36,55 @@ uint64_t uniformIndex(std::mt19937_64& rng, uint64_t n) { return rng() % n; }
 
 // Uniform double in [0, 1) with 53 random bits.
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// Validates greedySelect's arguments; returns m (from the archive, else the first candidate).
+std::size_t checkedGreedyDim(const pgmorl::Front& archive, const std::vector<Candidate>& candidates,
+                             int n, const char* where) {
+  if (n < 0) throw std::invalid_argument(std::string(where) + ": n must be >= 0, got " + std::to_string(n));
+  std::size_t m = 0;
+  if (!archive.empty()) m = archive.front().size();
+  else if (!candidates.empty()) m = candidates.front().prediction.size();
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (candidates[i].prediction.size() != m) {
+      throw std::invalid_argument(std::string(where) + ": candidate " + std::to_string(i) + " predicts " +
+                                  std::to_string(candidates[i].prediction.size()) +
+                                  " objectives, expected " + std::to_string(m));
+    }
+  }
+  return m;
+}
+
+// EP' with p inserted by the selection's rule for m objectives (a copy).
+pgmorl::Front insertedCopy(const pgmorl::Front& front, const pgmorl::Objectives& p, std::size_t m) {
+  pgmorl::Front f = front;
+  if (m >= 3) {
+    pgmorl::virtualArchiveInsert(f, p, 1e-5);
+  } else {
+    pgmorl::archiveInsert(f, p);
+  }
+  return f;
+}
+
+int threadCount(int requested, std::size_t items) {
+  if (requested <= 0) requested = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, std::min<int>(requested, static_cast<int>(std::max<std::size_t>(items, 1))));
+}
+
+// Runs body(begin, end, thread) over [0, items) in num_threads contiguous chunks.
+template <class Body>
+void parallelChunks(std::size_t items, int num_threads, const Body& body) {
+  if (num_threads <= 1 || items < 2) {
+    body(std::size_t{0}, items, 0);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const std::size_t chunk = (items + num_threads - 1) / num_threads;
+  for (int t = 0; t < num_threads; ++t) {
+    const std::size_t b = t * chunk, e = std::min(items, b + chunk);
+    if (b < e) pool.emplace_back(body, b, e, t);
+  }
+  for (auto& th : pool) th.join();
+}
 
 }  // namespace
 
@@ -109,34 +159,18 @@ double frontQuality(const pgmorl::Front& front, double alpha) {
   return hv - alpha * pgmorl::sparsity(front);
 }
 
-std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Candidate>& candidates,
-                              int n, double alpha, std::vector<double>* scores, int num_threads) {
-  if (n < 0) throw std::invalid_argument("greedySelect: n must be >= 0, got " + std::to_string(n));
-  std::size_t m = 0;
-  if (!archive.empty()) m = archive.front().size();
-  else if (!candidates.empty()) m = candidates.front().prediction.size();
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (candidates[i].prediction.size() != m) {
-      throw std::invalid_argument("greedySelect: candidate " + std::to_string(i) + " predicts " +
-                                  std::to_string(candidates[i].prediction.size()) +
-                                  " objectives, expected " + std::to_string(m));
-    }
-  }
+std::vector<int> greedySelectReference(const pgmorl::Front& archive,
+                                       const std::vector<Candidate>& candidates, int n, double alpha,
+                                       std::vector<double>* scores, int num_threads) {
+  const std::size_t m = checkedGreedyDim(archive, candidates, n, "greedySelectReference");
   pgmorl::Front ep = archive;
   std::vector<char> used(candidates.size(), 0);
   std::vector<int> picks;
   if (scores) scores->clear();
-  auto inserted = [&](const pgmorl::Front& front, const pgmorl::Objectives& p) {
-    pgmorl::Front f = front;
-    if (m >= 3) {
-      pgmorl::virtualArchiveInsert(f, p, 1e-5);
-    } else {
-      pgmorl::archiveInsert(f, p);
-    }
-    return f;
+  auto inserted = [m](const pgmorl::Front& front, const pgmorl::Objectives& p) {
+    return insertedCopy(front, p, m);
   };
-  if (num_threads <= 0) num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  num_threads = std::max(1, std::min<int>(num_threads, static_cast<int>(candidates.size())));
+  num_threads = threadCount(num_threads, candidates.size());
   std::vector<double> score(candidates.size());
   for (int round = 0; round < n; ++round) {
     // score every unused candidate (in parallel chunks; each writes only its own entries)
@@ -176,6 +210,345 @@ std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Ca
     picks.push_back(best);
     if (scores) scores->push_back(best_score);
     ep = inserted(ep, candidates[best].prediction);
+  }
+  return picks;
+}
+
+namespace {
+
+constexpr double kUnit = 0x1.0p-53;  // unit roundoff of double
+
+// EP' as the fast path scores against it: the front the reference inserts into (m = 3: EP';
+// m = 2: its non-dominated, non-negative, sorted form, which archiveInsert returns for a point it
+// rejects), flat, with per-objective sorted columns for the sparsity updates.
+struct FastFront {
+  std::size_t m = 0, n = 0;
+  std::vector<double> flat;                  // n x m row-major
+  std::vector<std::vector<double>> col;      // col[k]: objective k of the n points, ascending
+  std::vector<std::vector<uint32_t>> rank;   // rank[k][i]: position of point i in col[k]
+  double gap_sum = 0.0;                      // sum over k and i of (col[k][i+1] - col[k][i])^2
+  double hv = 0.0;                           // pgmorl::hypervolume of the front
+  double unchanged_score = 0.0;              // frontQuality of the front (exactly the reference's)
+
+  void build(const pgmorl::Front& front, double alpha) {
+    n = front.size();
+    flat.resize(n * m);
+    for (std::size_t i = 0; i < n; ++i) std::copy(front[i].begin(), front[i].end(), flat.begin() + i * m);
+    col.assign(m, std::vector<double>(n));
+    rank.assign(m, std::vector<uint32_t>(n));
+    std::vector<uint32_t> order(n);
+    gap_sum = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      std::iota(order.begin(), order.end(), 0u);
+      std::sort(order.begin(), order.end(),
+                [&](uint32_t a, uint32_t b) { return flat[a * m + k] < flat[b * m + k]; });
+      for (std::size_t r = 0; r < n; ++r) {
+        col[k][r] = flat[order[r] * m + k];
+        rank[k][order[r]] = static_cast<uint32_t>(r);
+      }
+      for (std::size_t r = 0; r + 1 < n; ++r) gap_sum += (col[k][r + 1] - col[k][r]) * (col[k][r + 1] - col[k][r]);
+    }
+    hv = pgmorl::hypervolume(front);
+    unchanged_score = frontQuality(front, alpha);
+  }
+};
+
+// What inserting a prediction does to the front.
+enum class Effect : uint8_t {
+  kUnchanged,  // ignored or rejected, nothing removed: the front's own score
+  kInserted,   // p enters, the points in `removed` (inside p's box) leave
+  kOther,      // 3-D rejected but removing points: scored by the reference formula
+};
+
+// Per-candidate state kept across rounds.
+struct CandidateCache {
+  bool valid = false;     // contribution below is that of the current front's union
+  double contribution = 0.0;
+  double contribution_err = 0.0;
+};
+
+// Score of one candidate in one round: [lo, hi] contains the reference's score; exact when set.
+struct ScoreBound {
+  double lo = 0.0, hi = 0.0;
+  bool valid = false;  // false: NaN score (never picked)
+  bool exact = false;
+  Effect effect = Effect::kUnchanged;
+};
+
+// Thread-local buffers of the scoring loop.
+struct ScoreScratch {
+  pgmorl::ContributionWorkspace ws;
+  std::vector<uint32_t> removed;  // indices of removed points
+  std::vector<uint32_t> pos;      // their ranks in one column, ascending
+  long contributions = 0;
+};
+
+// Classifies inserting p (finite) into the front by the reference's rule (§6, §8).
+Effect classify(const FastFront& f, const double* p, std::vector<uint32_t>& removed) {
+  const std::size_t m = f.m;
+  removed.clear();
+  for (std::size_t k = 0; k < m; ++k) {
+    if (p[k] < 0.0) return Effect::kUnchanged;
+  }
+  bool rejected = false;
+  for (std::size_t i = 0; i < f.n; ++i) {
+    const double* q = &f.flat[i * m];
+    if (m == 2) {
+      // archiveInsert: p survives unless strictly dominated; it removes what it strictly dominates
+      const bool q_ge = q[0] >= p[0] && q[1] >= p[1];
+      const bool p_ge = p[0] >= q[0] && p[1] >= q[1];
+      if (q_ge && !p_ge) return Effect::kUnchanged;
+      if (p_ge && !q_ge) removed.push_back(static_cast<uint32_t>(i));
+      continue;
+    }
+    // virtualArchiveInsert (tolerance 1e-5), the reference's exact comparisons
+    bool all_ge = true, some_gt = false, p_weak = true;
+    for (std::size_t k = 0; k < m; ++k) {
+      all_ge = all_ge && q[k] >= p[k] - 1e-5;
+      some_gt = some_gt || q[k] > p[k] + 1e-5;
+      p_weak = p_weak && p[k] >= q[k];
+    }
+    rejected = rejected || (all_ge && some_gt);
+    if (p_weak) removed.push_back(static_cast<uint32_t>(i));
+  }
+  if (!rejected) return Effect::kInserted;
+  return removed.empty() ? Effect::kUnchanged : Effect::kOther;
+}
+
+// Sparsity of the front with `removed` taken out and p added, by updating the neighbouring gaps
+// in each sorted column; err bounds |result - exact| + |reference's floating sparsity - exact|.
+double updatedSparsity(const FastFront& f, const double* p, const std::vector<uint32_t>& removed,
+                       std::vector<uint32_t>& pos, double& err) {
+  const std::size_t n = f.n, m = f.m;
+  const std::size_t n_new = n - removed.size() + 1;
+  err = 0.0;
+  if (n_new < 2) return 0.0;
+  double delta = 0.0, magnitude = 0.0;
+  std::size_t terms = 0;
+  auto add = [&](double a, double b, double sign) {  // +- (b - a)^2
+    const double d = (b - a) * (b - a);
+    delta += sign * d;
+    magnitude += d;
+    ++terms;
+  };
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::vector<double>& c = f.col[k];
+    pos.clear();
+    for (uint32_t i : removed) pos.push_back(f.rank[k][i]);
+    std::sort(pos.begin(), pos.end());
+    // each run [a, b] of removed ranks: its gaps go, one gap bridges it
+    for (std::size_t j = 0; j < pos.size();) {
+      std::size_t e = j;
+      while (e + 1 < pos.size() && pos[e + 1] == pos[e] + 1) ++e;
+      const std::size_t a = pos[j], b = pos[e];
+      for (std::size_t g = a > 0 ? a - 1 : 0; g <= b && g + 1 < n; ++g) add(c[g], c[g + 1], -1.0);
+      if (a >= 1 && b + 1 < n) add(c[a - 1], c[b + 1], +1.0);
+      j = e + 1;
+    }
+    // p's value splits the gap between its nearest remaining neighbours
+    auto gone = [&](std::size_t r) { return std::binary_search(pos.begin(), pos.end(), static_cast<uint32_t>(r)); };
+    const double v = p[k];
+    const std::size_t ip = static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), v) - c.begin());
+    std::ptrdiff_t left = static_cast<std::ptrdiff_t>(ip) - 1;
+    while (left >= 0 && gone(static_cast<std::size_t>(left))) --left;
+    std::size_t right = ip;
+    while (right < n && gone(right)) ++right;
+    if (left >= 0) add(c[left], v, +1.0);
+    if (right < n) add(v, c[right], +1.0);
+    if (left >= 0 && right < n) add(c[left], c[right], -1.0);
+  }
+  const double denom = static_cast<double>(n_new - 1);
+  // recursive sums of squares: <= (terms in the sum + 3) u relative to the sum of magnitudes, on
+  // both sides (ours: gap_sum + delta; the reference: m (n_new - 1) squares); 16x margin
+  err = 16.0 * static_cast<double>(m * (n + 2) + terms + 20) * kUnit * (f.gap_sum + magnitude) / denom;
+  return (f.gap_sum + delta) / denom;
+}
+
+// Bounds of the reference's score of candidate p given hypervolume hv_new +- hv_err and sparsity
+// s +- s_err (the reference: round-to-4-decimals for m = 3, then HV - alpha S; every step is
+// monotone in IEEE arithmetic, so the interval ends map to bounds).
+void scoreBounds(std::size_t m, double alpha, double hv_new, double hv_err, double s, double s_err,
+                 ScoreBound& out) {
+  double h_lo = hv_new - hv_err, h_hi = hv_new + hv_err;
+  if (m >= 3) {
+    h_lo = std::round(h_lo * 1e4) / 1e4;
+    h_hi = std::round(h_hi * 1e4) / 1e4;
+  }
+  const double a1 = alpha * (s - s_err), a2 = alpha * (s + s_err);
+  out.lo = h_lo - std::max(a1, a2);
+  out.hi = h_hi - std::min(a1, a2);
+}
+
+bool finiteVector(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// The fast path's error model assumes no overflow or underflow (|values| in [1e-50, 1e50] or 0).
+bool moderate(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) {
+    const double a = std::fabs(x);
+    return a == 0.0 || (a >= 1e-50 && a <= 1e50);
+  });
+}
+
+}  // namespace
+
+std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Candidate>& candidates,
+                              int n, double alpha, std::vector<double>* scores, int num_threads,
+                              GreedyStats* stats) {
+  const std::size_t m = checkedGreedyDim(archive, candidates, n, "greedySelect");
+  if (stats) *stats = GreedyStats{};
+  bool fast = (m == 2 || m == 3) && std::isfinite(alpha) && moderate({alpha});
+  for (const auto& q : archive) fast = fast && q.size() == m && finiteVector(q) && moderate(q);
+  for (const auto& c : candidates) fast = fast && (!finiteVector(c.prediction) || moderate(c.prediction));
+  if (!fast) {
+    if (stats) stats->reference = true;
+    auto picks = greedySelectReference(archive, candidates, n, alpha, scores, num_threads);
+    if (stats) stats->rounds = static_cast<int>(picks.size());
+    return picks;
+  }
+  num_threads = threadCount(num_threads, candidates.size());
+  pgmorl::Front ep = archive;  // evolves exactly as in the reference
+  FastFront f;
+  f.m = m;
+  auto rebuild = [&]() {
+    if (m == 2) {
+      pgmorl::Front canonical = ep;
+      pgmorl::archiveInsert(canonical, pgmorl::Objectives(m, -1.0));  // rejected point: EP' filtered
+      f.build(canonical, alpha);
+    } else {
+      f.build(ep, alpha);
+    }
+  };
+  rebuild();
+  std::vector<char> used(candidates.size(), 0);
+  std::vector<CandidateCache> cache(candidates.size());
+  std::vector<ScoreBound> bound(candidates.size());
+  std::vector<ScoreScratch> scratch(num_threads);
+  std::vector<int> picks;
+  if (scores) scores->clear();
+  auto exactScore = [&](std::size_t i) {
+    return frontQuality(insertedCopy(ep, candidates[i].prediction, m), alpha);
+  };
+  for (int round = 0; round < n; ++round) {
+    parallelChunks(candidates.size(), num_threads, [&](std::size_t begin, std::size_t end, int t) {
+      ScoreScratch& sc = scratch[t];
+      for (std::size_t i = begin; i < end; ++i) {
+        ScoreBound& b = bound[i];
+        b = ScoreBound{};
+        if (used[i] || !finiteVector(candidates[i].prediction)) continue;
+        const double* p = candidates[i].prediction.data();
+        b.valid = true;
+        b.effect = classify(f, p, sc.removed);
+        if (b.effect == Effect::kUnchanged) {
+          b.lo = b.hi = f.unchanged_score;
+          b.exact = true;
+          continue;
+        }
+        if (b.effect == Effect::kOther) continue;  // scored exactly below
+        double vol = 1.0;
+        for (std::size_t k = 0; k < m; ++k) vol *= std::max(0.0, p[k]);
+        CandidateCache& c = cache[i];
+        if (!c.valid) {
+          c.contribution = sc.ws.contribution(p, f.flat.data(), f.n, static_cast<int>(m));
+          // the workspace's sweep: <= (3n + 12) u prod(p); 16x margin
+          c.contribution_err = 16.0 * static_cast<double>(f.n + 20) * kUnit * vol;
+          c.valid = true;
+          ++sc.contributions;
+        }
+        // the reference's HV of the new front and our hv + contribution each carry sums of
+        // non-negative terms: <= (3N + 9) u (hv + vol) apiece; 16x margin over both
+        const double hv_new = f.hv + c.contribution;
+        const double hv_err = c.contribution_err + 32.0 * static_cast<double>(f.n + 21) * kUnit * (f.hv + vol);
+        double s_err = 0.0;
+        const double s = updatedSparsity(f, p, sc.removed, sc.pos, s_err);
+        scoreBounds(m, alpha, hv_new, hv_err, s, s_err, b);
+      }
+    });
+    // kOther (rare): the reference formula
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (bound[i].valid && bound[i].effect == Effect::kOther) {
+        bound[i].lo = bound[i].hi = exactScore(i);
+        bound[i].exact = true;
+        bound[i].valid = !std::isnan(bound[i].lo);
+        if (stats) ++stats->exact;
+      }
+    }
+    if (stats) stats->scored += std::count_if(bound.begin(), bound.end(), [](const ScoreBound& b) { return b.valid; });
+    // every candidate whose upper bound reaches the best lower bound may be the reference's pick
+    double best_lo = -std::numeric_limits<double>::infinity();
+    bool any = false;
+    for (const auto& b : bound) {
+      if (b.valid && (!any || b.lo > best_lo)) best_lo = b.lo, any = true;
+    }
+    if (!any) break;
+    std::vector<std::size_t> contenders;
+    for (std::size_t i = 0; i < bound.size(); ++i) {
+      if (bound[i].valid && bound[i].hi >= best_lo) contenders.push_back(i);
+    }
+    int best = -1;
+    double best_score = 0.0;
+    bool best_known = false;
+    if (contenders.size() == 1) {
+      best = static_cast<int>(contenders.front());
+      best_known = bound[best].exact;
+      best_score = bound[best].lo;
+    } else {
+      for (std::size_t i : contenders) {  // ascending: ties go to the first, as in the reference
+        double sc = bound[i].lo;
+        if (!bound[i].exact) {
+          sc = exactScore(i);
+          if (stats) ++stats->exact;
+        }
+        if (std::isnan(sc)) continue;
+        if (best < 0 || sc > best_score) {
+          best = static_cast<int>(i);
+          best_score = sc;
+        }
+      }
+      best_known = true;
+      if (best < 0) break;
+    }
+    if (scores && !best_known) {
+      best_score = exactScore(best);
+      if (stats) ++stats->exact;
+    }
+    used[best] = 1;
+    picks.push_back(best);
+    if (scores) scores->push_back(best_score);
+    const Effect effect = bound[best].effect;
+    ep = insertedCopy(ep, candidates[best].prediction, m);
+    if (effect == Effect::kUnchanged) continue;  // same front, same union: everything stays
+    if (effect == Effect::kInserted) {
+      // the union grows by box(p*): p's contribution changes only where box(min(p, p*)) is not
+      // already covered by the old front (then min(p, p*) is weakly dominated by some point)
+      const double* ps = candidates[best].prediction.data();
+      parallelChunks(candidates.size(), num_threads, [&](std::size_t begin, std::size_t end, int) {
+        double lim[3];
+        for (std::size_t i = begin; i < end; ++i) {
+          if (used[i] || !cache[i].valid) continue;
+          const double* p = candidates[i].prediction.data();
+          bool positive = true;
+          for (std::size_t k = 0; k < m; ++k) {
+            lim[k] = std::min(p[k], ps[k]);
+            positive = positive && lim[k] > 0.0;
+          }
+          if (!positive) continue;
+          bool covered = false;
+          for (std::size_t j = 0; j < f.n && !covered; ++j) {
+            covered = pgmorl::weaklyDominates(&f.flat[j * m], lim, static_cast<int>(m));
+          }
+          if (!covered) cache[i].valid = false;
+        }
+      });
+    } else {
+      for (auto& c : cache) c.valid = false;  // points removed: the union shrank
+    }
+    rebuild();
+  }
+  if (stats) {
+    stats->rounds = static_cast<int>(picks.size());
+    for (const auto& sc : scratch) stats->contributions += sc.contributions;
   }
   return picks;
 }

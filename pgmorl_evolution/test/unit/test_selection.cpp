@@ -170,6 +170,174 @@ TEST(Greedy, ThreadCountDoesNotChangeTheResult) {
   }
 }
 
+namespace {
+
+// A random selection problem for the fast-vs-reference comparison: an archive built from noisy
+// sphere-octant points (or integer-grid points: exact ties and duplicates), optionally left
+// unfiltered, and candidates that are new front points, dominated points, copies of archive
+// points, points within the 3-D tolerance of archive points, duplicates of each other, negative
+// or NaN predictions.
+struct Problem {
+  Front archive;
+  std::vector<Candidate> cands;
+};
+
+Problem randomProblem(std::mt19937_64& gen, int m) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> nrm(0.0, 1.0);
+  std::uniform_int_distribution<int> small(0, 4);
+  const bool integer = u01(gen) < 0.3;
+  const double radius = u01(gen) < 0.5 ? 10.0 : 1000.0;
+  auto octant = [&](double r) {
+    pgmorl::Objectives p(m);
+    if (integer) {
+      for (auto& v : p) v = small(gen);
+      return p;
+    }
+    double norm = 0.0;
+    for (auto& v : p) {
+      v = std::fabs(nrm(gen)) + 1e-3;
+      norm += v * v;
+    }
+    for (auto& v : p) v = r * v / std::sqrt(norm);
+    return p;
+  };
+  // symmetric problems (archive and candidates closed under cyclic shifts of the objectives) have
+  // candidates with equal exact scores whose floating-point scores differ in the last bits
+  const bool symmetric = u01(gen) < 0.3;
+  auto shifted = [m](const pgmorl::Objectives& p, int s) {
+    pgmorl::Objectives q(m);
+    for (int k = 0; k < m; ++k) q[k] = p[(k + s) % m];
+    return q;
+  };
+  Problem pr;
+  const int na = std::uniform_int_distribution<int>(0, 80)(gen);
+  const bool filtered = u01(gen) < 0.8;
+  for (int i = 0; i < na; ++i) {
+    const auto p0 = octant(radius * (0.8 + 0.2 * u01(gen)));
+    for (int s = 0; s < (symmetric ? m : 1); ++s) {
+      const auto p = shifted(p0, s);
+      if (!filtered) {
+        pr.archive.push_back(p);
+      } else if (m == 2) {
+        pgmorl::archiveInsert(pr.archive, p);
+      } else {
+        pgmorl::virtualArchiveInsert(pr.archive, p, 1e-5);
+      }
+    }
+  }
+  const int nc = std::uniform_int_distribution<int>(0, 60)(gen);
+  for (int i = 0; i < nc; ++i) {
+    pgmorl::Objectives p;
+    const double kind = u01(gen);
+    if (kind < 0.45 || pr.archive.empty()) {
+      p = octant(radius * (0.85 + 0.3 * u01(gen)));  // around the front
+    } else if (kind < 0.55) {
+      p = pr.archive[gen() % pr.archive.size()];  // an archive point itself
+    } else if (kind < 0.65) {  // within the tolerance in one objective, far better in another
+      p = pr.archive[gen() % pr.archive.size()];
+      p[gen() % m] += (u01(gen) - 0.5) * 2e-5;
+      if (u01(gen) < 0.5) p[gen() % m] -= 1.0;
+    } else if (kind < 0.75 && !pr.cands.empty()) {
+      p = pr.cands[gen() % pr.cands.size()].prediction;  // a duplicate candidate
+    } else if (kind < 0.85) {
+      p = octant(radius * 0.3);  // deep inside: dominated
+    } else if (kind < 0.95) {
+      p = octant(radius);
+      p[gen() % m] = -1.0;  // ignored
+    } else {
+      p = octant(radius);
+      p[0] = NAN;  // never picked
+    }
+    pr.cands.push_back({i, std::vector<double>(m, 1.0 / m), p});
+    for (int s = 1; symmetric && s < m; ++s) pr.cands.push_back({i, std::vector<double>(m, 1.0 / m), shifted(p, s)});
+  }
+  return pr;
+}
+
+}  // namespace
+
+TEST(Greedy, FastPathEqualsTheReferenceOnRandomProblems) {
+  std::mt19937_64 gen(20261213);
+  const double alphas[] = {0.0, 1.0, 1e6, 0.37, -0.5};
+  long exact = 0, scored = 0;
+  for (int m = 2; m <= 3; ++m) {
+    for (int t = 0; t < 400; ++t) {
+      const Problem pr = randomProblem(gen, m);
+      const double alpha = alphas[t % 5];
+      const int n = 1 + t % 15;
+      std::vector<double> s_ref, s_fast;
+      const auto ref = greedySelectReference(pr.archive, pr.cands, n, alpha, &s_ref);
+      GreedyStats st;
+      const auto fast = greedySelect(pr.archive, pr.cands, n, alpha, &s_fast, 1 + t % 3, &st);
+      const std::string tag = "m=" + std::to_string(m) + " case " + std::to_string(t);
+      ASSERT_EQ(fast, ref) << tag;
+      ASSERT_EQ(s_fast, s_ref) << tag;  // bit-identical scores
+      EXPECT_FALSE(st.reference) << tag;
+      EXPECT_EQ(st.rounds, static_cast<int>(ref.size())) << tag;
+      // without scores the picks are the same too
+      EXPECT_EQ(greedySelect(pr.archive, pr.cands, n, alpha), ref) << tag;
+      exact += st.exact;
+      scored += st.scored;
+    }
+  }
+  // the bounds decide almost every comparison; exact rescoring is for near ties and rare cases
+  EXPECT_LT(exact, scored / 4);
+}
+
+TEST(Greedy, FastPathOnALargeFrontReusesContributions) {
+  // Hopper-v3-like sizes: 1000 archive points, 400 candidates, 15 picks, alpha 1e6
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> nrm(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  auto octant = [&](double r) {
+    pgmorl::Objectives p(3);
+    double norm = 0.0;
+    for (auto& v : p) {
+      v = std::fabs(nrm(gen));
+      norm += v * v;
+    }
+    for (auto& v : p) v = r * v / std::sqrt(norm);
+    return p;
+  };
+  Front ep;
+  for (int i = 0; i < 1000; ++i) pgmorl::virtualArchiveInsert(ep, octant(1000.0 * (0.95 + 0.05 * u01(gen))), 1e-5);
+  std::vector<Candidate> cands;
+  for (int i = 0; i < 400; ++i) cands.push_back({i, {1.0 / 3, 1.0 / 3, 1.0 / 3}, octant(1000.0 * (0.97 + 0.06 * u01(gen)))});
+  std::vector<double> s_ref, s_fast;
+  const auto ref = greedySelectReference(ep, cands, 15, 1e6, &s_ref);
+  GreedyStats st;
+  const auto fast = greedySelect(ep, cands, 15, 1e6, &s_fast, 2, &st);
+  EXPECT_EQ(fast, ref);
+  EXPECT_EQ(s_fast, s_ref);
+  EXPECT_EQ(st.rounds, 15);
+  // each contribution is computed once and recomputed only where a pick overlapped it
+  EXPECT_LT(st.contributions, 3 * 400);
+  EXPECT_LT(st.exact, 15 * 4);
+}
+
+TEST(Greedy, FastPathRareCasesAndOtherDimensions) {
+  // 3-D: (1,1,1) is removed by an equal prediction that is itself rejected by a point within
+  // the tolerance (0.999995 >= 1 - 1e-5) and better elsewhere: EP' loses a point, gains none
+  const Front ep = {{1, 1, 1}, {3, 0.999995, 1}};
+  std::vector<Candidate> cands = {{0, {1, 0, 0}, {1, 1, 1}}, {1, {0, 1, 0}, {0.5, 0.5, 4}}};
+  std::vector<double> s_ref, s_fast;
+  GreedyStats st;
+  EXPECT_EQ(greedySelect(ep, cands, 2, 1.0, &s_fast, 1, &st), greedySelectReference(ep, cands, 2, 1.0, &s_ref));
+  EXPECT_EQ(s_fast, s_ref);
+  EXPECT_GE(st.exact, 1);
+  // m = 4 and extreme magnitudes run the reference path, with the same answer
+  const Front ep4 = {{1, 2, 3, 4}, {4, 3, 2, 1}};
+  const std::vector<Candidate> c4 = {{0, {.25, .25, .25, .25}, {2, 2, 2, 2}}, {1, {.25, .25, .25, .25}, {3, 3, 1, 1}}};
+  EXPECT_EQ(greedySelect(ep4, c4, 2, 1.0, nullptr, 1, &st), greedySelectReference(ep4, c4, 2, 1.0));
+  EXPECT_TRUE(st.reference);
+  const std::vector<Candidate> huge = {{0, {0.5, 0.5}, {1e200, 1}}, {1, {0.5, 0.5}, {2, 2}}};
+  EXPECT_EQ(greedySelect({{1, 1}}, huge, 2, 1.0, nullptr, 1, &st), greedySelectReference({{1, 1}}, huge, 2, 1.0));
+  EXPECT_TRUE(st.reference);
+  EXPECT_THROW(greedySelect(ep, cands, -1, 1.0), std::invalid_argument);
+  EXPECT_THROW(greedySelectReference(ep, cands, -1, 1.0), std::invalid_argument);
+}
+
 TEST(Baselines, RaAndPfa) {
   const auto grid = pgmorl::simplexWeightGrid(2, 0.2);
   const auto ra = selectRa(grid);
