@@ -50,7 +50,7 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ==== BEGIN evolution_node block (node targets, launch-level rostests) ====
-# Owned by engineer "evo". pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) by target name (one CMake project).
+# Owned by engineer "faults" (was "evo"). pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) by target name (one CMake project).
 add_executable(evolution_node src/evolution_node.cpp)
 target_link_libraries(evolution_node PRIVATE pgmorl_evolution_core pgmorl_ros pgmorl_envs ${catkin_LIBRARIES})
 add_dependencies(evolution_node ${catkin_EXPORTED_TARGETS})
@@ -67,5 +67,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_evolution_args ${catkin_LIBRARIES})
   target_compile_definitions(test_evolution_args PRIVATE EVOLUTION_NODE_BIN="$<TARGET_FILE:evolution_node>")
   add_dependencies(test_evolution_args evolution_node)
+  # checkpoint + SIGKILL + resume of a real run equals the uninterrupted run; bad checkpoints refused
+  add_rostest_gtest(test_evolution_resume test/evolution_resume.test test/test_evolution_resume.cpp)
+  target_link_libraries(test_evolution_resume pgmorl_evolution_core pgmorl_ros ${catkin_LIBRARIES})
+  target_compile_definitions(test_evolution_resume PRIVATE EVOLUTION_NODE_BIN="$<TARGET_FILE:evolution_node>")
+  add_dependencies(test_evolution_resume evolution_node learner_node)
+  # a learner killed mid-task loses its task to the other one; the ~pick service
+  add_rostest_gtest(test_evolution_failover test/evolution_failover.test test/test_evolution_failover.cpp)
+  target_link_libraries(test_evolution_failover pgmorl_ros ${catkin_LIBRARIES})
+  add_dependencies(test_evolution_failover evolution_node learner_node)
 endif()
 # ==== END evolution_node block ====

@@ -1,7 +1,8 @@
 <launch>
   <!-- One PGMORL run, shared by the per-problem launch files: sim_node per learner (unless
        in_process), num_learners learner_nodes (1..8), evolution_node, rosbag record of the
-       /pgmorl topics into <output_dir>/front.bag. -->
+       /pgmorl topics into <output_dir>/front.bag (front_resumed.bag with resume:=true, so the first
+       part's bag is kept). -->
   <arg name="config_name"/>                        <!-- config/<config_name>.yaml, e.g. hopper_v3 -->
   <arg name="problem"/>                            <!-- registry name, e.g. MO-Hopper-v3 -->
   <arg name="config" default="$(find pgmorl)/config/$(arg config_name).yaml"/>
@@ -13,6 +14,7 @@
   <arg name="num_learners" default="2"/>           <!-- 1..8; default = the 2 cores of this machine -->
   <arg name="in_process" default="false"/>         <!-- true: learners simulate in process, no sim_nodes -->
   <arg name="record" default="true"/>
+  <arg name="resume" default="false"/>             <!-- true: continue from <output_dir>/checkpoint.bin (same seed/config) -->
   <arg name="wait_subscribers" default="$(eval 1 if record else 0)"/>  <!-- front subscribers awaited before training -->
 
   <!-- learner k: action /learner_k/task, rollouts through /sim_k -->
@@ -34,8 +36,9 @@
     <param name="output_dir" value="$(arg output_dir)"/>
     <rosparam param="learners" subst_value="true">$(eval str(['/learner_%d/task' % i for i in range(int(num_learners))]))</rosparam>
     <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
+    <param name="resume" value="$(arg resume)"/>
   </node>
 
   <node if="$(arg record)" pkg="pgmorl_evolution" type="record_front.sh" name="front_recorder"
-        args="$(arg output_dir) front.bag"/>
+        args="$(arg output_dir) $(eval 'front_resumed.bag' if resume else 'front.bag')"/>
 </launch>

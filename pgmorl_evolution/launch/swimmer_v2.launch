@@ -1,6 +1,6 @@
 <launch>
   <!-- PGMORL on MO-Swimmer-v2: roslaunch pgmorl_evolution swimmer_v2.launch [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random]
-       [seed:=0] [num_tasks:=N] [num_learners:=2] [in_process:=false] [output_dir:=...] [record:=true] [config:=FILE] -->
+       [seed:=0] [num_tasks:=N] [num_learners:=2] [in_process:=false] [output_dir:=...] [record:=true] [resume:=false] [config:=FILE] -->
   <arg name="config" default="$(find pgmorl)/config/swimmer_v2.yaml"/>  <!-- problem config (Tables 2-3, profiles) -->
   <arg name="profile" default="quick"/>
   <arg name="algorithm" default="pgmorl"/>
@@ -9,6 +9,7 @@
   <arg name="num_learners" default="2"/>
   <arg name="in_process" default="false"/>
   <arg name="record" default="true"/>
+  <arg name="resume" default="false"/>  <!-- true: continue the stopped run in output_dir from its checkpoint -->
   <arg name="output_dir" default="$(env HOME)/pgmorl_runs/swimmer_v2_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
   <include file="$(dirname)/pgmorl_run.launch.xml">
     <arg name="config_name" value="swimmer_v2"/>
@@ -21,6 +22,7 @@
     <arg name="num_learners" value="$(arg num_learners)"/>
     <arg name="in_process" value="$(arg in_process)"/>
     <arg name="record" value="$(arg record)"/>
+    <arg name="resume" value="$(arg resume)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
   </include>
 </launch>

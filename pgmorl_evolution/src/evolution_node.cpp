@@ -3,8 +3,12 @@
 // overrides, hands each stage's tasks to the learners as they become free, feeds every
 // iteration's snapshot to pgmorl_evolution::Evolution, publishes the archive, the population and
 // statistics (latched) per stage, writes the reference's text layout per stage and, at the end,
-// the archive's policy states with a manifest. Single-threaded main loop; actionlib clients
-// spin their own thread. Exit code 0 on a finished run, 1 on bad parameters or a failed task.
+// the archive's policy states with a manifest. Checkpoints every stage (<output_dir>/checkpoint.bin,
+// atomic) and resumes from it (~resume). A learner that dies or stops sending feedback loses its
+// task to another learner. ~pick serves the archived policy nearest an objective vector or best
+// for a preference. Single-threaded main loop; actionlib clients spin their own thread; the pick
+// service runs on a one-thread spinner and only reads a mutex-guarded copy of the archive.
+// Exit code 0 on a finished run, 1 on bad parameters, a bad checkpoint or a failed task.
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -12,8 +16,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <atomic>
+#include <deque>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -24,13 +31,16 @@
 #include <ros/ros.h>
 
 #include <pgmorl/hypervolume.h>
+#include <pgmorl/policy_pick.h>
 #include <pgmorl/policy_state.h>
 #include <pgmorl/weights.h>
 #include <pgmorl/ros/conversions.h>
+#include <pgmorl_evolution/checkpoint.h>
 #include <pgmorl_evolution/evolution.h>
 #include <pgmorl_evolution/output.h>
 #include <pgmorl_msgs/GenerationStats.h>
 #include <pgmorl_msgs/ParetoFront.h>
+#include <pgmorl_msgs/PickPolicy.h>
 #include <pgmorl_msgs/TaskAction.h>
 #include <pgmorl_sim/env.h>
 #include <pgmorl_sim/rollout.h>
@@ -61,6 +71,9 @@ struct NodeParams
   double server_timeout = 60.0;        // wait for each learner's action server [s]
   int wait_subscribers = 0;            // front subscribers to wait for before starting [-]
   double linger = 2.0;                 // stay up after the last publication [s]
+  bool resume = false;                 // continue from <output_dir>/checkpoint.bin
+  double heartbeat_timeout = 600.0;    // a running task with no feedback for this long is lost [s]
+  double lost_timeout = 5.0;           // a learner whose action server is gone this long is lost [s]
   pgmorl_evolution::EvolutionConfig evo;
 };
 
@@ -189,6 +202,13 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
     badValue(pnh, "server_timeout", "must be > 0 s");
   readParam(pnh, "wait_subscribers", p.wait_subscribers, false);
   readParam(pnh, "linger", p.linger, false);
+  readParam(pnh, "resume", p.resume, false);
+  readParam(pnh, "heartbeat_timeout", p.heartbeat_timeout, false);
+  if (!(p.heartbeat_timeout > 0.0))
+    badValue(pnh, "heartbeat_timeout", "must be > 0 s");
+  readParam(pnh, "lost_timeout", p.lost_timeout, false);
+  if (!(p.lost_timeout > 0.0))
+    badValue(pnh, "lost_timeout", "must be > 0 s");
   if (info.obj_dim != p.evo.obj_dim)
     badValue(pnh, "problem", "has " + std::to_string(info.obj_dim) + " objectives in the simulator but " +
                                  std::to_string(p.evo.obj_dim) + " in the evolution settings");
@@ -221,15 +241,69 @@ struct PolicyRecord
   uint32_t generation = 0;         // stage in which it was produced
 };
 
+// One learner: its action client (recreated when the learner is lost) and the task it runs.
+struct LearnerSlot
+{
+  std::string name;                    // action namespace
+  std::unique_ptr<TaskClient> client;  // current client
+  int task = -1;                       // task index running on it, -1 idle
+  std::shared_ptr<std::atomic<double>> last_heard;  // wall time of the last feedback [s since epoch]
+  Clock::time_point sent;              // when the task was sent
+  Clock::time_point gone_since;        // first time the server was seen disconnected
+  bool gone = false;                   // server currently seen disconnected
+};
+
+double wallNow()
+{
+  return ros::WallTime::now().toSec();
+}
+
 class EvolutionNode
 {
 public:
-  EvolutionNode(ros::NodeHandle& nh, NodeParams params)
+  EvolutionNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeParams params)
     : p_(std::move(params)), info_(pgmorl_sim::problemInfo(p_.problem)), evo_(p_.evo)
   {
     front_pub_ = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/pareto_front", 1, true);
     pop_pub_ = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/population", 1, true);
     stats_pub_ = nh.advertise<pgmorl_msgs::GenerationStats>("/pgmorl/generation_stats", 1, true);
+    pick_srv_ = pnh.advertiseService("pick", &EvolutionNode::pick, this);
+    checkpoint_path_ = p_.output_dir + "/checkpoint.bin";
+    identity_ = pgmorl_evolution::RunIdentity::of(p_.evo, p_.problem, p_.steps_per_env, p_.num_envs,
+                                                  p_.eval_episodes);
+  }
+
+  // With ~resume: loads and checks the checkpoint before anything else happens (throws
+  // std::invalid_argument / std::runtime_error naming the file and the problem; nothing written).
+  void loadResume()
+  {
+    if (!p_.resume)
+      return;
+    struct stat st;
+    if (stat(checkpoint_path_.c_str(), &st) != 0)
+      throw std::runtime_error("evolution_node: resume:=true but there is no checkpoint " + checkpoint_path_);
+    resume_ = std::make_unique<pgmorl_evolution::Checkpoint>(pgmorl_evolution::loadCheckpoint(checkpoint_path_));
+    const std::string why = resume_->identity.mismatch(identity_);
+    if (!why.empty())
+      throw std::invalid_argument("evolution_node: checkpoint " + checkpoint_path_ + " belongs to another run (" + why +
+                                  "); nothing was changed");
+    try
+    {
+      resume_tasks_ = pgmorl_evolution::replayCheckpoint(*resume_, evo_);
+    }
+    catch (const std::exception& e)
+    {
+      throw std::invalid_argument("evolution_node: checkpoint " + checkpoint_path_ + " is inconsistent: " + e.what() +
+                                  "; nothing was changed");
+    }
+    for (const auto& cp : resume_->policies)
+    {
+      PolicyRecord rec;
+      pgmorl::toMsg(cp.state, rec.state);
+      rec.weight = cp.weight;
+      rec.generation = cp.generation;
+      policies_[cp.id] = std::move(rec);
+    }
   }
 
   // Runs to the end; throws std::runtime_error on a failed task or I/O error.
@@ -246,29 +320,54 @@ public:
              "generations of %d), %d x %d env steps per iteration, budget %lu env steps, %zu learner(s), output %s",
              p_.problem.c_str(), p_.algorithm_name.c_str(), static_cast<unsigned long>(p_.seed), p_.profile.c_str(),
              p_.evo.num_tasks, sched.total_iters, sched.warmup_iters, sched.numGenerations(), sched.update_iter,
-             p_.steps_per_env, p_.num_envs, static_cast<unsigned long>(budget_steps_), clients_.size(),
+             p_.steps_per_env, p_.num_envs, static_cast<unsigned long>(budget_steps_), slots_.size(),
              p_.output_dir.c_str());
 
-    // warm-up roots: one fresh policy per grid weight, evaluated here (graph roots only)
-    const auto grid = pgmorl::simplexWeightGrid(p_.evo.obj_dim, p_.evo.delta_weight, p_.evo.min_weight,
-                                                p_.evo.max_weight);
-    std::vector<int64_t> roots;
-    pgmorl::Front root_f;
-    const pgmorl::NetShape shape{ info_.obs_dim, info_.act_dim, info_.obj_dim, 64 };
-    for (std::size_t k = 0; k < grid.size(); ++k)
-    {
-      const pgmorl::PolicyState st = pgmorl::PolicyState::fresh(shape, p_.seed * 1000003ULL + k);
-      const auto ev = pgmorl_sim::evaluate(st, p_.problem, p_.eval_episodes, p_.seed);
-      const int64_t id = next_id_++;
-      PolicyRecord rec;
-      pgmorl::toMsg(st, rec.state);
-      rec.weight = grid[k];
-      policies_[id] = std::move(rec);
-      roots.push_back(id);
-      root_f.push_back(ev.mean_objectives);
-    }
-    std::vector<pgmorl_evolution::Task> tasks = evo_.start(roots, root_f);
+    std::vector<pgmorl_evolution::Task> tasks;
     uint32_t stage = 0;
+    if (resume_)
+    {
+      // everything was rebuilt by loadResume(); counters continue
+      const auto& c = *resume_;
+      root_ids_ = c.root_ids;
+      root_f_ = c.root_objectives;
+      stage_log_ = c.stages;
+      next_id_ = c.next_id;
+      env_steps_ = c.env_steps;
+      t_start_ -= std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.elapsed_seconds));
+      stage = static_cast<uint32_t>(c.stages.size());
+      tasks = resume_tasks_;
+      ROS_INFO("evolution_node: resumed from %s after stage %u (%d iterations done, %zu archive points, %lu env "
+               "steps, %zu policy states)",
+               checkpoint_path_.c_str(), stage - 1, evo_.iterationsDone(), evo_.archive().size(),
+               static_cast<unsigned long>(env_steps_), policies_.size());
+      if (stage > 0)
+        publish(stage - 1, 0.0, 0.0, 0);
+      resume_.reset();
+    }
+    else
+    {
+      struct stat st;
+      if (stat(checkpoint_path_.c_str(), &st) == 0)
+        ROS_WARN("evolution_node: %s exists and will be overwritten (resume:=false)", checkpoint_path_.c_str());
+      // warm-up roots: one fresh policy per grid weight, evaluated here (graph roots only)
+      const auto grid = pgmorl::simplexWeightGrid(p_.evo.obj_dim, p_.evo.delta_weight, p_.evo.min_weight,
+                                                  p_.evo.max_weight);
+      const pgmorl::NetShape shape{ info_.obs_dim, info_.act_dim, info_.obj_dim, 64 };
+      for (std::size_t k = 0; k < grid.size(); ++k)
+      {
+        const pgmorl::PolicyState st = pgmorl::PolicyState::fresh(shape, p_.seed * 1000003ULL + k);
+        const auto ev = pgmorl_sim::evaluate(st, p_.problem, p_.eval_episodes, p_.seed);
+        const int64_t id = next_id_++;
+        PolicyRecord rec;
+        pgmorl::toMsg(st, rec.state);
+        rec.weight = grid[k];
+        policies_[id] = std::move(rec);
+        root_ids_.push_back(id);
+        root_f_.push_back(ev.mean_objectives);
+      }
+      tasks = evo_.start(root_ids_, root_f_);
+    }
     while (!tasks.empty() && ros::ok())
     {
       const int offset = evo_.iterationsDone();
@@ -278,10 +377,14 @@ public:
       const auto t_sel = Clock::now();
       tasks = evo_.finishStage(snaps);
       const double sel_s = secondsSince(t_sel);
+      stage_log_.push_back(snaps);
       for (const auto& n : evo_.notes())
         ROS_DEBUG("evolution_node: %s", n.c_str());
       prune(tasks);
       pgmorl_evolution::writeStageFiles(p_.output_dir, evo_);
+      const auto t_ck = Clock::now();
+      writeCheckpoint();
+      ROS_DEBUG("evolution_node: checkpoint of stage %u written in %.3f s", stage, secondsSince(t_ck));
       publish(stage, rl_s, sel_s, static_cast<uint32_t>(snaps.size()));
       ++stage;
     }
@@ -299,12 +402,46 @@ private:
   {
     for (const auto& name : p_.learners)
     {
-      auto c = std::make_unique<TaskClient>(name, true);
-      if (!c->waitForServer(ros::Duration(p_.server_timeout)))
+      LearnerSlot s;
+      s.name = name;
+      s.client = std::make_unique<TaskClient>(name, true);
+      s.last_heard = std::make_shared<std::atomic<double>>(wallNow());
+      if (!s.client->waitForServer(ros::Duration(p_.server_timeout)))
         throw std::runtime_error("evolution_node: learner action server " + name + " did not appear within " +
                                  std::to_string(p_.server_timeout) + " s");
-      clients_.push_back(std::move(c));
+      slots_.push_back(std::move(s));
     }
+  }
+
+  // Checkpoint of the state after the last finished stage (atomic replace).
+  void writeCheckpoint()
+  {
+    pgmorl_evolution::Checkpoint c;
+    c.identity = identity_;
+    c.root_ids = root_ids_;
+    c.root_objectives = root_f_;
+    c.stages = stage_log_;
+    for (const auto& kv : policies_)
+      c.policies.push_back({ kv.first, pgmorl::fromMsg(kv.second.state), kv.second.weight, kv.second.generation });
+    c.next_id = next_id_;
+    c.env_steps = env_steps_;
+    c.elapsed_seconds = secondsSince(t_start_);
+    c.captureVerification(evo_);
+    pgmorl_evolution::saveCheckpoint(c, checkpoint_path_);
+  }
+
+  // A learner is lost: its task goes back to the queue and its client is recreated (a restarted
+  // learner under the same name is used again once its server is connected).
+  void loseLearner(LearnerSlot& s, std::deque<int>& queue, uint32_t stage, const std::string& why)
+  {
+    ROS_WARN("evolution_node: learner %s lost (%s); task %d of stage %u goes to another learner", s.name.c_str(),
+             why.c_str(), s.task, stage);
+    s.client->cancelAllGoals();
+    queue.push_front(s.task);
+    s.task = -1;
+    s.gone = false;
+    s.client = std::make_unique<TaskClient>(s.name, true);
+    ++lost_learners_;
   }
 
   void waitForSubscribers()
@@ -323,40 +460,91 @@ private:
   }
 
   // Trains the stage's tasks on the free learners; returns every task's per-iteration snapshots.
+  // Policy ids are fixed per task before any result arrives (task t gets base + iterations of the
+  // tasks before it), so they do not depend on which learner finishes first. A learner whose
+  // server disappears for lost_timeout s or that sends no feedback for heartbeat_timeout s loses
+  // its task to the next free learner; all learners gone for server_timeout s ends the run.
   std::vector<std::vector<pgmorl_evolution::Snapshot>> runStage(const std::vector<pgmorl_evolution::Task>& tasks,
                                                                uint32_t stage, int offset)
   {
     std::vector<std::vector<pgmorl_evolution::Snapshot>> out(tasks.size());
-    std::vector<int> running(clients_.size(), -1);  // task index per learner, -1 idle
-    std::size_t next = 0, finished = 0;
+    std::vector<int64_t> base(tasks.size());
+    for (std::size_t t = 0; t < tasks.size(); ++t)
+    {
+      base[t] = next_id_;
+      next_id_ += tasks[t].iterations;
+    }
+    std::deque<int> queue;
+    for (std::size_t t = 0; t < tasks.size(); ++t)
+      queue.push_back(static_cast<int>(t));
+    std::size_t finished = 0;
+    Clock::time_point none_since = Clock::now();
     while (finished < tasks.size())
     {
       if (!ros::ok())
         throw std::runtime_error("evolution_node: shut down during stage " + std::to_string(stage));
-      for (std::size_t l = 0; l < clients_.size(); ++l)
+      bool any_connected = false;
+      for (auto& s : slots_)
       {
-        if (running[l] < 0 && next < tasks.size())
+        const bool connected = s.client->isServerConnected();
+        any_connected = any_connected || connected;
+        if (s.task < 0)
         {
-          clients_[l]->sendGoal(makeGoal(tasks[next], stage, offset));
-          running[l] = static_cast<int>(next++);
+          if (!queue.empty() && connected)
+          {
+            const int t = queue.front();
+            queue.pop_front();
+            s.task = t;
+            s.sent = Clock::now();
+            s.last_heard->store(wallNow());
+            auto heard = s.last_heard;
+            s.client->sendGoal(makeGoal(tasks[t], stage, offset), TaskClient::SimpleDoneCallback(),
+                               TaskClient::SimpleActiveCallback(),
+                               [heard](const pgmorl_msgs::TaskFeedbackConstPtr&) { heard->store(wallNow()); });
+          }
           continue;
         }
-        if (running[l] < 0)
+        const auto state = s.client->getState();
+        if (state.isDone())
+        {
+          const auto res = s.client->getResult();
+          const int t = s.task;
+          if (state == actionlib::SimpleClientGoalState::LOST)
+          {
+            loseLearner(s, queue, stage, "goal state LOST");
+            continue;
+          }
+          if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !res || !res->success)
+            throw std::runtime_error("evolution_node: task " + std::to_string(t) + " of stage " +
+                                     std::to_string(stage) + " failed on learner " + s.name + " (" + state.toString() +
+                                     "): " + (res ? res->message : std::string("no result")));
+          out[t] = collect(tasks[t], *res, stage, base[t]);
+          env_steps_ += res->env_steps;
+          s.task = -1;
+          ++finished;
           continue;
-        const auto state = clients_[l]->getState();
-        if (!state.isDone())
+        }
+        if (!connected)
+        {
+          if (!s.gone)
+          {
+            s.gone = true;
+            s.gone_since = Clock::now();
+          }
+          else if (secondsSince(s.gone_since) > p_.lost_timeout)
+            loseLearner(s, queue, stage, "its action server has been gone for " + std::to_string(p_.lost_timeout) + " s");
           continue;
-        const auto res = clients_[l]->getResult();
-        const int t = running[l];
-        if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !res || !res->success)
-          throw std::runtime_error("evolution_node: task " + std::to_string(t) + " of stage " + std::to_string(stage) +
-                                   " failed on learner " + p_.learners[l] + " (" + state.toString() +
-                                   "): " + (res ? res->message : std::string("no result")));
-        out[t] = collect(tasks[t], *res, stage);
-        env_steps_ += res->env_steps;
-        running[l] = -1;
-        ++finished;
+        }
+        s.gone = false;
+        if (wallNow() - s.last_heard->load() > p_.heartbeat_timeout)
+          loseLearner(s, queue, stage, "no feedback for " + std::to_string(p_.heartbeat_timeout) + " s");
       }
+      if (any_connected)
+        none_since = Clock::now();
+      else if (secondsSince(none_since) > p_.server_timeout)
+        throw std::runtime_error("evolution_node: no learner action server has been connected for " +
+                                 std::to_string(p_.server_timeout) + " s during stage " + std::to_string(stage) +
+                                 " (" + std::to_string(tasks.size() - finished) + " tasks left)");
       ros::WallDuration(0.005).sleep();
     }
     return out;
@@ -383,7 +571,7 @@ private:
   }
 
   std::vector<pgmorl_evolution::Snapshot> collect(const pgmorl_evolution::Task& t, const pgmorl_msgs::TaskResult& res,
-                                                 uint32_t stage)
+                                                 uint32_t stage, int64_t base_id)
   {
     if (res.snapshots.size() != static_cast<std::size_t>(t.iterations))
       throw std::runtime_error("evolution_node: learner returned " + std::to_string(res.snapshots.size()) +
@@ -394,7 +582,7 @@ private:
       if (s.objectives.size() != static_cast<std::size_t>(p_.evo.obj_dim) || s.policy.actor_params.empty())
         throw std::runtime_error("evolution_node: learner snapshot of iteration " + std::to_string(s.iteration) +
                                  " lacks objectives or its policy state");
-      const int64_t id = next_id_++;
+      const int64_t id = base_id + static_cast<int64_t>(out.size());
       PolicyRecord rec;
       rec.state = s.policy;
       rec.weight = t.weight;
@@ -466,6 +654,7 @@ private:
       pf.push_back(m.objectives);
     }
     std::sort(ppts.begin(), ppts.end(), [](const auto& a, const auto& b) { return a.second[0] < b.second[0]; });
+    updatePickArchive();
     front_pub_.publish(frontMsg(stage, apts, hv, sp));
     pop_pub_.publish(frontMsg(stage, ppts, pgmorl::hypervolume(pf), pgmorl::sparsity(pf)));
 
@@ -493,6 +682,80 @@ private:
              stage, p_.evo.schedule.numGenerations(), stage == 0 ? " (warm-up)" : "",
              static_cast<unsigned long>(env_steps_), static_cast<unsigned long>(budget_steps_), evo_.archive().size(),
              hv, sp, elapsed, eta, rl_s, sel_s);
+  }
+
+  // Copies the archive (objectives, weights, states) for the pick service.
+  void updatePickArchive()
+  {
+    pgmorl::Manifest m;
+    m.path = "evolution_node archive";
+    m.objective_names = info_.objective_names;
+    std::vector<pgmorl_msgs::PolicyState> states;
+    for (const auto& e : evo_.archive().entries())
+    {
+      const PolicyRecord& rec = policies_.at(e.id);
+      pgmorl::ManifestEntry me;
+      me.policy_id = e.id;
+      me.objectives = e.objectives;
+      me.weight = rec.weight;
+      me.generation = rec.generation;
+      m.entries.push_back(std::move(me));
+      states.push_back(rec.state);
+    }
+    std::lock_guard<std::mutex> lock(pick_mutex_);
+    pick_archive_ = std::move(m);
+    pick_states_ = std::move(states);
+  }
+
+  // ~pick: nearest archived policy to req.objectives (Euclidean, raw or range-normalised), or the
+  // best one for req.weight (weighted sum of min-max normalised objectives), as pgmorl_pick does.
+  bool pick(pgmorl_msgs::PickPolicy::Request& req, pgmorl_msgs::PickPolicy::Response& res)
+  {
+    std::lock_guard<std::mutex> lock(pick_mutex_);
+    const std::size_t m = static_cast<std::size_t>(p_.evo.obj_dim);
+    auto fail = [&](const std::string& why) {
+      res.success = false;
+      res.message = "evolution_node ~pick: " + why;
+      ROS_WARN("%s", res.message.c_str());
+      return true;
+    };
+    const bool by_obj = !req.objectives.empty(), by_weight = !req.weight.empty();
+    if (by_obj == by_weight)
+      return fail(by_obj ? "give either objectives or weight, not both" : "give objectives or weight (both are empty)");
+    const auto& v = by_obj ? req.objectives : req.weight;
+    const char* what = by_obj ? "objectives" : "weight";
+    if (v.size() != m)
+      return fail(std::string(what) + " has " + std::to_string(v.size()) + " entries but " + p_.problem + " has " +
+                  std::to_string(m) + " objectives");
+    for (std::size_t i = 0; i < m; ++i)
+      if (!std::isfinite(v[i]))
+        return fail(std::string(what) + "[" + std::to_string(i) + "] is not finite");
+    if (pick_archive_.entries.empty())
+      return fail("the archive is empty (no generation has finished yet)");
+    std::size_t k = 0;
+    double score = 0.0;
+    try
+    {
+      k = by_obj ? pgmorl::pickNearestObjectives(pick_archive_, v, req.normalized, &score)
+                 : pgmorl::pickForPreference(pick_archive_, v, &score);
+    }
+    catch (const std::exception& e)
+    {
+      return fail(e.what());
+    }
+    const auto& e = pick_archive_.entries[k];
+    res.success = true;
+    res.policy_id = static_cast<uint64_t>(e.policy_id);
+    res.objectives = e.objectives;
+    res.weight = e.weight;
+    res.generation = static_cast<uint32_t>(e.generation);
+    res.score = score;
+    res.policy = pick_states_[k];
+    std::ostringstream msg;
+    msg << "policy " << e.policy_id << " of " << pick_archive_.entries.size() << " archived, "
+        << (by_obj ? (req.normalized ? "normalised distance " : "distance ") : "utility ") << score;
+    res.message = msg.str();
+    return true;
   }
 
   // <output_dir>/policies/<id>.policy for every archive member + policies/manifest.csv.
@@ -533,7 +796,20 @@ private:
   NodeParams p_;
   pgmorl_sim::ProblemInfo info_;
   pgmorl_evolution::Evolution evo_;
-  std::vector<std::unique_ptr<TaskClient>> clients_;
+  std::vector<LearnerSlot> slots_;
+  std::string checkpoint_path_;
+  pgmorl_evolution::RunIdentity identity_;
+  std::unique_ptr<pgmorl_evolution::Checkpoint> resume_;  // loaded by loadResume(), consumed by run()
+  std::vector<pgmorl_evolution::Task> resume_tasks_;
+  std::vector<int64_t> root_ids_;
+  pgmorl::Front root_f_;
+  std::vector<std::vector<std::vector<pgmorl_evolution::Snapshot>>> stage_log_;  // every finishStage input
+  int lost_learners_ = 0;
+  ros::ServiceServer pick_srv_;
+  // the pick service's copy of the archive (updated after every stage; guarded by pick_mutex_)
+  std::mutex pick_mutex_;
+  pgmorl::Manifest pick_archive_;
+  std::vector<pgmorl_msgs::PolicyState> pick_states_;
   std::map<int64_t, PolicyRecord> policies_;
   int64_t next_id_ = 0;
   uint64_t env_steps_ = 0;
@@ -553,7 +829,10 @@ int main(int argc, char** argv)
   {
     pgmorl_sim::installMujocoHandlers();
     NodeParams p = readParameters(pnh);
-    EvolutionNode node(nh, std::move(p));  // Evolution's own checks (RA/PFA sizes, ...) throw here
+    EvolutionNode node(nh, pnh, std::move(p));  // Evolution's own checks (RA/PFA sizes, ...) throw here
+    node.loadResume();                           // a bad checkpoint stops here, before anything is written
+    ros::AsyncSpinner spinner(1);                // the ~pick service
+    spinner.start();
     node.run();
   }
   catch (const std::exception& e)
