@@ -40,5 +40,5 @@
   </node>
 
   <node if="$(arg record)" pkg="pgmorl_evolution" type="record_front.sh" name="front_recorder"
-        args="$(arg output_dir) $(eval 'front_resumed.bag' if resume else 'front.bag')"/>
+        args="$(eval output_dir + (' front_resumed.bag' if resume else ' front.bag'))"/>
 </launch>
