@@ -133,6 +133,25 @@ TEST(EvolutionNodeArgs, LearnerNotRunning)
   expectRefused("evo_no_learner", { "/nobody/task", "did not appear" });
 }
 
+TEST(EvolutionNodeArgs, ResumeWithoutCheckpoint)
+{
+  // resume:=true into a folder without a checkpoint: refused before the learners are contacted
+  setValid("evo_resume_missing");
+  ros::param::set("/evo_resume_missing/resume", true);
+  expectRefused("evo_resume_missing", { "resume:=true but there is no checkpoint", "checkpoint.bin" });
+}
+
+TEST(EvolutionNodeArgs, NonPositiveTimeouts)
+{
+  setValid("evo_bad_timeout");
+  ros::param::set("/evo_bad_timeout/heartbeat_timeout", 0.0);
+  expectRefused("evo_bad_timeout", { "/evo_bad_timeout/heartbeat_timeout", "> 0" });
+  setValid("evo_bad_timeout");
+  ros::param::set("/evo_bad_timeout/heartbeat_timeout", 10.0);
+  ros::param::set("/evo_bad_timeout/lost_timeout", -1.0);
+  expectRefused("evo_bad_timeout", { "/evo_bad_timeout/lost_timeout", "> 0" });
+}
+
 TEST(EvolutionNodeArgs, ValidCaseIsAccepted)
 {
   // control: the same settings pass validation (the node then fails only on the missing learner)
