@@ -76,5 +76,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_evolution_failover test/evolution_failover.test test/test_evolution_failover.cpp)
   target_link_libraries(test_evolution_failover pgmorl_ros ${catkin_LIBRARIES})
   add_dependencies(test_evolution_failover evolution_node learner_node)
+  # a sim_node killed and restarted mid-run: the learner reconnects and the run completes
+  add_rostest_gtest(test_evolution_sim_restart test/evolution_sim_restart.test test/test_evolution_sim_restart.cpp)
+  target_link_libraries(test_evolution_sim_restart ${catkin_LIBRARIES})
+  add_dependencies(test_evolution_sim_restart evolution_node learner_node sim_node)
 endif()
 # ==== END evolution_node block ====
