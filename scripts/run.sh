@@ -7,5 +7,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 "$PGMORL_REPO/scripts/build.sh"
+set +u  # the catkin/ROS setup scripts read unset variables
 source "$PGMORL_WS/devel/setup.bash"
+set -u
 exec roslaunch pgmorl_evolution hopper_v3.launch "$@"

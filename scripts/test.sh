@@ -6,5 +6,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 "$PGMORL_REPO/scripts/build.sh"
 cd "$PGMORL_WS"
 catkin_make tests
+set +u  # the catkin/ROS setup scripts read unset variables
 source devel/setup.bash
+set -u
 ctest --test-dir build --output-on-failure "$@"
