@@ -9,6 +9,7 @@
   <arg name="num_learners" default="2"/>
   <arg name="in_process" default="false"/>
   <arg name="record" default="true"/>
+  <arg name="markers" default="true"/>  <!-- front_markers for RViz -->
   <arg name="resume" default="false"/>  <!-- true: continue the stopped run in output_dir from its checkpoint -->
   <arg name="output_dir" default="$(env HOME)/pgmorl_runs/humanoid_v2_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
   <include file="$(dirname)/pgmorl_run.launch.xml">
@@ -22,6 +23,7 @@
     <arg name="num_learners" value="$(arg num_learners)"/>
     <arg name="in_process" value="$(arg in_process)"/>
     <arg name="record" value="$(arg record)"/>
+    <arg name="markers" value="$(arg markers)"/>
     <arg name="resume" value="$(arg resume)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
   </include>

@@ -1,6 +1,6 @@
 <launch>
   <!-- One PGMORL run, shared by the per-problem launch files: sim_node per learner (unless
-       in_process), num_learners learner_nodes (1..8), evolution_node, rosbag record of the
+       in_process), num_learners learner_nodes (1..8), evolution_node, front_markers (RViz), rosbag record of the
        /pgmorl topics into <output_dir>/front.bag (front_resumed.bag with resume:=true, so the first
        part's bag is kept). -->
   <arg name="config_name"/>                        <!-- config/<config_name>.yaml, e.g. hopper_v3 -->
@@ -15,7 +15,8 @@
   <arg name="in_process" default="false"/>         <!-- true: learners simulate in process, no sim_nodes -->
   <arg name="record" default="true"/>
   <arg name="resume" default="false"/>             <!-- true: continue from <output_dir>/checkpoint.bin (same seed/config) -->
-  <arg name="wait_subscribers" default="$(eval 1 if record else 0)"/>  <!-- front subscribers awaited before training -->
+  <arg name="markers" default="true"/>             <!-- publish /pgmorl/pareto_front_markers for RViz (front_markers) -->
+  <arg name="wait_subscribers" default="$(eval (1 if record else 0) + (1 if markers else 0))"/>  <!-- front subscribers awaited before training -->
 
   <!-- learner k: action /learner_k/task, rollouts through /sim_k -->
   <group if="$(eval num_learners >= 1)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="0"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
@@ -38,6 +39,9 @@
     <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
     <param name="resume" value="$(arg resume)"/>
   </node>
+
+  <!-- live RViz view of the front: rviz -d $(find pgmorl)/config/pgmorl_front.rviz -->
+  <node if="$(arg markers)" pkg="pgmorl" type="front_markers" name="front_markers"/>
 
   <node if="$(arg record)" pkg="pgmorl_evolution" type="record_front.sh" name="front_recorder"
         args="$(eval output_dir + (' front_resumed.bag' if resume else ' front.bag'))"/>
