@@ -55,67 +55,57 @@ void setSizes(const pgmorl_msgs::TrajectoryBatch& in, Trajectory& out)
   out.obj_dim = static_cast<int>(in.obj_dim);
   out.obs_stats = pgmorl::fromMsg(in.obs_stats, static_cast<int>(in.obs_dim));
 }
+
+// Copies (Move = false) or moves (Move = true) the per-step arrays, which have the same names and
+// element types in Trajectory and TrajectoryBatch.
+template <bool Move, typename T>
+decltype(auto) pass(T& x)
+{
+  if constexpr (Move)
+    return std::move(x);
+  else
+    return static_cast<const T&>(x);
+}
+
+template <bool Move, typename In, typename Out>
+void transferArrays(In& in, Out& out)
+{
+  out.observations = pass<Move>(in.observations);
+  out.actions = pass<Move>(in.actions);
+  out.log_probs = pass<Move>(in.log_probs);
+  out.rewards = pass<Move>(in.rewards);
+  out.terminated = pass<Move>(in.terminated);
+  out.truncated = pass<Move>(in.truncated);
+  out.unstable = pass<Move>(in.unstable);
+  out.final_observations = pass<Move>(in.final_observations);
+  out.episode_objectives = pass<Move>(in.episode_objectives);
+  out.episode_lengths = pass<Move>(in.episode_lengths);
+}
 }  // namespace
 
 void toMsg(const Trajectory& in, pgmorl_msgs::TrajectoryBatch& out)
 {
   setHeader(in, out);
-  out.observations = in.observations;
-  out.actions = in.actions;
-  out.log_probs = in.log_probs;
-  out.rewards = in.rewards;
-  out.terminated = in.terminated;
-  out.truncated = in.truncated;
-  out.unstable = in.unstable;
-  out.final_observations = in.final_observations;
-  out.episode_objectives = in.episode_objectives;
-  out.episode_lengths = in.episode_lengths;
+  transferArrays<false>(in, out);
 }
 
 void toMsg(Trajectory&& in, pgmorl_msgs::TrajectoryBatch& out)
 {
   setHeader(in, out);
-  out.observations = std::move(in.observations);
-  out.actions = std::move(in.actions);
-  out.log_probs = std::move(in.log_probs);
-  out.rewards = std::move(in.rewards);
-  out.terminated = std::move(in.terminated);
-  out.truncated = std::move(in.truncated);
-  out.unstable = std::move(in.unstable);
-  out.final_observations = std::move(in.final_observations);
-  out.episode_objectives = std::move(in.episode_objectives);
-  out.episode_lengths = std::move(in.episode_lengths);
+  transferArrays<true>(in, out);
 }
 
 void fromMsg(const pgmorl_msgs::TrajectoryBatch& in, Trajectory& out)
 {
   checkBatch(in);
   setSizes(in, out);
-  out.observations = in.observations;
-  out.actions = in.actions;
-  out.log_probs = in.log_probs;
-  out.rewards = in.rewards;
-  out.terminated = in.terminated;
-  out.truncated = in.truncated;
-  out.unstable = in.unstable;
-  out.final_observations = in.final_observations;
-  out.episode_objectives = in.episode_objectives;
-  out.episode_lengths = in.episode_lengths;
+  transferArrays<false>(in, out);
 }
 
 void fromMsg(pgmorl_msgs::TrajectoryBatch&& in, Trajectory& out)
 {
   checkBatch(in);
   setSizes(in, out);
-  out.observations = std::move(in.observations);
-  out.actions = std::move(in.actions);
-  out.log_probs = std::move(in.log_probs);
-  out.rewards = std::move(in.rewards);
-  out.terminated = std::move(in.terminated);
-  out.truncated = std::move(in.truncated);
-  out.unstable = std::move(in.unstable);
-  out.final_observations = std::move(in.final_observations);
-  out.episode_objectives = std::move(in.episode_objectives);
-  out.episode_lengths = std::move(in.episode_lengths);
+  transferArrays<true>(in, out);
 }
 }  // namespace pgmorl_sim
