@@ -2,6 +2,8 @@
 // re-implementation of the losses, hand-computed GAE / Adam, two-pass reward-scaling statistics.
 #include <gtest/gtest.h>
 
+#include "pgmorl/test_support/naive_mlp.h"
+
 #include <cmath>
 #include <vector>
 
@@ -14,30 +16,6 @@ using namespace pgmorl_learner;
 using pgmorl::NetShape;
 
 namespace {
-// Naive double MLP with the documented layout (W out x in row-major, then b), n samples.
-std::vector<double> mlp(const std::vector<double>& p, int in, int h, int out, const std::vector<double>& x, int n) {
-  std::vector<double> y(n * out);
-  const double *w1 = p.data(), *b1 = w1 + h * in, *w2 = b1 + h, *b2 = w2 + h * h, *w3 = b2 + h, *b3 = w3 + out * h;
-  for (int s = 0; s < n; ++s) {
-    std::vector<double> a(h), b(h);
-    for (int i = 0; i < h; ++i) {
-      double z = b1[i];
-      for (int j = 0; j < in; ++j) z += w1[i * in + j] * x[s * in + j];
-      a[i] = std::tanh(z);
-    }
-    for (int i = 0; i < h; ++i) {
-      double z = b2[i];
-      for (int j = 0; j < h; ++j) z += w2[i * h + j] * a[j];
-      b[i] = std::tanh(z);
-    }
-    for (int i = 0; i < out; ++i) {
-      double z = b3[i];
-      for (int j = 0; j < h; ++j) z += w3[i * h + j] * b[j];
-      y[s * out + i] = z;
-    }
-  }
-  return y;
-}
 
 struct Batch {
   NetShape s;
@@ -46,7 +24,7 @@ struct Batch {
 };
 
 std::vector<double> logp(const Batch& b, const std::vector<double>& actor) {
-  const auto mu = mlp(actor, b.s.obs_dim, b.s.hidden, b.s.act_dim, b.obs, b.B);
+  const auto mu = pgmorl::test_support::naiveMlp(actor, b.s.obs_dim, b.s.hidden, b.s.act_dim, b.obs, b.B);
   const double* ls = actor.data() + (actor.size() - b.s.act_dim);
   std::vector<double> lp(b.B);
   for (int i = 0; i < b.B; ++i) {
@@ -77,7 +55,7 @@ double naiveActorLoss(const Batch& b, const std::vector<double>& actor, double c
 }
 
 double naiveCriticLoss(const Batch& b, const std::vector<double>& critic, double clip, double coef) {
-  const auto v = mlp(critic, b.s.obs_dim, b.s.hidden, b.s.obj_dim, b.obs, b.B);
+  const auto v = pgmorl::test_support::naiveMlp(critic, b.s.obs_dim, b.s.hidden, b.s.obj_dim, b.obs, b.B);
   double sum = 0;
   const int n = b.B * b.s.obj_dim;
   for (int i = 0; i < n; ++i) {
@@ -99,7 +77,7 @@ Batch makeBatch(const pgmorl::PolicyState& ps, int B, uint64_t seed) {
   b.obs.resize(B * s.obs_dim);
   for (auto& x : b.obs) x = static_cast<float>(rng.normal());  // float-representable inputs
   b.act.resize(B * s.act_dim);
-  const auto mu = mlp(toD(ps.actor), s.obs_dim, s.hidden, s.act_dim, b.obs, B);
+  const auto mu = pgmorl::test_support::naiveMlp(toD(ps.actor), s.obs_dim, s.hidden, s.act_dim, b.obs, B);
   for (int i = 0; i < B * s.act_dim; ++i) b.act[i] = static_cast<float>(mu[i] + 0.8 * rng.normal());
   // old log-probs: ratios clearly inside (|log r| = 0.05) or clearly outside (0.5) the clip range
   const auto lp = logp(b, toD(ps.actor));
@@ -110,7 +88,7 @@ Batch makeBatch(const pgmorl::PolicyState& ps, int B, uint64_t seed) {
     b.oldlp[i] = static_cast<float>(lp[i] + off);
     b.adv[i] = static_cast<float>((i % 3 == 0 ? -1.0 : 1.0) * (0.3 + rng.uniform()));
   }
-  const auto v = mlp(toD(ps.critic), s.obs_dim, s.hidden, s.obj_dim, b.obs, B);
+  const auto v = pgmorl::test_support::naiveMlp(toD(ps.critic), s.obs_dim, s.hidden, s.obj_dim, b.obs, B);
   b.ret.resize(B * s.obj_dim);
   b.vold.resize(B * s.obj_dim);
   for (int i = 0; i < B * s.obj_dim; ++i) {

@@ -2,6 +2,8 @@
 // (in double, of the float network evaluated in double via the naive loop).
 #include <gtest/gtest.h>
 
+#include "pgmorl/test_support/naive_mlp.h"
+
 #include <cmath>
 #include <vector>
 
@@ -10,38 +12,6 @@
 #include "pgmorl/rng.h"
 
 using namespace pgmorl;
-
-namespace {
-// Naive double-precision MLP with the documented flat layout.
-std::vector<double> naive(const std::vector<double>& p, int in, int h, int out, const std::vector<double>& x, int n) {
-  std::vector<double> y(n * out);
-  const double* w1 = p.data();
-  const double* b1 = w1 + h * in;
-  const double* w2 = b1 + h;
-  const double* b2 = w2 + h * h;
-  const double* w3 = b2 + h;
-  const double* b3 = w3 + out * h;
-  for (int s = 0; s < n; ++s) {
-    std::vector<double> a(h), b(h);
-    for (int i = 0; i < h; ++i) {
-      double z = b1[i];
-      for (int j = 0; j < in; ++j) z += w1[i * in + j] * x[s * in + j];
-      a[i] = std::tanh(z);
-    }
-    for (int i = 0; i < h; ++i) {
-      double z = b2[i];
-      for (int j = 0; j < h; ++j) z += w2[i * h + j] * a[j];
-      b[i] = std::tanh(z);
-    }
-    for (int i = 0; i < out; ++i) {
-      double z = b3[i];
-      for (int j = 0; j < h; ++j) z += w3[i * h + j] * b[j];
-      y[s * out + i] = z;
-    }
-  }
-  return y;
-}
-}  // namespace
 
 TEST(Network, ParamCountsMatchLayout) {
   NetShape s{11, 3, 2, 64};
@@ -68,8 +38,8 @@ TEST(Network, ForwardMatchesNaive) {
   critic.forward(x.data(), n, val.data());
   std::vector<double> xd(x.begin(), x.end());
   std::vector<double> pa(ps.actor.begin(), ps.actor.end()), pc(ps.critic.begin(), ps.critic.end());
-  auto m_ref = naive(pa, s.obs_dim, s.hidden, s.act_dim, xd, n);
-  auto v_ref = naive(pc, s.obs_dim, s.hidden, s.obj_dim, xd, n);
+  auto m_ref = pgmorl::test_support::naiveMlp(pa, s.obs_dim, s.hidden, s.act_dim, xd, n);
+  auto v_ref = pgmorl::test_support::naiveMlp(pc, s.obs_dim, s.hidden, s.obj_dim, xd, n);
   for (int i = 0; i < n * s.act_dim; ++i) EXPECT_NEAR(mean[i], m_ref[i], 2e-5);
   for (int i = 0; i < n * s.obj_dim; ++i) EXPECT_NEAR(val[i], v_ref[i], 2e-5);
   EXPECT_EQ(actor.logStd()[0], ps.actor[ps.actor.size() - 3]);
@@ -98,7 +68,7 @@ TEST(Network, BackwardMatchesFiniteDifferences) {
     auto pp = pd, pm = pd;
     pp[k] += eps;
     pm[k] -= eps;
-    auto yp = naive(pp, in, h, out, xd, n), ym = naive(pm, in, h, out, xd, n);
+    auto yp = pgmorl::test_support::naiveMlp(pp, in, h, out, xd, n), ym = pgmorl::test_support::naiveMlp(pm, in, h, out, xd, n);
     double fd = 0;
     for (int i = 0; i < n * out; ++i) fd += dy[i] * (yp[i] - ym[i]) / (2 * eps);
     EXPECT_NEAR(g[k], fd, 1e-4 * (1 + std::abs(fd))) << "param " << k;
