@@ -6,6 +6,7 @@
 // Usage: bench_mopg [--iters N] [--threads K] [--no-torch] [--torch-dir DIR]
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -66,8 +67,15 @@ double jsonNumber(const std::string& text, const std::string& section, const std
 
 struct Ours {
   double steps_per_s = 0, rollout = 0, physics = 0, policy = 0, update = 0, eval = 0, total = 0;
+  double median_total = 0;  // median iteration time [s] (torch_ref reports medians too)
   int eval_len = 0;
 };
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 Ours runOurs(const std::string& problem, int iters, int threads) {
   const auto& info = pgmorl_sim::problemInfo(problem);
@@ -80,8 +88,10 @@ Ours runOurs(const std::string& problem, int iters, int threads) {
   learner.iterate(0);  // warm-up (first-touch allocations)
   Ours o;
   learner.session()->resetTiming();
+  std::vector<double> per_iter;
   for (int j = 1; j <= iters; ++j) {
     const pgmorl_learner::IterationReport r = learner.iterate(j);
+    per_iter.push_back(r.rollout_seconds + r.update_seconds + r.eval_seconds);
     o.rollout += r.rollout_seconds;
     o.update += r.update_seconds;
     o.eval += r.eval_seconds;
@@ -90,6 +100,7 @@ Ours runOurs(const std::string& problem, int iters, int threads) {
   o.physics = learner.session()->timing().physics;
   o.policy = learner.session()->timing().policy;
   o.total = o.rollout + o.update + o.eval;
+  o.median_total = median(per_iter);
   o.steps_per_s = static_cast<double>(iters) * cfg.steps_per_env * cfg.num_envs / o.total;
   o.rollout /= iters;
   o.update /= iters;
@@ -104,30 +115,35 @@ Ours runOurs(const std::string& problem, int iters, int threads) {
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  int iters = 3, threads = 1;
+  int iters = 3, threads = 1, rounds = 1;
   bool torch = true;
   std::string torch_dir = PGMORL_TORCH_REF_DIR;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--iters" && i + 1 < argc) iters = std::atoi(argv[++i]);
     else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (a == "--rounds" && i + 1 < argc) rounds = std::atoi(argv[++i]);
     else if (a == "--no-torch") torch = false;
     else if (a == "--torch-dir" && i + 1 < argc) torch_dir = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--iters N] [--threads K] [--no-torch] [--torch-dir DIR]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--iters N] [--rounds R] [--threads K] [--no-torch] [--torch-dir DIR]\n", argv[0]);
       return 2;
     }
   }
-  if (iters < 1 || threads < 1) {
-    std::fprintf(stderr, "bench_mopg: --iters and --threads must be >= 1\n");
+  if (iters < 1 || threads < 1 || rounds < 1) {
+    std::fprintf(stderr, "bench_mopg: --iters, --rounds and --threads must be >= 1\n");
     return 2;
   }
   struct stat sb;
   const bool have_torch = torch && stat((torch_dir + "/mopg_bench.py").c_str(), &sb) == 0;
   if (torch && !have_torch) std::printf("# torch_ref not found at %s: skipping the PyTorch comparison\n", torch_dir.c_str());
-  std::printf("# bench_mopg: %d timed iterations after 1 warm-up, 2048 x 4 env steps each, %d rollout thread(s)\n",
-              iters, threads);
+  std::printf("# bench_mopg: %d round(s) per problem; each: %d timed iterations after 1 warm-up, 2048 x 4 env steps each, "
+              "%d rollout thread(s)\n", rounds, iters, threads);
+  struct Summary { std::string problem; std::vector<double> ratio, ceiling; };
+  std::vector<Summary> summary;
   for (const std::string problem : {"MO-Hopper-v2", "MO-Hopper-v3"}) {
+   summary.push_back({problem, {}, {}});
+   for (int round = 1; round <= rounds; ++round) {
     const auto& info = pgmorl_sim::problemInfo(problem);
     auto model = pgmorl_sim::loadModel(info);
     // ours and the bare limit are measured before and after the torch run; the means are reported
@@ -135,8 +151,9 @@ int main(int argc, char** argv) {
     const double limit1 = bareLimit(model.get(), info.frame_skip, 40000);
     Ours o = runOurs(problem, iters, threads);
     const double n = 8192.0;
-    std::printf("\n%s  (model %s/%s)\n", problem.c_str(), pgmorl_sim::modelDir().c_str(), info.model_file.c_str());
-    double t_sps = NAN, t_roll = NAN, t_upd = NAN, t_eval = NAN;
+    std::printf("\n%s  round %d/%d  (model %s/%s)\n", problem.c_str(), round, rounds, pgmorl_sim::modelDir().c_str(),
+                info.model_file.c_str());
+    double t_sps = NAN, t_roll = NAN, t_upd = NAN, t_eval = NAN, t_total = NAN;
     int rc = -1;
     if (have_torch) {
       const std::string xml = pgmorl_sim::modelDir() + "/" + info.model_file;
@@ -153,6 +170,7 @@ int main(int argc, char** argv) {
       t_roll = jsonNumber(ss.str(), "median", "rollout_s");
       t_upd = jsonNumber(ss.str(), "median", "update_s");
       t_eval = jsonNumber(ss.str(), "median", "eval_s");
+      t_total = jsonNumber(ss.str(), "median", "total_s");
     }
     const Ours o2 = runOurs(problem, iters, threads);
     const double limit2 = bareLimit(model.get(), info.frame_skip, 40000);
@@ -166,6 +184,7 @@ int main(int argc, char** argv) {
     o.update = 0.5 * (o.update + o2.update);
     o.eval = 0.5 * (o.eval + o2.eval);
     o.total = 0.5 * (o.total + o2.total);
+    o.median_total = 0.5 * (o.median_total + o2.median_total);
     std::printf("  bare mj_step limit (%d x mj_step, 1 thread): %.0f env steps/s (%.2f us per env step)\n",
                 info.frame_skip, limit, 1e6 / limit);
     std::printf("  ours: iteration %.3f s -> %.0f env steps/s = %.1f%% of the bare limit\n", o.total, o.steps_per_s,
@@ -182,9 +201,32 @@ int main(int argc, char** argv) {
       } else {
         std::printf("  torch_ref (float64, 1 thread, median): rollout %.3f s, update %.3f s, eval %.3f s -> %.0f env steps/s\n",
                     t_roll, t_upd, t_eval, t_sps);
-        std::printf("  RATIO ours/torch: %.2fx (iteration), rollout %.2fx, update %.2fx  [%d rollout thread(s) vs 1]\n",
-                    o.steps_per_s / t_sps, t_roll / o.rollout, t_upd / o.update, threads);
+        const double ratio = t_total / o.median_total;
+        // what the ratio would be if everything but our env stepping cost nothing: the physics both sides pay
+        const double ceiling = t_total / o.physics;
+        std::printf("  RATIO ours/torch: %.2fx (median iteration %.3f s vs %.3f s; means: %.2fx), rollout %.2fx, update "
+                    "%.2fx  [%d rollout thread(s) vs 1]\n",
+                    ratio, o.median_total, t_total, o.steps_per_s / t_sps, t_roll / o.rollout, t_upd / o.update, threads);
+        std::printf("  physics-bound ceiling: torch iteration / our env stepping alone = %.2fx (ours reaches %.0f%% of it)\n",
+                    ceiling, 100.0 * ratio / ceiling);
+        summary.back().ratio.push_back(ratio);
+        summary.back().ceiling.push_back(ceiling);
       }
+    }
+   }
+  }
+  if (have_torch) {
+    std::printf("\n# summary: RATIO ours/torch per core (median iterations, 1 rollout thread vs 1 torch thread)\n");
+    for (const Summary& sm : summary) {
+      if (sm.ratio.empty()) continue;
+      std::string all;
+      for (double r : sm.ratio) all += (all.empty() ? "" : " ") + std::to_string(r).substr(0, 4);
+      const double lo = *std::min_element(sm.ratio.begin(), sm.ratio.end());
+      std::printf("%-13s rounds %zu: min %.2fx  median %.2fx  max %.2fx  [%s]; ceiling median %.2fx; >= 5x in %d of %zu\n",
+                  sm.problem.c_str(), sm.ratio.size(), lo, median(sm.ratio),
+                  *std::max_element(sm.ratio.begin(), sm.ratio.end()), all.c_str(), median(sm.ceiling),
+                  static_cast<int>(std::count_if(sm.ratio.begin(), sm.ratio.end(), [](double r) { return r >= 5.0; })),
+                  sm.ratio.size());
     }
   }
   return 0;
