@@ -26,9 +26,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Bare physics limit: frame_skip x mj_step per env step with random controls in ctrlrange, reset
+// Bare physics limit: frame_skip x mj_step per env step with random controls, reset
 // (mj_resetData + mj_forward) after the hopper termination rule or the 500-step limit. env steps/s.
-double bareLimit(const mjModel* m, int frame_skip, int env_steps) {
+// gaussian = false: uniform in ctrlrange (the limit as defined since session 1);
+// gaussian = true: N(0, 1) clipped to ctrlrange, the action distribution of a fresh policy
+// (log-std 0, mean near 0), so the trajectories, and the contact count per step, resemble the rollout's.
+double bareLimit(const mjModel* m, int frame_skip, int env_steps, bool gaussian = false) {
   mjData* d = mj_makeData(m);
   mj_resetData(m, d);
   mj_forward(m, d);
@@ -38,7 +41,7 @@ double bareLimit(const mjModel* m, int frame_skip, int env_steps) {
   for (int s = 0; s < env_steps; ++s) {
     for (int a = 0; a < m->nu; ++a) {
       const double lo = m->actuator_ctrlrange[2 * a], hi = m->actuator_ctrlrange[2 * a + 1];
-      d->ctrl[a] = lo + (hi - lo) * rng.uniform();
+      d->ctrl[a] = gaussian ? std::min(hi, std::max(lo, rng.normal())) : lo + (hi - lo) * rng.uniform();
     }
     for (int k = 0; k < frame_skip; ++k) mj_step(m, d);
     ++len;
@@ -174,6 +177,7 @@ int main(int argc, char** argv) {
     }
     const Ours o2 = runOurs(problem, iters, threads);
     const double limit2 = bareLimit(model.get(), info.frame_skip, 40000);
+    const double glimit = bareLimit(model.get(), info.frame_skip, 40000, true);
     const double limit = 0.5 * (limit1 + limit2);
     std::printf("  ours before/after torch: %.0f / %.0f env steps/s; bare limit before/after: %.0f / %.0f\n",
                 o.steps_per_s, o2.steps_per_s, limit1, limit2);
@@ -195,6 +199,9 @@ int main(int argc, char** argv) {
     std::printf("    eval    %.3f s (1 deterministic episode, mean length %d)\n", o.eval, o.eval_len);
     std::printf("    rollout alone: %.0f env steps/s = %.1f%% of the bare limit\n", n / o.rollout,
                 100.0 * n / o.rollout / limit);
+    std::printf("  bare limit with N(0,1) controls (a fresh policy's actions, more contacts): %.0f env steps/s (%.2f us);"
+                " our env stepping reaches %.1f%% of it\n",
+                glimit, 1e6 / glimit, 100.0 * (n / o.physics) / glimit);
     if (have_torch) {
       if (rc != 0 || !std::isfinite(t_sps)) {
         std::printf("  torch_ref failed (rc %d), see /tmp/bench_mopg_torch.log\n", rc);
