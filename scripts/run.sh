@@ -4,10 +4,12 @@
 # steps per task). Extra arguments go to roslaunch, e.g. `scripts/run.sh profile:=paper seed:=1`.
 # Output (reference text layout per stage, archive policies + manifest, front.bag):
 # ~/pgmorl_runs/hopper_v3_<profile>/<algorithm>/<seed>/ unless output_dir:=... is given.
+# Exit status: 0 for a finished run, 1 when evolution_node refused its arguments or failed.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 "$PGMORL_REPO/scripts/build.sh"
 set +u  # the catkin/ROS setup scripts read unset variables
 source "$PGMORL_WS/devel/setup.bash"
 set -u
-exec roslaunch pgmorl_evolution hopper_v3.launch "$@"
+# launch_checked.sh: roslaunch, but exit status 1 when evolution_node fails (roslaunch alone says 0)
+exec "$PGMORL_REPO/pgmorl_evolution/scripts/launch_checked.sh" pgmorl_evolution hopper_v3.launch "$@"
