@@ -1,6 +1,9 @@
 // rostest (replay.test): writes a bag of two ParetoFronts with the C++ rosbag API, runs
 // `roslaunch pgmorl replay.launch bag:=...` (rosbag play + front_markers) against this test's
 // master and checks that the markers of both fronts arrive with the bag's objectives.
+// Second case: a real `rosbag record` of published fronts is SIGKILLed mid-recording; the replay
+// tool (scripts/pgmorl_plot_bag.py) must recover the unindexed bag it leaves, with a message, and
+// every recovered front must be one of the published ones, in order.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
@@ -9,13 +12,23 @@
 #include <unistd.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <sys/stat.h>
+
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <cstdlib>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include <rosbag/view.h>
+
 #include "pgmorl_msgs/ParetoFront.h"
+
+#ifndef PGMORL_PLOT_BAG
+#error "PGMORL_PLOT_BAG (path of scripts/pgmorl_plot_bag.py) must be defined"
+#endif
 
 namespace {
 
@@ -106,6 +119,80 @@ TEST(Replay, BagThroughReplayLaunch) {
   }
   std::remove(path.c_str());
   rmdir(dir);
+}
+
+TEST(Replay, KilledRecorderBagIsRecovered) {
+  char dir[] = "/tmp/pgmorl_killed_bag_XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string bag_path = std::string(dir) + "/run.bag";
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/pareto_front", 20);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    setpgid(0, 0);
+    // 1 KB chunks: every front closes a chunk, so data reaches the file while recording
+    execl("/usr/lib/rosbag/record", "record", "-O", bag_path.c_str(), "--chunksize=1", "/pgmorl/pareto_front",
+          "__name:=killed_recorder", static_cast<char*>(nullptr));
+    std::perror("execl /usr/lib/rosbag/record");
+    _exit(127);
+  }
+  for (int i = 0; i < 2000 && pub.getNumSubscribers() == 0; ++i) ros::Duration(0.01).sleep();
+  ASSERT_GT(pub.getNumSubscribers(), 0u) << "rosbag record did not subscribe within 20 s";
+  // 6 fronts of 300 points each (~20 KB per message, larger than stdio's buffer)
+  std::vector<pgmorl_msgs::ParetoFront> sent;
+  for (uint32_t g = 0; g < 6; ++g) {
+    std::vector<std::vector<double>> pts;
+    for (int k = 0; k < 300; ++k) pts.push_back({10.0 * k + g + 0.25, 3000.0 - 10.0 * k + g * 0.5});
+    pgmorl_msgs::ParetoFront f = front(g, pts);
+    f.header.stamp = ros::Time::now();
+    pub.publish(f);
+    sent.push_back(f);
+    ros::Duration(0.2).sleep();
+  }
+  ros::Duration(1.5).sleep();  // let the recorder write what it received
+  ASSERT_EQ(kill(-pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the recorder should have died by SIGKILL";
+  struct stat st;
+  ASSERT_EQ(stat((bag_path + ".active").c_str(), &st), 0) << "a killed recording leaves run.bag.active";
+  ASSERT_NE(stat(bag_path.c_str(), &st), 0) << "run.bag must not exist: the recording never closed";
+  {  // independent check: the C++ reader refuses the unindexed file
+    rosbag::Bag b;
+    EXPECT_THROW(b.open(bag_path + ".active", rosbag::bagmode::Read), rosbag::BagException);
+  }
+  const std::string out = std::string(dir) + "/out", log = std::string(dir) + "/plot.log";
+  const std::string cmd = std::string("/usr/bin/python3 ") + PGMORL_PLOT_BAG + " " + bag_path + " -o " + out + " > " +
+                          log + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << ss.str();
+  EXPECT_NE(ss.str().find("unindexed"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("reindex"), std::string::npos) << ss.str();
+  // what was recovered: a non-empty prefix of what was published, each front intact
+  rosbag::Bag fixed;
+  ASSERT_NO_THROW(fixed.open(out + "/run.reindexed.bag", rosbag::bagmode::Read)) << ss.str();
+  rosbag::View view(fixed);
+  size_t n = 0;
+  for (const rosbag::MessageInstance& m : view) {
+    auto f = m.instantiate<pgmorl_msgs::ParetoFront>();
+    ASSERT_TRUE(f);
+    ASSERT_LT(n, sent.size());
+    EXPECT_EQ(f->generation, sent[n].generation);
+    ASSERT_EQ(f->points.size(), sent[n].points.size());
+    for (size_t k = 0; k < f->points.size(); ++k) EXPECT_EQ(f->points[k].objectives, sent[n].points[k].objectives);
+    ++n;
+  }
+  EXPECT_GE(n, 1u) << "nothing of the killed recording was recovered";
+  std::printf("killed recorder: %zu of %zu fronts recovered\n", n, sent.size());
+  // the CSV of every point has one row per recovered point (+ header)
+  std::ifstream csv(out + "/points.csv");
+  size_t rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 1 + 300 * n);
 }
 
 }  // namespace
