@@ -54,6 +54,12 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(n ${src} NAME_WE)
     pgmorl_add_gtest(sim_${n} ${src} LIBS pgmorl_envs)
   endforeach()
+  # the generated contact pairs against MuJoCo's dynamic collision; regeneration through the tool
+  if(TARGET sim_test_contact_pairs)
+    target_compile_definitions(sim_test_contact_pairs PRIVATE
+      PGMORL_CONTACT_PAIRS_TOOL="$<TARGET_FILE:pgmorl_sim_contact_pairs>")
+    add_dependencies(sim_test_contact_pairs pgmorl_sim_contact_pairs)
+  endif()
   # vectorised rollouts and evaluation (rollout.h, written by the "learner" engineer)
   pgmorl_add_gtest(test_rollout test/test_rollout.cpp LIBS pgmorl_envs)
 endif()
