@@ -822,6 +822,9 @@ private:
 
 int main(int argc, char** argv)
 {
+  // line-buffered stdout: with output="screen" the log lines (per-generation progress) reach a pipe or
+  // file (run.sh tees them, CI logs them) as they are written, not in 4 KB blocks
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "evolution_node");
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");

@@ -1,5 +1,6 @@
 // learner_node: trains one pgmorl_msgs/Task goal at a time (action ~task); rollouts through a
 // sim_node (~sim_node, default /sim_node) or in process (~in_process:=true). Logic: LearnerServer.
+#include <cstdio>
 #include <ros/ros.h>
 
 #include "learner_server.h"
@@ -31,6 +32,9 @@ pgmorl_learner::LearnerServerParams readParameters(const ros::NodeHandle& pnh)
 
 int main(int argc, char** argv)
 {
+  // line-buffered stdout: with output="screen" the log lines (per-generation progress) reach a pipe or
+  // file (run.sh tees them, CI logs them) as they are written, not in 4 KB blocks
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "learner_node");
   ros::NodeHandle pnh("~");
   try

@@ -1,11 +1,15 @@
 // sim_node: serves one multi-objective MuJoCo problem (services ~info, ~reset, ~step, ~rollout,
 // ~evaluate; see pgmorl_msgs/srv). All logic lives in SimServer.
+#include <cstdio>
 #include <ros/ros.h>
 
 #include "sim_node_params.h"
 
 int main(int argc, char** argv)
 {
+  // line-buffered stdout: with output="screen" the log lines (per-generation progress) reach a pipe or
+  // file (run.sh tees them, CI logs them) as they are written, not in 4 KB blocks
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "sim_node");
   ros::NodeHandle pnh("~");
   try
