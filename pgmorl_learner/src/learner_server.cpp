@@ -1,5 +1,6 @@
 #include "learner_server.h"
 
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <set>
@@ -175,6 +176,14 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
   for (uint32_t s : goal.snapshot_iterations)
     if (s < 1 || s > goal.iterations)
       return str("snapshot iteration ", s, " is outside 1..", goal.iterations);
+  try  // the policy state itself: parameter and statistics lengths, finite values
+  {
+    pgmorl::fromMsg(p).validate();
+  }
+  catch (const std::exception& e)
+  {
+    return e.what();
+  }
   return "";
 }
 
@@ -183,29 +192,120 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
 LearnerServer::LearnerServer(ros::NodeHandle& nh, const LearnerServerParams& params, const std::string& action_name)
   : params_(params)
   , info_(pgmorl_sim::problemInfo(params.problem))
-  , server_(nh, action_name, [this](const pgmorl_msgs::TaskGoalConstPtr& g) { execute(g); }, false)
+  , server_(nh, action_name, [this](GoalHandle gh) { onGoal(gh); }, [this](GoalHandle gh) { onCancel(gh); }, false)
 {
   const std::string why = params_.validate();
   if (!why.empty())
     throw std::invalid_argument("LearnerServer: " + why);
   if (params_.in_process)
     model_ = pgmorl_sim::loadModel(info_);
+  worker_ = std::thread([this] { workerLoop(); });
   server_.start();
 }
 
-void LearnerServer::execute(const pgmorl_msgs::TaskGoalConstPtr& goal)
+LearnerServer::~LearnerServer()
 {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    shutdown_ = true;
+    stop_running_ = true;
+  }
+  cv_.notify_all();
+  if (worker_.joinable())
+    worker_.join();
+}
+
+void LearnerServer::onGoal(GoalHandle gh)
+{
+  const pgmorl_msgs::TaskGoalConstPtr goal = gh.getGoal();
+  pgmorl_msgs::TaskResult result;
+  result.task_id = goal->task_id;
+  const std::string why = validateGoal(*goal, info_);
+  if (!why.empty())
+  {
+    result.success = false;
+    result.message = why;
+    ROS_WARN("learner: task %lu rejected: %s", static_cast<unsigned long>(goal->task_id), why.c_str());
+    gh.setRejected(result, why);
+    return;
+  }
+  std::lock_guard<std::mutex> lk(mu_);
+  if (pending_)
+  {
+    pgmorl_msgs::TaskResult old;
+    old.task_id = pending_->getGoal()->task_id;
+    old.message = "replaced by a newer goal before it started";
+    pending_->setCanceled(old, old.message);
+  }
+  pending_ = gh;
+  if (!running_id_.empty())
+    stop_running_ = true;  // a newer goal preempts the running one (SimpleActionServer semantics)
+  cv_.notify_all();
+}
+
+void LearnerServer::onCancel(GoalHandle gh)
+{
+  std::lock_guard<std::mutex> lk(mu_);
+  const std::string id = gh.getGoalID().id;
+  if (pending_ && pending_->getGoalID().id == id)
+  {
+    pgmorl_msgs::TaskResult r;
+    r.task_id = pending_->getGoal()->task_id;
+    r.message = "cancelled before it started";
+    pending_->setCanceled(r, r.message);
+    pending_.reset();
+  }
+  else if (!running_id_.empty() && running_id_ == id)
+  {
+    stop_running_ = true;
+  }
+}
+
+bool LearnerServer::stopRequested()
+{
+  std::lock_guard<std::mutex> lk(mu_);
+  return stop_running_ || shutdown_ || !ros::ok();
+}
+
+void LearnerServer::workerLoop()
+{
+  for (;;)
+  {
+    GoalHandle gh;
+    {
+      std::unique_lock<std::mutex> lk(mu_);
+      cv_.wait_for(lk, std::chrono::milliseconds(200), [this] { return shutdown_ || pending_.has_value(); });
+      if (shutdown_)
+        return;
+      if (!pending_)
+      {
+        if (!ros::ok())
+          return;
+        continue;
+      }
+      gh = *pending_;
+      pending_.reset();
+      running_id_ = gh.getGoalID().id;
+      stop_running_ = false;
+    }
+    gh.setAccepted("training");
+    execute(gh);
+    std::lock_guard<std::mutex> lk(mu_);
+    running_id_.clear();
+  }
+}
+
+void LearnerServer::execute(GoalHandle& gh)
+{
+  const pgmorl_msgs::TaskGoalConstPtr goal = gh.getGoal();
   pgmorl_msgs::TaskResult result;
   result.task_id = goal->task_id;
   auto abort = [&](const std::string& why) {
     result.success = false;
     result.message = why;
     ROS_WARN("learner: task %lu aborted: %s", static_cast<unsigned long>(goal->task_id), why.c_str());
-    server_.setAborted(result, why);
+    gh.setAborted(result, why);
   };
-  const std::string why = validateGoal(*goal, info_);
-  if (!why.empty())
-    return abort(why);
   try
   {
     pgmorl::PolicyState state = pgmorl::fromMsg(goal->policy);
@@ -235,11 +335,11 @@ void LearnerServer::execute(const pgmorl_msgs::TaskGoalConstPtr& goal)
     wanted.insert(goal->iterations);
     for (uint32_t i = 1; i <= goal->iterations; ++i)
     {
-      if (server_.isPreemptRequested() || !ros::ok())
+      if (stopRequested())
       {
         result.success = false;
         result.message = str("preempted after ", i - 1, " of ", goal->iterations, " iterations");
-        server_.setPreempted(result, result.message);
+        gh.setCanceled(result, result.message);  // an ACTIVE goal cancelled ends PREEMPTED
         return;
       }
       const uint32_t j = goal->global_iteration_offset + i - 1;
@@ -269,7 +369,7 @@ void LearnerServer::execute(const pgmorl_msgs::TaskGoalConstPtr& goal)
       fb.clip_fraction = rep.clip_fraction;
       fb.env_steps_per_sec = rep.env_steps_per_sec;
       fb.learning_rate = rep.learning_rate;
-      server_.publishFeedback(fb);
+      gh.publishFeedback(fb);
       if (wanted.count(i))
         result.snapshots.push_back(std::move(snap));
     }
@@ -277,7 +377,7 @@ void LearnerServer::execute(const pgmorl_msgs::TaskGoalConstPtr& goal)
     result.message = str("trained ", goal->iterations, " iterations, ", result.env_steps, " env steps");
     if (sim && sim->reconnects() > 0)
       result.message += str(" (", sim->reconnects(), " sim_node reconnects)");
-    server_.setSucceeded(result, result.message);
+    gh.setSucceeded(result, result.message);
   }
   catch (const std::exception& e)
   {

@@ -1,7 +1,7 @@
 // rostest client of learner_node (see learner_node.test): a small MO-Hopper-v2 task through the
 // sim_node-backed learner checked against hand-computed facts (iterations, learning rates, Adam
 // steps, env steps), the same task on the in-process learner giving bit-identical snapshots,
-// invalid goals aborted with messages naming both numbers, and cancellation.
+// invalid goals REJECTED with messages naming both numbers, and cancellation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -53,6 +53,7 @@ pgmorl_msgs::TaskGoal smallGoal(uint32_t iterations, uint32_t total)
 struct TaskRun
 {
   State state = State::LOST;
+  std::string text;  // the goal status text
   pgmorl_msgs::TaskResult result;
   std::vector<pgmorl_msgs::TaskFeedback> feedback;
 };
@@ -84,6 +85,7 @@ TaskRun runGoal(Client& client, const pgmorl_msgs::TaskGoal& goal, double timeou
   }
   EXPECT_TRUE(client.waitForResult(ros::Duration(timeout)));
   run.state = client.getState();
+  run.text = client.getState().getText();
   if (client.getResult())
     run.result = *client.getResult();
   ros::Duration(0.1).sleep();  // late feedback messages
@@ -116,46 +118,47 @@ TEST(LearnerNode, WrongWeightLengthIsRejected)
   pgmorl_msgs::TaskGoal g = smallGoal(2, 10);
   g.weight = {0.2, 0.3, 0.5};
   const TaskRun run = runGoal(serviceLearner(), g);
-  EXPECT_EQ(run.state, State::ABORTED);
+  EXPECT_EQ(run.state, State::REJECTED) << run.state.toString();
   EXPECT_FALSE(run.result.success);
   EXPECT_EQ(run.result.task_id, 7u);
   EXPECT_TRUE(run.feedback.empty());
   const std::string& m = run.result.message;
   EXPECT_NE(m.find("weight has 3 entries"), std::string::npos) << m;
   EXPECT_NE(m.find("2 objectives"), std::string::npos) << m;
+  EXPECT_EQ(run.text, m);  // the status text carries the same message
 }
 
 TEST(LearnerNode, OtherInvalidGoalsAreRejected)
 {
-  auto expectAborted = [](const pgmorl_msgs::TaskGoal& g, std::initializer_list<const char*> parts) {
+  auto expectRejected = [](const pgmorl_msgs::TaskGoal& g, std::initializer_list<const char*> parts) {
     const TaskRun run = runGoal(serviceLearner(), g);
-    EXPECT_EQ(run.state, State::ABORTED);
+    EXPECT_EQ(run.state, State::REJECTED) << run.state.toString();
     for (const char* part : parts)
       EXPECT_NE(run.result.message.find(part), std::string::npos) << "'" << part << "' not in " << run.result.message;
   };
   pgmorl_msgs::TaskGoal g = smallGoal(2, 10);
   g.weight = {1.2, -0.2};
-  expectAborted(g, {"weight[1]", "-0.2"});
+  expectRejected(g, {"weight[1]", "-0.2"});
   g = smallGoal(2, 10);
   g.weight = {0.5, 0.6};
-  expectAborted(g, {"sums to 1.1"});
+  expectRejected(g, {"sums to 1.1"});
   g = smallGoal(0, 10);
-  expectAborted(g, {"iterations is 0"});
+  expectRejected(g, {"iterations is 0"});
   g = smallGoal(2, 10);
   g.global_iteration_offset = 9;
-  expectAborted(g, {"9 + 2 = 11", "total_iterations 10"});
+  expectRejected(g, {"9 + 2 = 11", "total_iterations 10"});
   g = smallGoal(2, 10);
   pgmorl_msgs::PolicyState ant;
   pgmorl::NetShape s = hopperShape();
   s.obs_dim = 27;
   pgmorl::toMsg(pgmorl::PolicyState::fresh(s, 1), g.policy);
-  expectAborted(g, {"obs_dim is 27", "11"});
+  expectRejected(g, {"obs_dim is 27", "11"});
   g = smallGoal(2, 10);
   g.policy.critic_params.pop_back();
-  expectAborted(g, {"critic_params"});
+  expectRejected(g, {"critic_params"});
   g = smallGoal(2, 10);
   g.snapshot_iterations = {3};
-  expectAborted(g, {"snapshot iteration 3"});
+  expectRejected(g, {"snapshot iteration 3"});
 }
 
 TEST(LearnerNode, SmallTaskThroughSimNode)
