@@ -12,28 +12,16 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
+#include "pgmorl/test_support/run_command.h"
+
 namespace
 {
-struct Outcome
-{
-  int status = -1;     // exit status of the node
-  std::string output;  // its stdout + stderr
-};
+using Outcome = pgmorl::test_support::CommandResult;  // exit status of the node, its stdout + stderr
 
 // Runs evolution_node as /<ns> (its private namespace = the case's namespace).
 Outcome runNode(const std::string& ns)
 {
-  const std::string cmd = std::string(EVOLUTION_NODE_BIN) + " __name:=" + ns + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe)
-    return o;
-  std::array<char, 512> buf;
-  while (fgets(buf.data(), buf.size(), pipe))
-    o.output += buf.data();
-  const int st = pclose(pipe);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
+  return pgmorl::test_support::runCommand(std::string(EVOLUTION_NODE_BIN) + " __name:=" + ns);
 }
 
 bool exists(const std::string& p)

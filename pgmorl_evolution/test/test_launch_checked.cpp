@@ -14,29 +14,14 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
+#include "pgmorl/test_support/run_command.h"
+
 namespace
 {
 std::string g_script, g_config, g_tmp;
 
-struct Outcome
-{
-  int status = -1;
-  std::string output;
-};
-
-Outcome run(const std::string& cmd)
-{
-  Outcome o;
-  FILE* pipe = popen((cmd + " 2>&1 < /dev/null").c_str(), "r");
-  if (!pipe)
-    return o;
-  std::array<char, 512> buf;
-  while (fgets(buf.data(), buf.size(), pipe))
-    o.output += buf.data();
-  const int st = pclose(pipe);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+using Outcome = pgmorl::test_support::CommandResult;
+Outcome run(const std::string& cmd) { return pgmorl::test_support::runCommand(cmd); }
 
 bool exists(const std::string& p)
 {
