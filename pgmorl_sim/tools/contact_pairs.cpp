@@ -1,7 +1,8 @@
-// pgmorl_sim_contact_pairs: prints the <contact> block of explicit <pair> elements that makes
-// `<option collision="predefined"/>` produce the same contacts as MuJoCo 2.2.2's dynamic collision
-// detection, so that the engine can skip the broad phase (bounding-box sweep along the principal axis,
-// a qsort of the body pairs and an eigen-decomposition per call: 5-10 % of a hopper mj_step).
+// pgmorl_sim_contact_pairs: writes a model with a generated <contact> block of explicit <pair>
+// elements and `<option collision="predefined"/>` that produce the same contacts as MuJoCo 2.2.2's
+// dynamic collision detection, so that the engine can skip the broad phase (bounding-box sweep along
+// the principal axis, a qsort of the body pairs and an eigen-decomposition per call: ~7 % of a hopper
+// rollout's profile; env steps 1.2-1.3x faster with the pairs, bench_contact_pairs).
 //
 // Pairs: every geom pair the dynamic filter admits, in the order the dynamic path tests them
 // (body pairs ascending by (lower body id, higher body id), geoms in id order within a body):
