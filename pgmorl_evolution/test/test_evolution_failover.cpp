@@ -26,20 +26,11 @@
 #include <pgmorl_msgs/PickPolicy.h>
 #include <pgmorl_msgs/TaskActionFeedback.h>
 
+#include "pgmorl/test_support/wait_for.h"
+
 namespace
 {
-template <typename F>
-bool waitFor(F cond, double seconds)
-{
-  const auto t0 = std::chrono::steady_clock::now();
-  while (ros::ok() && !cond())
-  {
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds)
-      return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return cond();
-}
+using pgmorl::test_support::waitFor;
 
 pgmorl_msgs::PickPolicy::Response callPick(const std::vector<double>& obj, const std::vector<double>& w,
                                            bool normalized = false)

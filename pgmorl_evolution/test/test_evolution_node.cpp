@@ -26,6 +26,8 @@
 #include <pgmorl_msgs/GenerationStats.h>
 #include <pgmorl_msgs/ParetoFront.h>
 
+#include "pgmorl/test_support/wait_for.h"
+
 namespace
 {
 bool fileExists(const std::string& p)
@@ -56,15 +58,7 @@ std::vector<std::string> splitCsv(const std::string& line)
 template <typename F>
 bool waitFor(F cond, double seconds)
 {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (ros::ok() && !cond())
-  {
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds)
-      return false;
-    ros::spinOnce();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return cond();
+  return pgmorl::test_support::waitFor(cond, seconds, true, 20);
 }
 }  // namespace
 

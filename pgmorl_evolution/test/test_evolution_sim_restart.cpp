@@ -19,6 +19,8 @@
 #include <pgmorl_msgs/TaskActionFeedback.h>
 #include <pgmorl_msgs/TaskActionResult.h>
 
+#include "pgmorl/test_support/wait_for.h"
+
 namespace
 {
 pid_t startSim()
@@ -33,18 +35,7 @@ pid_t startSim()
   return pid;
 }
 
-template <typename F>
-bool waitFor(F cond, double seconds)
-{
-  const auto t0 = std::chrono::steady_clock::now();
-  while (ros::ok() && !cond())
-  {
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds)
-      return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return cond();
-}
+using pgmorl::test_support::waitFor;
 }  // namespace
 
 TEST(EvolutionSimRestart, LearnerReconnectsAndRunCompletes)
