@@ -13,7 +13,7 @@ PKGS=(
   libvisualization-msgs-dev ros-visualization-msgs python3-visualization-msgs
   libgtest-dev libeigen3-dev libnlopt-cxx-dev
   libmujoco-dev libqhull-dev
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-numpy python3-scipy python3-sklearn
   ffmpeg libegl-dev libpng-dev libegl1 libegl-mesa0 libgl1-mesa-dri
 )
 # optional: --bench adds python3-torch (../shared/bench/torch_ref); --rviz adds rviz (viewer, not for CI)

@@ -1,9 +1,20 @@
 #pragma once
 // Evenly spaced weight grids on the probability simplex (implementation_facts §4). ROS-free,
 // pure functions.
+#include <cstddef>
+#include <string>
 #include <vector>
 
 namespace pgmorl {
+
+// Tolerance on the sum of a preference weight's entries (learner goals, selected tasks).
+constexpr double kWeightSumTolerance = 1e-6;
+
+// Why `w` is not a preference weight for m objectives: m entries, each finite and >= 0 (exactly:
+// no round-off below zero), summing to 1 within kWeightSumTolerance. Empty when it is one. The
+// learner refuses goals whose weight fails this, and every task the selection hands out passes it,
+// so both sides apply one rule.
+std::string preferenceWeightError(const std::vector<double>& w, std::size_t m);
 
 // Depth-first enumeration of the reference's weight grid: every component but the last runs
 // min_weight, min_weight + delta, ... by repeated floating-point addition while

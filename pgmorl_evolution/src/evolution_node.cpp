@@ -74,6 +74,7 @@ struct NodeParams
   bool resume = false;                 // continue from <output_dir>/checkpoint.bin
   double heartbeat_timeout = 600.0;    // a running task with no feedback for this long is lost [s]
   double lost_timeout = 5.0;           // a learner whose action server is gone this long is lost [s]
+  int task_attempts = 3;               // tries of a task whose learner reports failure before it is dropped [-]
   pgmorl_evolution::EvolutionConfig evo;
 };
 
@@ -209,6 +210,8 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   readParam(pnh, "lost_timeout", p.lost_timeout, false);
   if (!(p.lost_timeout > 0.0))
     badValue(pnh, "lost_timeout", "must be > 0 s");
+  if (readParam(pnh, "task_attempts", p.task_attempts, false) && (p.task_attempts < 1 || p.task_attempts > 100))
+    badValue(pnh, "task_attempts", "must be in 1..100, got " + std::to_string(p.task_attempts));
   if (info.obj_dim != p.evo.obj_dim)
     badValue(pnh, "problem", "has " + std::to_string(info.obj_dim) + " objectives in the simulator but " +
                                  std::to_string(p.evo.obj_dim) + " in the evolution settings");
@@ -391,9 +394,11 @@ public:
     if (!ros::ok())
       throw std::runtime_error("evolution_node: shut down before the run finished (stage " + std::to_string(stage) + ")");
     savePolicies();
-    ROS_INFO("evolution_node: finished in %.1f s: %zu archive points, HV %.6g, %lu env steps; output in %s",
+    writeRunSummary();
+    ROS_INFO("evolution_node: finished in %.1f s: %zu archive points, HV %.6g, %lu env steps, %d failed task(s); "
+             "output in %s",
              secondsSince(t_start_), evo_.archive().size(), last_hv_, static_cast<unsigned long>(env_steps_),
-             p_.output_dir.c_str());
+             failed_tasks_, p_.output_dir.c_str());
     ros::WallDuration(p_.linger).sleep();
   }
 
@@ -477,6 +482,7 @@ private:
     std::deque<int> queue;
     for (std::size_t t = 0; t < tasks.size(); ++t)
       queue.push_back(static_cast<int>(t));
+    std::vector<int> attempts(tasks.size(), 0);
     std::size_t finished = 0;
     Clock::time_point none_since = Clock::now();
     while (finished < tasks.size())
@@ -514,13 +520,43 @@ private:
             loseLearner(s, queue, stage, "goal state LOST");
             continue;
           }
+          std::string failure;
           if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !res || !res->success)
-            throw std::runtime_error("evolution_node: task " + std::to_string(t) + " of stage " +
-                                     std::to_string(stage) + " failed on learner " + s.name + " (" + state.toString() +
-                                     "): " + (res ? res->message : std::string("no result")));
-          out[t] = collect(tasks[t], *res, stage, base[t]);
-          env_steps_ += res->env_steps;
+            failure = state.toString() + ": " + (res ? res->message : std::string("no result"));
+          else
+          {
+            try
+            {
+              out[t] = collect(tasks[t], *res, stage, base[t]);
+            }
+            catch (const std::exception& e)
+            {
+              failure = e.what();
+            }
+          }
           s.task = -1;
+          if (!failure.empty())
+          {
+            // one failed task must not end a run of hours: try it again (another learner may take
+            // it), and after task_attempts failures go on without it
+            ++attempts[t];
+            if (attempts[t] < p_.task_attempts)
+            {
+              ROS_WARN("evolution_node: task %d of stage %u failed on learner %s (attempt %d of %d), retrying: %s", t,
+                       stage, s.name.c_str(), attempts[t], p_.task_attempts, failure.c_str());
+              queue.push_back(t);
+            }
+            else
+            {
+              ROS_ERROR("evolution_node: task %d of stage %u failed %d times, the run goes on without it: %s", t, stage,
+                        attempts[t], failure.c_str());
+              out[t].clear();
+              ++failed_tasks_;
+              ++finished;
+            }
+            continue;
+          }
+          env_steps_ += res->env_steps;
           ++finished;
           continue;
         }
@@ -759,6 +795,38 @@ private:
   }
 
   // <output_dir>/policies/<id>.policy for every archive member + policies/manifest.csv.
+  // <output_dir>/run_summary.txt, written last and atomically: its presence marks a finished run
+  // (the experiment runner skips such runs); one "key value" pair per line.
+  void writeRunSummary()
+  {
+    const std::string path = p_.output_dir + "/run_summary.txt", tmp = path + ".tmp";
+    {
+      std::ofstream f(tmp);
+      if (!f)
+        throw std::runtime_error("evolution_node: cannot write " + tmp);
+      const pgmorl::Front af = evo_.archive().objectives();
+      f.precision(17);
+      f << "problem " << p_.problem << "\n"
+        << "algorithm " << pgmorl_evolution::algorithmName(p_.evo.algorithm) << "\n"
+        << "seed " << p_.seed << "\n"
+        << "profile " << p_.profile << "\n"
+        << "num_tasks " << p_.evo.num_tasks << "\n"
+        << "env_steps " << env_steps_ << "\n"
+        << "budget_env_steps " << budget_steps_ << "\n"
+        << "wall_seconds " << secondsSince(t_start_) << "\n"
+        << "stages " << stage_log_.size() << "\n"
+        << "archive_size " << af.size() << "\n"
+        << "hypervolume " << pgmorl::hypervolume(af) << "\n"
+        << "sparsity " << pgmorl::sparsity(af) << "\n"
+        << "failed_tasks " << failed_tasks_ << "\n"
+        << "lost_learners " << lost_learners_ << "\n";
+      if (!f)
+        throw std::runtime_error("evolution_node: write error on " + tmp);
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+      throw std::runtime_error("evolution_node: cannot rename " + tmp + " to " + path);
+  }
+
   void savePolicies()
   {
     const std::string dir = p_.output_dir + "/policies";
@@ -805,6 +873,7 @@ private:
   pgmorl::Front root_f_;
   std::vector<std::vector<std::vector<pgmorl_evolution::Snapshot>>> stage_log_;  // every finishStage input
   int lost_learners_ = 0;
+  int failed_tasks_ = 0;  // tasks dropped after task_attempts failures
   ros::ServiceServer pick_srv_;
   // the pick service's copy of the archive (updated after every stage; guarded by pick_mutex_)
   std::mutex pick_mutex_;

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include <pgmorl/ros/conversions.h>
+#include <pgmorl/weights.h>
 #include <pgmorl_sim/conversions.h>
 
 namespace pgmorl_learner
@@ -156,15 +157,9 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
     return str("policy obj_dim is ", p.obj_dim, " but ", info.name, " has ", info.obj_dim, " objectives");
   if (goal.weight.size() != static_cast<size_t>(info.obj_dim))
     return str("weight has ", goal.weight.size(), " entries but ", info.name, " has ", info.obj_dim, " objectives");
-  double sum = 0.0;
-  for (size_t i = 0; i < goal.weight.size(); ++i)
-  {
-    if (!std::isfinite(goal.weight[i]) || goal.weight[i] < 0.0)
-      return str("weight[", i, "] is ", goal.weight[i], ", expected a finite value >= 0");
-    sum += goal.weight[i];
-  }
-  if (std::fabs(sum - 1.0) > 1e-6)
-    return str("weight sums to ", sum, ", expected 1");
+  const std::string weight_error = pgmorl::preferenceWeightError(goal.weight, goal.weight.size());
+  if (!weight_error.empty())
+    return weight_error;
   if (goal.iterations == 0)
     return "iterations is 0, expected > 0";
   if (goal.total_iterations == 0)

@@ -2,6 +2,7 @@
 #include "pgmorl/weights.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -41,6 +42,29 @@ std::vector<std::vector<double>> simplexWeightGrid(int m, double delta, double m
   std::vector<double> w(m, 0.0);
   enumerate(0, m, 0.0, delta, min_weight, max_weight, w, out);
   return out;
+}
+
+std::string preferenceWeightError(const std::vector<double>& w, std::size_t m) {
+  if (w.size() != m) {
+    return "weight has " + std::to_string(w.size()) + " entries, expected " + std::to_string(m);
+  }
+  double sum = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (!std::isfinite(w[i]) || w[i] < 0.0) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "weight[" << i << "] is " << w[i] << ", expected a finite value >= 0";
+      return os.str();
+    }
+    sum += w[i];
+  }
+  if (std::fabs(sum - 1.0) > kWeightSumTolerance) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "weight sums to " << sum << ", expected 1";
+    return os.str();
+  }
+  return {};
 }
 
 }  // namespace pgmorl

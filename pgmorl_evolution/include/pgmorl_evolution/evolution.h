@@ -79,7 +79,9 @@ class Evolution {
   std::vector<Task> start(const std::vector<int64_t>& root_policies, const pgmorl::Front& root_objectives);
 
   // Ends the running stage: snapshots[t] are task t's per-iteration snapshots in order (exactly
-  // task.iterations). Every snapshot is offered to the archive; the ones at multiples of
+  // task.iterations), or empty for a task that failed (it adds nothing; RA/PFA continue it from
+  // its parent policy, and notes() names it). Every task returned carries a weight that passes
+  // pgmorl::preferenceWeightError. Every snapshot is offered to the archive; the ones at multiples of
   // update_iter become offspring (graph nodes chained per task, population candidates); the
   // population is rebuilt; then the next tasks are chosen (empty when the budget is spent).
   // PGMORL: members whose prediction fit failed (Predictor::Status::kFailed) are not scored;

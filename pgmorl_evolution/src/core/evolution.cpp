@@ -114,7 +114,7 @@ std::vector<Task> Evolution::finishStage(const std::vector<std::vector<Snapshot>
                                 std::to_string(tasks_.size()) + " are running");
   }
   for (std::size_t t = 0; t < tasks_.size(); ++t) {
-    if (static_cast<int>(snapshots[t].size()) != tasks_[t].iterations) {
+    if (!snapshots[t].empty() && static_cast<int>(snapshots[t].size()) != tasks_[t].iterations) {
       throw std::invalid_argument("Evolution::finishStage: task " + std::to_string(t) + " has " +
                                   std::to_string(snapshots[t].size()) + " snapshots, expected " +
                                   std::to_string(tasks_[t].iterations));
@@ -149,8 +149,19 @@ std::vector<Task> Evolution::finishStage(const std::vector<std::vector<Snapshot>
   last_offspring_.clear();
   std::vector<int64_t> last_policy(tasks_.size());
   std::vector<int> last_node(tasks_.size());
+  std::vector<std::string> failed_notes;
   for (std::size_t t = 0; t < tasks_.size(); ++t) {
     int node = tasks_[t].parent_node;
+    if (snapshots[t].empty()) {
+      // a failed task: nothing enters the archive or the graph; a baseline that continues its
+      // tasks continues this one from its parent
+      failed_notes.push_back("task " + std::to_string(t) + " of stage " + std::to_string(stage_) +
+                             " failed: no snapshots, continued from its parent policy " +
+                             std::to_string(tasks_[t].parent_policy));
+      last_policy[t] = tasks_[t].parent_policy;
+      last_node[t] = node;
+      continue;
+    }
     for (int it : offspringIterations(tasks_[t].iterations, cfg_.schedule.update_iter)) {
       const Snapshot& s = snapshots[t][it - 1];
       node = graph_.addNode(tasks_[t].weight, s.objectives, node);
@@ -173,6 +184,14 @@ std::vector<Task> Evolution::finishStage(const std::vector<std::vector<Snapshot>
   iterations_done_ += tasks_.front().iterations;
   ++stage_;
   tasks_ = selectNext(last_policy, last_node);
+  notes_.insert(notes_.begin(), failed_notes.begin(), failed_notes.end());
+  for (const Task& t : tasks_) {
+    const std::string why = pgmorl::preferenceWeightError(t.weight, static_cast<std::size_t>(cfg_.obj_dim));
+    if (!why.empty()) {
+      throw std::logic_error("Evolution::finishStage: selected task " + std::to_string(t.index) +
+                             " has no valid preference weight: " + why);
+    }
+  }
   return tasks_;
 }
 

@@ -108,7 +108,10 @@ std::vector<std::vector<double>> candidateWeights2d(const std::vector<double>& w
     const std::vector<double> u = {std::cos(theta), std::sin(theta)};
     if (u[0] < -1e-7 || u[1] < -1e-7) continue;
     if (nearAny(u, tried_unit, 1e-3)) continue;
-    out.push_back(sumNormalized(u));
+    // The filter admits directions a round-off below an axis (cos(pi/2) of a rotated angle can be
+    // -6e-17); the task must carry a true preference weight, so those entries become exactly 0.
+    const std::vector<double> clamped = {std::max(0.0, u[0]), std::max(0.0, u[1])};
+    out.push_back(sumNormalized(clamped));
   }
   return out;
 }

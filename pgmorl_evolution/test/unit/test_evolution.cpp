@@ -232,6 +232,50 @@ TEST(Evolution, MembersWithAFailedPredictionAreNotScored) {
   for (const Task& t : next) EXPECT_NE(t.parent_policy, failed_policy);
 }
 
+TEST(Evolution, AFailedTaskIsSkippedAndTheRunGoesOn) {
+  // Task 2 of every stage fails (no snapshots): the run still reaches its budget, nothing of the
+  // failed task enters the graph or the archive, notes() names it; RA continues it from its parent.
+  for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kRa, Algorithm::kMoead}) {
+    FakeLearner learner;
+    const auto cfg = smallConfig(2, a, 12);
+    Evolution evo(cfg);
+    std::vector<int64_t> roots;
+    pgmorl::Front rf;
+    for (int k = 0; k < cfg.num_tasks; ++k) {
+      rf.push_back({1.0 + 0.1 * k, 1.5 - 0.1 * k});
+      roots.push_back(learner.fresh(rf.back()));
+    }
+    auto tasks = evo.start(roots, rf);
+    int stages = 0;
+    while (!tasks.empty()) {
+      std::vector<std::vector<Snapshot>> res;
+      for (const Task& t : tasks) res.push_back(learner.train(t));
+      const int64_t failed_parent = tasks.size() > 2 ? tasks[2].parent_policy : -1;
+      std::set<int64_t> failed_ids;
+      if (tasks.size() > 2) {
+        for (const Snapshot& sn : res[2]) failed_ids.insert(sn.policy_id);
+        res[2].clear();
+      }
+      const int nodes_before = evo.graph().size();
+      const int per_task = static_cast<int>(offspringIterations(tasks[0].iterations, 2).size());
+      const int ran = static_cast<int>(tasks.size()) - (tasks.size() > 2 ? 1 : 0);
+      tasks = evo.finishStage(res);
+      ++stages;
+      EXPECT_EQ(evo.graph().size() - nodes_before, ran * per_task) << algorithmName(a);
+      for (int64_t id : evo.archive().ids()) EXPECT_FALSE(failed_ids.count(id)) << algorithmName(a);
+      if (failed_parent >= 0) {
+        bool noted = false;
+        for (const auto& n : evo.notes()) noted = noted || n.find("task 2 of stage") != std::string::npos;
+        EXPECT_TRUE(noted) << algorithmName(a);
+        if (a == Algorithm::kRa && !tasks.empty()) EXPECT_EQ(tasks[2].parent_policy, failed_parent);
+      }
+    }
+    EXPECT_EQ(stages, 5) << algorithmName(a);
+    EXPECT_EQ(evo.iterationsDone(), cfg.schedule.total_iters) << algorithmName(a);
+    EXPECT_GT(evo.archive().size(), 0u);
+  }
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

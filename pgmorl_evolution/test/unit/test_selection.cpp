@@ -44,6 +44,65 @@ TEST(Candidates2d, AnglesQuadrantAndTriedWeights) {
   EXPECT_THROW(candidateWeights2d({1, 1}, {}, 1), std::invalid_argument);
 }
 
+TEST(Candidates2d, QuadrantEdgesGiveExactPreferenceWeights) {
+  // Producing weights that occur in a run: the warm-up grid, then candidates of candidates
+  // (each task's weight becomes its offspring's w_c), three generations deep, plus random angles.
+  std::vector<std::vector<double>> wcs = pgmorl::simplexWeightGrid(2, 0.2);
+  std::vector<std::vector<double>> level = wcs;
+  for (int depth = 0; depth < 3; ++depth) {
+    std::vector<std::vector<double>> next;
+    for (const auto& w : level)
+      for (const auto& c : candidateWeights2d(w, {})) next.push_back(c);
+    wcs.insert(wcs.end(), next.begin(), next.end());
+    level = next;
+  }
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> angle(0.0, M_PI / 2);
+  for (int i = 0; i < 20000; ++i) {
+    const double a = angle(gen);
+    wcs.push_back({std::cos(a), std::sin(a)});
+  }
+  int round_off_below_axis = 0;  // raw rotated directions within the tolerance but below 0
+  for (const auto& wc : wcs) {
+    const double theta_c = std::atan2(wc[1], wc[0]);
+    int expected = 0;
+    for (int i = 0; i < 7; ++i) {
+      const double th = theta_c - M_PI / 4 + i * (M_PI / 2) / 6;
+      const double c = std::cos(th), s = std::sin(th);
+      if (c >= -1e-7 && s >= -1e-7) {
+        ++expected;
+        if (c < 0 || s < 0) ++round_off_below_axis;
+      }
+    }
+    // independent count in whole degrees: candidate i lies at theta_c + (15 i - 45) degrees
+    const double deg = theta_c * 180.0 / M_PI;
+    int by_degrees = 0;
+    for (int i = 0; i < 7; ++i) {
+      const double d = deg - 45.0 + 15.0 * i;
+      if (d >= -1e-5 && d <= 90.0 + 1e-5) ++by_degrees;
+    }
+    const auto cands = candidateWeights2d(wc, {});
+    ASSERT_EQ(static_cast<int>(cands.size()), expected) << wc[0] << " " << wc[1];
+    ASSERT_EQ(expected, by_degrees) << wc[0] << " " << wc[1];
+    for (const auto& w : cands) {
+      ASSERT_EQ(pgmorl::preferenceWeightError(w, 2), "") << wc[0] << " " << wc[1];
+    }
+  }
+  // the sweep reaches the case that used to hand the learner a weight of about -1e-16
+  EXPECT_GT(round_off_below_axis, 0);
+}
+
+TEST(PreferenceWeight, TheOneRuleOfLearnerAndSelection) {
+  EXPECT_EQ(pgmorl::preferenceWeightError({0.25, 0.75}, 2), "");
+  EXPECT_EQ(pgmorl::preferenceWeightError({1.0, 0.0, 0.0}, 3), "");
+  EXPECT_NE(pgmorl::preferenceWeightError({-1e-16, 1.0}, 2).find("weight[0]"), std::string::npos);
+  EXPECT_NE(pgmorl::preferenceWeightError({0.5, 0.5}, 3).find("2 entries, expected 3"), std::string::npos);
+  EXPECT_NE(pgmorl::preferenceWeightError({0.5, 0.6}, 2).find("sums to"), std::string::npos);
+  EXPECT_EQ(pgmorl::preferenceWeightError({0.5, 0.5 + 5e-7}, 2), "");
+  EXPECT_NE(pgmorl::preferenceWeightError({NAN, 1.0}, 2), "");
+  EXPECT_NE(pgmorl::preferenceWeightError({INFINITY, 1.0}, 2), "");
+}
+
 TEST(Candidates3d, CentreFirstThenShuffledGridWithinQuarterPi) {
   const auto grid = pgmorl::simplexWeightGrid(3, 0.125);
   ASSERT_EQ(grid.size(), 45u);
