@@ -47,6 +47,11 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(n ${src} NAME_WE)
     pgmorl_add_gtest(evo_${n} ${src} LIBS pgmorl_evolution_core)
   endforeach()
+  # the fit test runs scipy (Debian's python3-scipy) as its second method
+  if(TARGET evo_test_prediction)
+    target_compile_definitions(evo_test_prediction PRIVATE
+      PGMORL_SCIPY_FIT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/test/unit/scipy_fit.py")
+  endif()
 endif()
 
 # ==== BEGIN evolution_node block (node targets, launch-level rostests) ====

@@ -52,7 +52,12 @@ struct PredictionConfig {
   double tau0 = 0.1;       // initial relative neighbourhood radius
   double sigma0 = 0.03;    // initial importance width
   int min_distinct = 4;    // distinct sample weights wanted
-  int max_doublings = 4;   // tau/sigma doublings at most (0.1 ... 1.6), then fit what there is
+  int max_doublings = 4;   // m >= 3: tau/sigma doublings at most (0.1 ... 1.6), then fit what there is
+  // m = 2: the reference doubles until enough distinct weights turn up, without a cap. Doubling
+  // also stops once the neighbourhood already holds every sample of the graph (more cannot turn
+  // up); this bound only ends the loop where the reference would never end (an objective of F_c
+  // equal to 0 keeps every neighbourhood empty).
+  int max_doublings_two_objectives = 64;
   double distinct_tol = 1e-5;  // L2 distance under which two sample weights are the same
   double f_scale = 20.0;   // soft-l1 scale C
 };

@@ -113,38 +113,112 @@ FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>
   auto finite = [](const std::vector<double>& p) {
     return std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); });
   };
-  // L-BFGS first; if it stops with an error or at the evaluation limit without satisfying the
-  // optimality conditions, SLSQP from where it ended. Accepted: a solver's own convergence
-  // (success / ftol / xtol) or a KKT residual within tolerance, at a finite point.
+  // One local solve: L-BFGS first; if it stops with an error or at the evaluation limit without
+  // satisfying the optimality conditions, SLSQP from where it ended. Accepted: a solver's own
+  // convergence (success / ftol / xtol) or a KKT residual within tolerance, at a finite point.
+  struct Local {
+    std::vector<double> x;
+    bool converged = false;
+    std::string stops;
+    double cost = INFINITY;
+  };
+  auto localSolve = [&](std::vector<double> x) {
+    Local out;
+    // ftol/xtol stops come early in the flat valleys where a saturated tanh trades A against c;
+    // so the solvers alternate until the optimality conditions hold (or four solves are spent)
+    for (nlopt::algorithm alg : {nlopt::LD_LBFGS, nlopt::LD_SLSQP, nlopt::LD_LBFGS, nlopt::LD_SLSQP}) {
+      nlopt::opt opt(alg, 4);
+      opt.set_lower_bounds(lo);
+      opt.set_upper_bounds(hi);
+      opt.set_min_objective(objective, &data);
+      opt.set_xtol_rel(1e-10);
+      opt.set_ftol_rel(1e-12);
+      opt.set_maxeval(2000);
+      std::vector<double> trial = x;
+      double f = 0.0;
+      const char* name = alg == nlopt::LD_LBFGS ? "LBFGS" : "SLSQP";
+      try {
+        const nlopt::result r = opt.optimize(trial, f);
+        out.stops += std::string(out.stops.empty() ? "" : ", ") + name + " result " + std::to_string(int(r));
+        out.converged = r == nlopt::SUCCESS || r == nlopt::STOPVAL_REACHED || r == nlopt::FTOL_REACHED ||
+                        r == nlopt::XTOL_REACHED;
+      } catch (const std::exception& e) {
+        out.stops += std::string(out.stops.empty() ? "" : ", ") + name + " stopped: " + e.what();
+      }
+      for (int k = 0; k < 4 && finite(trial); ++k) trial[k] = std::clamp(trial[k], lo[k], hi[k]);
+      if (finite(trial)) {
+        x = trial;
+      } else {
+        out.converged = false;
+      }
+      if (finite(x) && kktResidual(x) <= kkt_tol) break;
+    }
+    out.x = x;
+    if (finite(x)) out.cost = softL1Cost({x[0], x[1], x[2], x[3]}, xs, ys, ss, f_scale);
+    return out;
+  };
+  // The cost is convex in (A, c) for fixed (a, b) but has several basins in (a, b): a local solve
+  // from the reference's start alone can end far above the best fit (and above what scipy's trf
+  // finds from the same start). So: the reference's start, plus the best few points of a coarse
+  // (a, b) grid, each with (A, c) from the importance-weighted linear least squares clipped to the
+  // bounds; the lowest local minimum wins (ties: the reference's start).
+  std::vector<std::vector<double>> starts = {x};
+  {
+    static const double kGridA[] = {0.3, 1.0, 2.5, 5.0, 9.0, 14.0, 19.5};
+    static const double kGridB[] = {-4.0, -1.5, -0.5, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5, 4.0};
+    std::vector<std::pair<double, std::vector<double>>> scored;
+    for (double a : kGridA) {
+      for (double b : kGridB) {
+        // weighted LS of y ~ A t + c with weights s^2
+        double sw = 0, st = 0, sy = 0, stt = 0, sty = 0;
+        for (std::size_t i = 0; i < xs.size(); ++i) {
+          const double w = ss[i] * ss[i], t = std::tanh(a * (xs[i] - b) / 2.0);
+          sw += w, st += w * t, sy += w * ys[i], stt += w * t * t, sty += w * t * ys[i];
+        }
+        double A = 0.0, c = sw > 0 ? sy / sw : 0.0;
+        const double det = sw * stt - st * st;
+        if (det > 1e-12 * (1.0 + sw * stt)) {
+          A = (sw * sty - st * sy) / det;
+          c = (sy - A * st) / sw;
+        }
+        std::vector<double> p = {std::clamp(A, lo[0], hi[0]), a, b, 0.0};
+        if (p[0] != A && sw > 0) c = (sy - p[0] * st) / sw;  // best c for the clipped A
+        p[3] = std::clamp(c, lo[3], hi[3]);
+        for (int k = 0; k < 4; ++k) p[k] = std::clamp(p[k], lo[k], hi[k]);
+        scored.emplace_back(softL1Cost({p[0], p[1], p[2], p[3]}, xs, ys, ss, f_scale), p);
+      }
+    }
+    // the 4 best, plus the 2 best with a positive amplitude: at A = 0 the gradient in (a, b) is
+    // exactly zero, so a start whose best linear amplitude clips to 0 cannot leave that plateau
+    std::stable_sort(scored.begin(), scored.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    int taken = 0, positive = 0;
+    for (const auto& sc : scored) {
+      const bool pos = sc.second[0] > lo[0];
+      if (taken < 4 || (pos && positive < 2)) {
+        starts.push_back(sc.second);
+        ++taken;
+        if (pos) ++positive;
+      }
+      if (taken >= 4 && positive >= 2) break;
+    }
+  }
+  Local best;
+  bool have = false;
   std::string stops;
   bool converged = false;
-  for (nlopt::algorithm alg : {nlopt::LD_LBFGS, nlopt::LD_SLSQP}) {
-    nlopt::opt opt(alg, 4);
-    opt.set_lower_bounds(lo);
-    opt.set_upper_bounds(hi);
-    opt.set_min_objective(objective, &data);
-    opt.set_xtol_rel(1e-10);
-    opt.set_ftol_rel(1e-12);
-    opt.set_maxeval(2000);
-    std::vector<double> trial = x;
-    double f = 0.0;
-    const char* name = alg == nlopt::LD_LBFGS ? "LBFGS" : "SLSQP";
-    try {
-      const nlopt::result r = opt.optimize(trial, f);
-      stops += std::string(stops.empty() ? "" : ", ") + name + " result " + std::to_string(int(r));
-      converged = r == nlopt::SUCCESS || r == nlopt::STOPVAL_REACHED || r == nlopt::FTOL_REACHED ||
-                  r == nlopt::XTOL_REACHED;
-    } catch (const std::exception& e) {
-      stops += std::string(stops.empty() ? "" : ", ") + name + " stopped: " + e.what();
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    Local l = localSolve(starts[i]);
+    const bool good = finite(l.x) && (l.converged || kktResidual(l.x) <= kkt_tol);
+    const bool best_good = have && finite(best.x) && (best.converged || kktResidual(best.x) <= kkt_tol);
+    // a good (converged) solve beats a bad one; among equals the lower cost
+    if (!have || (good && !best_good) || (good == best_good && l.cost < best.cost * (1 - 1e-12))) {
+      best = std::move(l);
+      have = true;
     }
-    for (int k = 0; k < 4 && finite(trial); ++k) trial[k] = std::clamp(trial[k], lo[k], hi[k]);
-    if (finite(trial)) {
-      x = trial;
-    } else {
-      converged = false;
-    }
-    if (finite(x) && (converged || kktResidual(x) <= kkt_tol)) break;
   }
+  x = best.x;
+  stops = best.stops;
+  converged = best.converged;
   res.evaluations = data.evaluations;
   res.params = {x[0], x[1], x[2], x[3]};
   res.cost = softL1Cost(res.params, xs, ys, ss, f_scale);
@@ -198,10 +272,14 @@ Predictor Predictor::build(const OptGraph& graph, int node, const PredictionConf
   p.base_ = c.objectives;
   double tau = cfg.tau0, sigma = cfg.sigma0;
   PredictionSamples s;
+  const int max_doublings = m == 2 ? cfg.max_doublings_two_objectives : cfg.max_doublings;
+  int all_samples = 0;  // samples of the whole graph: one per child edge
+  for (const GraphNode& n : graph.nodes()) all_samples += static_cast<int>(n.children.size());
   for (int attempt = 0;; ++attempt) {
     s = collectSamples(graph, node, tau);
     p.num_distinct_ = countDistinctWeights(s.weights, cfg.distinct_tol);
-    if (p.num_distinct_ >= cfg.min_distinct || attempt >= cfg.max_doublings) break;
+    if (p.num_distinct_ >= cfg.min_distinct || attempt >= max_doublings) break;
+    if (m == 2 && static_cast<int>(s.weights.size()) == all_samples) break;
     tau *= 2.0;
     sigma *= 2.0;
   }

@@ -203,8 +203,12 @@ TEST(Evolution, WarmUpBookkeepingAndBadReports) {
 TEST(Evolution, MembersWithAFailedPredictionAreNotScored) {
   // Task 5 (weight (1,0)) ends the warm-up at F = (6, 1e-6): it enters the population (its own
   // angle bucket) but no node with children lies within tau = 1.6 of it in objective 2, so its
-  // prediction fit fails (noted); the 6 tasks come from the other members.
-  Evolution evo(smallConfig(2, Algorithm::kPgmorl, 12));
+  // prediction fit fails (noted); the 6 tasks come from the other members. The reference's m = 2
+  // relaxation would double tau until everything is a neighbour, so the cap is set to 4 doublings
+  // here to reach the failed-fit path.
+  EvolutionConfig cfg = smallConfig(2, Algorithm::kPgmorl, 12);
+  cfg.prediction.max_doublings_two_objectives = 4;
+  Evolution evo(cfg);
   std::vector<int64_t> roots = {0, 1, 2, 3, 4, 5};
   const pgmorl::Front rf(6, {1.0, 1.0});
   const auto tasks = evo.start(roots, rf);

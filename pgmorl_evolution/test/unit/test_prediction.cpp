@@ -3,11 +3,15 @@
 // matches finite differences, and the relaxation terminates on degenerate data.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
 #include "pgmorl_evolution/opt_graph.h"
+#include "pgmorl/test_support/run_command.h"
 #include "pgmorl_evolution/prediction.h"
 
 using namespace pgmorl_evolution;
@@ -147,6 +151,82 @@ TEST(Fit, ImportanceWeightsAndBounds) {
   EXPECT_LE(r2.params.a, 20.0);
 }
 
+#ifdef PGMORL_SCIPY_FIT_SCRIPT
+TEST(Fit, AtLeastAsGoodAsScipyTrfOnReferenceShapedData) {
+  // 600 data sets shaped like the ones the prediction model sees: 4-40 samples, weight
+  // components in [0, 1] (often repeated, as candidate weights are), improvements in the hundreds
+  // (half from a noisy hyperbolic model, half scattered), importance exp(-d^2 / 2 sigma^2). Each is
+  // fitted by scipy's least_squares (method trf, the reference's solver, from the same start and
+  // bounds) and by ours; ours must reach scipy's cost within 1e-6 relative on >= 98 %.
+  std::mt19937_64 gen(2020);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<int> count(4, 40);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  struct Data {
+    std::vector<double> xs, ys, ss;
+  };
+  std::vector<Data> sets(600);
+  for (Data& d : sets) {
+    const int n = count(gen);
+    const bool modelled = u(gen) < 0.5;
+    const HyperbolicParams truth{400 * u(gen), 0.1 + 19.9 * u(gen), -1 + 3 * u(gen), -200 + 400 * u(gen)};
+    const double noise = 1 + 59 * u(gen);
+    std::vector<double> levels(1 + static_cast<int>(6 * u(gen)));
+    for (double& l : levels) l = u(gen);
+    for (int i = 0; i < n; ++i) {
+      const double x = u(gen) < 0.5 ? levels[static_cast<std::size_t>(u(gen) * levels.size()) % levels.size()] : u(gen);
+      d.xs.push_back(x);
+      d.ys.push_back(modelled ? truth(x) + noise * normal(gen) : -100 + 500 * u(gen));
+      const double dist = 3 * u(gen);
+      d.ss.push_back(std::exp(-0.5 * dist * dist));
+    }
+  }
+  const std::string in = testing::TempDir() + "pgmorl_fit_sets.txt", out = testing::TempDir() + "pgmorl_fit_scipy.txt";
+  {
+    std::ofstream f(in);
+    f.precision(17);
+    for (const Data& d : sets) {
+      f << d.xs.size();
+      for (const auto* v : {&d.xs, &d.ys, &d.ss})
+        for (double x : *v) f << ' ' << x;
+      f << '\n';
+    }
+  }
+  const auto run = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_SCIPY_FIT_SCRIPT + " " +
+                                                   in + " " + out);
+  ASSERT_EQ(run.status, 0) << run.output;
+  std::ifstream f(out);
+  int as_good = 0, better = 0;
+  double worst_ratio = 1.0;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    double scipy_cost = 0, p[4];
+    ASSERT_TRUE(static_cast<bool>(f >> scipy_cost >> p[0] >> p[1] >> p[2] >> p[3])) << "scipy output line " << i;
+    const Data& d = sets[i];
+    // scipy's own point, costed by our function: both sides compute the same cost
+    EXPECT_NEAR(softL1Cost({p[0], p[1], p[2], p[3]}, d.xs, d.ys, d.ss, 20.0), scipy_cost, 1e-9 * (1 + scipy_cost));
+    const FitResult r = fitHyperbolic(d.xs, d.ys, d.ss);
+    EXPECT_TRUE(r.ok) << i << ": " << r.message;
+    const FitBounds bd = referenceBounds(d.ys);
+    const double q[4] = {r.params.A, r.params.a, r.params.b, r.params.c};
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_GE(q[k], bd.lo[k]);
+      EXPECT_LE(q[k], bd.hi[k]);
+    }
+    if (r.cost <= scipy_cost * (1 + 1e-6) + 1e-12) {
+      ++as_good;
+    } else {
+      std::printf("  set %zu (%zu samples): ours %.10g (%s) scipy %.10g at (%g, %g, %g, %g), ours at (%g, %g, %g, %g)\n", i,
+                  d.xs.size(), r.cost, r.message.c_str(), scipy_cost, p[0], p[1], p[2], p[3], q[0], q[1], q[2], q[3]);
+    }
+    if (r.cost < scipy_cost * (1 - 1e-6)) ++better;
+    worst_ratio = std::max(worst_ratio, r.cost / std::max(scipy_cost, 1e-300));
+  }
+  std::printf("fit vs scipy trf: as good on %d of %zu, better on %d, worst cost ratio %.6g\n", as_good, sets.size(),
+              better, worst_ratio);
+  EXPECT_GE(as_good, static_cast<int>(0.98 * sets.size()));
+}
+#endif
+
 TEST(Fit, BadAndEmptyData) {
   const FitResult r = fitHyperbolic({}, {}, {});
   EXPECT_FALSE(r.ok);
@@ -201,17 +281,27 @@ TEST(Predictor, LearnsAKnownImprovementModel) {
 }
 
 TEST(Predictor, RelaxationTerminatesOnDegenerateData) {
-  // F_c has a zero objective: no node is ever within tau |0| = 0 -> no samples at any tau
+  // F_c has a zero objective: no node is ever within tau |0| = 0 -> no samples at any tau. The
+  // reference loops forever for m = 2; ours stops at the safety bound, 64 doublings.
   OptGraph g(2);
   const int c = g.addNode({1, 1}, {5, 0}, -1);
   g.addNode({1, 0}, {6, 1}, c);
   const Predictor p = Predictor::build(g, c);
   EXPECT_EQ(p.status(), Predictor::Status::kFailed);
-  EXPECT_DOUBLE_EQ(p.tau(), 1.6);    // 0.1 doubled 4 times, then stops
-  EXPECT_DOUBLE_EQ(p.sigma(), 0.48);
+  EXPECT_DOUBLE_EQ(p.tau(), std::ldexp(0.1, 64));
+  EXPECT_DOUBLE_EQ(p.sigma(), std::ldexp(0.03, 64));
   EXPECT_EQ(p.predict({0.5, 0.5}), (std::vector<double>{5, 0}));  // no-change prediction
   EXPECT_FALSE(p.message().empty());
-  // samples exist but all with one weight: fitted, flagged as relaxed
+  // m = 3 with the same zero objective: the reference's own cap, tau = 1.6 after 4 doublings
+  OptGraph g3(3);
+  const int c3 = g3.addNode({1, 1, 1}, {5, 0, 5}, -1);
+  g3.addNode({1, 0, 0}, {6, 1, 5}, c3);
+  const Predictor p3 = Predictor::build(g3, c3);
+  EXPECT_EQ(p3.status(), Predictor::Status::kFailed);
+  EXPECT_DOUBLE_EQ(p3.tau(), 1.6);
+  EXPECT_DOUBLE_EQ(p3.sigma(), 0.48);
+  // samples exist but all with one weight, and all of the graph's samples are already in the
+  // neighbourhood: m = 2 stops doubling at once (no tau can add a weight), fitted and flagged
   OptGraph h(2);
   const int d = h.addNode({1, 1}, {5, 5}, -1);
   for (int i = 0; i < 5; ++i) h.addNode({1, 1}, {5.0 + i, 6.0}, d);
@@ -219,7 +309,7 @@ TEST(Predictor, RelaxationTerminatesOnDegenerateData) {
   EXPECT_EQ(q.status(), Predictor::Status::kRelaxed);
   EXPECT_EQ(q.numDistinct(), 1);
   EXPECT_EQ(q.numSamples(), 5);
-  EXPECT_DOUBLE_EQ(q.tau(), 1.6);
+  EXPECT_DOUBLE_EQ(q.tau(), 0.1);
   const auto f = q.predict({1, 1});
   EXPECT_TRUE(std::isfinite(f[0]) && std::isfinite(f[1]));
   // a leaf with no history at all
@@ -227,6 +317,40 @@ TEST(Predictor, RelaxationTerminatesOnDegenerateData) {
   const int e = lone.addNode({1, 1, 1}, {1, 2, 3}, -1);
   EXPECT_EQ(Predictor::build(lone, e).status(), Predictor::Status::kFailed);
   EXPECT_THROW(Predictor::build(lone, e).predict({1, 1}), std::invalid_argument);
+}
+
+TEST(Predictor, TwoObjectivesRelaxBeyondTheThreeObjectiveCap) {
+  // F_c = (10, 10, [10]) has one child (one weight). A node 25 away in objective 1 carries three
+  // more weights: it is a neighbour from tau = 3.2 on (25 < 3.2 * 10, not < 1.6 * 10). Hand trace:
+  // m = 2 doubles 5 times (tau 0.1 -> 3.2, sigma 0.03 -> 0.96) and finds 4 distinct weights;
+  // m = 3 stops after tau = 1.6 with 1 distinct weight, as the reference's 3-objective code.
+  for (int m : {2, 3}) {
+    OptGraph g(m);
+    auto vec = [m](double a, double b, double c) {
+      std::vector<double> v = {a, b};
+      if (m == 3) v.push_back(c);
+      return v;
+    };
+    const int c = g.addNode(vec(1, 1, 1), vec(10, 10, 10), -1);
+    g.addNode(vec(1, 0, 0), vec(11, 10, 10), c);
+    const int far = g.addNode(vec(0, 1, 0), vec(35, 10, 10), -1);
+    g.addNode(vec(0.2, 0.8, 0), vec(36, 11, 10), far);
+    g.addNode(vec(0.5, 0.5, 0), vec(37, 11, 10), far);
+    g.addNode(vec(0.8, 0.2, 1), vec(38, 12, 10), far);
+    const Predictor p = Predictor::build(g, c);
+    if (m == 2) {
+      EXPECT_DOUBLE_EQ(p.tau(), 3.2);
+      EXPECT_DOUBLE_EQ(p.sigma(), 0.96);
+      EXPECT_EQ(p.numDistinct(), 4);
+      EXPECT_EQ(p.numSamples(), 4);
+      EXPECT_EQ(p.status(), Predictor::Status::kOk) << p.message();
+    } else {
+      EXPECT_DOUBLE_EQ(p.tau(), 1.6);
+      EXPECT_DOUBLE_EQ(p.sigma(), 0.48);
+      EXPECT_EQ(p.numDistinct(), 1);
+      EXPECT_EQ(p.status(), Predictor::Status::kRelaxed) << p.message();
+    }
+  }
 }
 
 int main(int argc, char** argv) {
