@@ -6,6 +6,7 @@ project(pgmorl_evolution)
 
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_learner roscpp actionlib rosbag)
 find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -18,7 +19,12 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 file(GLOB PGMORL_EVOLUTION_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_evolution_core ${PGMORL_EVOLUTION_CORE_SOURCES})
 target_include_directories(pgmorl_evolution_core PUBLIC include ${pgmorl_INCLUDE_DIRS})
-target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} PRIVATE ${NLOPT_LIBRARIES})
+target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} PRIVATE ${NLOPT_LIBRARIES} yaml-cpp)
+
+# pgmorl_experiment: runs experiment plans through the launch files (ROS-free itself)
+add_executable(pgmorl_experiment src/experiment_main.cpp)
+target_link_libraries(pgmorl_experiment pgmorl_evolution_core)
+install(TARGETS pgmorl_experiment RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- benchmarks (bench/<name>.cpp -> <name>) ----
 file(GLOB PGMORL_EVOLUTION_BENCHES CONFIGURE_DEPENDS bench/*.cpp)

@@ -12,5 +12,6 @@
   <depend>roscpp</depend>
   <depend>actionlib</depend>
   <depend>rosbag</depend>
+  <depend>yaml-cpp</depend>
   <test_depend>rostest</test_depend>
 </package>

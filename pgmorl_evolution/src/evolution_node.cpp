@@ -813,6 +813,8 @@ private:
         << "num_tasks " << p_.evo.num_tasks << "\n"
         << "env_steps " << env_steps_ << "\n"
         << "budget_env_steps " << budget_steps_ << "\n"
+        << "env_steps_per_iteration "
+        << static_cast<uint64_t>(p_.evo.num_tasks) * static_cast<uint64_t>(p_.steps_per_env) * p_.num_envs << "\n"
         << "wall_seconds " << secondsSince(t_start_) << "\n"
         << "stages " << stage_log_.size() << "\n"
         << "archive_size " << af.size() << "\n"

@@ -1,0 +1,226 @@
+// Experiment plans (expansion, every refusal before anything runs), run-folder states, the results
+// table, and the summary metrics against hand computation.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "pgmorl/hypervolume.h"
+#include "pgmorl_evolution/experiment.h"
+
+using namespace pgmorl_evolution;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tempDir(const std::string& name) {
+  const std::string d = testing::TempDir() + "pgmorl_experiment_" + name + "_" + std::to_string(getpid());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    parsePlan(yaml, "plan.yaml");
+  } catch (const PlanError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void writeFile(const std::string& path, const std::string& text) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path) << text;
+}
+
+}  // namespace
+
+TEST(Plan, NamesFollowTheRegistry) {
+  EXPECT_EQ(launchName("MO-HalfCheetah-v2"), "half_cheetah_v2");
+  EXPECT_EQ(launchName("MO-Hopper-v3"), "hopper_v3");
+  EXPECT_EQ(launchName("MO-Walker2d-v2"), "walker2d_v2");
+  EXPECT_EQ(registryName("humanoid_v2"), "MO-Humanoid-v2");
+  EXPECT_EQ(registryName("MO-Ant-v2"), "MO-Ant-v2");
+  EXPECT_THROW(registryName("cartpole"), PlanError);
+  // every launch file of the package is one registry problem
+  for (const char* n : {"ant_v2", "half_cheetah_v2", "hopper_v2", "hopper_v3", "humanoid_v2", "swimmer_v2", "walker2d_v2"}) {
+    EXPECT_EQ(launchName(registryName(n)), n);
+  }
+}
+
+TEST(Plan, ExpandsProblemsAlgorithmsSeedsInOrder) {
+  const Plan p = parsePlan(R"(
+output_root: /tmp/pgmorl_plan_root
+profile: paper
+nice: 5
+runs:
+  - problems: [swimmer_v2, MO-HalfCheetah-v2]
+    algorithms: [pgmorl, ra]
+    seeds: 0-2
+  - problems: hopper_v3
+    seeds: [7]
+    profile: quick
+    launch_args: {num_learners: 3}
+)");
+  ASSERT_EQ(p.runs.size(), 2u * 2u * 3u + 1u);
+  EXPECT_EQ(p.nice, 5);
+  EXPECT_EQ(p.results_csv, "/tmp/pgmorl_plan_root/results.csv");
+  EXPECT_EQ(p.runs[0].tag(), "swimmer_v2/pgmorl/seed 0 (paper)");
+  EXPECT_EQ(p.runs[2].seed, 2u);
+  EXPECT_EQ(p.runs[3].algorithm, "ra");
+  EXPECT_EQ(p.runs[6].problem, "half_cheetah_v2");
+  EXPECT_EQ(p.runs[6].dir, "/tmp/pgmorl_plan_root/half_cheetah_v2_paper/pgmorl/0");
+  const PlannedRun& last = p.runs.back();
+  EXPECT_EQ(last.dir, "/tmp/pgmorl_plan_root/hopper_v3_quick/pgmorl/7");
+  ASSERT_EQ(last.launch_args.size(), 1u);
+  EXPECT_EQ(last.launch_args[0].first, "num_learners");
+  EXPECT_EQ(last.launch_args[0].second, "3");
+  // "prediction-guided" is pgmorl; the same run twice is a duplicate
+  EXPECT_NE(errorOf("output_root: /tmp/x\nruns:\n  - problems: [swimmer_v2]\n    algorithms: [pgmorl, prediction-guided]\n")
+                .find("duplicate run swimmer_v2/pgmorl/seed 0"),
+            std::string::npos);
+}
+
+TEST(Plan, BadPlansAreRefusedWithTheirReason) {
+  const std::string ok_head = "output_root: /tmp/x\nruns:\n";
+  EXPECT_NE(errorOf(ok_head + "  - problems: [cartpole]\n").find("unknown problem 'cartpole'"), std::string::npos);
+  EXPECT_NE(errorOf(ok_head + "  - problems: [swimmer_v2]\n    algorithms: [nsga2]\n").find("unknown algorithm 'nsga2'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(ok_head + "  - problems: [hopper_v3]\n    algorithms: [pfa]\n").find("pfa needs 2 objectives"),
+            std::string::npos);
+  EXPECT_NE(errorOf(ok_head + "  - problems: [swimmer_v2]\n    seeds: [-1]\n").find("seed '-1'"), std::string::npos);
+  EXPECT_NE(errorOf(ok_head + "  - problems: [swimmer_v2]\n    seeds: 5-2\n").find("seed range"), std::string::npos);
+  EXPECT_NE(errorOf(ok_head + "  - problems: [swimmer_v2]\n    seeds: [1, 1]\n").find("duplicate run"), std::string::npos);
+  EXPECT_NE(errorOf(ok_head + "  - problems: [swimmer_v2]\n    seed: [1]\n").find("unknown key 'seed'"), std::string::npos);
+  EXPECT_NE(errorOf(ok_head + "  - problems: [swimmer_v2]\n    profile: long\n").find("profile 'long'"), std::string::npos);
+  EXPECT_NE(errorOf(ok_head + "  - problems: [swimmer_v2]\n    launch_args: {seed: 3}\n").find("set by the plan"),
+            std::string::npos);
+  EXPECT_NE(errorOf("runs:\n  - problems: [swimmer_v2]\n").find("'output_root'"), std::string::npos);
+  EXPECT_NE(errorOf("output_root: /tmp/x\n").find("'runs'"), std::string::npos);
+  EXPECT_NE(errorOf("output_root: /tmp/x\nruns: []\n").find("'runs'"), std::string::npos);
+  EXPECT_NE(errorOf("output_root: /tmp/x\nrunz: []\n").find("unknown key 'runz'"), std::string::npos);
+  EXPECT_NE(errorOf("output_root: [unclosed\n").find("not valid YAML"), std::string::npos);
+  EXPECT_NE(errorOf("- just a list\n").find("YAML map"), std::string::npos);
+  // the entry's line is named
+  EXPECT_NE(errorOf(ok_head + "  - problems: [swimmer_v2]\n  - problems: [nope]\n").find("plan.yaml:4"), std::string::npos);
+  EXPECT_THROW(loadPlan("/nonexistent/plan.yaml"), PlanError);
+}
+
+TEST(Plan, UnwritableOutputIsRefusedBeforeAnythingRuns) {
+  const std::string d = tempDir("unwritable");
+  writeFile(d + "/a_file", "x");
+  Plan p = parsePlan("output_root: " + d + "/a_file/below\nruns:\n  - problems: [swimmer_v2]\n", "plan.yaml");
+  try {
+    checkWritable(p);
+    FAIL() << "no error";
+  } catch (const PlanError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create folder " + d + "/a_file/below"), std::string::npos) << e.what();
+  }
+  Plan ok = parsePlan("output_root: " + d + "/fine\nruns:\n  - problems: [swimmer_v2]\n", "plan.yaml");
+  EXPECT_NO_THROW(checkWritable(ok));
+  EXPECT_TRUE(fs::is_directory(d + "/fine"));
+  EXPECT_FALSE(fs::exists(d + "/fine/swimmer_v2_paper"));  // nothing else is made
+  if (geteuid() != 0) {  // root writes anywhere
+    fs::create_directories(d + "/ro");
+    fs::permissions(d + "/ro", fs::perms::owner_read | fs::perms::owner_exec);
+    Plan ro = parsePlan("output_root: " + d + "/ro\nruns:\n  - problems: [swimmer_v2]\n", "plan.yaml");
+    EXPECT_THROW(checkWritable(ro), PlanError);
+  }
+}
+
+TEST(RunFolder, StatesSummaryManifestAndResultsTable) {
+  const std::string d = tempDir("folder");
+  PlannedRun run;
+  run.problem = "swimmer_v2";
+  run.algorithm = "pgmorl";
+  run.seed = 3;
+  run.profile = "paper";
+  run.dir = d + "/run";
+  EXPECT_EQ(runState(run.dir), RunState::kNew);
+  writeFile(run.dir + "/checkpoint.bin", "x");
+  EXPECT_EQ(runState(run.dir), RunState::kResumable);
+  EXPECT_THROW(summarizeRun(run), std::runtime_error);  // not finished
+  writeFile(run.dir + "/policies/manifest.csv",
+            "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n"
+            "1,1,3,0.5,0.5,0,1.policy\n2,2,2,0.5,0.5,1,2.policy\n3,3,1,0.5,0.5,2,3.policy\n");
+  writeFile(run.dir + "/run_summary.txt", "env_steps 1000\nwall_seconds 12.5\nfailed_tasks 1\n");
+  EXPECT_EQ(runState(run.dir), RunState::kFinished);
+  const ResultRow r = summarizeRun(run);
+  EXPECT_EQ(r.env_steps, 1000u);
+  EXPECT_DOUBLE_EQ(r.wall_seconds, 12.5);
+  EXPECT_EQ(r.archive_size, 3u);
+  EXPECT_EQ(r.cardinality, 3u);
+  EXPECT_EQ(r.failed_tasks, 1);
+  // staircase (1,3), (2,2), (3,1) from the origin: 3 + 2 + 1 = 6; sparsity ((1+1) + (1+1)) / 2 = 2
+  EXPECT_DOUBLE_EQ(r.hypervolume, 6.0);
+  EXPECT_DOUBLE_EQ(r.sparsity, 2.0);
+  const std::string csv = d + "/results.csv";
+  EXPECT_TRUE(appendResult(csv, r));
+  EXPECT_FALSE(appendResult(csv, r));  // one row per run
+  ResultRow other = r;
+  other.seed = 4;
+  EXPECT_TRUE(appendResult(csv, other));
+  std::ifstream f(csv);
+  std::string header, l1, l2, l3;
+  std::getline(f, header), std::getline(f, l1), std::getline(f, l2);
+  EXPECT_EQ(header, resultHeader());
+  EXPECT_EQ(l1.rfind("swimmer_v2,pgmorl,3,paper,1000,12.5,3,6,2,", 0), 0u) << l1;
+  EXPECT_EQ(l2.rfind("swimmer_v2,pgmorl,4,paper,", 0), 0u) << l2;
+  EXPECT_FALSE(static_cast<bool>(std::getline(f, l3)));
+  // a manifest with a bad number is named
+  writeFile(run.dir + "/policies/manifest.csv", "policy_id,obj_a,obj_b\n1,x,2\n");
+  try {
+    readManifestFront(run.dir);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2: 'x' is not a number"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Metrics, ExpectedUtilityAndCardinalityByHand) {
+  // two points (1,0) and (0,1): E[max(w, 1 - w)], w ~ U(0,1), is 3/4
+  EXPECT_NEAR(expectedUtility({{1, 0}, {0, 1}}, 200000), 0.75, 0.003);
+  // one point: E[w . F] = mean of F (flat Dirichlet has mean 1/m)
+  EXPECT_NEAR(expectedUtility({{2, 4, 6}}, 200000), 4.0, 0.01);
+  // the unit vectors in 3-D: E[max w_k] for a flat Dirichlet(1,1,1) is (1/3)(1 + 1/2 + 1/3) = 11/18
+  EXPECT_NEAR(expectedUtility({{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, 200000), 11.0 / 18.0, 0.003);
+  EXPECT_EQ(expectedUtility({}), 0.0);
+  // deterministic for a seed
+  EXPECT_EQ(expectedUtility({{1, 2}, {2, 1}}, 1000, 5), expectedUtility({{1, 2}, {2, 1}}, 1000, 5));
+  EXPECT_EQ(cardinality({{1, 3}, {2, 2}, {2, 2}, {1, 1}, {3, 1}}), 3u);  // duplicate and dominated dropped
+  EXPECT_EQ(cardinality({}), 0u);
+}
+
+TEST(LearningCurve, StageFilesInIterationOrder) {
+  const std::string d = tempDir("curve");
+  writeFile(d + "/40/ep/objs.txt", "1.000000,1.000000\n");
+  writeFile(d + "/100/ep/objs.txt", "1.000000,3.000000\n3.000000,1.000000\n");
+  writeFile(d + "/60/ep/objs.txt", "2.000000,2.000000\n");
+  writeFile(d + "/policies/manifest.csv", "policy_id\n");  // not a stage
+  const auto c = learningCurve(d, 10);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0].iterations, 40);
+  EXPECT_EQ(c[1].iterations, 60);
+  EXPECT_EQ(c[2].iterations, 100);
+  EXPECT_EQ(c[2].env_steps, 1000u);
+  EXPECT_DOUBLE_EQ(c[0].hypervolume, 1.0);
+  EXPECT_DOUBLE_EQ(c[1].hypervolume, 4.0);
+  EXPECT_DOUBLE_EQ(c[2].hypervolume, 5.0);  // 3 + 3 - 1
+  EXPECT_DOUBLE_EQ(c[2].sparsity, pgmorl::sparsity({{1, 3}, {3, 1}}));
+  writeLearningCurve(d, c);
+  std::ifstream f(d + "/curve.csv");
+  std::string header, first;
+  std::getline(f, header), std::getline(f, first);
+  EXPECT_EQ(header, "stage,iterations,env_steps,points,hypervolume,sparsity");
+  EXPECT_EQ(first, "0,40,400,1,1,0");
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
