@@ -54,6 +54,10 @@ if(CATKIN_ENABLE_TESTING)
     pgmorl_add_gtest(evo_${n} ${src} LIBS pgmorl_evolution_core)
   endforeach()
   # the fit test runs scipy (Debian's python3-scipy) as its second method
+  if(TARGET evo_test_experiment)
+    target_compile_definitions(evo_test_experiment PRIVATE
+      PGMORL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/pgmorl_report.py")
+  endif()
   if(TARGET evo_test_prediction)
     target_compile_definitions(evo_test_prediction PRIVATE
       PGMORL_SCIPY_FIT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/test/unit/scipy_fit.py")

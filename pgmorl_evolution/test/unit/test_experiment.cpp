@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "pgmorl/hypervolume.h"
+#include "pgmorl/test_support/run_command.h"
 #include "pgmorl_evolution/experiment.h"
 
 using namespace pgmorl_evolution;
@@ -219,6 +220,39 @@ TEST(LearningCurve, StageFilesInIterationOrder) {
   EXPECT_EQ(header, "stage,iterations,env_steps,points,hypervolume,sparsity");
   EXPECT_EQ(first, "0,40,400,1,1,0");
 }
+
+#ifdef PGMORL_REPORT_SCRIPT
+TEST(Report, TableCurvesAndFrontsFromRunFolders) {
+  // two seeds of PGMORL on Swimmer: HV 2e4 and 3e4 -> mean 2.5e4, sample std 7071; sparsity 10 and
+  // 20 -> 15 +- 7.07; against the paper's 2.57e4 / 9.9 the ratios are 0.973 and 1.52
+  const std::string root = tempDir("report");
+  writeFile(root + "/results.csv",
+            resultHeader() + "\n" +
+                "swimmer_v2,pgmorl,0,paper,100,60,2,20000,10,100,2,0\n"
+                "swimmer_v2,pgmorl,1,paper,100,60,2,30000,20,110,2,0\n");
+  for (int s : {0, 1}) {
+    const std::string d = root + "/swimmer_v2_paper/pgmorl/" + std::to_string(s);
+    writeFile(d + "/curve.csv", "stage,iterations,env_steps,points,hypervolume,sparsity\n0,40,10,1,100,5\n1,50,20,2,200,4\n");
+    writeFile(d + "/policies/manifest.csv", "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n1,1,3,1,0,0,a\n2,3,1,0,1,1,b\n");
+  }
+  const auto r = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " + root);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream f(root + "/report/table1.md");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string t = ss.str();
+  EXPECT_NE(t.find("| swimmer_v2 | pgmorl | 2 | 2.5e+04 ± 7.07e+03 | 2.57e+04 | 0.973 | 15 ± 7.07 | 9.9 | 1.52 |"),
+            std::string::npos)
+      << t;
+  EXPECT_TRUE(fs::file_size(root + "/report/curves_swimmer_v2.png") > 1000);
+  EXPECT_TRUE(fs::file_size(root + "/report/fronts_swimmer_v2.png") > 1000);
+  // no results table: a message and exit status 2
+  const auto bad = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " +
+                                                   root + "/swimmer_v2_paper");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("no results table"), std::string::npos) << bad.output;
+}
+#endif
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);

@@ -1,0 +1,244 @@
+#!/usr/bin/python3
+"""Report of an experiment: our Table 1, learning curves and fronts, from the run folders of
+pgmorl_experiment (scripts/experiment.sh).
+
+    scripts/pgmorl_report.py ROOT [-o DIR] [--seed N] [--profile paper]
+
+ROOT holds results.csv and the run folders <problem>_<profile>/<algorithm>/<seed>/ (each with
+curve.csv and policies/manifest.csv). Writes to DIR (default ROOT/report):
+  table1.md           mean +- std over seeds of HV and sparsity per problem and algorithm, the
+                      paper's Table 1 figure beside ours and the ratio; also expected utility,
+                      cardinality, env steps and wall time
+  curves_<p>.png      HV and sparsity per generation, mean with a +-1 std band over seeds
+  fronts_<p>.png      final fronts of all algorithms for one seed (3 objectives: 3-D scatter and a
+                      barycentric view of the min-max normalised objectives)
+Exit status 2 with a message when ROOT has no results.csv or the CSV is malformed.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+# The paper's Table 1 (mean of 6 runs): (HV, sparsity) per problem and algorithm, in objective units.
+PAPER = {
+    "half_cheetah_v2": {"pgmorl": (5.77e6, 0.44e3), "ra": (5.66e6, 15.87e3), "pfa": (5.75e6, 3.81e3),
+                        "moead": (5.61e6, 16.96e3), "random": (5.69e6, 1.09e3), "meta": (5.18e6, 2.13e3)},
+    "hopper_v2": {"pgmorl": (2.02e7, 0.50e4), "ra": (1.96e7, 5.99e4), "pfa": (1.90e7, 3.96e4),
+                  "moead": (2.03e7, 2.73e4), "random": (1.88e7, 1.20e4), "meta": (1.25e7, 4.84e4)},
+    "swimmer_v2": {"pgmorl": (2.57e4, 0.99e1), "ra": (2.33e4, 4.43e1), "pfa": (2.35e4, 2.49e1),
+                   "moead": (2.42e4, 5.64e1), "random": (2.38e4, 1.94e1), "meta": (1.23e4, 2.44e1)},
+    "ant_v2": {"pgmorl": (6.35e6, 0.37e4), "ra": (5.98e6, 5.50e4), "pfa": (6.23e6, 1.56e4),
+               "moead": (6.28e6, 1.97e4), "random": (5.54e6, 1.13e4), "meta": (2.40e6, 1.56e4)},
+    "walker2d_v2": {"pgmorl": (4.82e6, 0.04e4), "ra": (4.15e6, 0.74e4), "pfa": (4.16e6, 0.37e4),
+                    "moead": (4.44e6, 1.28e4), "random": (4.11e6, 0.07e4), "meta": (2.10e6, 2.10e4)},
+    "humanoid_v2": {"pgmorl": (4.64e7, 0.19e4), "ra": (3.53e7, 4.50e4), "pfa": (3.70e7, 0.38e4),
+                    "moead": (4.65e7, 3.82e4), "random": (3.21e7, 0.42e4)},
+    "hopper_v3": {"pgmorl": (3.74e10, 0.03e3), "ra": (3.50e10, 0.61e3), "moead": (3.64e10, 0.58e3),
+                  "random": (3.36e10, 0.27e3), "meta": (2.15e10, 12.48e3)},
+}
+PROBLEMS = ["half_cheetah_v2", "hopper_v2", "swimmer_v2", "ant_v2", "walker2d_v2", "humanoid_v2", "hopper_v3"]
+ALGORITHMS = ["pgmorl", "ra", "pfa", "moead", "random", "meta"]
+COLOURS = {"pgmorl": "tab:red", "ra": "tab:blue", "pfa": "tab:green", "moead": "tab:purple",
+           "random": "tab:orange", "meta": "tab:gray"}
+
+
+def fail(msg):
+    sys.stderr.write("pgmorl_report: %s\n" % msg)
+    sys.exit(2)
+
+
+def read_results(path):
+    if not os.path.isfile(path):
+        fail("%s: no results table (run scripts/experiment.sh first)" % path)
+    rows = []
+    with open(path) as f:
+        reader = csv.DictReader(f)
+        need = {"problem", "algorithm", "seed", "profile", "hypervolume", "sparsity"}
+        if not reader.fieldnames or not need.issubset(reader.fieldnames):
+            fail("%s: header lacks %s" % (path, ", ".join(sorted(need - set(reader.fieldnames or [])))))
+        for n, r in enumerate(reader, start=2):
+            try:
+                for k in ("hypervolume", "sparsity", "expected_utility", "wall_seconds"):
+                    r[k] = float(r[k])
+                for k in ("seed", "env_steps", "cardinality", "archive_size"):
+                    r[k] = int(r[k])
+            except (KeyError, ValueError, TypeError) as e:
+                fail("%s line %d: %s" % (path, n, e))
+            rows.append(r)
+    return rows
+
+
+def mean_std(v):
+    v = np.asarray(v, dtype=float)
+    return float(v.mean()), (float(v.std(ddof=1)) if v.size > 1 else 0.0)
+
+
+def fmt(x):
+    return "%.3g" % x
+
+
+def table(rows, profile):
+    out = ["| problem | algorithm | seeds | HV ours (mean ± std) | HV paper | ours/paper | sparsity ours (mean ± std) "
+           "| sparsity paper | ours/paper | expected utility | cardinality | env steps | wall [min] |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for p in PROBLEMS:
+        for a in ALGORITHMS:
+            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
+            if not sel:
+                continue
+            hv, hv_s = mean_std([r["hypervolume"] for r in sel])
+            sp, sp_s = mean_std([r["sparsity"] for r in sel])
+            eu, _ = mean_std([r["expected_utility"] for r in sel])
+            card, _ = mean_std([r["cardinality"] for r in sel])
+            steps, _ = mean_std([r["env_steps"] for r in sel])
+            wall, _ = mean_std([r["wall_seconds"] / 60.0 for r in sel])
+            paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
+            phv = fmt(paper[0]) if paper else "-"
+            psp = fmt(paper[1]) if paper else "-"
+            rhv = "%.3f" % (hv / paper[0]) if paper else "-"
+            rsp = "%.2f" % (sp / paper[1]) if paper else "-"
+            out.append("| %s | %s | %d | %s ± %s | %s | %s | %s ± %s | %s | %s | %s | %.0f | %s | %.0f |" % (
+                p, a, len(sel), fmt(hv), fmt(hv_s), phv, rhv, fmt(sp), fmt(sp_s), psp, rsp, fmt(eu), card,
+                fmt(steps), wall))
+    return "\n".join(out) + "\n"
+
+
+def read_curve(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return np.array([[float(r["hypervolume"]), float(r["sparsity"])] for r in rows])
+
+
+def curves(root, rows, profile, outdir):
+    made = []
+    for p in PROBLEMS:
+        fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+        any_curve = False
+        for a in ALGORITHMS:
+            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
+            cs = []
+            for r in sel:
+                path = os.path.join(root, "%s_%s" % (p, profile), a, str(r["seed"]), "curve.csv")
+                if os.path.isfile(path):
+                    cs.append(read_curve(path))
+            if not cs:
+                continue
+            n = min(len(c) for c in cs)
+            stack = np.stack([c[:n] for c in cs])  # seeds x stages x 2
+            g = np.arange(n)
+            for k, title in enumerate(["hypervolume", "sparsity"]):
+                m = stack[:, :, k].mean(axis=0)
+                s = stack[:, :, k].std(axis=0, ddof=1) if len(cs) > 1 else np.zeros(n)
+                ax[k].plot(g, m, color=COLOURS[a], label="%s (%d seed%s)" % (a, len(cs), "s" if len(cs) > 1 else ""))
+                ax[k].fill_between(g, m - s, m + s, color=COLOURS[a], alpha=0.2)
+                ax[k].set_title(title)
+                ax[k].set_xlabel("generation (0 = after warm-up)")
+            any_curve = True
+        if not any_curve:
+            plt.close(fig)
+            continue
+        ax[1].set_yscale("log")
+        ax[0].legend(fontsize=8)
+        fig.suptitle("%s (%s profile): mean ± 1 std over seeds" % (p, profile))
+        fig.tight_layout()
+        name = os.path.join(outdir, "curves_%s.png" % p)
+        fig.savefig(name, dpi=90)
+        plt.close(fig)
+        made.append(name)
+    return made
+
+
+def read_front(path):
+    with open(path) as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        cols = [i for i, h in enumerate(header) if h.startswith("obj_")]
+        names = [header[i][4:].replace("_", " ") for i in cols]
+        pts = np.array([[float(row[i]) for i in cols] for row in reader if row])
+    return names, pts.reshape(-1, len(cols))
+
+
+def fronts(root, profile, seed, outdir):
+    made = []
+    for p in PROBLEMS:
+        data = {}
+        names = None
+        for a in ALGORITHMS:
+            path = os.path.join(root, "%s_%s" % (p, profile), a, str(seed), "policies", "manifest.csv")
+            if os.path.isfile(path):
+                names, pts = read_front(path)
+                if len(pts):
+                    data[a] = pts
+        if not data:
+            continue
+        m = next(iter(data.values())).shape[1]
+        if m == 2:
+            fig, ax = plt.subplots(figsize=(6, 5))
+            for a, pts in data.items():
+                o = np.argsort(pts[:, 0])
+                ax.plot(pts[o, 0], pts[o, 1], "o-", ms=3, lw=0.8, color=COLOURS[a], label="%s (%d)" % (a, len(pts)))
+            ax.set_xlabel(names[0])
+            ax.set_ylabel(names[1])
+            ax.legend(fontsize=8)
+        else:
+            fig = plt.figure(figsize=(12, 5))
+            ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+            ax2 = fig.add_subplot(1, 2, 2)
+            allp = np.vstack(list(data.values()))
+            lo, hi = allp.min(axis=0), allp.max(axis=0)
+            corners = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, math.sqrt(3) / 2]])
+            for a, pts in data.items():
+                ax3.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=3, color=COLOURS[a], label="%s (%d)" % (a, len(pts)))
+                z = (pts[:, :3] - lo[:3]) / np.where(hi[:3] > lo[:3], hi[:3] - lo[:3], 1.0)
+                s = z.sum(axis=1, keepdims=True)
+                b = np.where(s > 0, z / np.where(s > 0, s, 1.0), 1.0 / 3)
+                xy = b @ corners
+                ax2.scatter(xy[:, 0], xy[:, 1], s=3, color=COLOURS[a], label=a)
+            ax3.set_xlabel(names[0])
+            ax3.set_ylabel(names[1])
+            ax3.set_zlabel(names[2])
+            ax3.legend(fontsize=8)
+            ax2.plot(*np.vstack([corners, corners[:1]]).T, "k-", lw=0.8)
+            for k in range(3):
+                ax2.annotate(names[k], corners[k], ha="center", va="bottom" if k == 2 else "top", fontsize=8)
+            ax2.set_aspect("equal")
+            ax2.axis("off")
+            ax2.set_title("barycentric view of min-max normalised objectives", fontsize=9)
+        fig.suptitle("%s (%s profile), seed %d: final fronts" % (p, profile, seed))
+        fig.tight_layout()
+        name = os.path.join(outdir, "fronts_%s.png" % p)
+        fig.savefig(name, dpi=90)
+        plt.close(fig)
+        made.append(name)
+    return made
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("root")
+    ap.add_argument("-o", "--out", default=None)
+    ap.add_argument("--seed", type=int, default=0, help="seed whose fronts are drawn (default 0)")
+    ap.add_argument("--profile", default="paper")
+    args = ap.parse_args()
+    if not os.path.isdir(args.root):
+        fail("%s: not a folder" % args.root)
+    out = args.out or os.path.join(args.root, "report")
+    os.makedirs(out, exist_ok=True)
+    rows = read_results(os.path.join(args.root, "results.csv"))
+    with open(os.path.join(out, "table1.md"), "w") as f:
+        f.write("Our Table 1 (%s profile): mean ± sample std over seeds; the paper's Table 1 means beside ours. "
+                "HV with the origin as reference point.\n\n" % args.profile)
+        f.write(table(rows, args.profile))
+    made = curves(args.root, rows, args.profile, out) + fronts(args.root, args.profile, args.seed, out)
+    print("pgmorl_report: %s/table1.md and %d figures: %s" % (out, len(made), " ".join(os.path.basename(m) for m in made)))
+
+
+if __name__ == "__main__":
+    main()
