@@ -5,3 +5,10 @@ PGMORL_REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 export PGMORL_REPO
 export PGMORL_WS=${PGMORL_WS:-$PGMORL_REPO/.ws}
 export ROS_HOME=${ROS_HOME:-$PGMORL_WS/ros_home}
+# Loopback unless the user chooses otherwise: ROS 1 has no authentication, so by default the master
+# and the nodes' data connections listen on 127.0.0.1 only. Running across hosts means setting
+# ROS_IP (or ROS_HOSTNAME) and ROS_MASTER_URI explicitly (README, "Network").
+if [[ -z "${ROS_IP:-}" && -z "${ROS_HOSTNAME:-}" ]]; then
+  export ROS_IP=127.0.0.1
+fi
+export ROS_MASTER_URI=${ROS_MASTER_URI:-http://127.0.0.1:11311}

@@ -7,9 +7,14 @@
 # Exit status: 0 for a finished run, 1 when evolution_node refused its arguments or failed.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
-"$PGMORL_REPO/scripts/build.sh"
+# PGMORL_SKIP_BUILD=1: use the workspace as it is (tests run this script against the built tree)
+[[ "${PGMORL_SKIP_BUILD:-0}" == 1 ]] || "$PGMORL_REPO/scripts/build.sh"
 set +u  # the catkin/ROS setup scripts read unset variables
 source "$PGMORL_WS/devel/setup.bash"
 set -u
 # launch_checked.sh: roslaunch, but exit status 1 when evolution_node fails (roslaunch alone says 0)
-exec "$PGMORL_REPO/pgmorl_evolution/scripts/launch_checked.sh" pgmorl_evolution hopper_v3.launch "$@"
+# The main job reruns in its folder: unless resume:= or overwrite:= is given, it starts afresh over an
+# earlier run there (evolution_node alone refuses to replace a run without overwrite:=true).
+args=("$@")
+[[ " $* " == *" resume:="* || " $* " == *" overwrite:="* ]] || args+=("overwrite:=true")
+exec "$PGMORL_REPO/pgmorl_evolution/scripts/launch_checked.sh" pgmorl_evolution hopper_v3.launch "${args[@]}"

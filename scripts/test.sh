@@ -9,4 +9,5 @@ catkin_make tests
 set +u  # the catkin/ROS setup scripts read unset variables
 source devel/setup.bash
 set -u
-ctest --test-dir build --output-on-failure "$@"
+# every test has a time limit (a hung test fails instead of stalling CI); rostests also have their own
+ctest --test-dir build --output-on-failure --timeout 1500 "$@"

@@ -1,6 +1,6 @@
 <launch>
   <!-- PGMORL on MO-Hopper-v2: roslaunch pgmorl_evolution hopper_v2.launch [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random]
-       [seed:=0] [num_tasks:=N] [num_learners:=2] [in_process:=false] [output_dir:=...] [record:=true] [resume:=false] [config:=FILE] -->
+       [seed:=0] [num_tasks:=N] [num_learners:=2] [in_process:=false] [output_dir:=...] [record:=true] [resume:=false] [overwrite:=false] [config:=FILE] -->
   <arg name="config" default="$(find pgmorl)/config/hopper_v2.yaml"/>  <!-- problem config (Tables 2-3, profiles) -->
   <arg name="profile" default="quick"/>
   <arg name="algorithm" default="pgmorl"/>
@@ -11,6 +11,7 @@
   <arg name="record" default="true"/>
   <arg name="markers" default="true"/>  <!-- front_markers for RViz -->
   <arg name="resume" default="false"/>  <!-- true: continue the stopped run in output_dir from its checkpoint -->
+  <arg name="overwrite" default="false"/>  <!-- true: start afresh over an earlier run in output_dir -->
   <arg name="output_dir" default="$(env HOME)/pgmorl_runs/hopper_v2_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
   <include file="$(dirname)/pgmorl_run.launch.xml">
     <arg name="config_name" value="hopper_v2"/>
@@ -25,6 +26,7 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="markers" value="$(arg markers)"/>
     <arg name="resume" value="$(arg resume)"/>
+    <arg name="overwrite" value="$(arg overwrite)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
   </include>
 </launch>

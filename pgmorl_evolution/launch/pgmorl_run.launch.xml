@@ -15,6 +15,7 @@
   <arg name="in_process" default="false"/>         <!-- true: learners simulate in process, no sim_nodes -->
   <arg name="record" default="true"/>
   <arg name="resume" default="false"/>             <!-- true: continue from <output_dir>/checkpoint.bin (same seed/config) -->
+  <arg name="overwrite" default="false"/>          <!-- true: start afresh over an earlier run in output_dir -->
   <arg name="markers" default="true"/>             <!-- publish /pgmorl/pareto_front_markers for RViz (front_markers) -->
   <arg name="wait_subscribers" default="$(eval (1 if record else 0) + (1 if markers else 0))"/>  <!-- front subscribers awaited before training -->
 
@@ -38,6 +39,7 @@
     <rosparam param="learners" subst_value="true">$(eval str(['/learner_%d/task' % i for i in range(int(num_learners))]))</rosparam>
     <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
     <param name="resume" value="$(arg resume)"/>
+    <param name="overwrite" value="$(arg overwrite)"/>
   </node>
 
   <!-- live RViz view of the front: rviz -d $(find pgmorl)/config/pgmorl_front.rviz -->

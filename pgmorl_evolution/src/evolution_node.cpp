@@ -9,12 +9,16 @@
 // for a preference. Single-threaded main loop; actionlib clients spin their own thread; the pick
 // service runs on a one-thread spinner and only reads a mutex-guarded copy of the archive.
 // Exit code 0 on a finished run, 1 on bad parameters, a bad checkpoint or a failed task.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <atomic>
 #include <deque>
@@ -72,6 +76,7 @@ struct NodeParams
   int wait_subscribers = 0;            // front subscribers to wait for before starting [-]
   double linger = 2.0;                 // stay up after the last publication [s]
   bool resume = false;                 // continue from <output_dir>/checkpoint.bin
+  bool overwrite = false;              // start afresh over an existing run in output_dir
   double heartbeat_timeout = 600.0;    // a running task with no feedback for this long is lost [s]
   double lost_timeout = 5.0;           // a learner whose action server is gone this long is lost [s]
   int task_attempts = 3;               // tries of a task whose learner reports failure before it is dropped [-]
@@ -144,25 +149,46 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   p.evo = pgmorl_evolution::EvolutionConfig::fromProblem(*settings, alg, p.seed);
 
   // evolution section of the config, then the num_tasks override
-  auto positiveInt = [&](const std::string& key, int& v, bool required) {
-    if (readParam(pnh, key, v, required) && v < 1)
-      badValue(pnh, key, "must be >= 1, got " + std::to_string(v));
+  // Every size has an upper bound far above any real run, so that a typo cannot make the node (or
+  // the learners its goals go to) allocate without limit.
+  auto boundedInt = [&](const std::string& key, int& v, bool required, int hi) {
+    if (readParam(pnh, key, v, required) && (v < 1 || v > hi))
+      badValue(pnh, key, "must be in 1.." + std::to_string(hi) + ", got " + std::to_string(v));
   };
-  positiveInt("evolution/num_tasks", p.evo.num_tasks, true);
+  auto positiveInt = [&](const std::string& key, int& v, bool required) { boundedInt(key, v, required, 1000000); };
+  boundedInt("evolution/num_tasks", p.evo.num_tasks, true, 1024);
   readParam(pnh, "evolution/delta_weight", p.evo.delta_weight, true);
   if (!(p.evo.delta_weight > 0.0 && p.evo.delta_weight <= 1.0))
     badValue(pnh, "evolution/delta_weight", "must be in (0, 1], got " + std::to_string(p.evo.delta_weight));
+  {
+    // warm-up grid size C(k + m - 1, m - 1) with k = ceil(1 / delta) steps per component; the
+    // 3-objective candidate grid uses delta / 2
+    const int m = p.evo.obj_dim;
+    const double k = std::ceil(1.0 / (m >= 3 ? p.evo.delta_weight / 2.0 : p.evo.delta_weight) - 1e-9);
+    double size = 1.0;  // product of (k + i) / i, i = 1 .. m - 1
+    for (int i = 1; i < m && size <= 1e18; ++i)
+      size *= (k + i) / i;
+    constexpr double kMaxGrid = 100000.0;
+    if (!(size <= kMaxGrid))
+      badValue(pnh, "evolution/delta_weight",
+               "= " + std::to_string(p.evo.delta_weight) + " gives a weight grid of about " +
+                   (size < 1e18 ? std::to_string(static_cast<long long>(size)) : std::string("more than 1e18")) +
+                   " points for " + std::to_string(m) + " objectives; at most " +
+                   std::to_string(static_cast<int>(kMaxGrid)) + " are allowed");
+  }
   readParam(pnh, "evolution/min_weight", p.evo.min_weight, true);
   readParam(pnh, "evolution/max_weight", p.evo.max_weight, true);
   if (!(p.evo.min_weight >= 0.0 && p.evo.min_weight < p.evo.max_weight && p.evo.max_weight <= 1.0))
     badValue(pnh, "evolution/min_weight", "and max_weight must satisfy 0 <= min < max <= 1");
-  positiveInt("evolution/pbuffer_num", p.evo.pbuffer_num, true);
-  positiveInt("evolution/pbuffer_size", p.evo.pbuffer_size, true);
-  positiveInt("evolution/num_weight_candidates", p.evo.num_weight_candidates, true);
+  boundedInt("evolution/pbuffer_num", p.evo.pbuffer_num, true, 100000);
+  boundedInt("evolution/pbuffer_size", p.evo.pbuffer_size, true, 10000);
+  boundedInt("evolution/num_weight_candidates", p.evo.num_weight_candidates, true, 1000);
+  if (p.evo.num_weight_candidates < 2)
+    badValue(pnh, "evolution/num_weight_candidates", "must be >= 2, got " + std::to_string(p.evo.num_weight_candidates));
   readParam(pnh, "evolution/sparsity_weight", p.evo.sparsity_alpha, true);
   if (!(p.evo.sparsity_alpha >= 0.0) || !std::isfinite(p.evo.sparsity_alpha))
     badValue(pnh, "evolution/sparsity_weight", "must be finite and >= 0");
-  positiveInt("num_tasks", p.evo.num_tasks, false);
+  boundedInt("num_tasks", p.evo.num_tasks, false, 1024);
 
   // budget profile
   readParam(pnh, "profile", p.profile, false);
@@ -170,19 +196,25 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   if (!pnh.hasParam(prof))
     badValue(pnh, prof, "is missing: profile '" + p.profile + "' is not in the config (paper|quick)");
   readParam(pnh, prof + "/env_steps_per_task", p.env_steps_per_task, true);
-  if (!(p.env_steps_per_task > 0.0) || !std::isfinite(p.env_steps_per_task))
-    badValue(pnh, prof + "/env_steps_per_task", "must be a positive budget, got " + std::to_string(p.env_steps_per_task));
+  if (!(p.env_steps_per_task > 0.0) || !(p.env_steps_per_task <= 1e11))
+    badValue(pnh, prof + "/env_steps_per_task",
+             "must be a positive budget of at most 1e11 env steps, got " + std::to_string(p.env_steps_per_task));
   int warmup = 0, update = 0;
   positiveInt(prof + "/warmup_iterations", warmup, true);
   positiveInt(prof + "/update_iterations", update, true);
-  positiveInt("ppo/num_steps", p.steps_per_env, true);
-  positiveInt("ppo/num_envs", p.num_envs, true);
-  positiveInt(prof + "/steps_per_env", p.steps_per_env, false);
-  positiveInt(prof + "/num_envs", p.num_envs, false);
-  positiveInt("eval_episodes", p.eval_episodes, true);
+  boundedInt("ppo/num_steps", p.steps_per_env, true, 1000000);
+  boundedInt("ppo/num_envs", p.num_envs, true, 256);
+  boundedInt(prof + "/steps_per_env", p.steps_per_env, false, 1000000);
+  boundedInt(prof + "/num_envs", p.num_envs, false, 256);
+  if (static_cast<int64_t>(p.steps_per_env) * p.num_envs > (int64_t{ 1 } << 24))
+    badValue(pnh, prof, "steps_per_env x num_envs = " + std::to_string(static_cast<int64_t>(p.steps_per_env) * p.num_envs) +
+                            " env steps per iteration; at most 16777216 are allowed");
+  boundedInt("eval_episodes", p.eval_episodes, true, 1000);
   try
   {
     p.evo.schedule = pgmorl_evolution::makeSchedule(p.env_steps_per_task, p.steps_per_env, p.num_envs, warmup, update);
+    if (p.evo.schedule.total_iters > 1000000)
+      throw std::invalid_argument(std::to_string(p.evo.schedule.total_iters) + " iterations per task, at most 1000000");
   }
   catch (const std::exception& e)
   {
@@ -199,17 +231,26 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
     if (l.empty())
       badValue(pnh, "learners", "contains an empty action name");
   readParam(pnh, "server_timeout", p.server_timeout, false);
-  if (!(p.server_timeout > 0.0))
-    badValue(pnh, "server_timeout", "must be > 0 s");
+  if (!(p.server_timeout > 0.0 && p.server_timeout <= 1e6))
+    badValue(pnh, "server_timeout", "must be in (0, 1e6] s");
+  if (p.learners.size() > 4096)
+    badValue(pnh, "learners", "names " + std::to_string(p.learners.size()) + " learners, at most 4096");
   readParam(pnh, "wait_subscribers", p.wait_subscribers, false);
+  if (p.wait_subscribers < 0 || p.wait_subscribers > 1000)
+    badValue(pnh, "wait_subscribers", "must be in 0..1000, got " + std::to_string(p.wait_subscribers));
   readParam(pnh, "linger", p.linger, false);
+  if (!(p.linger >= 0.0 && p.linger <= 3600.0))
+    badValue(pnh, "linger", "must be in [0, 3600] s");
   readParam(pnh, "resume", p.resume, false);
+  readParam(pnh, "overwrite", p.overwrite, false);
+  if (p.resume && p.overwrite)
+    badValue(pnh, "overwrite", "and resume are both true: continue the run (resume) or start over (overwrite)");
   readParam(pnh, "heartbeat_timeout", p.heartbeat_timeout, false);
-  if (!(p.heartbeat_timeout > 0.0))
-    badValue(pnh, "heartbeat_timeout", "must be > 0 s");
+  if (!(p.heartbeat_timeout > 0.0 && p.heartbeat_timeout <= 1e6))
+    badValue(pnh, "heartbeat_timeout", "must be in (0, 1e6] s");
   readParam(pnh, "lost_timeout", p.lost_timeout, false);
-  if (!(p.lost_timeout > 0.0))
-    badValue(pnh, "lost_timeout", "must be > 0 s");
+  if (!(p.lost_timeout > 0.0 && p.lost_timeout <= 1e6))
+    badValue(pnh, "lost_timeout", "must be in (0, 1e6] s");
   if (readParam(pnh, "task_attempts", p.task_attempts, false) && (p.task_attempts < 1 || p.task_attempts > 100))
     badValue(pnh, "task_attempts", "must be in 1..100, got " + std::to_string(p.task_attempts));
   if (info.obj_dim != p.evo.obj_dim)
@@ -280,9 +321,19 @@ public:
   // std::invalid_argument / std::runtime_error naming the file and the problem; nothing written).
   void loadResume()
   {
-    if (!p_.resume)
-      return;
     struct stat st;
+    if (!p_.resume)
+    {
+      const std::string summary = p_.output_dir + "/run_summary.txt";
+      const bool has_checkpoint = stat(checkpoint_path_.c_str(), &st) == 0;
+      const bool finished = stat(summary.c_str(), &st) == 0;
+      if ((has_checkpoint || finished) && !p_.overwrite)
+        throw std::invalid_argument("evolution_node: " + p_.output_dir + " already holds " +
+                                    (finished ? "a finished run" : "the checkpoint of a run") +
+                                    ": pass resume:=true to continue it or overwrite:=true to start over (or choose "
+                                    "another output_dir); nothing was changed");
+      return;
+    }
     if (stat(checkpoint_path_.c_str(), &st) != 0)
       throw std::runtime_error("evolution_node: resume:=true but there is no checkpoint " + checkpoint_path_);
     resume_ = std::make_unique<pgmorl_evolution::Checkpoint>(pgmorl_evolution::loadCheckpoint(checkpoint_path_));
@@ -314,6 +365,7 @@ public:
   {
     connectLearners();
     makeDirs(p_.output_dir);  // parameters and learners are fine: the recorder may start now
+    lockOutputDir();
     waitForSubscribers();
     t_start_ = Clock::now();
     const auto& sched = p_.evo.schedule;
@@ -352,7 +404,9 @@ public:
     {
       struct stat st;
       if (stat(checkpoint_path_.c_str(), &st) == 0)
-        ROS_WARN("evolution_node: %s exists and will be overwritten (resume:=false)", checkpoint_path_.c_str());
+        ROS_WARN("evolution_node: overwrite:=true: the earlier run's checkpoint %s will be replaced",
+                 checkpoint_path_.c_str());
+      std::remove((p_.output_dir + "/run_summary.txt").c_str());  // this run is not finished
       // warm-up roots: one fresh policy per grid weight, evaluated here (graph roots only)
       const auto grid = pgmorl::simplexWeightGrid(p_.evo.obj_dim, p_.evo.delta_weight, p_.evo.min_weight,
                                                   p_.evo.max_weight);
@@ -403,6 +457,27 @@ public:
   }
 
 private:
+  // Holds <output_dir>/.lock (flock) for the node's lifetime, so two runs never share a folder
+  // (their checkpoints, manifests and temporary files would overwrite each other). The kernel
+  // drops the lock when the process ends, however it ends.
+  void lockOutputDir()
+  {
+    const std::string path = p_.output_dir + "/.lock";
+    lock_fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock_fd_ < 0)
+      throw std::runtime_error("evolution_node: cannot open " + path + ": " + std::strerror(errno));
+    if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    {
+      char holder[32] = { 0 };
+      (void)!::pread(lock_fd_, holder, sizeof holder - 1, 0);
+      throw std::runtime_error("evolution_node: " + p_.output_dir + " is in use by another run (pid " +
+                               std::string(holder) + "); choose another output_dir");
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    (void)!::ftruncate(lock_fd_, 0);
+    (void)!::pwrite(lock_fd_, pid.data(), pid.size(), 0);
+  }
+
   void connectLearners()
   {
     for (const auto& name : p_.learners)
@@ -618,6 +693,10 @@ private:
       if (s.objectives.size() != static_cast<std::size_t>(p_.evo.obj_dim) || s.policy.actor_params.empty())
         throw std::runtime_error("evolution_node: learner snapshot of iteration " + std::to_string(s.iteration) +
                                  " lacks objectives or its policy state");
+      for (double f : s.objectives)
+        if (!std::isfinite(f))
+          throw std::runtime_error("evolution_node: learner snapshot of iteration " + std::to_string(s.iteration) +
+                                   " has a non-finite objective");
       const int64_t id = base_id + static_cast<int64_t>(out.size());
       PolicyRecord rec;
       rec.state = s.policy;
@@ -833,10 +912,12 @@ private:
   {
     const std::string dir = p_.output_dir + "/policies";
     makeDirs(dir);
-    const std::string manifest = dir + "/manifest.csv";
-    std::ofstream mf(manifest);
+    // every file is written under a temporary name and renamed into place, so a reader (pgmorl_pick,
+    // a crash half-way) sees either no file or a whole one; the manifest comes last
+    const std::string manifest = dir + "/manifest.csv", manifest_tmp = manifest + ".tmp";
+    std::ofstream mf(manifest_tmp);
     if (!mf)
-      throw std::runtime_error("evolution_node: cannot write " + manifest);
+      throw std::runtime_error("evolution_node: cannot write " + manifest_tmp);
     mf << "policy_id";
     for (std::string n : info_.objective_names)  // "Running Speed" -> obj_Running_Speed
     {
@@ -851,7 +932,10 @@ private:
     {
       const PolicyRecord& rec = policies_.at(e.id);
       const std::string file = std::to_string(e.id) + ".policy";
-      pgmorl::fromMsg(rec.state).save(dir + "/" + file);
+      const std::string policy_path = dir + "/" + file;
+      pgmorl::fromMsg(rec.state).save(policy_path + ".tmp");
+      if (std::rename((policy_path + ".tmp").c_str(), policy_path.c_str()) != 0)
+        throw std::runtime_error("evolution_node: cannot rename " + policy_path + ".tmp");
       mf << e.id;
       for (double f : e.objectives)
         mf << "," << f;
@@ -859,8 +943,11 @@ private:
         mf << "," << w;
       mf << "," << rec.generation << "," << file << "\n";
     }
+    mf.close();
     if (!mf)
-      throw std::runtime_error("evolution_node: write error on " + manifest);
+      throw std::runtime_error("evolution_node: write error on " + manifest_tmp);
+    if (std::rename(manifest_tmp.c_str(), manifest.c_str()) != 0)
+      throw std::runtime_error("evolution_node: cannot rename " + manifest_tmp + " to " + manifest);
   }
 
   NodeParams p_;
@@ -876,6 +963,7 @@ private:
   std::vector<std::vector<std::vector<pgmorl_evolution::Snapshot>>> stage_log_;  // every finishStage input
   int lost_learners_ = 0;
   int failed_tasks_ = 0;  // tasks dropped after task_attempts failures
+  int lock_fd_ = -1;      // flock on <output_dir>/.lock, held until the process ends
   ros::ServiceServer pick_srv_;
   // the pick service's copy of the archive (updated after every stage; guarded by pick_mutex_)
   std::mutex pick_mutex_;

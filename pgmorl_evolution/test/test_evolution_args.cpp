@@ -133,11 +133,65 @@ TEST(EvolutionNodeArgs, NonPositiveTimeouts)
 {
   setValid("evo_bad_timeout");
   ros::param::set("/evo_bad_timeout/heartbeat_timeout", 0.0);
-  expectRefused("evo_bad_timeout", { "/evo_bad_timeout/heartbeat_timeout", "> 0" });
+  expectRefused("evo_bad_timeout", { "/evo_bad_timeout/heartbeat_timeout", "must be in (0, 1e6] s" });
   setValid("evo_bad_timeout");
   ros::param::set("/evo_bad_timeout/heartbeat_timeout", 10.0);
   ros::param::set("/evo_bad_timeout/lost_timeout", -1.0);
-  expectRefused("evo_bad_timeout", { "/evo_bad_timeout/lost_timeout", "> 0" });
+  expectRefused("evo_bad_timeout", { "/evo_bad_timeout/lost_timeout", "must be in (0, 1e6] s" });
+}
+
+TEST(EvolutionNodeArgs, SizesAreBounded)
+{
+  // each size that would make the node or its learners allocate without limit is refused, naming
+  // the key and the limit (a delta_weight of 1e-9 would be a billion-point grid; one below 1e-17
+  // used to loop forever)
+  struct Case
+  {
+    std::string ns, key;
+    XmlRpc::XmlRpcValue value;
+    std::vector<std::string> expect;
+  };
+  const std::vector<Case> cases = {
+    { "evo_size_delta", "evolution/delta_weight", 1e-9, { "/evo_size_delta/evolution/delta_weight", "at most 100000" } },
+    { "evo_size_tiny_delta", "evolution/delta_weight", 1e-18, { "evolution/delta_weight", "at most 100000" } },
+    { "evo_size_pbuf", "evolution/pbuffer_num", 1000000000, { "/evo_size_pbuf/evolution/pbuffer_num", "1..100000" } },
+    { "evo_size_cand", "evolution/num_weight_candidates", 1, { "evolution/num_weight_candidates", ">= 2" } },
+    { "evo_size_steps", "ppo/num_steps", 200000000, { "/evo_size_steps/ppo/num_steps", "1..1000000" } },
+    { "evo_size_envs", "ppo/num_envs", 100000, { "/evo_size_envs/ppo/num_envs", "1..256" } },
+    { "evo_size_tasks", "num_tasks", 5000, { "/evo_size_tasks/num_tasks", "1..1024" } },
+    { "evo_size_budget", "profile_quick/env_steps_per_task", 1e15, { "env_steps_per_task", "at most 1e11" } },
+  };
+  for (const Case& c : cases)
+  {
+    setValid(c.ns);
+    ros::param::set("/" + c.ns + "/" + c.key, c.value);
+    expectRefused(c.ns, c.expect);
+  }
+  // the product of two accepted sizes: 1e6 x 256 env steps per iteration
+  setValid("evo_size_product");
+  ros::param::set("/evo_size_product/ppo/num_steps", 1000000);
+  ros::param::set("/evo_size_product/ppo/num_envs", 256);
+  ros::param::del("/evo_size_product/profile_quick/steps_per_env");
+  expectRefused("evo_size_product", { "256000000 env steps per iteration", "at most 16777216" });
+}
+
+TEST(EvolutionNodeArgs, AnEarlierRunIsNotOverwrittenSilently)
+{
+  // a folder with a checkpoint (or a finished run): refused without resume:=true or overwrite:=true,
+  // and the checkpoint is left as it was
+  setValid("evo_existing_run");
+  const std::string dir = outDir("evo_existing_run");
+  ASSERT_EQ(pgmorl::test_support::runCommand("mkdir -p " + dir + " && printf old > " + dir + "/checkpoint.bin").status, 0);
+  const Outcome o = runNode("evo_existing_run");
+  EXPECT_EQ(o.status, 1) << o.output;
+  EXPECT_NE(o.output.find("already holds the checkpoint of a run"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("overwrite:=true"), std::string::npos) << o.output;
+  EXPECT_EQ(pgmorl::test_support::runCommand("cat " + dir + "/checkpoint.bin").output, "old");
+  // both flags at once is a contradiction
+  setValid("evo_overwrite_both");
+  ros::param::set("/evo_overwrite_both/resume", true);
+  ros::param::set("/evo_overwrite_both/overwrite", true);
+  expectRefused("evo_overwrite_both", { "/evo_overwrite_both/overwrite", "both true" });
 }
 
 TEST(EvolutionNodeArgs, ValidCaseIsAccepted)

@@ -78,7 +78,14 @@ class RenderPolicy : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string why;
-    if (!eglAvailable(why)) GTEST_SKIP() << "no EGL display can be created here: " << why;
+    // A machine without EGL fails here rather than passing silently: the suite's own set-up
+    // (scripts/install_deps.sh) installs Mesa's EGL, so CI must render. PGMORL_ALLOW_NO_EGL=1
+    // turns the failure into a reported skip on machines that cannot render.
+    if (!eglAvailable(why)) {
+      const char* allow = std::getenv("PGMORL_ALLOW_NO_EGL");
+      if (allow && std::string(allow) == "1") GTEST_SKIP() << "no EGL display can be created here: " << why;
+      FAIL() << "no EGL display can be created here (" << why << "); set PGMORL_ALLOW_NO_EGL=1 to skip";
+    }
     char tmpl[] = "/tmp/pgmorl_render_XXXXXX";
     ASSERT_NE(mkdtemp(tmpl), nullptr);
     dir_ = tmpl;

@@ -20,6 +20,9 @@ void enumerate(int k, int m, double sum, double delta, double min_weight, double
   }
   for (double v = min_weight; v < max_weight + delta / 2.0 && sum + v < 1.0 + delta / 2.0;
        v += delta) {
+    // a step below the spacing of doubles near v would never end the loop
+    if (v + delta == v) throw std::invalid_argument("simplexWeightGrid: delta is too small to step from " + std::to_string(v));
+    if (out.size() > 10000000) throw std::invalid_argument("simplexWeightGrid: more than 10^7 weights; delta is too small");
     w[k] = v;
     enumerate(k + 1, m, sum + v, delta, min_weight, max_weight, w, out);
   }

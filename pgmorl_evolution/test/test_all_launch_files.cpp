@@ -1,0 +1,154 @@
+// rostest client of all_launch_files.test: every shipped per-problem launch file runs the whole
+// graph (sim_nodes, learners, evolution_node) to the end on a tiny budget, each baseline runs at node
+// level on MO-Swimmer-v2, and the pgmorl_pick binary answers from a finished run's folder alone
+// (checked against a brute-force argmax over its manifest).
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include "pgmorl/test_support/run_command.h"
+
+namespace
+{
+std::string g_repo, g_script, g_pick, g_tmp;
+
+std::string slurp(const std::string& path)
+{
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::map<std::string, std::string> summary(const std::string& dir)
+{
+  std::map<std::string, std::string> kv;
+  std::ifstream f(dir + "/run_summary.txt");
+  std::string k, v;
+  while (f >> k >> v)
+    kv[k] = v;
+  return kv;
+}
+
+// problem's shipped config plus a tiny profile: warm-up 2 + 2 generations of 2 iterations, 128 x 2 steps
+std::string tinyConfig(const std::string& problem)
+{
+  const std::string cfg = g_tmp + "/" + problem + "_tiny.yaml";
+  std::ofstream(cfg) << slurp(g_repo + "/config/" + problem + ".yaml")
+                     << "\nprofile_tiny: {env_steps_per_task: 1536, warmup_iterations: 2, update_iterations: 2, "
+                        "steps_per_env: 128, num_envs: 2}\n";
+  return cfg;
+}
+
+// Runs <problem>.launch through launch_checked.sh; returns the run folder after checking the run.
+std::string runLaunch(const std::string& problem, const std::string& algorithm, const std::string& registry_name)
+{
+  const std::string out = g_tmp + "/" + problem + "_" + algorithm;
+  const auto r = pgmorl::test_support::runCommand(g_script + " pgmorl_evolution " + problem +
+                                                  ".launch profile:=tiny algorithm:=" + algorithm +
+                                                  " config:=" + tinyConfig(problem) + " output_dir:=" + out +
+                                                  " markers:=false record:=false");
+  EXPECT_EQ(r.status, 0) << problem << " " << algorithm << ":\n" << r.output;
+  const auto kv = summary(out);
+  EXPECT_FALSE(kv.empty()) << problem << " " << algorithm << ":\n" << r.output;
+  if (kv.empty())
+    return out;
+  EXPECT_EQ(kv.at("problem"), registry_name);
+  EXPECT_EQ(kv.at("algorithm"), algorithm);
+  EXPECT_EQ(kv.at("env_steps"), kv.at("budget_env_steps")) << problem;
+  EXPECT_EQ(kv.at("failed_tasks"), "0");
+  EXPECT_GT(std::atoi(kv.at("archive_size").c_str()), 0);
+  return out;
+}
+}  // namespace
+
+TEST(AllLaunchFiles, EveryProblemRunsToItsBudget)
+{
+  const std::vector<std::pair<std::string, std::string>> problems = {
+    { "half_cheetah_v2", "MO-HalfCheetah-v2" }, { "hopper_v2", "MO-Hopper-v2" }, { "hopper_v3", "MO-Hopper-v3" },
+    { "swimmer_v2", "MO-Swimmer-v2" },          { "ant_v2", "MO-Ant-v2" },       { "walker2d_v2", "MO-Walker2d-v2" },
+    { "humanoid_v2", "MO-Humanoid-v2" },
+  };
+  for (const auto& p : problems)
+    runLaunch(p.first, "pgmorl", p.second);
+}
+
+TEST(AllLaunchFiles, EveryBaselineRunsAtNodeLevel)
+{
+  for (const char* a : { "ra", "pfa", "moead", "random" })
+    runLaunch("swimmer_v2", a, "MO-Swimmer-v2");
+}
+
+TEST(PickBinary, AnswersFromTheOutputFolderAlone)
+{
+  const std::string out = runLaunch("swimmer_v2", "pgmorl", "MO-Swimmer-v2");
+  // brute force over the manifest: the policy maximising 0.3 g1 + 0.7 g2 of the min-max normalised
+  // objectives g (what --weight means)
+  std::ifstream mf(out + "/policies/manifest.csv");
+  std::string line;
+  std::getline(mf, line);
+  std::vector<std::string> ids;
+  std::vector<std::array<double, 2>> fs;
+  while (std::getline(mf, line))
+  {
+    std::stringstream ss(line);
+    std::string id, f1, f2;
+    std::getline(ss, id, ',');
+    std::getline(ss, f1, ',');
+    std::getline(ss, f2, ',');
+    ids.push_back(id);
+    fs.push_back({ std::stod(f1), std::stod(f2) });
+  }
+  std::array<double, 2> lo{ 1e300, 1e300 }, hi{ -1e300, -1e300 };
+  for (const auto& f : fs)
+    for (int k = 0; k < 2; ++k)
+      lo[k] = std::min(lo[k], f[k]), hi[k] = std::max(hi[k], f[k]);
+  std::string best_id;
+  double best = -1e300;
+  for (std::size_t i = 0; i < fs.size(); ++i)
+  {
+    double u = 0.0;
+    for (int k = 0; k < 2; ++k)
+      u += (k ? 0.7 : 0.3) * (fs[i][k] - lo[k]) / (hi[k] > lo[k] ? hi[k] - lo[k] : 1.0);
+    if (u > best)
+      best = u, best_id = ids[i];
+  }
+  ASSERT_FALSE(best_id.empty());
+  const auto r = pgmorl::test_support::runCommand(g_pick + " " + out + " --weight 0.3,0.7");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(best_id + ".policy"), std::string::npos) << "expected policy " << best_id << ":\n" << r.output;
+  // bad input: a message and exit status 2, never a crash
+  for (const std::string& bad : { std::string(" --weight 0.3"), std::string(" --weight a,b"), std::string(""),
+                                  std::string(" /nonexistent --weight 0.5,0.5") })
+  {
+    const auto b = pgmorl::test_support::runCommand(g_pick + (bad.rfind(" /", 0) == 0 ? "" : " " + out) + bad);
+    EXPECT_EQ(b.status, 2) << bad << ":\n" << b.output;
+    EXPECT_FALSE(b.output.empty()) << bad;
+  }
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_all_launch_files");
+  ros::NodeHandle pnh("~");
+  g_pick = PGMORL_PICK_BIN;
+  if (!pnh.getParam("repo", g_repo) || !pnh.getParam("script", g_script))
+  {
+    fprintf(stderr, "test_all_launch_files: ~repo and ~script must be set\n");
+    return 1;
+  }
+  char tmpl[] = "/tmp/pgmorl_all_launch_XXXXXX";
+  g_tmp = mkdtemp(tmpl);
+  return RUN_ALL_TESTS();
+}
