@@ -8,6 +8,8 @@
   <arg name="rviz" default="false" doc="true: start RViz with config/pgmorl_front.rviz (needs rviz and a display)"/>
   <arg name="rate" default="1.0" doc="rosbag play rate multiplier"/>
   <arg name="delay" default="1.0" doc="seconds rosbag play waits after advertising"/>
+  <arg name="wait_for_subscribers" default="false"
+       doc="true: play only once every recorded topic has a subscriber (bags of /pgmorl/pareto_front alone)"/>
   <arg name="scale" default="0.001" doc="marker metres per objective unit"/>
   <arg name="frame_id" default="pgmorl_front" doc="frame of the markers (RViz fixed frame)"/>
 
@@ -16,6 +18,6 @@
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
   <node pkg="rosbag" type="play" name="play" output="screen"
-        args="-q -d $(arg delay) -r $(arg rate) $(arg bag)"/>
+        args="$(eval '-q -d %s -r %s %s%s' % (delay, rate, '--wait-for-subscribers ' if wait_for_subscribers else '', bag))"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pgmorl)/config/pgmorl_front.rviz"/>
 </launch>

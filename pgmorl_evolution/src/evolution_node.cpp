@@ -425,9 +425,15 @@ public:
       }
       tasks = evo_.start(root_ids_, root_f_);
     }
+    // env steps of every task the selection handed out (recounted from the stage log on resume):
+    // the budget when every stage had num_tasks tasks, less when a selection ran out of candidates
+    selected_steps_ = 0;
+    for (std::size_t st = 0; st < stage_log_.size(); ++st)
+      selected_steps_ += stage_log_[st].size() * stageIterations(st) * stepsPerIteration();
     while (!tasks.empty() && ros::ok())
     {
       const int offset = evo_.iterationsDone();
+      selected_steps_ += tasks.size() * static_cast<uint64_t>(tasks.front().iterations) * stepsPerIteration();
       const auto t_rl = Clock::now();
       const auto snaps = runStage(tasks, stage, offset);
       const double rl_s = secondsSince(t_rl);
@@ -457,6 +463,16 @@ public:
   }
 
 private:
+  uint64_t stepsPerIteration() const
+  {
+    return static_cast<uint64_t>(p_.steps_per_env) * static_cast<uint64_t>(p_.num_envs);
+  }
+  uint64_t stageIterations(std::size_t stage) const
+  {
+    const auto& sc = p_.evo.schedule;
+    return static_cast<uint64_t>(stage == 0 ? sc.warmup_iters : sc.generation_lengths.at(stage - 1));
+  }
+
   // Holds <output_dir>/.lock (flock) for the node's lifetime, so two runs never share a folder
   // (their checkpoints, manifests and temporary files would overwrite each other). The kernel
   // drops the lock when the process ends, however it ends.
@@ -892,6 +908,7 @@ private:
         << "num_tasks " << p_.evo.num_tasks << "\n"
         << "env_steps " << env_steps_ << "\n"
         << "budget_env_steps " << budget_steps_ << "\n"
+        << "selected_env_steps " << selected_steps_ << "\n"
         << "env_steps_per_iteration "
         << static_cast<uint64_t>(p_.evo.num_tasks) * static_cast<uint64_t>(p_.steps_per_env) * p_.num_envs << "\n"
         << "wall_seconds " << secondsSince(t_start_) << "\n"
@@ -973,6 +990,7 @@ private:
   int64_t next_id_ = 0;
   uint64_t env_steps_ = 0;
   uint64_t budget_steps_ = 0;
+  uint64_t selected_steps_ = 0;  // env steps of the tasks selected so far (= budget unless a selection ran short)
   double last_hv_ = 0.0;
   Clock::time_point t_start_ = Clock::now();
   ros::Publisher front_pub_, pop_pub_, stats_pub_;

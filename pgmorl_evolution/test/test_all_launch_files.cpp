@@ -2,7 +2,10 @@
 // graph (sim_nodes, learners, evolution_node) to the end on a tiny budget, each baseline runs at node
 // level on MO-Swimmer-v2, and the pgmorl_pick binary answers from a finished run's folder alone
 // (checked against a brute-force argmax over its manifest).
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -51,9 +54,10 @@ std::string tinyConfig(const std::string& problem)
 }
 
 // Runs <problem>.launch through launch_checked.sh; returns the run folder after checking the run.
-std::string runLaunch(const std::string& problem, const std::string& algorithm, const std::string& registry_name)
+std::string runLaunch(const std::string& problem, const std::string& algorithm, const std::string& registry_name,
+                      const std::string& tag = "")
 {
-  const std::string out = g_tmp + "/" + problem + "_" + algorithm;
+  const std::string out = g_tmp + "/" + problem + "_" + algorithm + tag;
   const auto r = pgmorl::test_support::runCommand(g_script + " pgmorl_evolution " + problem +
                                                   ".launch profile:=tiny algorithm:=" + algorithm +
                                                   " config:=" + tinyConfig(problem) + " output_dir:=" + out +
@@ -65,9 +69,18 @@ std::string runLaunch(const std::string& problem, const std::string& algorithm, 
     return out;
   EXPECT_EQ(kv.at("problem"), registry_name);
   EXPECT_EQ(kv.at("algorithm"), algorithm);
-  EXPECT_EQ(kv.at("env_steps"), kv.at("budget_env_steps")) << problem;
+  // every selected task ran to its end; the selection may hand out fewer than num_tasks tasks when
+  // candidates run out (as the reference does), so the budget is an upper bound
+  EXPECT_EQ(kv.at("env_steps"), kv.at("selected_env_steps")) << problem;
+  EXPECT_LE(std::stoull(kv.at("env_steps")), std::stoull(kv.at("budget_env_steps"))) << problem;
   EXPECT_EQ(kv.at("failed_tasks"), "0");
-  EXPECT_GT(std::atoi(kv.at("archive_size").c_str()), 0);
+  // a fresh Humanoid's energy objective is negative: after this tiny warm-up nothing is in the first
+  // quadrant yet, the population is empty and the run ends after the warm-up
+  if (problem != "humanoid_v2")
+  {
+    EXPECT_GT(std::atoi(kv.at("archive_size").c_str()), 0) << problem;
+    EXPECT_EQ(std::stoi(kv.at("stages")), 3) << problem;  // warm-up + 2 generations
+  }
   return out;
 }
 }  // namespace
@@ -91,7 +104,7 @@ TEST(AllLaunchFiles, EveryBaselineRunsAtNodeLevel)
 
 TEST(PickBinary, AnswersFromTheOutputFolderAlone)
 {
-  const std::string out = runLaunch("swimmer_v2", "pgmorl", "MO-Swimmer-v2");
+  const std::string out = runLaunch("swimmer_v2", "pgmorl", "MO-Swimmer-v2", "_pick");
   // brute force over the manifest: the policy maximising 0.3 g1 + 0.7 g2 of the min-max normalised
   // objectives g (what --weight means)
   std::ifstream mf(out + "/policies/manifest.csv");
@@ -135,6 +148,26 @@ TEST(PickBinary, AnswersFromTheOutputFolderAlone)
     EXPECT_EQ(b.status, 2) << bad << ":\n" << b.output;
     EXPECT_FALSE(b.output.empty()) << bad;
   }
+}
+
+TEST(OutputFolder, AFolderInUseIsRefused)
+{
+  // another process holds the folder's lock (as a running evolution_node does): a second run there
+  // is refused with the holder's pid and leaves the folder alone
+  const std::string out = g_tmp + "/locked";
+  ASSERT_EQ(pgmorl::test_support::runCommand("mkdir -p " + out).status, 0);
+  const int fd = ::open((out + "/.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string me = std::to_string(::getpid()) + "\n";
+  ASSERT_EQ(::write(fd, me.data(), me.size()), static_cast<ssize_t>(me.size()));
+  const auto r = pgmorl::test_support::runCommand(g_script + " pgmorl_evolution swimmer_v2.launch profile:=tiny config:=" +
+                                                  tinyConfig("swimmer_v2") + " output_dir:=" + out +
+                                                  " markers:=false record:=false");
+  ::close(fd);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("is in use by another run (pid " + std::to_string(::getpid())), std::string::npos) << r.output;
+  EXPECT_NE(pgmorl::test_support::runCommand("ls " + out + "/checkpoint.bin").status, 0);
 }
 
 int main(int argc, char** argv)

@@ -122,8 +122,9 @@ TEST(ShippedFaults, KilledLearnerAndSimNodeAreRestartedAndTheRunCompletes)
   EXPECT_NE(log.find("learner /learner_1/task lost"), std::string::npos) << log;
   const auto kv = summary(s.out);
   ASSERT_FALSE(kv.empty()) << log;
-  EXPECT_EQ(kv.at("env_steps"), kv.at("budget_env_steps"));
-  EXPECT_EQ(kv.at("env_steps"), std::to_string(15ULL * 12 * 512 * 2));
+  // every selected task ran to its end despite the faults (the lost one on another learner)
+  EXPECT_EQ(kv.at("env_steps"), kv.at("selected_env_steps"));
+  EXPECT_EQ(kv.at("selected_env_steps"), kv.at("budget_env_steps"));
   EXPECT_EQ(kv.at("failed_tasks"), "0");
   EXPECT_GE(std::atoi(kv.at("lost_learners").c_str()), 1);
   // restarted processes are new ones

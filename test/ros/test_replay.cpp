@@ -83,8 +83,10 @@ TEST(Replay, BagThroughReplayLaunch) {
   if (pid == 0) {
     setpgid(0, 0);
     const std::string arg = "bag:=" + path;
-    execlp("roslaunch", "roslaunch", "pgmorl", "replay.launch", arg.c_str(), "scale:=1.0", "delay:=0.5",
-           static_cast<char*>(nullptr));
+    // the bag plays only once front_markers subscribes (no race with its start-up under load), then
+    // 1 s for this test's subscription to front_markers' markers to connect
+    execlp("roslaunch", "roslaunch", "pgmorl", "replay.launch", arg.c_str(), "scale:=1.0", "delay:=1.0",
+           "wait_for_subscribers:=true", static_cast<char*>(nullptr));
     std::perror("execlp roslaunch");
     _exit(127);
   }

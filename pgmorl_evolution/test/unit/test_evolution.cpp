@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <set>
@@ -277,6 +278,42 @@ TEST(Evolution, AFailedTaskIsSkippedAndTheRunGoesOn) {
     EXPECT_EQ(stages, 5) << algorithmName(a);
     EXPECT_EQ(evo.iterationsDone(), cfg.schedule.total_iters) << algorithmName(a);
     EXPECT_GT(evo.archive().size(), 0u);
+  }
+}
+
+TEST(Evolution, PgmorlBeatsRandomWhereThePredictionTellsWhereToGo) {
+  // The synthetic learner's policies converge to the point 10 w / |w| of a quarter circle. Its
+  // improvements are exactly predictable, so PGMORL sends tasks to the gaps of the front, while
+  // RANDOM draws weights and parents blindly. Over five seeds PGMORL must end with a denser front
+  // (lower sparsity) and no less hypervolume, in every seed.
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    double hv[2], sp[2];
+    for (int k = 0; k < 2; ++k) {
+      EvolutionConfig cfg = smallConfig(2, k == 0 ? Algorithm::kPgmorl : Algorithm::kRandom, 24);
+      cfg.seed = seed;
+      FakeLearner learner;
+      Evolution evo(cfg);
+      std::mt19937_64 gen(seed);
+      std::uniform_real_distribution<double> u(0.5, 1.5);
+      std::vector<int64_t> roots;
+      pgmorl::Front rf;
+      for (int t = 0; t < cfg.num_tasks; ++t) {
+        rf.push_back({u(gen), u(gen)});
+        roots.push_back(learner.fresh(rf.back()));
+      }
+      auto tasks = evo.start(roots, rf);
+      while (!tasks.empty()) {
+        std::vector<std::vector<Snapshot>> res;
+        for (const Task& t : tasks) res.push_back(learner.train(t));
+        tasks = evo.finishStage(res);
+      }
+      hv[k] = pgmorl::hypervolume(evo.archive().objectives());
+      sp[k] = pgmorl::sparsity(evo.archive().objectives());
+    }
+    std::printf("seed %lu: PGMORL HV %.4f S %.4f | RANDOM HV %.4f S %.4f\n", static_cast<unsigned long>(seed), hv[0],
+                sp[0], hv[1], sp[1]);
+    EXPECT_LT(sp[0], sp[1]) << "seed " << seed;
+    EXPECT_GE(hv[0], hv[1] * (1 - 1e-3)) << "seed " << seed;
   }
 }
 
