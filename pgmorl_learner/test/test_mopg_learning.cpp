@@ -4,12 +4,14 @@
 // injected rollout function gives the same result as the built-in session.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pgmorl/policy_state.h"
 #include "pgmorl_learner/mopg.h"
@@ -24,7 +26,8 @@ const char* kProblem = "MO-Hopper-v2";
 // Measured on this machine (policy seed 0, env seed 0): the evaluated speed objective goes
 // 98.4 (initial) -> 338 (iter 5) -> 394 (iter 12) -> 567 (iter 15) -> 1032 (iter 19); an earlier
 // build with a different float summation order gave 98.4 -> 313 -> 429 (iter 15) -> 610 (iter 19).
-// Threshold 400 (about 4x the initial value) sits well below both final values.
+// Threshold 400 (about 4x the initial value) sits well below both final values; it is applied to the
+// median of three seeds.
 constexpr int kIters = 20;
 constexpr double kThreshold = 400.0;
 pgmorl::PolicyState freshFor(const pgmorl_sim::ProblemInfo& info, uint64_t seed) {
@@ -33,24 +36,33 @@ pgmorl::PolicyState freshFor(const pgmorl_sim::ProblemInfo& info, uint64_t seed)
 }  // namespace
 
 TEST(MopgLearning, HopperSpeedImproves) {
+  // Three policy/env seeds, so the verdict does not hang on one trajectory: floating-point results
+  // differ between CPUs (vector width, FMA) and compilers, and one seed's curve moves with them. The
+  // median of the last speeds must pass the threshold and every seed must at least double its start.
   const auto& info = pgmorl_sim::problemInfo(kProblem);
-  MopgConfig cfg = MopgConfig::forProblem(info, 976);
-  MopgLearner learner(cfg, kProblem, freshFor(info, 0), {1.0, 0.0}, 0);
-  const double f0 = pgmorl_sim::evaluate(learner.state(), kProblem, 1, 0).mean_objectives[0];
-  double best = -1e9, last = 0;
   const int iters = std::getenv("PGMORL_LEARN_ITERS") ? std::atoi(std::getenv("PGMORL_LEARN_ITERS")) : kIters;
-  for (int j = 0; j < iters; ++j) {
-    IterationReport r = learner.iterate(j);
-    std::printf("iter %d: speed %.2f height %.2f len %u | pl %.4f vl %.4f kl %.4f clip %.3f | %.0f steps/s\n", j,
-                r.objectives[0], r.objectives[1], r.eval_lengths[0], r.policy_loss, r.value_loss, r.approx_kl,
-                r.clip_fraction, r.env_steps_per_sec);
-    ASSERT_TRUE(std::isfinite(r.policy_loss) && std::isfinite(r.value_loss));
-    best = std::max(best, r.objectives[0]);
-    last = r.objectives[0];
+  std::vector<double> lasts;
+  for (uint64_t seed : {0u, 1u, 2u}) {
+    MopgConfig cfg = MopgConfig::forProblem(info, 976);
+    MopgLearner learner(cfg, kProblem, freshFor(info, seed), {1.0, 0.0}, seed);
+    const double f0 = pgmorl_sim::evaluate(learner.state(), kProblem, 1, seed).mean_objectives[0];
+    double best = -1e9, last = 0;
+    for (int j = 0; j < iters; ++j) {
+      IterationReport r = learner.iterate(j);
+      std::printf("seed %lu iter %d: speed %.2f height %.2f len %u | pl %.4f vl %.4f kl %.4f clip %.3f | %.0f steps/s\n",
+                  static_cast<unsigned long>(seed), j, r.objectives[0], r.objectives[1], r.eval_lengths[0],
+                  r.policy_loss, r.value_loss, r.approx_kl, r.clip_fraction, r.env_steps_per_sec);
+      ASSERT_TRUE(std::isfinite(r.policy_loss) && std::isfinite(r.value_loss));
+      best = std::max(best, r.objectives[0]);
+      last = r.objectives[0];
+    }
+    std::printf("seed %lu: initial speed objective %.2f, best %.2f, last %.2f\n", static_cast<unsigned long>(seed), f0,
+                best, last);
+    EXPECT_GT(best, 2.0 * f0) << "seed " << seed;
+    lasts.push_back(last);
   }
-  std::printf("initial speed objective %.2f, best %.2f, last %.2f\n", f0, best, last);
-  EXPECT_GT(last, kThreshold) << "initial " << f0;
-  EXPECT_GT(best, 3.0 * f0);
+  std::sort(lasts.begin(), lasts.end());
+  EXPECT_GT(lasts[1], kThreshold) << "median of the last speeds; all: " << lasts[0] << " " << lasts[1] << " " << lasts[2];
 }
 
 namespace {

@@ -272,7 +272,9 @@ TEST(Evolution, AFailedTaskIsSkippedAndTheRunGoesOn) {
         bool noted = false;
         for (const auto& n : evo.notes()) noted = noted || n.find("task 2 of stage") != std::string::npos;
         EXPECT_TRUE(noted) << algorithmName(a);
-        if (a == Algorithm::kRa && !tasks.empty()) EXPECT_EQ(tasks[2].parent_policy, failed_parent);
+        if (a == Algorithm::kRa && !tasks.empty()) {
+          EXPECT_EQ(tasks[2].parent_policy, failed_parent);
+        }
       }
     }
     EXPECT_EQ(stages, 5) << algorithmName(a);
