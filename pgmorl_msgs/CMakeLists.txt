@@ -3,7 +3,8 @@ project(pgmorl_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs actionlib_msgs)
 add_message_files(FILES RunningStats.msg PolicyState.msg ObjectiveVector.msg ParetoFront.msg
   GenerationStats.msg Snapshot.msg TrajectoryBatch.msg)
-add_service_files(FILES SimInfo.srv SimReset.srv SimStep.srv Rollout.srv Evaluate.srv PickPolicy.srv)
+add_service_files(FILES SimInfo.srv SimReset.srv SimStep.srv Rollout.srv Evaluate.srv PickPolicy.srv
+  SimClose.srv)
 add_action_files(FILES Task.action)
 generate_messages(DEPENDENCIES std_msgs actionlib_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs actionlib_msgs)
