@@ -94,6 +94,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_sim_node test/sim_node.test test/test_sim_node.cpp)
   target_link_libraries(test_sim_node pgmorl_sim_ros)
   add_dependencies(test_sim_node sim_node)
+  # close, idle expiry and reclaiming on a node with short timeouts; the test also runs itself as a
+  # client that is killed with its sessions open
+  add_rostest_gtest(test_sim_sessions test/sim_sessions.test test/test_sim_sessions.cpp)
+  target_link_libraries(test_sim_sessions pgmorl_sim_ros)
+  add_dependencies(test_sim_sessions sim_node)
 endif()
 # ==== END sim_node block ====
 

@@ -1,5 +1,6 @@
 // Reads SimServerParams from a node's private namespace (~problem, ~num_threads, ~seed,
-// ~max_envs, ~max_steps, ~max_sessions, ~max_episodes); shared by sim_node and the benchmark.
+// ~max_envs, ~max_steps, ~max_sessions, ~max_episodes, ~session_idle_timeout,
+// ~session_reclaim_idle) and advertises SimServer's services; shared by sim_node and the tests.
 #pragma once
 
 #include <stdexcept>
@@ -21,6 +22,11 @@ inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
     if (pnh.hasParam(key) && !pnh.getParam(key, value))
       throw std::invalid_argument(std::string("sim_node: parameter ") + pnh.resolveName(key) + " is not an integer");
   };
+  // integers are accepted too (roscpp converts them)
+  auto readDouble = [&](const char* key, double& value) {
+    if (pnh.hasParam(key) && !pnh.getParam(key, value))
+      throw std::invalid_argument(std::string("sim_node: parameter ") + pnh.resolveName(key) + " is not a number");
+  };
   int seed = 0;
   readInt("num_threads", p.num_threads);
   readInt("seed", seed);
@@ -28,6 +34,8 @@ inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
   readInt("max_steps", p.max_steps);
   readInt("max_sessions", p.max_sessions);
   readInt("max_episodes", p.max_episodes);
+  readDouble("session_idle_timeout", p.session_idle_timeout);
+  readDouble("session_reclaim_idle", p.session_reclaim_idle);
   if (seed < 0)
     throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("seed") + " is negative");
   p.seed = static_cast<uint64_t>(seed);
@@ -37,7 +45,7 @@ inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
   return p;
 }
 
-// Advertises the five services of `server` under `nh` (info, reset, step, rollout, evaluate).
+// Advertises the six services of `server` under `nh` (info, reset, step, rollout, evaluate, close).
 // The returned servers must be kept alive.
 inline std::vector<ros::ServiceServer> advertiseSimServices(ros::NodeHandle& nh, SimServer& server)
 {
@@ -53,6 +61,8 @@ inline std::vector<ros::ServiceServer> advertiseSimServices(ros::NodeHandle& nh,
       "rollout", [&server](Rollout::Request& q, Rollout::Response& r) { return server.rollout(q, r); }));
   s.push_back(nh.advertiseService<Evaluate::Request, Evaluate::Response>(
       "evaluate", [&server](Evaluate::Request& q, Evaluate::Response& r) { return server.evaluate(q, r); }));
+  s.push_back(nh.advertiseService<SimClose::Request, SimClose::Response>(
+      "close", [&server](SimClose::Request& q, SimClose::Response& r) { return server.close(q, r); }));
   return s;
 }
 }  // namespace pgmorl_sim

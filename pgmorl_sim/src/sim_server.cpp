@@ -22,12 +22,12 @@ std::string str(const Args&... args)
   return os.str();
 }
 
-// Sets success/message on any response type.
+// Sets success/message on any response type; a successful answer may carry a note instead of "ok".
 template <typename Res>
-bool answer(Res& res, const std::string& error)
+bool answer(Res& res, const std::string& error, const std::string& note = "")
 {
   res.success = error.empty();
-  res.message = error.empty() ? "ok" : error;
+  res.message = !error.empty() ? error : note.empty() ? "ok" : note;
   return true;
 }
 
@@ -53,14 +53,36 @@ std::string SimServerParams::validate() const
     return str("max_sessions is ", max_sessions, ", expected >= 1");
   if (max_episodes < 1)
     return str("max_episodes is ", max_episodes, ", expected >= 1");
+  if (!std::isfinite(session_idle_timeout) || !(session_idle_timeout > 0.0))
+    return str("session_idle_timeout is ", session_idle_timeout, ", expected a finite number of seconds > 0");
+  if (!std::isfinite(session_reclaim_idle) || !(session_reclaim_idle >= 0.0))
+    return str("session_reclaim_idle is ", session_reclaim_idle, ", expected a finite number of seconds >= 0");
   return "";
 }
 
-SimServer::SimServer(const SimServerParams& params) : params_(params)
+namespace
 {
-  const std::string why = params_.validate();
+// params, once validated (members are built in the initialiser list, before the body could check)
+const SimServerParams& checked(const SimServerParams& params)
+{
+  const std::string why = params.validate();
   if (!why.empty())
     throw std::invalid_argument("SimServer::SimServer: " + why);
+  return params;
+}
+
+SessionLimits sessionLimits(const SimServerParams& p)
+{
+  SessionLimits l;
+  l.max_sessions = static_cast<size_t>(p.max_sessions);
+  l.idle_timeout = p.session_idle_timeout;
+  l.reclaim_idle = p.session_reclaim_idle;
+  return l;
+}
+}  // namespace
+
+SimServer::SimServer(const SimServerParams& params) : params_(checked(params)), sessions_(sessionLimits(params_))
+{
   info_ = problemInfo(params_.problem);  // throws naming an unknown problem
   model_ = loadModel(info_);
 }
@@ -70,15 +92,30 @@ SimServer::~SimServer() = default;
 size_t SimServer::numSessions() const
 {
   std::lock_guard<std::mutex> lock(mu_);
-  return single_.size() + vector_.size();
+  return sessions_.size();
 }
 
-std::string SimServer::canOpenSession() const
+SessionCounts SimServer::sessionCounts() const
 {
-  const size_t open = single_.size() + vector_.size();
-  if (open >= static_cast<size_t>(params_.max_sessions))
-    return str("too many sessions: ", open, " open, the limit is ", params_.max_sessions,
-               " (close one with close_session)");
+  std::lock_guard<std::mutex> lock(mu_);
+  return sessions_.counts();
+}
+
+size_t SimServer::expireIdle()
+{
+  std::lock_guard<std::mutex> lock(mu_);
+  return sessions_.expire(SessionClock::now());
+}
+
+std::string SimServer::makeRoom(SessionClock::time_point now, std::string* note)
+{
+  uint32_t reclaimed = 0;
+  const std::string why = sessions_.makeRoom(now, &reclaimed);
+  if (!why.empty())
+    return why + "; close sessions with the close service";
+  if (reclaimed != 0 && note != nullptr)
+    *note = str("ok; reclaimed the least recently used session ", reclaimed, " (", params_.max_sessions,
+                " sessions were open)");
   return "";
 }
 
@@ -93,6 +130,8 @@ pgmorl::NetShape SimServer::policyShape() const
 
 bool SimServer::info(pgmorl_msgs::SimInfo::Request&, pgmorl_msgs::SimInfo::Response& res)
 {
+  std::lock_guard<std::mutex> lock(mu_);
+  sessions_.expire(SessionClock::now());  // open_sessions then counts what a new request would find
   res.problem = info_.name;
   res.obs_dim = static_cast<uint32_t>(info_.obs_dim);
   res.act_dim = static_cast<uint32_t>(info_.act_dim);
@@ -106,37 +145,50 @@ bool SimServer::info(pgmorl_msgs::SimInfo::Request&, pgmorl_msgs::SimInfo::Respo
   res.num_threads = static_cast<uint32_t>(params_.num_threads);
   res.max_envs = static_cast<uint32_t>(params_.max_envs);
   res.max_steps = static_cast<uint32_t>(params_.max_steps);
+  res.max_sessions = static_cast<uint32_t>(params_.max_sessions);
+  res.open_sessions = static_cast<uint32_t>(sessions_.size());
+  res.session_idle_timeout = params_.session_idle_timeout;
+  res.session_reclaim_idle = params_.session_reclaim_idle;
+  res.sessions_opened = sessions_.counts().opened;
+  res.sessions_expired = sessions_.counts().expired;
+  res.sessions_reclaimed = sessions_.counts().reclaimed;
   return answer(res, "");
 }
 
 bool SimServer::reset(pgmorl_msgs::SimReset::Request& req, pgmorl_msgs::SimReset::Response& res)
 {
   std::lock_guard<std::mutex> lock(mu_);
+  const SessionClock::time_point now = SessionClock::now();
+  sessions_.expire(now);
+  std::string note;
+  uint32_t id = req.session_id;
   try
   {
-    uint32_t id = req.session_id;
     if (id == 0)
     {
-      const std::string why = canOpenSession();
+      const std::string why = makeRoom(now, &note);
       if (!why.empty())
         return answer(res, why);
-      SingleSession s;
+      Session s;
       s.env = makeEnv(info_.name, model_);
-      id = next_id_++;
-      single_.emplace(id, std::move(s));
+      id = sessions_.insert(std::move(s), now);
     }
-    auto it = single_.find(id);
-    if (it == single_.end())
-      return answer(res, vector_.count(id) ? str("session ", id, " is a rollout session, not a single-env one")
-                                           : str("unknown session ", id));
+    Session* s = sessions_.find(id);
+    if (s == nullptr)
+      return answer(res, sessions_.unknown(id, now));
+    if (!s->env)
+      return answer(res, str("session ", id, " is a rollout session, not a single-env one"));
     res.observation.assign(static_cast<size_t>(info_.obs_dim), 0.0);
-    it->second.env->reset(req.seed + params_.seed, res.observation.data());
-    it->second.episode_over = false;
+    s->env->reset(req.seed + params_.seed, res.observation.data());
+    s->episode_over = false;
+    sessions_.touch(id, SessionClock::now());
     res.session_id = id;
-    return answer(res, "");
+    return answer(res, "", note);
   }
   catch (const std::exception& e)
   {
+    if (req.session_id == 0 && id != 0)  // the client never learns a new session's id: do not keep it
+      sessions_.erase(id, SessionEnd::failed, SessionClock::now());
     res.observation.clear();
     return answer(res, str("reset failed: ", e.what()));
   }
@@ -145,35 +197,37 @@ bool SimServer::reset(pgmorl_msgs::SimReset::Request& req, pgmorl_msgs::SimReset
 bool SimServer::step(pgmorl_msgs::SimStep::Request& req, pgmorl_msgs::SimStep::Response& res)
 {
   std::lock_guard<std::mutex> lock(mu_);
-  auto it = single_.find(req.session_id);
-  if (it == single_.end())
-    return answer(res, vector_.count(req.session_id)
-                           ? str("session ", req.session_id, " is a rollout session, not a single-env one")
-                           : str("unknown session ", req.session_id, " (create one with reset, session_id 0)"));
+  const SessionClock::time_point now = SessionClock::now();
+  sessions_.expire(now);
+  Session* s = sessions_.find(req.session_id);
+  if (s == nullptr)
+    return answer(res, sessions_.unknown(req.session_id, now) + "; create one with reset, session_id 0");
+  if (!s->env)
+    return answer(res, str("session ", req.session_id, " is a rollout session, not a single-env one"));
   if (req.action.size() != static_cast<size_t>(info_.act_dim))
     return answer(res, str("action has ", req.action.size(), " values but ", info_.name, " has act_dim ",
                            info_.act_dim));
   for (size_t i = 0; i < req.action.size(); ++i)
     if (!std::isfinite(req.action[i]))
       return answer(res, str("action[", i, "] is not finite"));
-  SingleSession& s = it->second;
-  if (s.episode_over)
+  if (s->episode_over)
     return answer(res, str("session ", req.session_id, ": the episode is over, call reset first"));
   try
   {
     res.observation.assign(static_cast<size_t>(info_.obs_dim), 0.0);
     res.reward.assign(static_cast<size_t>(info_.obj_dim), 0.0);
-    const StepResult r = s.env->step(req.action.data(), res.observation.data(), res.reward.data());
+    const StepResult r = s->env->step(req.action.data(), res.observation.data(), res.reward.data());
     res.terminated = r.terminated;
     res.truncated = r.truncated;
     res.unstable = r.unstable;
-    res.episode_step = static_cast<uint32_t>(s.env->episodeStep());
-    s.episode_over = r.terminated || r.truncated || r.unstable;
+    res.episode_step = static_cast<uint32_t>(s->env->episodeStep());
+    s->episode_over = r.terminated || r.truncated || r.unstable;
+    sessions_.touch(req.session_id, SessionClock::now());
     return answer(res, "");
   }
   catch (const std::exception& e)
   {
-    s.episode_over = true;
+    s->episode_over = true;
     return answer(res, str("step failed: ", e.what()));
   }
 }
@@ -181,6 +235,8 @@ bool SimServer::step(pgmorl_msgs::SimStep::Request& req, pgmorl_msgs::SimStep::R
 bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout::Response& res)
 {
   std::lock_guard<std::mutex> lock(mu_);
+  const SessionClock::time_point now = SessionClock::now();
+  sessions_.expire(now);
   res.session_id = req.session_id;
   std::string why = checkProblem(req.problem, info_.name);
   if (!why.empty())
@@ -188,8 +244,13 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
   if (req.close_session && req.steps_per_env == 0)
   {
     // close-only request: frees an existing session without stepping it
-    if (vector_.erase(req.session_id) == 0)
-      return answer(res, str("unknown session ", req.session_id, " (nothing to close)"));
+    const Session* s = sessions_.find(req.session_id);
+    if (s == nullptr)
+      return answer(res, sessions_.unknown(req.session_id, now) + "; nothing to close");
+    if (!s->rollout)
+      return answer(res, str("session ", req.session_id,
+                             " is a single-env session, not a rollout one (close it with the close service)"));
+    sessions_.erase(req.session_id, SessionEnd::closed, now);
     return answer(res, "");
   }
   if (req.num_envs < 1 || req.num_envs > static_cast<uint32_t>(params_.max_envs))
@@ -210,32 +271,34 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
 
   RolloutSession* session = nullptr;
   uint32_t id = req.session_id;
+  std::string note;
   if (id == 0)
   {
-    why = canOpenSession();
+    why = makeRoom(now, &note);
     if (!why.empty())
       return answer(res, why);
   }
   else
   {
-    auto it = vector_.find(id);
-    if (it == vector_.end())
-      return answer(res, single_.count(id) ? str("session ", id, " is a single-env session, not a rollout one")
-                                           : str("unknown session ", id, " (use session_id 0 for a new one)"));
-    if (it->second->numEnvs() != static_cast<int>(req.num_envs))
-      return answer(res, str("session ", id, " has ", it->second->numEnvs(), " envs but the request asks for ",
+    Session* s = sessions_.find(id);
+    if (s == nullptr)
+      return answer(res, sessions_.unknown(id, now) + "; use session_id 0 for a new one");
+    if (!s->rollout)
+      return answer(res, str("session ", id, " is a single-env session, not a rollout one"));
+    if (s->rollout->numEnvs() != static_cast<int>(req.num_envs))
+      return answer(res, str("session ", id, " has ", s->rollout->numEnvs(), " envs but the request asks for ",
                              req.num_envs));
-    session = it->second.get();
+    session = s->rollout.get();
   }
   try
   {
     if (session == nullptr)
     {
-      auto created = std::make_unique<RolloutSession>(info_.name, static_cast<int>(req.num_envs),
-                                                      req.env_seed + params_.seed, params_.num_threads, model_);
-      session = created.get();
-      id = next_id_++;
-      vector_.emplace(id, std::move(created));
+      Session created;
+      created.rollout = std::make_unique<RolloutSession>(info_.name, static_cast<int>(req.num_envs),
+                                                         req.env_seed + params_.seed, params_.num_threads, model_);
+      session = created.rollout.get();
+      id = sessions_.insert(std::move(created), now);
     }
     res.session_id = id;
     pgmorl::RunningMeanStd obs_rms = pgmorl::fromMsg(req.policy.obs_stats, shape.obs_dim);
@@ -246,18 +309,36 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
   }
   catch (const std::exception& e)
   {
-    vector_.erase(id);  // its envs may be half-stepped: drop the session rather than continue it
+    // its envs may be half-stepped: drop the session rather than continue it
+    sessions_.erase(id, SessionEnd::failed, SessionClock::now());
     res.batch = pgmorl_msgs::TrajectoryBatch();
     return answer(res, str("rollout failed (session ", id, " closed): ", e.what()));
   }
   if (req.close_session)
-    vector_.erase(id);
-  return answer(res, "");
+    sessions_.erase(id, SessionEnd::closed, SessionClock::now());
+  else
+    sessions_.touch(id, SessionClock::now());  // the client's idle time starts when the rollout is delivered
+  return answer(res, "", note);
+}
+
+bool SimServer::close(pgmorl_msgs::SimClose::Request& req, pgmorl_msgs::SimClose::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mu_);
+  const SessionClock::time_point now = SessionClock::now();
+  sessions_.expire(now);
+  std::string why;
+  if (req.session_id == 0)
+    why = "session_id is 0, which is never a session (0 asks reset and rollout for a new one)";
+  else if (!sessions_.erase(req.session_id, SessionEnd::closed, now))
+    why = sessions_.unknown(req.session_id, now) + "; nothing to close";
+  res.open_sessions = static_cast<uint32_t>(sessions_.size());
+  return answer(res, why);
 }
 
 bool SimServer::evaluate(pgmorl_msgs::Evaluate::Request& req, pgmorl_msgs::Evaluate::Response& res)
 {
   std::lock_guard<std::mutex> lock(mu_);
+  sessions_.expire(SessionClock::now());
   std::string why = checkProblem(req.problem, info_.name);
   if (!why.empty())
     return answer(res, why);

@@ -1,10 +1,13 @@
 // SimServer without a ROS master: parameter validation, the single-env session limit, the
-// rollout/evaluate answers against the library, and that no bad request throws.
+// rollout/evaluate answers against the library, that no bad request throws, and the session
+// lifecycle (close, idle expiry, reclaiming at the limit) on the real clock with short timeouts.
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <chrono>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include <pgmorl/policy_state.h>
 #include <pgmorl/ros/conversions.h>
@@ -64,7 +67,26 @@ TEST(SimServer, RejectsBadParameters)
   p = hopperParams();
   p.max_sessions = -1;
   EXPECT_TRUE(has(p.validate(), "max_sessions"));
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+  {
+    p = hopperParams();
+    p.session_idle_timeout = bad;
+    EXPECT_TRUE(has(p.validate(), "session_idle_timeout")) << bad;
+    EXPECT_THROW(pgmorl_sim::SimServer{p}, std::invalid_argument);
+  }
+  for (double bad : {-0.5, std::numeric_limits<double>::quiet_NaN()})
+  {
+    p = hopperParams();
+    p.session_reclaim_idle = bad;
+    EXPECT_TRUE(has(p.validate(), "session_reclaim_idle")) << bad;
+    EXPECT_THROW(pgmorl_sim::SimServer{p}, std::invalid_argument);
+  }
+  p = hopperParams();
+  p.session_reclaim_idle = 0.0;  // plain least-recently-used reclaiming
+  EXPECT_EQ(p.validate(), "");
   EXPECT_EQ(hopperParams().validate(), "");
+  EXPECT_EQ(pgmorl_sim::SimServerParams().session_idle_timeout, 600.0);
+  EXPECT_EQ(pgmorl_sim::SimServerParams().session_reclaim_idle, 60.0);
 }
 
 TEST(SimServer, SingleSessionsAndTheirLimit)
@@ -157,6 +179,197 @@ TEST(SimServer, RolloutAndEvaluateAnswers)
   ASSERT_TRUE(server.evaluate(eq, es));
   EXPECT_FALSE(es.success);
   EXPECT_TRUE(has(es.message, "count")) << es.message;
+}
+
+namespace
+{
+pgmorl_msgs::Rollout::Request hopperRollout(uint32_t session, uint32_t envs, uint32_t steps)
+{
+  pgmorl_msgs::Rollout::Request rq;
+  rq.problem = "MO-Hopper-v2";
+  rq.session_id = session;
+  rq.num_envs = envs;
+  rq.steps_per_env = steps;
+  pgmorl::actorToMsg(pgmorl::PolicyState::fresh(hopperShape(), 3), rq.policy);
+  return rq;
+}
+
+uint32_t openSingle(pgmorl_sim::SimServer& server, std::string* message = nullptr)
+{
+  pgmorl_msgs::SimReset::Request rq;
+  pgmorl_msgs::SimReset::Response rs;
+  EXPECT_TRUE(server.reset(rq, rs));
+  if (message)
+    *message = rs.message;
+  return rs.success ? rs.session_id : 0;
+}
+
+pgmorl_msgs::SimStep::Response stepOnce(pgmorl_sim::SimServer& server, uint32_t id)
+{
+  pgmorl_msgs::SimStep::Request sq;
+  pgmorl_msgs::SimStep::Response sr;
+  sq.session_id = id;
+  sq.action = {0.1, 0.0, -0.1};
+  EXPECT_TRUE(server.step(sq, sr));
+  return sr;
+}
+
+pgmorl_msgs::SimClose::Response closeSession(pgmorl_sim::SimServer& server, uint32_t id)
+{
+  pgmorl_msgs::SimClose::Request rq;
+  pgmorl_msgs::SimClose::Response rs;
+  rq.session_id = id;
+  EXPECT_TRUE(server.close(rq, rs));
+  return rs;
+}
+
+pgmorl_msgs::SimInfo::Response infoOf(pgmorl_sim::SimServer& server)
+{
+  pgmorl_msgs::SimInfo::Request rq;
+  pgmorl_msgs::SimInfo::Response rs;
+  EXPECT_TRUE(server.info(rq, rs));
+  return rs;
+}
+
+void sleepFor(double seconds)
+{
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+}
+}  // namespace
+
+TEST(SimServer, CloseFreesSessionsOfBothKinds)
+{
+  pgmorl_sim::SimServer server(hopperParams());
+  const uint32_t single = openSingle(server);
+  ASSERT_NE(single, 0u);
+  pgmorl_msgs::Rollout::Request rq = hopperRollout(0, 2, 5);
+  pgmorl_msgs::Rollout::Response rs;
+  ASSERT_TRUE(server.rollout(rq, rs));
+  ASSERT_TRUE(rs.success) << rs.message;
+  const uint32_t vec = rs.session_id;
+  EXPECT_EQ(server.numSessions(), 2u);
+
+  pgmorl_msgs::SimClose::Response c = closeSession(server, single);
+  EXPECT_TRUE(c.success) << c.message;
+  EXPECT_EQ(c.open_sessions, 1u);
+  EXPECT_EQ(server.numSessions(), 1u);
+  // the closed id is refused everywhere, with the reason
+  pgmorl_msgs::SimStep::Response sr = stepOnce(server, single);
+  EXPECT_FALSE(sr.success);
+  EXPECT_TRUE(has(sr.message, "unknown session " + std::to_string(single) + " (closed")) << sr.message;
+  c = closeSession(server, single);
+  EXPECT_FALSE(c.success);
+  EXPECT_TRUE(has(c.message, "nothing to close")) << c.message;
+  EXPECT_EQ(c.open_sessions, 1u);
+  c = closeSession(server, 0);
+  EXPECT_FALSE(c.success);
+  EXPECT_TRUE(has(c.message, "session_id is 0")) << c.message;
+  c = closeSession(server, 9999);
+  EXPECT_FALSE(c.success);
+  EXPECT_TRUE(has(c.message, "unknown session 9999; nothing to close")) << c.message;
+
+  // the rollout session closes the same way, and is then unknown to rollout
+  c = closeSession(server, vec);
+  EXPECT_TRUE(c.success) << c.message;
+  EXPECT_EQ(c.open_sessions, 0u);
+  rq.session_id = vec;
+  ASSERT_TRUE(server.rollout(rq, rs));
+  EXPECT_FALSE(rs.success);
+  EXPECT_TRUE(has(rs.message, "unknown session " + std::to_string(vec) + " (closed")) << rs.message;
+  // rollout's own close refuses a single-env session instead of closing it
+  const uint32_t other = openSingle(server);
+  rq = hopperRollout(other, 1, 0);
+  rq.close_session = true;
+  ASSERT_TRUE(server.rollout(rq, rs));
+  EXPECT_FALSE(rs.success);
+  EXPECT_TRUE(has(rs.message, "single-env")) << rs.message;
+  EXPECT_EQ(server.numSessions(), 1u);
+  const pgmorl_sim::SessionCounts counts = server.sessionCounts();
+  EXPECT_EQ(counts.opened, 3u);
+  EXPECT_EQ(counts.closed, 2u);
+}
+
+TEST(SimServer, IdleSessionsExpireAndUsedOnesStay)
+{
+  auto p = hopperParams();
+  p.session_idle_timeout = 1.0;
+  p.session_reclaim_idle = 1.0;
+  pgmorl_sim::SimServer server(p);
+  const uint32_t idle = openSingle(server);
+  pgmorl_msgs::Rollout::Request rq = hopperRollout(0, 2, 5);
+  pgmorl_msgs::Rollout::Response rs;
+  ASSERT_TRUE(server.rollout(rq, rs));
+  ASSERT_TRUE(rs.success) << rs.message;
+  const uint32_t busy = rs.session_id;
+  rq.session_id = busy;
+  // 1.6 s of rollouts 0.1 s apart: longer than the timeout in total, never that long between calls
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.6)
+  {
+    sleepFor(0.1);
+    ASSERT_TRUE(server.rollout(rq, rs));
+    ASSERT_TRUE(rs.success) << rs.message;
+  }
+  EXPECT_EQ(server.numSessions(), 1u);  // the idle one is gone, the used one stays
+  pgmorl_msgs::SimStep::Response sr = stepOnce(server, idle);
+  EXPECT_FALSE(sr.success);
+  EXPECT_TRUE(has(sr.message, "unknown session " + std::to_string(idle) + " (freed")) << sr.message;
+  EXPECT_TRUE(has(sr.message, "idle timeout 1.0 s")) << sr.message;
+  // expireIdle frees without any request naming a session
+  sleepFor(1.1);
+  EXPECT_EQ(server.expireIdle(), 1u);
+  EXPECT_EQ(server.numSessions(), 0u);
+  const pgmorl_msgs::SimInfo::Response info = infoOf(server);
+  EXPECT_EQ(info.open_sessions, 0u);
+  EXPECT_EQ(info.sessions_opened, 2u);
+  EXPECT_EQ(info.sessions_expired, 2u);
+  EXPECT_EQ(info.sessions_reclaimed, 0u);
+  EXPECT_EQ(info.max_sessions, 2u);
+  EXPECT_EQ(info.session_idle_timeout, 1.0);
+  EXPECT_EQ(info.session_reclaim_idle, 1.0);
+}
+
+TEST(SimServer, AFullTableRecoversByReclaimingIdleSessions)
+{
+  // the reported failure: 32 resets whose client never closes them; later requests were refused
+  // until the node restarted. Now they are refused only while every session is in recent use.
+  auto p = hopperParams();
+  p.max_sessions = 32;
+  p.session_idle_timeout = 30.0;
+  p.session_reclaim_idle = 0.5;
+  pgmorl_sim::SimServer server(p);
+  std::vector<uint32_t> leaked;
+  for (int i = 0; i < 32; ++i)
+    leaked.push_back(openSingle(server));
+  ASSERT_EQ(server.numSessions(), 32u);
+  std::string message;
+  EXPECT_EQ(openSingle(server, &message), 0u);
+  EXPECT_TRUE(has(message, "too many sessions: 32 open, the limit is 32")) << message;
+  EXPECT_TRUE(has(message, "session " + std::to_string(leaked[0]))) << message;
+  pgmorl_msgs::Rollout::Request rq = hopperRollout(0, 1, 5);
+  pgmorl_msgs::Rollout::Response rs;
+  ASSERT_TRUE(server.rollout(rq, rs));
+  EXPECT_FALSE(rs.success);
+  EXPECT_TRUE(has(rs.message, "too many sessions")) << rs.message;
+  // the 32nd stays in use; the others have been idle for the reclaim age
+  sleepFor(0.6);
+  EXPECT_TRUE(stepOnce(server, leaked[31]).success);
+  ASSERT_TRUE(server.rollout(rq, rs));
+  ASSERT_TRUE(rs.success) << rs.message;
+  EXPECT_TRUE(has(rs.message, "reclaimed the least recently used session " + std::to_string(leaked[0]))) << rs.message;
+  const uint32_t fresh = openSingle(server, &message);
+  EXPECT_NE(fresh, 0u) << message;
+  EXPECT_TRUE(has(message, "session " + std::to_string(leaked[1]))) << message;
+  EXPECT_EQ(server.numSessions(), 32u);
+  pgmorl_msgs::SimStep::Response sr = stepOnce(server, leaked[0]);
+  EXPECT_FALSE(sr.success);
+  EXPECT_TRUE(has(sr.message, "(reclaimed for a new session")) << sr.message;
+  EXPECT_TRUE(stepOnce(server, leaked[31]).success);  // the session in use was not taken
+  // the new sessions work: the reclaimed rollout session's slot serves the next call of its owner
+  rq.session_id = rs.session_id;
+  ASSERT_TRUE(server.rollout(rq, rs));
+  EXPECT_TRUE(rs.success) << rs.message;
+  EXPECT_EQ(server.sessionCounts().reclaimed, 2u);
 }
 
 int main(int argc, char** argv)
