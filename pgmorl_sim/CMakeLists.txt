@@ -99,6 +99,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_sim_sessions test/sim_sessions.test test/test_sim_sessions.cpp)
   target_link_libraries(test_sim_sessions pgmorl_sim_ros)
   add_dependencies(test_sim_sessions sim_node)
+  # the sim_node binary started with bad parameters
+  add_rostest_gtest(test_sim_node_params test/sim_node_params.test test/test_sim_node_params.cpp)
+  target_link_libraries(test_sim_node_params ${catkin_LIBRARIES})
+  target_compile_definitions(test_sim_node_params PRIVATE PGMORL_SIM_NODE="$<TARGET_FILE:sim_node>")
+  add_dependencies(test_sim_node_params sim_node)
 endif()
 # ==== END sim_node block ====
 

@@ -16,11 +16,18 @@ namespace pgmorl_sim
 inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
 {
   SimServerParams p;
-  if (!pnh.getParam("problem", p.problem))
+  if (!pnh.hasParam("problem"))
     throw std::invalid_argument("sim_node: required parameter " + pnh.resolveName("problem") + " is missing");
+  if (!pnh.getParam("problem", p.problem))
+    throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("problem") + " is not a string");
+  // read as XmlRpc values: getParam(int) would round a double (num_threads 1.5 would become 2)
   auto readInt = [&](const char* key, int& value) {
-    if (pnh.hasParam(key) && !pnh.getParam(key, value))
+    XmlRpc::XmlRpcValue v;
+    if (!pnh.getParam(key, v))
+      return;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
       throw std::invalid_argument(std::string("sim_node: parameter ") + pnh.resolveName(key) + " is not an integer");
+    value = static_cast<int>(v);
   };
   // integers are accepted too (roscpp converts them)
   auto readDouble = [&](const char* key, double& value) {
@@ -39,6 +46,14 @@ inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
   if (seed < 0)
     throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("seed") + " is negative");
   p.seed = static_cast<uint64_t>(seed);
+  try
+  {
+    problemInfo(p.problem);  // checked here so that the message names the parameter
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("problem") + ": " + e.what());
+  }
   const std::string why = p.validate();
   if (!why.empty())
     throw std::invalid_argument("sim_node: invalid parameters: " + why);
