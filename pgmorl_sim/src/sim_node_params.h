@@ -1,5 +1,6 @@
 // Reads SimServerParams from a node's private namespace (~problem, ~num_threads, ~seed,
-// ~max_envs, ~max_steps, ~max_sessions, ~max_episodes); shared by sim_node and the benchmark.
+// ~max_envs, ~max_steps, ~max_sessions, ~max_episodes, ~session_idle_timeout,
+// ~session_reclaim_idle) and advertises SimServer's services; shared by sim_node and the tests.
 #pragma once
 
 #include <stdexcept>
@@ -15,11 +16,23 @@ namespace pgmorl_sim
 inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
 {
   SimServerParams p;
-  if (!pnh.getParam("problem", p.problem))
+  if (!pnh.hasParam("problem"))
     throw std::invalid_argument("sim_node: required parameter " + pnh.resolveName("problem") + " is missing");
+  if (!pnh.getParam("problem", p.problem))
+    throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("problem") + " is not a string");
+  // read as XmlRpc values: getParam(int) would round a double (num_threads 1.5 would become 2)
   auto readInt = [&](const char* key, int& value) {
-    if (pnh.hasParam(key) && !pnh.getParam(key, value))
+    XmlRpc::XmlRpcValue v;
+    if (!pnh.getParam(key, v))
+      return;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
       throw std::invalid_argument(std::string("sim_node: parameter ") + pnh.resolveName(key) + " is not an integer");
+    value = static_cast<int>(v);
+  };
+  // integers are accepted too (roscpp converts them)
+  auto readDouble = [&](const char* key, double& value) {
+    if (pnh.hasParam(key) && !pnh.getParam(key, value))
+      throw std::invalid_argument(std::string("sim_node: parameter ") + pnh.resolveName(key) + " is not a number");
   };
   int seed = 0;
   readInt("num_threads", p.num_threads);
@@ -28,16 +41,26 @@ inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
   readInt("max_steps", p.max_steps);
   readInt("max_sessions", p.max_sessions);
   readInt("max_episodes", p.max_episodes);
+  readDouble("session_idle_timeout", p.session_idle_timeout);
+  readDouble("session_reclaim_idle", p.session_reclaim_idle);
   if (seed < 0)
     throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("seed") + " is negative");
   p.seed = static_cast<uint64_t>(seed);
+  try
+  {
+    problemInfo(p.problem);  // checked here so that the message names the parameter
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("problem") + ": " + e.what());
+  }
   const std::string why = p.validate();
   if (!why.empty())
     throw std::invalid_argument("sim_node: invalid parameters: " + why);
   return p;
 }
 
-// Advertises the five services of `server` under `nh` (info, reset, step, rollout, evaluate).
+// Advertises the six services of `server` under `nh` (info, reset, step, rollout, evaluate, close).
 // The returned servers must be kept alive.
 inline std::vector<ros::ServiceServer> advertiseSimServices(ros::NodeHandle& nh, SimServer& server)
 {
@@ -53,6 +76,8 @@ inline std::vector<ros::ServiceServer> advertiseSimServices(ros::NodeHandle& nh,
       "rollout", [&server](Rollout::Request& q, Rollout::Response& r) { return server.rollout(q, r); }));
   s.push_back(nh.advertiseService<Evaluate::Request, Evaluate::Response>(
       "evaluate", [&server](Evaluate::Request& q, Evaluate::Response& r) { return server.evaluate(q, r); }));
+  s.push_back(nh.advertiseService<SimClose::Request, SimClose::Response>(
+      "close", [&server](SimClose::Request& q, SimClose::Response& r) { return server.close(q, r); }));
   return s;
 }
 }  // namespace pgmorl_sim
