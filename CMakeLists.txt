@@ -47,7 +47,7 @@ foreach(src ${PGMORL_BENCHES})
   target_link_libraries(${n} pgmorl_core)
 endforeach()
 
-# ---- workflow nodes (issue 6): src/nodes/<name>.cpp -> node <name> ----
+# ---- workflow nodes: src/nodes/<name>.cpp -> node <name> ----
 add_executable(front_markers src/nodes/front_markers.cpp)
 target_include_directories(front_markers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(front_markers ${catkin_LIBRARIES})
@@ -80,7 +80,7 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET test_ros_conversions)
     target_link_libraries(test_ros_conversions pgmorl_ros)
   endif()
-  # workflow (issue 6): markers from fronts, bag replay through launch/replay.launch, a SIGKILLed rosbag record recovered
+  # workflow: markers from fronts, bag replay through launch/replay.launch, a SIGKILLed rosbag record recovered
   find_package(rostest REQUIRED)
   find_package(rosbag REQUIRED)
   add_rostest_gtest(test_front_markers test/ros/front_markers.test test/ros/test_front_markers.cpp)
@@ -92,7 +92,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_replay ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
   target_compile_definitions(test_replay PRIVATE PGMORL_PLOT_BAG="${PROJECT_SOURCE_DIR}/scripts/pgmorl_plot_bag.py")
   add_dependencies(test_replay front_markers)
-  # workflow (issue 6): scripts/pgmorl_plot_bag.py on bags written by the test (no master needed)
+  # workflow: scripts/pgmorl_plot_bag.py on bags written by the test (no master needed)
   catkin_add_gtest(test_plot_bag test/ros/test_plot_bag.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   if(TARGET test_plot_bag)
     target_include_directories(test_plot_bag SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})

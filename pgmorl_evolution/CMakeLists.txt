@@ -64,8 +64,8 @@ if(CATKIN_ENABLE_TESTING)
   endif()
 endif()
 
-# ==== BEGIN evolution_node block (node targets, launch-level rostests) ====
-# Owned by engineer "faults" (was "evo"). pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) by target name (one CMake project).
+# ==== evolution_node: node targets and launch-level rostests ====
+# pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) are linked by target name (one catkin_make CMake project).
 add_executable(evolution_node src/evolution_node.cpp)
 target_link_libraries(evolution_node PRIVATE pgmorl_evolution_core pgmorl_ros pgmorl_envs ${catkin_LIBRARIES})
 add_dependencies(evolution_node ${catkin_EXPORTED_TARGETS})
@@ -109,4 +109,4 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_evolution_sim_restart ${catkin_LIBRARIES})
   add_dependencies(test_evolution_sim_restart evolution_node learner_node sim_node)
 endif()
-# ==== END evolution_node block ====
+# ==== end of evolution_node ====

@@ -64,7 +64,7 @@ if(CATKIN_ENABLE_TESTING)
   pgmorl_add_gtest(test_rollout test/test_rollout.cpp LIBS pgmorl_envs)
 endif()
 
-# ==== BEGIN sim_node block (owned by the "ros" engineer: node targets, rostests) ====
+# ==== sim_node: node targets and rostests ====
 # pgmorl_sim_ros: Trajectory <-> pgmorl_msgs/TrajectoryBatch converter (also used by pgmorl_learner,
 # which links this target by name: catkin_make configures all packages in one CMake project).
 add_library(pgmorl_sim_ros src/conversions.cpp)
@@ -105,9 +105,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_sim_node_params PRIVATE PGMORL_SIM_NODE="$<TARGET_FILE:sim_node>")
   add_dependencies(test_sim_node_params sim_node)
 endif()
-# ==== END sim_node block ====
+# ==== end of sim_node ====
 
-# ==== BEGIN workflow block (owned by the "workflow" engineer, issue 6: headless rendering) ====
+# ==== workflow: headless rendering ====
 # tools/render_policy.cpp is globbed above as pgmorl_sim_render_policy (linked to MuJoCo only);
 # it also needs the envs, EGL (surfaceless Mesa) and libpng.
 if(TARGET pgmorl_sim_render_policy)
@@ -133,4 +133,4 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_run_policy PRIVATE PGMORL_RUN_POLICY="$<TARGET_FILE:run_policy>")
   add_dependencies(test_run_policy run_policy sim_node)
 endif()
-# ==== END workflow block ====
+# ==== end of workflow ====

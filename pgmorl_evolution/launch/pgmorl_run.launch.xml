@@ -19,6 +19,10 @@
   <arg name="markers" default="true"/>             <!-- publish /pgmorl/pareto_front_markers for RViz (front_markers) -->
   <arg name="wait_subscribers" default="$(eval (1 if record else 0) + (1 if markers else 0))"/>  <!-- front subscribers awaited before training -->
 
+  <!-- Every node of the run talks on the loopback unless the user chose an address (ROS 1 has no
+       authentication; README "Network"). ROS_HOSTNAME, if set, takes precedence over ROS_IP. -->
+  <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
+
   <!-- learner k: action /learner_k/task, rollouts through /sim_k -->
   <group if="$(eval num_learners >= 1)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="0"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
   <group if="$(eval num_learners >= 2)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="1"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
