@@ -53,6 +53,14 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(n ${src} NAME_WE)
     pgmorl_add_gtest(evo_${n} ${src} LIBS pgmorl_evolution_core)
   endforeach()
+  # Run is tested with the real in-process learner and real MuJoCo
+  if(TARGET evo_test_run)
+    if(TARGET pgmorl_mopg)
+      target_link_libraries(evo_test_run pgmorl_mopg pgmorl_envs)
+    else()
+      target_link_libraries(evo_test_run ${pgmorl_learner_LIBRARIES} ${pgmorl_sim_LIBRARIES})
+    endif()
+  endif()
   # the fit test runs scipy (Debian's python3-scipy) as its second method
   if(TARGET evo_test_experiment)
     target_compile_definitions(evo_test_experiment PRIVATE

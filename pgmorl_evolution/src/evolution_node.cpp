@@ -25,6 +25,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -42,6 +43,7 @@
 #include <pgmorl_evolution/checkpoint.h>
 #include <pgmorl_evolution/evolution.h>
 #include <pgmorl_evolution/output.h>
+#include <pgmorl_evolution/run.h>
 #include <pgmorl_msgs/GenerationStats.h>
 #include <pgmorl_msgs/ParetoFront.h>
 #include <pgmorl_msgs/PickPolicy.h>
@@ -277,14 +279,6 @@ void makeDirs(const std::string& path)
   }
 }
 
-// What the node keeps per live policy id.
-struct PolicyRecord
-{
-  pgmorl_msgs::PolicyState state;  // full state (empty arrays once dropped)
-  std::vector<double> weight;      // weight of the task that produced it (roots: their grid weight)
-  uint32_t generation = 0;         // stage in which it was produced
-};
-
 // One learner: its action client (recreated when the learner is lost) and the task it runs.
 struct LearnerSlot
 {
@@ -306,15 +300,26 @@ class EvolutionNode
 {
 public:
   EvolutionNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeParams params)
-    : p_(std::move(params)), info_(pgmorl_sim::problemInfo(p_.problem)), evo_(p_.evo)
+    : p_(std::move(params)), info_(pgmorl_sim::problemInfo(p_.problem)), run_(runSettings(p_, info_))
   {
     front_pub_ = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/pareto_front", 1, true);
     pop_pub_ = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/population", 1, true);
     stats_pub_ = nh.advertise<pgmorl_msgs::GenerationStats>("/pgmorl/generation_stats", 1, true);
     pick_srv_ = pnh.advertiseService("pick", &EvolutionNode::pick, this);
     checkpoint_path_ = p_.output_dir + "/checkpoint.bin";
-    identity_ = pgmorl_evolution::RunIdentity::of(p_.evo, p_.problem, p_.steps_per_env, p_.num_envs,
-                                                  p_.eval_episodes);
+  }
+
+  static pgmorl_evolution::RunSettings runSettings(const NodeParams& p, const pgmorl_sim::ProblemInfo& info)
+  {
+    pgmorl_evolution::RunSettings s;
+    s.evo = p.evo;
+    s.problem = p.problem;
+    s.shape = pgmorl::NetShape{ info.obs_dim, info.act_dim, info.obj_dim, 64 };
+    s.steps_per_env = p.steps_per_env;
+    s.num_envs = p.num_envs;
+    s.eval_episodes = p.eval_episodes;
+    s.objective_names = info.objective_names;
+    return s;
   }
 
   // With ~resume: loads and checks the checkpoint before anything else happens (throws
@@ -336,28 +341,22 @@ public:
     }
     if (stat(checkpoint_path_.c_str(), &st) != 0)
       throw std::runtime_error("evolution_node: resume:=true but there is no checkpoint " + checkpoint_path_);
-    resume_ = std::make_unique<pgmorl_evolution::Checkpoint>(pgmorl_evolution::loadCheckpoint(checkpoint_path_));
-    const std::string why = resume_->identity.mismatch(identity_);
+    const pgmorl_evolution::Checkpoint c = pgmorl_evolution::loadCheckpoint(checkpoint_path_);
+    const std::string why = c.identity.mismatch(run_.identity());
     if (!why.empty())
       throw std::invalid_argument("evolution_node: checkpoint " + checkpoint_path_ + " belongs to another run (" + why +
                                   "); nothing was changed");
     try
     {
-      resume_tasks_ = pgmorl_evolution::replayCheckpoint(*resume_, evo_);
+      resume_tasks_ = run_.resume(c);
     }
     catch (const std::exception& e)
     {
       throw std::invalid_argument("evolution_node: checkpoint " + checkpoint_path_ + " is inconsistent: " + e.what() +
                                   "; nothing was changed");
     }
-    for (const auto& cp : resume_->policies)
-    {
-      PolicyRecord rec;
-      pgmorl::toMsg(cp.state, rec.state);
-      rec.weight = cp.weight;
-      rec.generation = cp.generation;
-      policies_[cp.id] = std::move(rec);
-    }
+    resumed_ = true;
+    resumed_elapsed_ = c.elapsed_seconds;
   }
 
   // Runs to the end; throws std::runtime_error on a failed task or I/O error.
@@ -369,8 +368,7 @@ public:
     waitForSubscribers();
     t_start_ = Clock::now();
     const auto& sched = p_.evo.schedule;
-    budget_steps_ = static_cast<uint64_t>(p_.evo.num_tasks) * sched.total_iters *
-                    static_cast<uint64_t>(p_.steps_per_env) * p_.num_envs;
+    budget_steps_ = run_.budgetEnvSteps();
     ROS_INFO("evolution_node: %s, %s, seed %lu, profile %s: %d tasks, T_total %d iterations (warm-up %d, %d "
              "generations of %d), %d x %d env steps per iteration, budget %lu env steps, %zu learner(s), output %s",
              p_.problem.c_str(), p_.algorithm_name.c_str(), static_cast<unsigned long>(p_.seed), p_.profile.c_str(),
@@ -380,25 +378,18 @@ public:
 
     std::vector<pgmorl_evolution::Task> tasks;
     uint32_t stage = 0;
-    if (resume_)
+    if (resumed_)
     {
       // everything was rebuilt by loadResume(); counters continue
-      const auto& c = *resume_;
-      root_ids_ = c.root_ids;
-      root_f_ = c.root_objectives;
-      stage_log_ = c.stages;
-      next_id_ = c.next_id;
-      env_steps_ = c.env_steps;
-      t_start_ -= std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.elapsed_seconds));
-      stage = static_cast<uint32_t>(c.stages.size());
+      t_start_ -= std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(resumed_elapsed_));
+      stage = static_cast<uint32_t>(run_.stagesDone());
       tasks = resume_tasks_;
       ROS_INFO("evolution_node: resumed from %s after stage %u (%d iterations done, %zu archive points, %lu env "
                "steps, %zu policy states)",
-               checkpoint_path_.c_str(), stage - 1, evo_.iterationsDone(), evo_.archive().size(),
-               static_cast<unsigned long>(env_steps_), policies_.size());
+               checkpoint_path_.c_str(), stage - 1, run_.evolution().iterationsDone(),
+               run_.evolution().archive().size(), static_cast<unsigned long>(run_.envSteps()), run_.numPolicies());
       if (stage > 0)
         publish(stage - 1, 0.0, 0.0, 0);
-      resume_.reset();
     }
     else
     {
@@ -407,72 +398,48 @@ public:
         ROS_WARN("evolution_node: overwrite:=true: the earlier run's checkpoint %s will be replaced",
                  checkpoint_path_.c_str());
       std::remove((p_.output_dir + "/run_summary.txt").c_str());  // this run is not finished
-      // warm-up roots: one fresh policy per grid weight, evaluated here (graph roots only)
-      const auto grid = pgmorl::simplexWeightGrid(p_.evo.obj_dim, p_.evo.delta_weight, p_.evo.min_weight,
-                                                  p_.evo.max_weight);
-      const pgmorl::NetShape shape{ info_.obs_dim, info_.act_dim, info_.obj_dim, 64 };
-      for (std::size_t k = 0; k < grid.size(); ++k)
-      {
-        const pgmorl::PolicyState st = pgmorl::PolicyState::fresh(shape, p_.seed * 1000003ULL + k);
-        const auto ev = pgmorl_sim::evaluate(st, p_.problem, p_.eval_episodes, p_.seed);
-        const int64_t id = next_id_++;
-        PolicyRecord rec;
-        pgmorl::toMsg(st, rec.state);
-        rec.weight = grid[k];
-        policies_[id] = std::move(rec);
-        root_ids_.push_back(id);
-        root_f_.push_back(ev.mean_objectives);
-      }
-      tasks = evo_.start(root_ids_, root_f_);
+      // warm-up roots: one fresh policy per grid weight (graph roots only), evaluated as snapshots are
+      const std::string problem = p_.problem;
+      const int episodes = p_.eval_episodes;
+      const uint64_t seed = p_.seed;
+      tasks = run_.start(
+          [&](const pgmorl::PolicyState& st) {
+            return pgmorl_sim::evaluate(st, problem, episodes, seed).mean_objectives;
+          },
+          p_.seed);
     }
-    // env steps of every task the selection handed out (recounted from the stage log on resume):
-    // the budget when every stage had num_tasks tasks, less when a selection ran out of candidates
-    selected_steps_ = 0;
-    for (std::size_t st = 0; st < stage_log_.size(); ++st)
-      selected_steps_ += stage_log_[st].size() * stageIterations(st) * stepsPerIteration();
     while (!tasks.empty() && ros::ok())
     {
-      const int offset = evo_.iterationsDone();
-      selected_steps_ += tasks.size() * static_cast<uint64_t>(tasks.front().iterations) * stepsPerIteration();
+      const int offset = run_.evolution().iterationsDone();
       const auto t_rl = Clock::now();
-      const auto snaps = runStage(tasks, stage, offset);
+      const std::vector<int64_t> base = run_.reserveIds(tasks);
+      auto results = runStage(tasks, stage, offset);
       const double rl_s = secondsSince(t_rl);
       const auto t_sel = Clock::now();
-      tasks = evo_.finishStage(snaps);
+      const std::size_t ran = tasks.size();
+      tasks = run_.finishStage(tasks, base, std::move(results));
       const double sel_s = secondsSince(t_sel);
-      stage_log_.push_back(snaps);
-      for (const auto& n : evo_.notes())
+      for (const auto& n : run_.evolution().notes())
         ROS_DEBUG("evolution_node: %s", n.c_str());
-      prune(tasks);
-      pgmorl_evolution::writeStageFiles(p_.output_dir, evo_);
+      pgmorl_evolution::writeStageFiles(p_.output_dir, run_.evolution());
       const auto t_ck = Clock::now();
-      writeCheckpoint();
+      pgmorl_evolution::saveCheckpoint(run_.checkpoint(secondsSince(t_start_)), checkpoint_path_);
       ROS_DEBUG("evolution_node: checkpoint of stage %u written in %.3f s", stage, secondsSince(t_ck));
-      publish(stage, rl_s, sel_s, static_cast<uint32_t>(snaps.size()));
+      publish(stage, rl_s, sel_s, static_cast<uint32_t>(ran));
       ++stage;
     }
     if (!ros::ok())
       throw std::runtime_error("evolution_node: shut down before the run finished (stage " + std::to_string(stage) + ")");
-    savePolicies();
+    run_.savePolicies(p_.output_dir + "/policies");
     writeRunSummary();
     ROS_INFO("evolution_node: finished in %.1f s: %zu archive points, HV %.6g, %lu env steps, %d failed task(s); "
              "output in %s",
-             secondsSince(t_start_), evo_.archive().size(), last_hv_, static_cast<unsigned long>(env_steps_),
-             failed_tasks_, p_.output_dir.c_str());
+             secondsSince(t_start_), run_.evolution().archive().size(), last_hv_,
+             static_cast<unsigned long>(run_.envSteps()), run_.failedTasks(), p_.output_dir.c_str());
     ros::WallDuration(p_.linger).sleep();
   }
 
 private:
-  uint64_t stepsPerIteration() const
-  {
-    return static_cast<uint64_t>(p_.steps_per_env) * static_cast<uint64_t>(p_.num_envs);
-  }
-  uint64_t stageIterations(std::size_t stage) const
-  {
-    const auto& sc = p_.evo.schedule;
-    return static_cast<uint64_t>(stage == 0 ? sc.warmup_iters : sc.generation_lengths.at(stage - 1));
-  }
-
   // Holds <output_dir>/.lock (flock) for the node's lifetime, so two runs never share a folder
   // (their checkpoints, manifests and temporary files would overwrite each other). The kernel
   // drops the lock when the process ends, however it ends.
@@ -509,23 +476,6 @@ private:
     }
   }
 
-  // Checkpoint of the state after the last finished stage (atomic replace).
-  void writeCheckpoint()
-  {
-    pgmorl_evolution::Checkpoint c;
-    c.identity = identity_;
-    c.root_ids = root_ids_;
-    c.root_objectives = root_f_;
-    c.stages = stage_log_;
-    for (const auto& kv : policies_)
-      c.policies.push_back({ kv.first, pgmorl::fromMsg(kv.second.state), kv.second.weight, kv.second.generation });
-    c.next_id = next_id_;
-    c.env_steps = env_steps_;
-    c.elapsed_seconds = secondsSince(t_start_);
-    c.captureVerification(evo_);
-    pgmorl_evolution::saveCheckpoint(c, checkpoint_path_);
-  }
-
   // A learner is lost: its task goes back to the queue and its client is recreated (a restarted
   // learner under the same name is used again once its server is connected).
   void loseLearner(LearnerSlot& s, std::deque<int>& queue, uint32_t stage, const std::string& why)
@@ -555,21 +505,14 @@ private:
     }
   }
 
-  // Trains the stage's tasks on the free learners; returns every task's per-iteration snapshots.
-  // Policy ids are fixed per task before any result arrives (task t gets base + iterations of the
-  // tasks before it), so they do not depend on which learner finishes first. A learner whose
+  // Trains the stage's tasks on the free learners; returns every task's result (empty for a task
+  // that failed task_attempts times). A learner whose
   // server disappears for lost_timeout s or that sends no feedback for heartbeat_timeout s loses
   // its task to the next free learner; all learners gone for server_timeout s ends the run.
-  std::vector<std::vector<pgmorl_evolution::Snapshot>> runStage(const std::vector<pgmorl_evolution::Task>& tasks,
-                                                               uint32_t stage, int offset)
+  std::vector<std::optional<pgmorl_evolution::TaskResult>> runStage(const std::vector<pgmorl_evolution::Task>& tasks,
+                                                                   uint32_t stage, int offset)
   {
-    std::vector<std::vector<pgmorl_evolution::Snapshot>> out(tasks.size());
-    std::vector<int64_t> base(tasks.size());
-    for (std::size_t t = 0; t < tasks.size(); ++t)
-    {
-      base[t] = next_id_;
-      next_id_ += tasks[t].iterations;
-    }
+    std::vector<std::optional<pgmorl_evolution::TaskResult>> out(tasks.size());
     std::deque<int> queue;
     for (std::size_t t = 0; t < tasks.size(); ++t)
       queue.push_back(static_cast<int>(t));
@@ -618,7 +561,7 @@ private:
           {
             try
             {
-              out[t] = collect(tasks[t], *res, stage, base[t]);
+              out[t] = collect(tasks[t], *res);
             }
             catch (const std::exception& e)
             {
@@ -641,13 +584,11 @@ private:
             {
               ROS_ERROR("evolution_node: task %d of stage %u failed %d times, the run goes on without it: %s", t, stage,
                         attempts[t], failure.c_str());
-              out[t].clear();
-              ++failed_tasks_;
+              out[t].reset();
               ++finished;
             }
             continue;
           }
-          env_steps_ += res->env_steps;
           ++finished;
           continue;
         }
@@ -681,7 +622,7 @@ private:
   {
     pgmorl_msgs::TaskGoal g;
     g.task_id = (static_cast<uint64_t>(stage) << 32) | static_cast<uint32_t>(t.index);
-    g.policy = policies_.at(t.parent_policy).state;
+    pgmorl::toMsg(run_.policy(t.parent_policy).state, g.policy);
     g.weight = t.weight;
     g.iterations = static_cast<uint32_t>(t.iterations);
     g.global_iteration_offset = static_cast<uint32_t>(offset);
@@ -697,45 +638,24 @@ private:
     return g;
   }
 
-  std::vector<pgmorl_evolution::Snapshot> collect(const pgmorl_evolution::Task& t, const pgmorl_msgs::TaskResult& res,
-                                                 uint32_t stage, int64_t base_id)
+  // A learner's result in core types; throws std::runtime_error (a failure of the task) when it does
+  // not fit the task.
+  pgmorl_evolution::TaskResult collect(const pgmorl_evolution::Task& t, const pgmorl_msgs::TaskResult& res)
   {
-    if (res.snapshots.size() != static_cast<std::size_t>(t.iterations))
-      throw std::runtime_error("evolution_node: learner returned " + std::to_string(res.snapshots.size()) +
-                               " snapshots for a task of " + std::to_string(t.iterations) + " iterations");
-    std::vector<pgmorl_evolution::Snapshot> out;
-    for (const auto& s : res.snapshots)
+    pgmorl_evolution::TaskResult r;
+    r.env_steps = res.env_steps;
+    for (const auto& sn : res.snapshots)
     {
-      if (s.objectives.size() != static_cast<std::size_t>(p_.evo.obj_dim) || s.policy.actor_params.empty())
-        throw std::runtime_error("evolution_node: learner snapshot of iteration " + std::to_string(s.iteration) +
-                                 " lacks objectives or its policy state");
-      for (double f : s.objectives)
-        if (!std::isfinite(f))
-          throw std::runtime_error("evolution_node: learner snapshot of iteration " + std::to_string(s.iteration) +
-                                   " has a non-finite objective");
-      const int64_t id = base_id + static_cast<int64_t>(out.size());
-      PolicyRecord rec;
-      rec.state = s.policy;
-      rec.weight = t.weight;
-      rec.generation = stage;
-      policies_[id] = std::move(rec);
-      out.push_back({ id, s.objectives });
+      r.objectives.push_back(sn.objectives);
+      if (sn.policy.actor_params.empty())
+        throw std::runtime_error("evolution_node: learner snapshot of iteration " + std::to_string(sn.iteration) +
+                                 " lacks its policy state");
+      r.states.push_back(pgmorl::fromMsg(sn.policy));
     }
-    return out;
-  }
-
-  // Drops the states no longer needed: keeps archive members, population members and parents.
-  void prune(const std::vector<pgmorl_evolution::Task>& next)
-  {
-    std::set<int64_t> keep;
-    for (int64_t id : evo_.archive().ids())
-      keep.insert(id);
-    for (const auto& m : evo_.population())
-      keep.insert(m.policy_id);
-    for (const auto& t : next)
-      keep.insert(t.parent_policy);
-    for (auto it = policies_.begin(); it != policies_.end();)
-      it = keep.count(it->first) ? std::next(it) : policies_.erase(it);
+    const std::string why = run_.checkResult(t, r);
+    if (!why.empty())
+      throw std::runtime_error("evolution_node: " + why);
+    return r;
   }
 
   pgmorl_msgs::ParetoFront frontMsg(uint32_t stage, const std::vector<std::pair<int64_t, pgmorl::Objectives>>& pts,
@@ -745,7 +665,7 @@ private:
     m.header.stamp = ros::Time::now();
     m.generation = stage;
     m.num_generations = static_cast<uint32_t>(p_.evo.schedule.numGenerations());
-    m.total_env_steps = env_steps_;
+    m.total_env_steps = run_.envSteps();
     m.budget_env_steps = budget_steps_;
     m.problem = p_.problem;
     m.algorithm = pgmorl_evolution::algorithmName(p_.evo.algorithm);
@@ -755,11 +675,10 @@ private:
       pgmorl_msgs::ObjectiveVector v;
       v.policy_id = static_cast<uint64_t>(pt.first);
       v.objectives = pt.second;
-      const auto it = policies_.find(pt.first);
-      if (it != policies_.end())
+      if (run_.hasPolicy(pt.first))
       {
-        v.weight = it->second.weight;
-        v.generation = it->second.generation;
+        v.weight = run_.policy(pt.first).weight;
+        v.generation = run_.policy(pt.first).generation;
       }
       m.points.push_back(std::move(v));
     }
@@ -771,15 +690,15 @@ private:
 
   void publish(uint32_t stage, double rl_s, double sel_s, uint32_t num_tasks)
   {
-    const pgmorl::Front af = evo_.archive().objectives();
+    const pgmorl::Front af = run_.evolution().archive().objectives();
     const double hv = pgmorl::hypervolume(af);
     const double sp = pgmorl::sparsity(af);
     last_hv_ = hv;
     std::vector<std::pair<int64_t, pgmorl::Objectives>> apts, ppts;
-    for (const auto& e : evo_.archive().entries())
+    for (const auto& e : run_.evolution().archive().entries())
       apts.emplace_back(e.id, e.objectives);
     pgmorl::Front pf;
-    for (const auto& m : evo_.population())
+    for (const auto& m : run_.evolution().population())
     {
       ppts.emplace_back(m.policy_id, m.objectives);
       pf.push_back(m.objectives);
@@ -790,16 +709,16 @@ private:
     pop_pub_.publish(frontMsg(stage, ppts, pgmorl::hypervolume(pf), pgmorl::sparsity(pf)));
 
     const double elapsed = secondsSince(t_start_);
-    const int done = evo_.iterationsDone(), total = p_.evo.schedule.total_iters;
+    const int done = run_.evolution().iterationsDone(), total = p_.evo.schedule.total_iters;
     const double eta = done > 0 ? elapsed / done * (total - done) : 0.0;
     pgmorl_msgs::GenerationStats s;
     s.header.stamp = ros::Time::now();
     s.generation = stage;
     s.num_generations = static_cast<uint32_t>(p_.evo.schedule.numGenerations());
-    s.total_env_steps = env_steps_;
+    s.total_env_steps = run_.envSteps();
     s.budget_env_steps = budget_steps_;
-    s.population_size = static_cast<uint32_t>(evo_.population().size());
-    s.archive_size = static_cast<uint32_t>(evo_.archive().size());
+    s.population_size = static_cast<uint32_t>(run_.evolution().population().size());
+    s.archive_size = static_cast<uint32_t>(run_.evolution().archive().size());
     s.num_tasks = num_tasks;
     s.hypervolume = hv;
     s.sparsity = sp;
@@ -811,28 +730,18 @@ private:
     ROS_INFO("evolution_node: generation %u/%d%s | env steps %lu/%lu | archive %zu | HV %.6g | sparsity %.6g | "
              "elapsed %.0f s | ETA %.0f s (RL %.1f s, selection %.2f s)",
              stage, p_.evo.schedule.numGenerations(), stage == 0 ? " (warm-up)" : "",
-             static_cast<unsigned long>(env_steps_), static_cast<unsigned long>(budget_steps_), evo_.archive().size(),
+             static_cast<unsigned long>(run_.envSteps()), static_cast<unsigned long>(budget_steps_), run_.evolution().archive().size(),
              hv, sp, elapsed, eta, rl_s, sel_s);
   }
 
   // Copies the archive (objectives, weights, states) for the pick service.
   void updatePickArchive()
   {
-    pgmorl::Manifest m;
-    m.path = "evolution_node archive";
-    m.objective_names = info_.objective_names;
-    std::vector<pgmorl_msgs::PolicyState> states;
-    for (const auto& e : evo_.archive().entries())
-    {
-      const PolicyRecord& rec = policies_.at(e.id);
-      pgmorl::ManifestEntry me;
-      me.policy_id = e.id;
-      me.objectives = e.objectives;
-      me.weight = rec.weight;
-      me.generation = rec.generation;
-      m.entries.push_back(std::move(me));
-      states.push_back(rec.state);
-    }
+    std::vector<pgmorl::PolicyState> core_states;
+    pgmorl::Manifest m = run_.pickArchive(&core_states);
+    std::vector<pgmorl_msgs::PolicyState> states(core_states.size());
+    for (std::size_t i = 0; i < core_states.size(); ++i)
+      pgmorl::toMsg(core_states[i], states[i]);
     std::lock_guard<std::mutex> lock(pick_mutex_);
     pick_archive_ = std::move(m);
     pick_states_ = std::move(states);
@@ -899,24 +808,24 @@ private:
       std::ofstream f(tmp);
       if (!f)
         throw std::runtime_error("evolution_node: cannot write " + tmp);
-      const pgmorl::Front af = evo_.archive().objectives();
+      const pgmorl::Front af = run_.evolution().archive().objectives();
       f.precision(17);
       f << "problem " << p_.problem << "\n"
         << "algorithm " << pgmorl_evolution::algorithmName(p_.evo.algorithm) << "\n"
         << "seed " << p_.seed << "\n"
         << "profile " << p_.profile << "\n"
         << "num_tasks " << p_.evo.num_tasks << "\n"
-        << "env_steps " << env_steps_ << "\n"
+        << "env_steps " << run_.envSteps() << "\n"
         << "budget_env_steps " << budget_steps_ << "\n"
-        << "selected_env_steps " << selected_steps_ << "\n"
+        << "selected_env_steps " << run_.selectedEnvSteps() << "\n"
         << "env_steps_per_iteration "
         << static_cast<uint64_t>(p_.evo.num_tasks) * static_cast<uint64_t>(p_.steps_per_env) * p_.num_envs << "\n"
         << "wall_seconds " << secondsSince(t_start_) << "\n"
-        << "stages " << stage_log_.size() << "\n"
+        << "stages " << run_.stagesDone() << "\n"
         << "archive_size " << af.size() << "\n"
         << "hypervolume " << pgmorl::hypervolume(af) << "\n"
         << "sparsity " << pgmorl::sparsity(af) << "\n"
-        << "failed_tasks " << failed_tasks_ << "\n"
+        << "failed_tasks " << run_.failedTasks() << "\n"
         << "lost_learners " << lost_learners_ << "\n";
       if (!f)
         throw std::runtime_error("evolution_node: write error on " + tmp);
@@ -925,72 +834,22 @@ private:
       throw std::runtime_error("evolution_node: cannot rename " + tmp + " to " + path);
   }
 
-  void savePolicies()
-  {
-    const std::string dir = p_.output_dir + "/policies";
-    makeDirs(dir);
-    // every file is written under a temporary name and renamed into place, so a reader (pgmorl_pick,
-    // a crash half-way) sees either no file or a whole one; the manifest comes last
-    const std::string manifest = dir + "/manifest.csv", manifest_tmp = manifest + ".tmp";
-    std::ofstream mf(manifest_tmp);
-    if (!mf)
-      throw std::runtime_error("evolution_node: cannot write " + manifest_tmp);
-    mf << "policy_id";
-    for (std::string n : info_.objective_names)  // "Running Speed" -> obj_Running_Speed
-    {
-      std::replace(n.begin(), n.end(), ' ', '_');
-      mf << ",obj_" << n;
-    }
-    for (int k = 0; k < p_.evo.obj_dim; ++k)
-      mf << ",w" << k + 1;
-    mf << ",generation,file\n";
-    mf.precision(17);
-    for (const auto& e : evo_.archive().entries())
-    {
-      const PolicyRecord& rec = policies_.at(e.id);
-      const std::string file = std::to_string(e.id) + ".policy";
-      const std::string policy_path = dir + "/" + file;
-      pgmorl::fromMsg(rec.state).save(policy_path + ".tmp");
-      if (std::rename((policy_path + ".tmp").c_str(), policy_path.c_str()) != 0)
-        throw std::runtime_error("evolution_node: cannot rename " + policy_path + ".tmp");
-      mf << e.id;
-      for (double f : e.objectives)
-        mf << "," << f;
-      for (double w : rec.weight)
-        mf << "," << w;
-      mf << "," << rec.generation << "," << file << "\n";
-    }
-    mf.close();
-    if (!mf)
-      throw std::runtime_error("evolution_node: write error on " + manifest_tmp);
-    if (std::rename(manifest_tmp.c_str(), manifest.c_str()) != 0)
-      throw std::runtime_error("evolution_node: cannot rename " + manifest_tmp + " to " + manifest);
-  }
-
   NodeParams p_;
   pgmorl_sim::ProblemInfo info_;
-  pgmorl_evolution::Evolution evo_;
+  pgmorl_evolution::Run run_;  // the run itself: evolution, policies, counters, checkpoint, outputs
   std::vector<LearnerSlot> slots_;
   std::string checkpoint_path_;
-  pgmorl_evolution::RunIdentity identity_;
-  std::unique_ptr<pgmorl_evolution::Checkpoint> resume_;  // loaded by loadResume(), consumed by run()
+  bool resumed_ = false;             // loadResume() restored run_ from the checkpoint
+  double resumed_elapsed_ = 0.0;     // wall time of the run before the resume [s]
   std::vector<pgmorl_evolution::Task> resume_tasks_;
-  std::vector<int64_t> root_ids_;
-  pgmorl::Front root_f_;
-  std::vector<std::vector<std::vector<pgmorl_evolution::Snapshot>>> stage_log_;  // every finishStage input
   int lost_learners_ = 0;
-  int failed_tasks_ = 0;  // tasks dropped after task_attempts failures
-  int lock_fd_ = -1;      // flock on <output_dir>/.lock, held until the process ends
+  int lock_fd_ = -1;  // flock on <output_dir>/.lock, held until the process ends
   ros::ServiceServer pick_srv_;
   // the pick service's copy of the archive (updated after every stage; guarded by pick_mutex_)
   std::mutex pick_mutex_;
   pgmorl::Manifest pick_archive_;
   std::vector<pgmorl_msgs::PolicyState> pick_states_;
-  std::map<int64_t, PolicyRecord> policies_;
-  int64_t next_id_ = 0;
-  uint64_t env_steps_ = 0;
   uint64_t budget_steps_ = 0;
-  uint64_t selected_steps_ = 0;  // env steps of the tasks selected so far (= budget unless a selection ran short)
   double last_hv_ = 0.0;
   Clock::time_point t_start_ = Clock::now();
   ros::Publisher front_pub_, pop_pub_, stats_pub_;

@@ -1,0 +1,116 @@
+#pragma once
+// One evolution run as a ROS-free object: the Evolution state machine plus everything the run owns
+// around it — the policy store and its ids, the warm-up roots, the stage log, the counters, pruning,
+// the checkpoint and the output files (manifest, policies, run summary). evolution_node is a thin
+// adapter: it reads parameters, sends each task to a learner and hands the results back here.
+// Not thread-safe.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pgmorl/network.h"
+#include "pgmorl/policy_pick.h"
+#include "pgmorl/policy_state.h"
+#include "pgmorl_evolution/checkpoint.h"
+#include "pgmorl_evolution/evolution.h"
+
+namespace pgmorl_evolution {
+
+struct RunSettings {
+  EvolutionConfig evo;
+  std::string problem;                    // registry name
+  pgmorl::NetShape shape;                 // every policy's network shape
+  int steps_per_env = 2048;               // rollout length per env per iteration [steps]
+  int num_envs = 4;                       // envs per task [-]
+  int eval_episodes = 1;                  // evaluation episodes per snapshot [-]
+  std::vector<std::string> objective_names;  // for the manifest header
+};
+
+// A policy the run keeps: its full state, the weight of the task that produced it (roots: their
+// grid weight) and the stage that produced it.
+struct StoredPolicy {
+  pgmorl::PolicyState state;
+  std::vector<double> weight;
+  uint32_t generation = 0;
+};
+
+// What a learner returned for one task: per iteration, in order, the evaluated objectives and the
+// policy state after it; the env steps it simulated.
+struct TaskResult {
+  std::vector<pgmorl::Objectives> objectives;
+  std::vector<pgmorl::PolicyState> states;
+  uint64_t env_steps = 0;
+};
+
+// Objectives of a policy, evaluated as every snapshot is (deterministic episodes of the problem).
+using RootEvaluator = std::function<pgmorl::Objectives(const pgmorl::PolicyState&)>;
+
+class Run {
+ public:
+  explicit Run(RunSettings settings);  // throws std::invalid_argument as Evolution does
+
+  const RunSettings& settings() const { return s_; }
+  const RunIdentity& identity() const { return identity_; }
+
+  // A fresh run: one fresh policy per warm-up grid weight (seed * 1000003 + k), evaluated with
+  // `evaluate`; returns the warm-up tasks.
+  std::vector<Task> start(const RootEvaluator& evaluate, uint64_t seed);
+  // Continues from a checkpoint of this run: identity checked, stages replayed into the evolution
+  // and verified, policies and counters restored. Returns the next stage's tasks. Throws
+  // std::invalid_argument naming the problem; the Run is then unusable.
+  std::vector<Task> resume(const Checkpoint& c);
+
+  // Fixes the policy ids of a stage before any result arrives: task t's snapshots get ids
+  // base[t], base[t] + 1, ... (so ids do not depend on which learner finishes first).
+  std::vector<int64_t> reserveIds(const std::vector<Task>& tasks);
+  // "" if `r` fits task `t` (one objective vector of obj_dim finite values and one state of the
+  // run's shape per iteration), else why not.
+  std::string checkResult(const Task& t, const TaskResult& r) const;
+  // Ends the stage: results[t] is task t's result, or empty for a task that failed. Stores the
+  // snapshots' policies, runs the evolution's stage end, prunes the policies no longer needed
+  // (kept: archive, population, parents of the next tasks) and returns the next tasks.
+  // Throws std::invalid_argument (nothing changed) if a result does not pass checkResult.
+  std::vector<Task> finishStage(const std::vector<Task>& tasks, const std::vector<int64_t>& base,
+                                std::vector<std::optional<TaskResult>> results);
+
+  // The checkpoint of the state after the last finished stage.
+  Checkpoint checkpoint(double elapsed_seconds) const;
+  // <dir>/<id>.policy for every archive member and <dir>/manifest.csv (policy_id, obj_<name>..., w1...,
+  // generation, file), each written under a temporary name and renamed, the manifest last.
+  void savePolicies(const std::string& dir) const;
+  // The archive as a pick manifest (files empty) and the states in the same order.
+  pgmorl::Manifest pickArchive(std::vector<pgmorl::PolicyState>* states) const;
+
+  const Evolution& evolution() const { return evo_; }
+  bool hasPolicy(int64_t id) const { return policies_.count(id) != 0; }
+  const StoredPolicy& policy(int64_t id) const;  // throws std::out_of_range naming the id
+  std::size_t numPolicies() const { return policies_.size(); }
+  int stagesDone() const { return static_cast<int>(stage_log_.size()); }
+  uint64_t envSteps() const { return env_steps_; }
+  // env steps of every task selected so far (= the budget unless a selection ran short)
+  uint64_t selectedEnvSteps() const { return selected_steps_; }
+  uint64_t budgetEnvSteps() const;
+  int failedTasks() const { return failed_tasks_; }
+  uint64_t envStepsPerIteration() const;  // num_tasks x steps_per_env x num_envs
+
+ private:
+  uint64_t stageIterations(std::size_t stage) const;
+  void prune(const std::vector<Task>& next);
+
+  RunSettings s_;
+  RunIdentity identity_;
+  Evolution evo_;
+  std::map<int64_t, StoredPolicy> policies_;
+  std::vector<int64_t> root_ids_;
+  pgmorl::Front root_f_;
+  std::vector<std::vector<std::vector<Snapshot>>> stage_log_;  // every finishStage input
+  int64_t next_id_ = 0;
+  uint64_t env_steps_ = 0;
+  uint64_t selected_steps_ = 0;
+  int failed_tasks_ = 0;
+};
+
+}  // namespace pgmorl_evolution

@@ -1,0 +1,236 @@
+// One evolution run with its policy store, checkpoint and output files (run.h).
+#include "pgmorl_evolution/run.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+#include "pgmorl/weights.h"
+
+namespace pgmorl_evolution {
+
+Run::Run(RunSettings settings)
+    : s_(std::move(settings)),
+      identity_(RunIdentity::of(s_.evo, s_.problem, s_.steps_per_env, s_.num_envs, s_.eval_episodes)),
+      evo_(s_.evo) {
+  s_.shape.validate();
+  if (s_.shape.obj_dim != s_.evo.obj_dim) {
+    throw std::invalid_argument("Run: the network has " + std::to_string(s_.shape.obj_dim) +
+                                " objectives, the evolution " + std::to_string(s_.evo.obj_dim));
+  }
+}
+
+uint64_t Run::envStepsPerIteration() const {
+  return static_cast<uint64_t>(s_.evo.num_tasks) * static_cast<uint64_t>(s_.steps_per_env) *
+         static_cast<uint64_t>(s_.num_envs);
+}
+
+uint64_t Run::budgetEnvSteps() const {
+  return envStepsPerIteration() * static_cast<uint64_t>(s_.evo.schedule.total_iters);
+}
+
+uint64_t Run::stageIterations(std::size_t stage) const {
+  const auto& sc = s_.evo.schedule;
+  return static_cast<uint64_t>(stage == 0 ? sc.warmup_iters : sc.generation_lengths.at(stage - 1));
+}
+
+std::vector<Task> Run::start(const RootEvaluator& evaluate, uint64_t seed) {
+  const auto grid = pgmorl::simplexWeightGrid(s_.evo.obj_dim, s_.evo.delta_weight, s_.evo.min_weight,
+                                              s_.evo.max_weight);
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    StoredPolicy rec;
+    rec.state = pgmorl::PolicyState::fresh(s_.shape, seed * 1000003ULL + k);
+    rec.weight = grid[k];
+    const pgmorl::Objectives f = evaluate(rec.state);
+    const int64_t id = next_id_++;
+    policies_[id] = std::move(rec);
+    root_ids_.push_back(id);
+    root_f_.push_back(f);
+  }
+  std::vector<Task> tasks = evo_.start(root_ids_, root_f_);
+  selected_steps_ = 0;
+  if (!tasks.empty()) {
+    selected_steps_ += tasks.size() * static_cast<uint64_t>(tasks.front().iterations) *
+                       static_cast<uint64_t>(s_.steps_per_env) * static_cast<uint64_t>(s_.num_envs);
+  }
+  return tasks;
+}
+
+std::vector<Task> Run::resume(const Checkpoint& c) {
+  const std::string why = c.identity.mismatch(identity_);
+  if (!why.empty()) throw std::invalid_argument("the checkpoint belongs to another run (" + why + ")");
+  std::vector<Task> tasks = replayCheckpoint(c, evo_);  // throws std::invalid_argument on a difference
+  root_ids_ = c.root_ids;
+  root_f_ = c.root_objectives;
+  stage_log_ = c.stages;
+  next_id_ = c.next_id;
+  env_steps_ = c.env_steps;
+  policies_.clear();
+  for (const auto& cp : c.policies) policies_[cp.id] = {cp.state, cp.weight, cp.generation};
+  failed_tasks_ = 0;
+  selected_steps_ = 0;
+  const uint64_t per_task_it = static_cast<uint64_t>(s_.steps_per_env) * static_cast<uint64_t>(s_.num_envs);
+  for (std::size_t st = 0; st < stage_log_.size(); ++st) {
+    selected_steps_ += stage_log_[st].size() * stageIterations(st) * per_task_it;
+    for (const auto& t : stage_log_[st]) failed_tasks_ += t.empty() ? 1 : 0;
+  }
+  if (!tasks.empty()) selected_steps_ += tasks.size() * static_cast<uint64_t>(tasks.front().iterations) * per_task_it;
+  for (const Task& t : tasks) {
+    if (!hasPolicy(t.parent_policy)) {
+      throw std::invalid_argument("the checkpoint lacks the state of policy " + std::to_string(t.parent_policy) +
+                                  ", parent of next task " + std::to_string(t.index));
+    }
+  }
+  return tasks;
+}
+
+std::vector<int64_t> Run::reserveIds(const std::vector<Task>& tasks) {
+  std::vector<int64_t> base(tasks.size());
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    base[t] = next_id_;
+    next_id_ += tasks[t].iterations;
+  }
+  return base;
+}
+
+std::string Run::checkResult(const Task& t, const TaskResult& r) const {
+  if (r.objectives.size() != static_cast<std::size_t>(t.iterations) || r.states.size() != r.objectives.size()) {
+    return "the learner returned " + std::to_string(r.objectives.size()) + " snapshots (" +
+           std::to_string(r.states.size()) + " states) for a task of " + std::to_string(t.iterations) + " iterations";
+  }
+  for (std::size_t i = 0; i < r.objectives.size(); ++i) {
+    if (r.objectives[i].size() != static_cast<std::size_t>(s_.evo.obj_dim)) {
+      return "snapshot " + std::to_string(i + 1) + " has " + std::to_string(r.objectives[i].size()) +
+             " objectives, expected " + std::to_string(s_.evo.obj_dim);
+    }
+    for (double f : r.objectives[i]) {
+      if (!std::isfinite(f)) return "snapshot " + std::to_string(i + 1) + " has a non-finite objective";
+    }
+    if (!(r.states[i].shape == s_.shape) || r.states[i].actor.empty()) {
+      return "snapshot " + std::to_string(i + 1) + " lacks its policy state or has another network shape";
+    }
+  }
+  return {};
+}
+
+std::vector<Task> Run::finishStage(const std::vector<Task>& tasks, const std::vector<int64_t>& base,
+                                   std::vector<std::optional<TaskResult>> results) {
+  if (results.size() != tasks.size() || base.size() != tasks.size()) {
+    throw std::invalid_argument("Run::finishStage: " + std::to_string(results.size()) + " results and " +
+                                std::to_string(base.size()) + " id ranges for " + std::to_string(tasks.size()) +
+                                " tasks");
+  }
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    if (!results[t]) continue;
+    const std::string why = checkResult(tasks[t], *results[t]);
+    if (!why.empty()) throw std::invalid_argument("Run::finishStage: task " + std::to_string(t) + ": " + why);
+  }
+  const uint32_t stage = static_cast<uint32_t>(stage_log_.size());
+  std::vector<std::vector<Snapshot>> snaps(tasks.size());
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    if (!results[t]) {
+      ++failed_tasks_;
+      continue;
+    }
+    TaskResult& r = *results[t];
+    for (std::size_t i = 0; i < r.objectives.size(); ++i) {
+      const int64_t id = base[t] + static_cast<int64_t>(i);
+      policies_[id] = {std::move(r.states[i]), tasks[t].weight, stage};
+      snaps[t].push_back({id, r.objectives[i]});
+    }
+    env_steps_ += r.env_steps;
+  }
+  std::vector<Task> next = evo_.finishStage(snaps);
+  stage_log_.push_back(std::move(snaps));
+  prune(next);
+  if (!next.empty()) {
+    selected_steps_ += next.size() * static_cast<uint64_t>(next.front().iterations) *
+                       static_cast<uint64_t>(s_.steps_per_env) * static_cast<uint64_t>(s_.num_envs);
+  }
+  return next;
+}
+
+void Run::prune(const std::vector<Task>& next) {
+  std::set<int64_t> keep;
+  for (int64_t id : evo_.archive().ids()) keep.insert(id);
+  for (const auto& m : evo_.population()) keep.insert(m.policy_id);
+  for (const auto& t : next) keep.insert(t.parent_policy);
+  for (auto it = policies_.begin(); it != policies_.end();) it = keep.count(it->first) ? std::next(it) : policies_.erase(it);
+}
+
+const StoredPolicy& Run::policy(int64_t id) const {
+  const auto it = policies_.find(id);
+  if (it == policies_.end()) throw std::out_of_range("Run: no stored policy " + std::to_string(id));
+  return it->second;
+}
+
+Checkpoint Run::checkpoint(double elapsed_seconds) const {
+  Checkpoint c;
+  c.identity = identity_;
+  c.root_ids = root_ids_;
+  c.root_objectives = root_f_;
+  c.stages = stage_log_;
+  for (const auto& kv : policies_) c.policies.push_back({kv.first, kv.second.state, kv.second.weight, kv.second.generation});
+  c.next_id = next_id_;
+  c.env_steps = env_steps_;
+  c.elapsed_seconds = elapsed_seconds;
+  c.captureVerification(evo_);
+  return c;
+}
+
+void Run::savePolicies(const std::string& dir) const {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("Run::savePolicies: cannot create " + dir + ": " + ec.message());
+  const std::string manifest = dir + "/manifest.csv", manifest_tmp = manifest + ".tmp";
+  std::ofstream mf(manifest_tmp);
+  if (!mf) throw std::runtime_error("Run::savePolicies: cannot write " + manifest_tmp);
+  mf << "policy_id";
+  for (std::string n : s_.objective_names) {  // "Running Speed" -> obj_Running_Speed
+    for (char& ch : n) ch = ch == ' ' ? '_' : ch;
+    mf << ",obj_" << n;
+  }
+  for (int k = 0; k < s_.evo.obj_dim; ++k) mf << ",w" << k + 1;
+  mf << ",generation,file\n";
+  mf.precision(17);
+  for (const auto& e : evo_.archive().entries()) {
+    const StoredPolicy& rec = policy(e.id);
+    const std::string file = std::to_string(e.id) + ".policy", path = dir + "/" + file;
+    rec.state.save(path + ".tmp");
+    if (std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
+      throw std::runtime_error("Run::savePolicies: cannot rename " + path + ".tmp");
+    }
+    mf << e.id;
+    for (double f : e.objectives) mf << "," << f;
+    for (double w : rec.weight) mf << "," << w;
+    mf << "," << rec.generation << "," << file << "\n";
+  }
+  mf.close();
+  if (!mf) throw std::runtime_error("Run::savePolicies: write error on " + manifest_tmp);
+  if (std::rename(manifest_tmp.c_str(), manifest.c_str()) != 0) {
+    throw std::runtime_error("Run::savePolicies: cannot rename " + manifest_tmp + " to " + manifest);
+  }
+}
+
+pgmorl::Manifest Run::pickArchive(std::vector<pgmorl::PolicyState>* states) const {
+  pgmorl::Manifest m;
+  m.path = "evolution_node archive";
+  m.objective_names = s_.objective_names;
+  if (states) states->clear();
+  for (const auto& e : evo_.archive().entries()) {
+    const StoredPolicy& rec = policy(e.id);
+    pgmorl::ManifestEntry me;
+    me.policy_id = e.id;
+    me.objectives = e.objectives;
+    me.weight = rec.weight;
+    me.generation = rec.generation;
+    m.entries.push_back(std::move(me));
+    if (states) states->push_back(rec.state);
+  }
+  return m;
+}
+
+}  // namespace pgmorl_evolution

@@ -1,0 +1,227 @@
+// Run without a roscore: a tiny MO-Swimmer-v2 run whose tasks are trained by the real in-process
+// MOPG learner (real MuJoCo). Checked against brute force: ids fixed per task in task order, the
+// policy store after pruning is exactly archive + population + next parents, env-step counters,
+// checkpoint -> resume continues identically, the manifest and policy files, the pick archive, and
+// refusals of results that do not fit their task.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "pgmorl_evolution/run.h"
+#include "pgmorl_evolution/schedule.h"
+#include "pgmorl_learner/mopg.h"
+#include "pgmorl_sim/env.h"
+#include "pgmorl_sim/rollout.h"
+
+using namespace pgmorl_evolution;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kProblem = "MO-Swimmer-v2";
+constexpr int kSteps = 64, kEnvs = 2;
+
+RunSettings tinySettings() {
+  const auto& info = pgmorl_sim::problemInfo(kProblem);
+  RunSettings s;
+  s.problem = kProblem;
+  s.evo = EvolutionConfig::fromProblem(problemSettings(kProblem), Algorithm::kPgmorl, 3);
+  s.evo.schedule = makeSchedule(6.0 * kSteps * kEnvs, kSteps, kEnvs, 2, 2);  // warm-up 2 + 2 generations of 2
+  s.shape = pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64};
+  s.steps_per_env = kSteps;
+  s.num_envs = kEnvs;
+  s.objective_names = info.objective_names;
+  return s;
+}
+
+pgmorl::Objectives evaluateRoot(const pgmorl::PolicyState& st) {
+  return pgmorl_sim::evaluate(st, kProblem, 1, 3).mean_objectives;
+}
+
+// A task trained by the real learner, as learner_node does for a goal.
+TaskResult train(const pgmorl_evolution::Run& run, const Task& t, int offset) {
+  const auto& info = pgmorl_sim::problemInfo(kProblem);
+  pgmorl_learner::MopgConfig cfg = pgmorl_learner::MopgConfig::forProblem(info, run.settings().evo.schedule.total_iters);
+  cfg.steps_per_env = kSteps;
+  cfg.num_envs = kEnvs;
+  pgmorl_learner::MopgLearner learner(cfg, kProblem, run.policy(t.parent_policy).state, t.weight,
+                                      3 * 1000 + static_cast<uint64_t>(t.index));
+  TaskResult r;
+  for (int i = 0; i < t.iterations; ++i) {
+    const auto rep = learner.iterate(static_cast<uint32_t>(offset + i));
+    r.objectives.push_back(rep.objectives);
+    r.states.push_back(learner.state());
+    r.env_steps += rep.env_steps;
+  }
+  return r;
+}
+
+void expectPrunedExactly(const pgmorl_evolution::Run& run, const std::vector<Task>& next) {
+  std::set<int64_t> keep;
+  for (int64_t id : run.evolution().archive().ids()) keep.insert(id);
+  for (const auto& m : run.evolution().population()) keep.insert(m.policy_id);
+  for (const auto& t : next) keep.insert(t.parent_policy);
+  EXPECT_EQ(run.numPolicies(), keep.size());
+  for (int64_t id : keep) EXPECT_TRUE(run.hasPolicy(id)) << id;
+}
+
+std::string tempDir(const std::string& name) {
+  const std::string d = testing::TempDir() + "pgmorl_run_" + name + "_" + std::to_string(getpid());
+  fs::remove_all(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(Run, StagesIdsPruningCheckpointResumeAndOutputs) {
+  pgmorl_evolution::Run run(tinySettings());
+  std::vector<Task> tasks = run.start(evaluateRoot, 3);
+  ASSERT_EQ(tasks.size(), 6u);  // the m = 2 warm-up grid of delta 0.2
+  EXPECT_EQ(run.numPolicies(), 6u);
+  std::vector<std::vector<std::optional<TaskResult>>> all_results;
+  std::vector<std::vector<Task>> all_tasks;
+  std::optional<Checkpoint> after_first;
+  std::vector<Task> tasks_after_first;
+  uint64_t steps = 0;
+  while (!tasks.empty()) {
+    const int offset = run.evolution().iterationsDone();
+    const auto base = run.reserveIds(tasks);
+    // ids: consecutive blocks in task order, after the ids used so far
+    for (std::size_t t = 1; t < tasks.size(); ++t) EXPECT_EQ(base[t], base[t - 1] + tasks[t - 1].iterations);
+    std::vector<std::optional<TaskResult>> results;
+    for (const Task& t : tasks) {
+      results.push_back(train(run, t, offset));
+      steps += results.back()->env_steps;
+    }
+    all_tasks.push_back(tasks);
+    all_results.push_back(results);
+    tasks = run.finishStage(tasks, base, results);
+    expectPrunedExactly(run, tasks);
+    for (const auto& e : run.evolution().archive().entries()) {  // archive ids are this run's snapshot ids
+      EXPECT_GE(e.id, 6);
+      EXPECT_EQ(run.policy(e.id).state.shape, run.settings().shape);
+    }
+    if (run.stagesDone() == 1) {
+      after_first = run.checkpoint(1.5);
+      tasks_after_first = tasks;
+    }
+  }
+  EXPECT_EQ(run.stagesDone(), 3);
+  EXPECT_EQ(run.envSteps(), steps);
+  EXPECT_EQ(run.envSteps(), run.selectedEnvSteps());
+  // selected = the stages' tasks x iterations x steps (the selection may return fewer than 6 tasks)
+  uint64_t selected = 0;
+  for (const auto& st : all_tasks) selected += st.size() * st.front().iterations * kSteps * kEnvs;
+  EXPECT_EQ(run.selectedEnvSteps(), selected);
+  EXPECT_LE(run.selectedEnvSteps(), run.budgetEnvSteps());
+  EXPECT_EQ(run.budgetEnvSteps(), 6u * 6u * kSteps * kEnvs);
+  EXPECT_EQ(run.failedTasks(), 0);
+
+  // resume from the checkpoint after the warm-up and feed the same results: the same run
+  ASSERT_TRUE(after_first.has_value());
+  EXPECT_DOUBLE_EQ(after_first->elapsed_seconds, 1.5);
+  pgmorl_evolution::Run resumed(tinySettings());
+  std::vector<Task> next = resumed.resume(*after_first);
+  ASSERT_EQ(next.size(), tasks_after_first.size());
+  for (std::size_t t = 0; t < next.size(); ++t) {
+    EXPECT_EQ(next[t].parent_policy, tasks_after_first[t].parent_policy);
+    EXPECT_EQ(next[t].weight, tasks_after_first[t].weight);
+  }
+  for (std::size_t st = 1; st < all_tasks.size(); ++st) {
+    const auto base = resumed.reserveIds(next);
+    next = resumed.finishStage(next, base, all_results[st]);
+  }
+  EXPECT_TRUE(next.empty());
+  EXPECT_EQ(resumed.evolution().archive().ids(), run.evolution().archive().ids());
+  EXPECT_EQ(resumed.evolution().archive().objectives(), run.evolution().archive().objectives());
+  EXPECT_EQ(resumed.envSteps(), run.envSteps());
+  EXPECT_EQ(resumed.selectedEnvSteps(), run.selectedEnvSteps());
+  EXPECT_EQ(resumed.numPolicies(), run.numPolicies());
+
+  // manifest and policy files: one line and one loadable, equal file per archive member, no temporaries
+  const std::string dir = tempDir("out") + "/policies";
+  run.savePolicies(dir);
+  std::ifstream mf(dir + "/manifest.csv");
+  std::string header, line;
+  std::getline(mf, header);
+  EXPECT_EQ(header, "policy_id,obj_" + std::string("Forward_Speed") + ",obj_Energy_Efficiency,w1,w2,generation,file");
+  std::size_t rows = 0;
+  while (std::getline(mf, line)) {
+    std::stringstream ss(line);
+    std::string id;
+    std::getline(ss, id, ',');
+    const pgmorl::PolicyState loaded = pgmorl::PolicyState::load(dir + "/" + id + ".policy");
+    EXPECT_EQ(loaded.actor, run.policy(std::stoll(id)).state.actor);
+    ++rows;
+  }
+  EXPECT_EQ(rows, run.evolution().archive().size());
+  for (const auto& f : fs::directory_iterator(dir)) EXPECT_NE(f.path().extension(), ".tmp") << f.path();
+  // the pick archive lists the archive in order with the stored weights and states
+  std::vector<pgmorl::PolicyState> states;
+  const pgmorl::Manifest pm = run.pickArchive(&states);
+  ASSERT_EQ(pm.entries.size(), run.evolution().archive().size());
+  ASSERT_EQ(states.size(), pm.entries.size());
+  for (std::size_t i = 0; i < pm.entries.size(); ++i) {
+    EXPECT_EQ(pm.entries[i].policy_id, run.evolution().archive().entries()[i].id);
+    EXPECT_EQ(pm.entries[i].weight, run.policy(pm.entries[i].policy_id).weight);
+    EXPECT_EQ(states[i].actor, run.policy(pm.entries[i].policy_id).state.actor);
+  }
+}
+
+TEST(Run, FailedTasksAndResultsThatDoNotFit) {
+  pgmorl_evolution::Run run(tinySettings());
+  std::vector<Task> tasks = run.start(evaluateRoot, 3);
+  const auto base = run.reserveIds(tasks);
+  std::vector<std::optional<TaskResult>> results;
+  for (const Task& t : tasks) results.push_back(train(run, t, 0));
+  // one snapshot too few, a NaN objective, another network shape: refused, nothing changed
+  auto bad = results;
+  bad[1]->objectives.pop_back();
+  EXPECT_NE(run.checkResult(tasks[1], *bad[1]).find("returned 1 snapshots"), std::string::npos);
+  EXPECT_THROW(run.finishStage(tasks, base, bad), std::invalid_argument);
+  bad = results;
+  bad[2]->objectives[0][1] = std::nan("");
+  EXPECT_NE(run.checkResult(tasks[2], *bad[2]).find("non-finite"), std::string::npos);
+  EXPECT_THROW(run.finishStage(tasks, base, bad), std::invalid_argument);
+  bad = results;
+  bad[0]->states[1] = pgmorl::PolicyState::fresh(pgmorl::NetShape{3, 2, 2, 64}, 1);
+  EXPECT_NE(run.checkResult(tasks[0], *bad[0]).find("shape"), std::string::npos);
+  EXPECT_THROW(run.finishStage(tasks, base, bad), std::invalid_argument);
+  EXPECT_EQ(run.stagesDone(), 0);
+  EXPECT_EQ(run.envSteps(), 0u);
+  // task 4 failed (no result): counted, its steps are not, its ids stay unused
+  const uint64_t lost = results[4]->env_steps;
+  uint64_t total = 0;
+  for (const auto& r : results) total += r->env_steps;
+  results[4].reset();
+  const auto next = run.finishStage(tasks, base, results);
+  EXPECT_EQ(run.failedTasks(), 1);
+  EXPECT_EQ(run.envSteps(), total - lost);
+  for (int64_t id = base[4]; id < base[4] + tasks[4].iterations; ++id) EXPECT_FALSE(run.hasPolicy(id));
+  expectPrunedExactly(run, next);
+  // a checkpoint of another run is refused
+  RunSettings other = tinySettings();
+  other.evo.seed = 4;
+  pgmorl_evolution::Run wrong(other);
+  try {
+    wrong.resume(run.checkpoint(0));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
+  }
+  // a resumed run recounts the failed task from the stage log
+  pgmorl_evolution::Run again(tinySettings());
+  again.resume(run.checkpoint(0));
+  EXPECT_EQ(again.failedTasks(), 1);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
