@@ -30,9 +30,16 @@ struct PolicyState {
   // both sizes when any array does not fit `shape`, or a value is not finite.
   void validate() const;
   // Binary, versioned, bit-exact file round trip. Throw std::runtime_error naming the path on
-  // I/O failure and std::invalid_argument on a malformed or wrong-version file.
+  // I/O failure and std::invalid_argument("PolicyState::load: <path>: <field> ...") on a
+  // malformed or wrong-version file. load() checks every stored dimension (1..kMaxFileDim) and
+  // array length (the shape's exact length, and no more bytes than the file still holds) before
+  // allocating, so a corrupt or truncated file costs no more memory than its own size; bytes
+  // after the last field are refused too.
   void save(const std::string& path) const;
   static PolicyState load(const std::string& path);
+  // Largest obs_dim / act_dim / obj_dim / hidden load() accepts (the largest problem has 376
+  // observations; the bound keeps the length arithmetic far from overflow) [-].
+  static constexpr int32_t kMaxFileDim = 1 << 16;
   // Bit-exact equality of every field.
   bool operator==(const PolicyState& o) const;
 };

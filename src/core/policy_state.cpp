@@ -63,29 +63,62 @@ template <class T>
 void writePod(std::ofstream& f, const T& x) {
   f.write(reinterpret_cast<const char*>(&x), sizeof x);
 }
-template <class T>
-void readPod(std::ifstream& f, T& x, const std::string& path) {
-  if (!f.read(reinterpret_cast<char*>(&x), sizeof x))
-    throw std::invalid_argument("PolicyState::load: truncated file " + path);
-}
-template <class T>
-void readVec(std::ifstream& f, std::vector<T>& v, const std::string& path) {
-  uint64_t n = 0;
-  readPod(f, n, path);
-  if (n > (uint64_t(1) << 31)) throw std::invalid_argument("PolicyState::load: absurd array length in " + path);
-  v.resize(n);
-  if (n && !f.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T))))
-    throw std::invalid_argument("PolicyState::load: truncated file " + path);
-}
+// Reads a policy-state file field by field. Every read is checked against the bytes left in
+// the file first, and every array length against the length the file's shape gives, so a corrupt
+// or truncated file is refused before anything is allocated for it; messages name file and field.
+class FileReader {
+ public:
+  explicit FileReader(const std::string& path) : path_(path), f_(path, std::ios::binary | std::ios::ate) {
+    if (!f_) throw std::runtime_error("PolicyState::load: cannot open " + path);
+    const std::streamoff end = f_.tellg();
+    if (end < 0) throw std::runtime_error("PolicyState::load: cannot determine the size of " + path);
+    size_ = static_cast<uint64_t>(end);
+    f_.seekg(0);
+  }
+  uint64_t size() const { return size_; }
+  uint64_t offset() const { return pos_; }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::invalid_argument("PolicyState::load: " + path_ + ": " + what);
+  }
+  void bytes(const char* field, void* out, uint64_t n) {
+    if (n > size_ - pos_)
+      fail(std::string("truncated at ") + field + ": it needs " + std::to_string(n) + " bytes at offset " +
+           std::to_string(pos_) + " but the file has " + std::to_string(size_) + " bytes");
+    if (n && !f_.read(static_cast<char*>(out), static_cast<std::streamsize>(n)))
+      throw std::runtime_error("PolicyState::load: read failed for " + path_ + " at " + field);
+    pos_ += n;
+  }
+  template <class T>
+  void pod(const char* field, T& x) {
+    bytes(field, &x, sizeof x);
+  }
+  // An array whose stored length must be `want`.
+  template <class T>
+  void vec(const char* field, std::vector<T>& v, uint64_t want) {
+    uint64_t n = 0;
+    pod(field, n);
+    if (n != want)
+      fail(std::string(field) + " has length " + std::to_string(n) + " but the file's shape needs " +
+           std::to_string(want));
+    if (n > (size_ - pos_) / sizeof(T))
+      fail(std::string("truncated in ") + field + ": " + std::to_string(n) + " entries need " +
+           std::to_string(n * sizeof(T)) + " bytes at offset " + std::to_string(pos_) + " but the file has " +
+           std::to_string(size_) + " bytes");
+    v.resize(n);
+    bytes(field, v.data(), n * sizeof(T));
+  }
+
+ private:
+  std::string path_;
+  std::ifstream f_;
+  uint64_t size_ = 0;
+  uint64_t pos_ = 0;
+};
+
 void writeStats(std::ofstream& f, const RunningMeanStd& s) {
   writeVec(f, s.mean);
   writeVec(f, s.var);
   writePod(f, s.count);
-}
-void readStats(std::ifstream& f, RunningMeanStd& s, const std::string& path) {
-  readVec(f, s.mean, path);
-  readVec(f, s.var, path);
-  readPod(f, s.count, path);
 }
 void checkSize(const char* field, size_t got, size_t want) {
   if (got != want)
@@ -162,29 +195,48 @@ void PolicyState::save(const std::string& path) const {
 }
 
 PolicyState PolicyState::load(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("PolicyState::load: cannot open " + path);
-  char magic[8];
-  if (!f.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
-    throw std::invalid_argument("PolicyState::load: " + path + " is not a policy-state file");
+  FileReader r(path);
+  if (r.size() == 0) r.fail("the file is empty (0 bytes), not a policy-state file");
+  if (r.size() < sizeof kMagic)
+    r.fail("only " + std::to_string(r.size()) + " bytes, too short for a policy-state file");
+  char magic[sizeof kMagic];
+  r.bytes("magic", magic, sizeof magic);
+  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0) r.fail("bad magic, not a policy-state file");
   uint32_t version = 0;
-  readPod(f, version, path);
-  if (version != kVersion)
-    throw std::invalid_argument("PolicyState::load: " + path + " has version " + std::to_string(version) +
-                                ", expected " + std::to_string(kVersion));
+  r.pod("version", version);
+  if (version != kVersion) r.fail("version is " + std::to_string(version) + ", expected " + std::to_string(kVersion));
   int32_t dims[4];
-  for (auto& d : dims) readPod(f, d, path);
+  const char* const dim_names[4] = {"obs_dim", "act_dim", "obj_dim", "hidden"};
+  for (int i = 0; i < 4; ++i) {
+    r.pod(dim_names[i], dims[i]);
+    if (dims[i] < 1 || dims[i] > kMaxFileDim)
+      r.fail(std::string(dim_names[i]) + " is " + std::to_string(dims[i]) + ", expected 1.." +
+             std::to_string(kMaxFileDim));
+  }
   PolicyState s;
   s.shape = NetShape{dims[0], dims[1], dims[2], dims[3]};
-  readVec(f, s.actor, path);
-  readVec(f, s.critic, path);
-  readVec(f, s.adam_m, path);
-  readVec(f, s.adam_v, path);
-  readPod(f, s.adam_step, path);
-  readPod(f, s.learning_rate, path);
-  readStats(f, s.obs_rms, path);
-  readStats(f, s.obj_rms, path);
-  s.validate();
+  const uint64_t na = GaussianActor::numParams(s.shape), nc = VectorCritic::numParams(s.shape);
+  const uint64_t od = static_cast<uint64_t>(dims[0]), md = static_cast<uint64_t>(dims[2]);
+  r.vec("actor", s.actor, na);
+  r.vec("critic", s.critic, nc);
+  r.vec("adam_m", s.adam_m, na + nc);
+  r.vec("adam_v", s.adam_v, na + nc);
+  r.pod("adam_step", s.adam_step);
+  r.pod("learning_rate", s.learning_rate);
+  r.vec("obs_rms.mean", s.obs_rms.mean, od);
+  r.vec("obs_rms.var", s.obs_rms.var, od);
+  r.pod("obs_rms.count", s.obs_rms.count);
+  r.vec("obj_rms.mean", s.obj_rms.mean, md);
+  r.vec("obj_rms.var", s.obj_rms.var, md);
+  r.pod("obj_rms.count", s.obj_rms.count);
+  if (r.offset() != r.size())
+    r.fail(std::to_string(r.size() - r.offset()) + " bytes after the end of the policy state (offset " +
+           std::to_string(r.offset()) + ")");
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
   return s;
 }
 

@@ -1,10 +1,18 @@
-// PolicyState: orthogonal init properties, bit-exact save/load, validation messages.
+// PolicyState: orthogonal init properties, bit-exact save/load, validation messages, and
+// hand-made corrupt files (empty, wrong magic, truncated, huge lengths and dimensions) refused
+// with the file and the field named, without allocating more than the file's size.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <initializer_list>
+#include <iterator>
 #include <string>
 
 #include "pgmorl/policy_state.h"
@@ -90,6 +98,150 @@ TEST(PolicyState, LoadRejectsBadFiles) {
   }
   EXPECT_THROW(PolicyState::load(path), std::invalid_argument);
   EXPECT_THROW(PolicyState::load(path + ".missing"), std::runtime_error);
+  std::remove(path.c_str());
+}
+
+namespace {
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+void writeAll(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+template <class T>
+void put(std::string& bytes, size_t offset, T x) {
+  ASSERT_LE(offset + sizeof x, bytes.size());
+  std::memcpy(&bytes[offset], &x, sizeof x);
+}
+// The file layout written by save(): magic 8, version 4, dims 4 x int32, then length-prefixed
+// arrays (uint64 count + data), so the actor's length is at byte 28.
+constexpr size_t kVersionAt = 8, kDimsAt = 12, kActorLengthAt = 28;
+
+// Expects load(path) to throw std::invalid_argument whose message holds the path and every part.
+void expectRefused(const std::string& path, std::initializer_list<std::string> parts) {
+  try {
+    PolicyState::load(path);
+    ADD_FAILURE() << "loaded a corrupt file, expected a message with " << *parts.begin();
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    for (const std::string& p : parts) EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' not in " << m;
+  }
+}
+
+// Lowers the address-space limit to the current size + `headroom` bytes while alive: an
+// allocation beyond that fails with std::bad_alloc instead of succeeding on an overcommitting system.
+class AddressSpaceLimit {
+ public:
+  explicit AddressSpaceLimit(uint64_t headroom) {
+    getrlimit(RLIMIT_AS, &old_);
+    long pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;
+    rlimit lim = old_;
+    lim.rlim_cur = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + headroom;
+    if (old_.rlim_max != RLIM_INFINITY && lim.rlim_cur > old_.rlim_max) lim.rlim_cur = old_.rlim_max;
+    active_ = setrlimit(RLIMIT_AS, &lim) == 0;
+  }
+  ~AddressSpaceLimit() {
+    if (active_) setrlimit(RLIMIT_AS, &old_);
+  }
+  bool active() const { return active_; }
+
+ private:
+  rlimit old_{};
+  bool active_ = false;
+};
+}  // namespace
+
+TEST(PolicyState, LoadRefusesEmptyShortAndForeignFiles) {
+  const std::string path = ::testing::TempDir() + "/ps_foreign.bin";
+  writeAll(path, "");
+  expectRefused(path, {"empty", "0 bytes"});
+  writeAll(path, "PGM");
+  expectRefused(path, {"3 bytes", "too short"});
+  writeAll(path, "garbage file, long enough to hold a header and more");
+  expectRefused(path, {"bad magic"});
+  PolicyState::fresh(NetShape{3, 1, 2, 4}, 0).save(path);
+  std::string bytes = readAll(path);
+  put<uint32_t>(bytes, kVersionAt, 7);
+  writeAll(path, bytes);
+  expectRefused(path, {"version is 7", "expected 1"});
+  std::remove(path.c_str());
+}
+
+TEST(PolicyState, LoadNamesTheFieldWhereATruncatedFileEnds) {
+  const std::string path = ::testing::TempDir() + "/ps_truncated.bin";
+  const NetShape shape{3, 1, 2, 4};
+  PolicyState::fresh(shape, 0).save(path);
+  const std::string full = readAll(path);
+  const size_t na = GaussianActor::numParams(shape);
+  // cut inside the header, inside the actor's data, and inside the last field (obj_rms.count)
+  writeAll(path, full.substr(0, 14));
+  expectRefused(path, {"truncated at obs_dim", "offset 12", "14 bytes"});
+  writeAll(path, full.substr(0, kActorLengthAt + 8 + 4 * (na / 2)));
+  expectRefused(path, {"truncated in actor", std::to_string(na) + " entries need " + std::to_string(4 * na) + " bytes"});
+  writeAll(path, full.substr(0, full.size() - 1));
+  expectRefused(path, {"truncated at obj_rms.count"});
+  // a byte too many is refused as well
+  writeAll(path, full + '\0');
+  expectRefused(path, {"1 bytes after the end"});
+  // the untouched file still loads
+  writeAll(path, full);
+  EXPECT_TRUE(PolicyState::load(path) == PolicyState::fresh(shape, 0));
+  std::remove(path.c_str());
+}
+
+TEST(PolicyState, LoadChecksLengthsAndDimensionsBeforeAllocating) {
+  const std::string path = ::testing::TempDir() + "/ps_huge.bin";
+  const NetShape shape{3, 1, 2, 4};
+  PolicyState::fresh(shape, 0).save(path);
+  const std::string full = readAll(path);
+  const size_t na = GaussianActor::numParams(shape);
+  // nothing below may allocate more than a few MB: 256 MiB of headroom turns a large allocation
+  // into std::bad_alloc, which the expectations below would report
+  AddressSpaceLimit limit(256ull << 20);
+  ASSERT_TRUE(limit.active());
+
+  // 40 bytes: the header and an actor length of 2^31 (8 GiB of floats)
+  std::string bytes = full.substr(0, 40);
+  put<uint64_t>(bytes, kActorLengthAt, uint64_t(1) << 31);
+  writeAll(path, bytes);
+  expectRefused(path, {"actor has length 2147483648", "shape needs " + std::to_string(na)});
+  // the same length in a complete file
+  bytes = full;
+  put<uint64_t>(bytes, kActorLengthAt, ~uint64_t(0));
+  writeAll(path, bytes);
+  expectRefused(path, {"actor has length 18446744073709551615"});
+  // a later field: adam_v's length (after actor, critic, adam_m)
+  const size_t nc = VectorCritic::numParams(shape);
+  const size_t adam_v_at = kActorLengthAt + (8 + 4 * na) + (8 + 4 * nc) + (8 + 4 * (na + nc));
+  bytes = full;
+  put<uint64_t>(bytes, adam_v_at, uint64_t(3) << 40);
+  writeAll(path, bytes);
+  expectRefused(path, {"adam_v has length 3298534883328", "needs " + std::to_string(na + nc)});
+  // dimensions out of range
+  bytes = full;
+  put<int32_t>(bytes, kDimsAt + 12, 0);
+  writeAll(path, bytes);
+  expectRefused(path, {"hidden is 0", "expected 1..65536"});
+  bytes = full;
+  put<int32_t>(bytes, kDimsAt, -5);
+  writeAll(path, bytes);
+  expectRefused(path, {"obs_dim is -5"});
+  bytes = full;
+  put<int32_t>(bytes, kDimsAt + 12, 1 << 30);
+  writeAll(path, bytes);
+  expectRefused(path, {"hidden is 1073741824"});
+  // the largest dimensions with a matching actor length: the file cannot hold the 17 GB it claims
+  bytes = full.substr(0, 40);
+  for (int i = 0; i < 4; ++i) put<int32_t>(bytes, kDimsAt + 4 * i, PolicyState::kMaxFileDim);
+  const NetShape big{PolicyState::kMaxFileDim, PolicyState::kMaxFileDim, PolicyState::kMaxFileDim,
+                     PolicyState::kMaxFileDim};
+  put<uint64_t>(bytes, kActorLengthAt, GaussianActor::numParams(big));
+  writeAll(path, bytes);
+  expectRefused(path, {"truncated in actor", "the file has 40 bytes"});
   std::remove(path.c_str());
 }
 
