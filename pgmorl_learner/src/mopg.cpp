@@ -41,11 +41,34 @@ void MopgConfig::validate() const {
   if (!(adam_eps > 0)) bad(w, "adam_eps must be > 0");
   if (steps_per_env < 1 || num_envs < 1) bad(w, "steps_per_env and num_envs must be >= 1");
   if (epochs < 1 || minibatches < 1) bad(w, "epochs and minibatches must be >= 1");
-  if (steps_per_env * num_envs < minibatches)
-    bad(w, "batch " + std::to_string(steps_per_env * num_envs) + " smaller than minibatches " +
-               std::to_string(minibatches));
+  const int64_t batch = static_cast<int64_t>(steps_per_env) * num_envs;
+  if (batch > kMaxBatchSteps)
+    bad(w, "batch steps_per_env * num_envs = " + std::to_string(batch) + " is more than " +
+               std::to_string(kMaxBatchSteps));
+  if (batch < minibatches)
+    bad(w, "batch " + std::to_string(batch) + " smaller than minibatches " + std::to_string(minibatches));
   if (eval_episodes < 1) bad(w, "eval_episodes must be >= 1, got " + std::to_string(eval_episodes));
   if (num_threads < 1) bad(w, "num_threads must be >= 1, got " + std::to_string(num_threads));
+}
+
+uint64_t batchBytesPerStep(const pgmorl::NetShape& shape, int minibatches) {
+  const uint64_t o = static_cast<uint64_t>(shape.obs_dim), a = static_cast<uint64_t>(shape.act_dim),
+                 m = static_cast<uint64_t>(shape.obj_dim), h = static_cast<uint64_t>(shape.hidden);
+  // Trajectory: float observations, actions and log-probability, double rewards, three flags
+  const uint64_t trajectory = 4 * o + 4 * a + 4 + 8 * m + 3;
+  // update: norm_rewards_, values_, returns_, gae_adv_ (double, m each), vals_f_, ret_f_ (float, m
+  // each), scalar_adv_ (double), adv_f_ (float), perm_ (int)
+  const uint64_t update = 4 * 8 * m + 2 * 4 * m + 8 + 4 + 4;
+  // VectorCritic::forward over all N rows: MlpCache x, h1, h2, output (float), and Eigen's packed
+  // copy of a product's right-hand side (at most its k x N floats, k <= max(obs_dim, hidden))
+  const uint64_t forward = 4 * o + 2 * 4 * h + 4 * m + 4 * std::max(o, h);
+  // through a sim_node the reply arrives serialised and is deserialised while the previous
+  // Trajectory still exists: two more Trajectories
+  const uint64_t reply = 2 * trajectory;
+  // per minibatch row: both caches (x, h1, h2, d1, d2, output) and the mb_* buffers
+  const uint64_t mb_row = 2 * (4 * o + 4 * 4 * h) + 4 * a + 4 * m + (4 * o + 4 * a + 4 + 4 + 8 * m);
+  const uint64_t mb = static_cast<uint64_t>(std::max(1, minibatches));
+  return trajectory + update + std::max(forward, reply) + (mb_row + mb - 1) / mb;
 }
 
 // ---------------- Adam ----------------

@@ -5,6 +5,7 @@
 #include "pgmorl/test_support/naive_mlp.h"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "pgmorl/network.h"
@@ -259,6 +260,21 @@ TEST(MopgRewardScaler, MatchesTwoPassStatistics) {
           for (int k = 0; k < m; ++k) G[e * m + k] = 0.0;
     }
   for (int k = 0; k < m * E; ++k) EXPECT_NEAR(sc.returns()[k], G[k], 1e-12);
+}
+
+TEST(MopgConfig, BatchProductIsCheckedIn64Bits) {
+  MopgConfig cfg;
+  cfg.steps_per_env = 1 << 30;
+  cfg.num_envs = 8;  // 2^33 steps: as an int product this wraps to 0
+  try {
+    cfg.validate();
+    FAIL() << "accepted a batch of 2^33 steps";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("8589934592"), std::string::npos) << e.what();
+  }
+  cfg.steps_per_env = 2048;
+  cfg.num_envs = 4;
+  EXPECT_NO_THROW(cfg.validate());
 }
 
 int main(int argc, char** argv) {

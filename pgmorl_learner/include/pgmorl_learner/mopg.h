@@ -42,9 +42,20 @@ struct MopgConfig {
   int num_threads = 1;           // threads of the in-process rollout (env stepping) [-]
   // The reference's settings for a problem (num_envs, gamma, eval episodes) and its T_total.
   static MopgConfig forProblem(const pgmorl_sim::ProblemInfo& info, int total_iterations);
-  // Throws std::invalid_argument("MopgConfig::validate: <field> ...") on an invalid value.
+  // Throws std::invalid_argument("MopgConfig::validate: <field> ...") on an invalid value,
+  // including a batch steps_per_env * num_envs above kMaxBatchSteps.
   void validate() const;
+  // Largest steps_per_env * num_envs of one iteration: the update indexes the batch with int [steps].
+  static constexpr int64_t kMaxBatchSteps = 2147483647;
 };
+
+// Peak bytes per env step of a batch that a learner with networks of `shape` holds at once
+// (times steps_per_env * num_envs, plus a size-independent part, it bounds a task's memory):
+// the Trajectory, the update's per-step buffers, and the larger of the critic's forward pass
+// over the whole batch (inputs, both hidden layers, the product's packing buffer) and, through a
+// sim_node, the serialised and the deserialised reply next to the previous Trajectory; plus both
+// networks' minibatch caches spread over the batch [bytes].
+uint64_t batchBytesPerStep(const pgmorl::NetShape& shape, int minibatches);
 
 // What one iterate() did.
 struct IterationReport {
