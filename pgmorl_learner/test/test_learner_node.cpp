@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <mutex>
 
 #include <actionlib/client/simple_action_client.h>
@@ -58,29 +59,35 @@ struct TaskRun
   std::vector<pgmorl_msgs::TaskFeedback> feedback;
 };
 
+// Feedback of one goal, shared with the client's callback: a feedback message may arrive on the
+// spinner thread after runGoal returned, so the callback owns what it writes to.
+struct FeedbackLog
+{
+  std::mutex mu;
+  std::vector<pgmorl_msgs::TaskFeedback> feedback;
+  size_t size()
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    return feedback.size();
+  }
+};
+
 // Sends the goal, collects all feedback and waits for the end. cancel_after > 0: cancels the goal
 // once that many feedback messages arrived.
 TaskRun runGoal(Client& client, const pgmorl_msgs::TaskGoal& goal, double timeout = 120.0, size_t cancel_after = 0)
 {
   TaskRun run;
-  std::mutex mu;
+  const auto log = std::make_shared<FeedbackLog>();
   client.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                  [&](const pgmorl_msgs::TaskFeedbackConstPtr& fb) {
-                    std::lock_guard<std::mutex> lock(mu);
-                    run.feedback.push_back(*fb);
+                  [log](const pgmorl_msgs::TaskFeedbackConstPtr& fb) {
+                    std::lock_guard<std::mutex> lock(log->mu);
+                    log->feedback.push_back(*fb);
                   });
   if (cancel_after > 0)
   {
     const ros::Time start = ros::Time::now();
-    while (ros::ok() && (ros::Time::now() - start).toSec() < timeout)
-    {
-      {
-        std::lock_guard<std::mutex> lock(mu);
-        if (run.feedback.size() >= cancel_after)
-          break;
-      }
+    while (ros::ok() && (ros::Time::now() - start).toSec() < timeout && log->size() < cancel_after)
       ros::Duration(0.01).sleep();
-    }
     client.cancelGoal();
   }
   EXPECT_TRUE(client.waitForResult(ros::Duration(timeout)));
@@ -89,7 +96,8 @@ TaskRun runGoal(Client& client, const pgmorl_msgs::TaskGoal& goal, double timeou
   if (client.getResult())
     run.result = *client.getResult();
   ros::Duration(0.1).sleep();  // late feedback messages
-  std::lock_guard<std::mutex> lock(mu);
+  std::lock_guard<std::mutex> lock(log->mu);
+  run.feedback = log->feedback;
   return run;
 }
 
