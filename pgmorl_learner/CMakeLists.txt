@@ -22,7 +22,7 @@ target_link_libraries(bench_mopg pgmorl_mopg)
 get_filename_component(PGMORL_LEARNER_DIR "${PROJECT_SOURCE_DIR}" REALPATH)
 get_filename_component(PGMORL_REPO_ROOT "${PGMORL_LEARNER_DIR}" DIRECTORY)
 target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
-# learning parity against torch_ref
+# learning parity against torch_ref (issue 7)
 add_executable(bench_parity bench/bench_parity.cpp)
 target_link_libraries(bench_parity pgmorl_mopg)
 target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
@@ -42,7 +42,7 @@ if(CATKIN_ENABLE_TESTING)
   endif()
 endif()
 
-# ==== learner_node: node targets and rostests ====
+# ==== BEGIN learner_node block (owned by the "ros" engineer: node targets, rostests) ====
 # pgmorl_ros (root) and pgmorl_sim_ros (pgmorl_sim) are linked by target name (one CMake project).
 add_library(pgmorl_learner_server src/learner_server.cpp)
 target_include_directories(pgmorl_learner_server PUBLIC include src ${catkin_INCLUDE_DIRS})
@@ -63,5 +63,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_learner_node test/learner_node.test test/test_learner_node.cpp)
   target_link_libraries(test_learner_node pgmorl_learner_server pgmorl_sim_server ${catkin_LIBRARIES})
   add_dependencies(test_learner_node learner_node sim_node)
+  # bad parameters refused by the learner_node binary (exit 1, message naming the key)
+  add_rostest_gtest(test_learner_args test/learner_args.test test/test_learner_args.cpp)
+  target_link_libraries(test_learner_args ${catkin_LIBRARIES})
+  target_compile_definitions(test_learner_args PRIVATE LEARNER_NODE_BIN="$<TARGET_FILE:learner_node>")
+  add_dependencies(test_learner_args learner_node)
 endif()
-# ==== end of learner_node ====
+# ==== END learner_node block ====

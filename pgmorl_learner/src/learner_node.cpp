@@ -1,6 +1,7 @@
 // learner_node: trains one pgmorl_msgs/Task goal at a time (action ~task); rollouts through a
 // sim_node (~sim_node, default /sim_node) or in process (~in_process:=true). Logic: LearnerServer.
 #include <cstdio>
+#include <sstream>
 #include <ros/ros.h>
 
 #include "learner_server.h"
@@ -12,20 +13,48 @@ pgmorl_learner::LearnerServerParams readParameters(const ros::NodeHandle& pnh)
 {
   pgmorl_learner::LearnerServerParams p;
   if (!pnh.getParam("problem", p.problem))
-    throw std::invalid_argument("learner_node: required parameter " + pnh.resolveName("problem") + " is missing");
+    throw std::invalid_argument("learner_node: required parameter " + pnh.resolveName("problem") +
+                                (pnh.hasParam("problem") ? " has the wrong type (expected a string)" : " is missing"));
+  try
+  {
+    pgmorl_sim::problemInfo(p.problem);
+  }
+  catch (const std::exception& e)
+  {
+    throw std::invalid_argument("learner_node: parameter " + pnh.resolveName("problem") + ": " + e.what());
+  }
   auto check = [&](const char* key, bool ok) {
     if (pnh.hasParam(key) && !ok)
       throw std::invalid_argument(std::string("learner_node: parameter ") + pnh.resolveName(key) +
                                   " has the wrong type");
   };
+  // roscpp rounds a double read as int (2.5 -> 3): counts and sizes must be written as integers
+  auto readInt = [&](const char* key, int& out) {
+    XmlRpc::XmlRpcValue v;
+    if (!pnh.getParam(key, v))
+      return;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
+    {
+      std::ostringstream got;
+      v.write(got);
+      throw std::invalid_argument(std::string("learner_node: parameter ") + pnh.resolveName(key) +
+                                  " has the wrong type (expected an integer, got " + got.str() + ")");
+    }
+    out = static_cast<int>(v);
+  };
   check("in_process", pnh.getParam("in_process", p.in_process));
   check("sim_node", pnh.getParam("sim_node", p.sim_node));
-  check("num_threads", pnh.getParam("num_threads", p.num_threads));
+  readInt("num_threads", p.num_threads);
   check("service_timeout", pnh.getParam("service_timeout", p.service_timeout));
-  check("max_retries", pnh.getParam("max_retries", p.max_retries));
+  readInt("max_retries", p.max_retries);
+  readInt("max_envs", p.max_envs);
+  readInt("max_iterations", p.max_iterations);
+  readInt("max_batch_mib", p.max_batch_mib);
+  readInt("max_result_mib", p.max_result_mib);
   const std::string why = p.validate();
-  if (!why.empty())
-    throw std::invalid_argument("learner_node: invalid parameters: " + why);
+  if (!why.empty())  // the message starts with the field name: name the full key
+    throw std::invalid_argument("learner_node: invalid parameter " + pnh.resolveName(why.substr(0, why.find(' '))) +
+                                ": " + why);
   return p;
 }
 }  // namespace
@@ -42,9 +71,11 @@ int main(int argc, char** argv)
     pgmorl_sim::installMujocoHandlers();
     const pgmorl_learner::LearnerServerParams p = readParameters(pnh);
     pgmorl_learner::LearnerServer server(pnh, p);
-    ROS_INFO("learner_node: problem %s, %s, num_threads %d, service_timeout %.1f s, max_retries %d", p.problem.c_str(),
-             p.in_process ? "in process" : ("rollouts through " + p.sim_node).c_str(), p.num_threads,
-             p.service_timeout, p.max_retries);
+    ROS_INFO("learner_node: problem %s, %s, num_threads %d, service_timeout %.1f s, max_retries %d, "
+             "max_envs %d, max_iterations %d, max_batch_mib %d, max_result_mib %d",
+             p.problem.c_str(), p.in_process ? "in process" : ("rollouts through " + p.sim_node).c_str(),
+             p.num_threads, p.service_timeout, p.max_retries, p.max_envs, p.max_iterations, p.max_batch_mib,
+             p.max_result_mib);
     ros::AsyncSpinner spinner(2);  // service replies and action callbacks while a goal executes
     spinner.start();
     ros::waitForShutdown();

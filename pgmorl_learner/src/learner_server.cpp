@@ -1,8 +1,12 @@
 #include "learner_server.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -35,6 +39,21 @@ std::string formatVector(const std::vector<double>& v)
   os << ")";
   return os.str();
 }
+
+// bytes rounded up to whole MiB
+uint64_t mib(uint64_t bytes)
+{
+  return (bytes + (uint64_t(1) << 20) - 1) >> 20;
+}
+
+// Physical memory of this machine [MiB]; 0 if unknown.
+uint64_t physicalMib()
+{
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0)
+    return 0;
+  return (static_cast<uint64_t>(pages) * static_cast<uint64_t>(page)) >> 20;
+}
 }  // namespace
 
 std::string LearnerServerParams::validate() const
@@ -45,10 +64,22 @@ std::string LearnerServerParams::validate() const
     return "sim_node is empty (needed unless in_process is true)";
   if (num_threads < 1 || num_threads > 256)
     return str("num_threads is ", num_threads, ", expected 1..256");
-  if (!(service_timeout > 0.0))
-    return str("service_timeout is ", service_timeout, ", expected > 0");
+  if (!(service_timeout > 0.0) || !std::isfinite(service_timeout))
+    return str("service_timeout is ", service_timeout, ", expected finite and > 0");
   if (max_retries < 0)
     return str("max_retries is ", max_retries, ", expected >= 0");
+  if (max_envs < 1 || max_envs > kMaxEnvs)
+    return str("max_envs is ", max_envs, ", expected 1..", kMaxEnvs);
+  if (max_iterations < 1)
+    return str("max_iterations is ", max_iterations, ", expected >= 1");
+  const uint64_t memory = physicalMib();
+  if (max_batch_mib < 1)
+    return str("max_batch_mib is ", max_batch_mib, ", expected >= 1");
+  if (memory > 0 && static_cast<uint64_t>(max_batch_mib) > memory)
+    return str("max_batch_mib is ", max_batch_mib, ", more than this machine's ", memory, " MiB of memory");
+  if (max_result_mib < 1 || max_result_mib > kMaxResultMib)
+    return str("max_result_mib is ", max_result_mib, ", expected 1..", kMaxResultMib,
+               " (roscpp drops messages over 10^9 bytes)");
   return "";
 }
 
@@ -146,8 +177,12 @@ pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::PolicyState& policy, in
 
 // ---------------- goal validation ----------------
 
-std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info)
+std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info,
+                         const LearnerServerParams& limits)
 {
+  // problems of equal sizes (HalfCheetah and Walker2d) are told apart only by the name
+  if (!goal.problem.empty() && goal.problem != info.name)
+    return str("goal is for problem ", goal.problem, " but this learner trains ", info.name);
   const pgmorl_msgs::PolicyState& p = goal.policy;
   if (p.obs_dim != static_cast<uint32_t>(info.obs_dim))
     return str("policy obs_dim is ", p.obs_dim, " but ", info.name, " has obs_dim ", info.obs_dim);
@@ -160,25 +195,67 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
   const std::string weight_error = pgmorl::preferenceWeightError(goal.weight, goal.weight.size());
   if (!weight_error.empty())
     return weight_error;
+  const uint64_t max_iterations = static_cast<uint64_t>(limits.max_iterations);
   if (goal.iterations == 0)
     return "iterations is 0, expected > 0";
+  if (goal.iterations > max_iterations)
+    return str("iterations is ", goal.iterations, ", more than ~max_iterations ", max_iterations);
   if (goal.total_iterations == 0)
     return "total_iterations is 0, expected > 0";
+  if (goal.total_iterations > max_iterations)
+    return str("total_iterations is ", goal.total_iterations, ", more than ~max_iterations ", max_iterations);
   const uint64_t last = static_cast<uint64_t>(goal.global_iteration_offset) + goal.iterations;
   if (last > goal.total_iterations)
     return str("global_iteration_offset + iterations is ", goal.global_iteration_offset, " + ", goal.iterations, " = ",
                last, ", more than total_iterations ", goal.total_iterations);
+  // rollout sizes (0 = the problem's default), in 64 bits: the products outgrow int
+  const MopgConfig defaults = MopgConfig::forProblem(info, 1);
+  const uint64_t T = goal.steps_per_env > 0 ? goal.steps_per_env : static_cast<uint64_t>(defaults.steps_per_env);
+  const uint64_t E = goal.num_envs > 0 ? goal.num_envs : static_cast<uint64_t>(defaults.num_envs);
+  if (E > static_cast<uint64_t>(limits.max_envs))
+    return str("num_envs is ", E, ", more than ~max_envs ", limits.max_envs);
+  const uint64_t batch = T * E;
+  const std::string sizes = str("steps_per_env x num_envs = ", T, " x ", E, " = ", batch, " steps");
+  if (batch < static_cast<uint64_t>(defaults.minibatches))
+    return str(sizes, ", fewer than the ", defaults.minibatches, " minibatches of an update");
+  if (batch > static_cast<uint64_t>(MopgConfig::kMaxBatchSteps))
+    return str(sizes, ", more than the learner's limit of ", MopgConfig::kMaxBatchSteps);
   for (uint32_t s : goal.snapshot_iterations)
     if (s < 1 || s > goal.iterations)
       return str("snapshot iteration ", s, " is outside 1..", goal.iterations);
+  pgmorl::NetShape shape;
   try  // the policy state itself: parameter and statistics lengths, finite values
   {
-    pgmorl::fromMsg(p).validate();
+    const pgmorl::PolicyState state = pgmorl::fromMsg(p);
+    state.validate();
+    shape = state.shape;
   }
   catch (const std::exception& e)
   {
     return e.what();
   }
+  // memory of one iteration; the hidden width is the goal's and bounded by its arrays now
+  const uint64_t per_step = batchBytesPerStep(shape, defaults.minibatches);
+  const uint64_t batch_bytes = batch * per_step;
+  if (batch_bytes > (static_cast<uint64_t>(limits.max_batch_mib) << 20))
+    return str(sizes, " need ", mib(batch_bytes), " MiB of rollout and update buffers (", per_step,
+               " bytes per step), more than ~max_batch_mib ", limits.max_batch_mib);
+  // the result: one full policy state per distinct snapshot iteration, the last one included
+  // (counted in a copy of the list the sender already sent, not in anything sized by iterations)
+  std::vector<uint32_t> wanted = goal.snapshot_iterations;
+  wanted.push_back(goal.iterations);
+  std::sort(wanted.begin(), wanted.end());
+  const uint64_t snapshots =
+      static_cast<uint64_t>(std::distance(wanted.begin(), std::unique(wanted.begin(), wanted.end())));
+  pgmorl_msgs::Snapshot frame;  // a snapshot without its policy arrays
+  frame.objectives.resize(static_cast<size_t>(info.obj_dim));
+  frame.episode_lengths.resize(static_cast<size_t>(defaults.eval_episodes));
+  const uint64_t snapshot_bytes =
+      ros::serialization::serializationLength(frame) + ros::serialization::serializationLength(p);
+  const uint64_t result_bytes = snapshots * snapshot_bytes;
+  if (result_bytes > (static_cast<uint64_t>(limits.max_result_mib) << 20))
+    return str("the result's ", snapshots, " snapshots of ", snapshot_bytes, " bytes need ", mib(result_bytes),
+               " MiB, more than ~max_result_mib ", limits.max_result_mib);
   return "";
 }
 
@@ -215,7 +292,7 @@ void LearnerServer::onGoal(GoalHandle gh)
   const pgmorl_msgs::TaskGoalConstPtr goal = gh.getGoal();
   pgmorl_msgs::TaskResult result;
   result.task_id = goal->task_id;
-  const std::string why = validateGoal(*goal, info_);
+  const std::string why = validateGoal(*goal, info_, params_);
   if (!why.empty())
   {
     result.success = false;

@@ -36,8 +36,17 @@ struct LearnerServerParams
   int num_threads = 1;              // env-stepping threads of in-process rollouts [-]
   double service_timeout = 30.0;    // wait for a (re)appearing sim_node service [s]
   int max_retries = 3;              // reconnect attempts per failed service call [-]
-  // "" when usable, otherwise the first bad field and its value.
+  // Limits of a goal (validateGoal); far above the paper's tasks (2048 x 4 steps, <= ~1220 iterations).
+  int max_envs = 64;                // largest num_envs (in process each env is one mjData) [-]
+  int max_iterations = 100000;      // largest iterations and total_iterations [-]
+  int max_batch_mib = 2048;         // largest rollout + update memory, E * T * batchBytesPerStep [MiB]
+  int max_result_mib = 512;         // largest result: its snapshots' serialised policy states [MiB]
+  // "" when usable, otherwise a message that starts with the first bad field's name.
   std::string validate() const;
+  static constexpr int kMaxEnvs = 1024;  // upper end of max_envs [-]
+  // Upper end of max_result_mib: roscpp drops any message over 10^9 bytes (953.7 MiB) as a lost
+  // stream, so a larger result could never reach the caller [MiB].
+  static constexpr int kMaxResultMib = 900;
 };
 
 // Service-backed rollouts and evaluations for one task (one vector session on the sim_node).
@@ -72,9 +81,11 @@ private:
   int sessions_lost_ = 0;
 };
 
-// Checks a goal against the problem; "" if it can be trained, otherwise a message naming the
-// field and both numbers (dimensions, weight length, weight sign/sum, iterations, snapshots).
-std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info);
+// Checks a goal against the problem and the limits in `limits` (max_*); "" if it can be trained,
+// otherwise a message naming the field and both numbers, or the limit (problem name, dimensions,
+// weight length, weight sign/sum, iterations, rollout sizes and memory, snapshots, result size).
+std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info,
+                         const LearnerServerParams& limits = LearnerServerParams());
 
 class LearnerServer
 {

@@ -1,7 +1,8 @@
 // rostest client of learner_node (see learner_node.test): a small MO-Hopper-v2 task through the
 // sim_node-backed learner checked against hand-computed facts (iterations, learning rates, Adam
 // steps, env steps), the same task on the in-process learner giving bit-identical snapshots,
-// invalid goals REJECTED with messages naming both numbers, and cancellation.
+// invalid goals REJECTED with messages naming both numbers (or the limit), goals for another
+// problem rejected, the goal limits at their boundaries, and cancellation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -167,6 +168,124 @@ TEST(LearnerNode, OtherInvalidGoalsAreRejected)
   g = smallGoal(2, 10);
   g.snapshot_iterations = {3};
   expectRejected(g, {"snapshot iteration 3"});
+}
+
+TEST(LearnerNode, GoalsForAnotherProblemAreRejected)
+{
+  // Hopper-v2's sizes, but the goal says it is for another problem: refused before any size check
+  pgmorl_msgs::TaskGoal g = smallGoal(1, 10);
+  g.problem = "MO-Walker2d-v2";
+  const TaskRun run = runGoal(serviceLearner(), g);
+  EXPECT_EQ(run.state, State::REJECTED) << run.state.toString();
+  EXPECT_FALSE(run.result.success);
+  EXPECT_NE(run.result.message.find("goal is for problem MO-Walker2d-v2"), std::string::npos) << run.result.message;
+  EXPECT_NE(run.result.message.find("this learner trains MO-Hopper-v2"), std::string::npos) << run.result.message;
+  g.problem = "MO-Hopper-v3";  // same obs/act dims, three objectives: the name is checked first
+  g.weight = {0.2, 0.3, 0.5};
+  EXPECT_NE(runGoal(inProcessLearner(), g).result.message.find("goal is for problem MO-Hopper-v3"), std::string::npos);
+  // the learner's own problem is accepted
+  g = smallGoal(1, 10);
+  g.problem = "MO-Hopper-v2";
+  const TaskRun own = runGoal(serviceLearner(), g);
+  EXPECT_EQ(own.state, State::SUCCEEDED) << own.result.message;
+}
+
+TEST(LearnerNode, OversizedGoalsAreRejected)
+{
+  // the node's default limits (docs/NODES.md): nothing is allocated for these goals
+  auto expectRejected = [](const pgmorl_msgs::TaskGoal& g, std::initializer_list<const char*> parts) {
+    const TaskRun run = runGoal(serviceLearner(), g);
+    EXPECT_EQ(run.state, State::REJECTED) << run.state.toString() << " " << run.result.message;
+    EXPECT_TRUE(run.feedback.empty());
+    for (const char* part : parts)
+      EXPECT_NE(run.result.message.find(part), std::string::npos) << "'" << part << "' not in " << run.result.message;
+  };
+  pgmorl_msgs::TaskGoal g = smallGoal(2, 10);
+  g.steps_per_env = 200000000;
+  g.num_envs = 4;
+  expectRejected(g, {"200000000 x 4 = 800000000 steps", "MiB of rollout and update buffers", "~max_batch_mib 2048"});
+  g = smallGoal(2, 10);
+  g.steps_per_env = 1u << 31;
+  g.num_envs = 2;  // 2^32 steps: 0 as a 32-bit product
+  expectRejected(g, {"= 4294967296 steps", "more than the learner's limit of 2147483647"});
+  g = smallGoal(2, 10);
+  g.num_envs = 100000;
+  expectRejected(g, {"num_envs is 100000", "~max_envs 64"});
+  g = smallGoal(2, 10);
+  g.steps_per_env = 4;
+  expectRejected(g, {"4 x 2 = 8 steps", "fewer than the 32 minibatches"});
+  g = smallGoal(2, 4000000000u);
+  expectRejected(g, {"total_iterations is 4000000000", "~max_iterations 100000"});
+  g = smallGoal(100001, 200000);
+  expectRejected(g, {"iterations is 100001", "~max_iterations 100000"});
+  // every one of 10000 iterations as a snapshot: ~1.2 GB of policy states, more than roscpp delivers
+  g = smallGoal(10000, 10000);
+  g.snapshot_iterations.clear();
+  for (uint32_t i = 1; i <= 10000; ++i)
+    g.snapshot_iterations.push_back(i);
+  expectRejected(g, {"the result's 10000 snapshots", "~max_result_mib 512"});
+}
+
+TEST(LearnerNode, GoalLimitsHoldAtTheirBoundaries)
+{
+  const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo("MO-Hopper-v2");
+  pgmorl_learner::LearnerServerParams limits;
+  limits.problem = info.name;
+  limits.max_batch_mib = 1;
+  limits.max_result_mib = 1;
+  limits.max_iterations = 20;
+  // rollout memory: the largest batch of 1 MiB at the learner's per-step bytes (their measured
+  // truth is checked in test_mopg_memory) passes, one step more does not
+  const uint64_t per_step = pgmorl_learner::batchBytesPerStep(hopperShape(), 32);
+  pgmorl_msgs::TaskGoal g = smallGoal(1, 10);
+  g.num_envs = 1;
+  g.steps_per_env = static_cast<uint32_t>((uint64_t(1) << 20) / per_step);
+  EXPECT_EQ(pgmorl_learner::validateGoal(g, info, limits), "");
+  ++g.steps_per_env;
+  const std::string big = pgmorl_learner::validateGoal(g, info, limits);
+  EXPECT_NE(big.find(std::to_string(g.steps_per_env) + " x 1 = "), std::string::npos) << big;
+  EXPECT_NE(big.find("~max_batch_mib 1"), std::string::npos) << big;
+  // the problem's default rollout (2048 x 4 for Hopper) is counted when the goal gives 0
+  g = smallGoal(1, 10);
+  g.steps_per_env = 0;
+  g.num_envs = 0;
+  const std::string dflt = pgmorl_learner::validateGoal(g, info, limits);
+  EXPECT_NE(dflt.find("2048 x 4 = 8192 steps"), std::string::npos) << dflt;
+  // envs and iterations
+  limits.max_envs = 3;
+  g = smallGoal(1, 10);
+  g.num_envs = 3;
+  EXPECT_EQ(pgmorl_learner::validateGoal(g, info, limits), "");
+  g.num_envs = 4;
+  EXPECT_NE(pgmorl_learner::validateGoal(g, info, limits).find("num_envs is 4, more than ~max_envs 3"),
+            std::string::npos);
+  g = smallGoal(20, 20);
+  EXPECT_EQ(pgmorl_learner::validateGoal(g, info, limits), "");
+  g = smallGoal(20, 21);
+  EXPECT_NE(pgmorl_learner::validateGoal(g, info, limits).find("total_iterations is 21"), std::string::npos);
+  // result: as many full snapshots as fit in 1 MiB (their size taken from a real one) pass
+  pgmorl_msgs::Snapshot snap;
+  pgmorl::toMsg(pgmorl::PolicyState::fresh(hopperShape(), 3), snap.policy);
+  snap.objectives.resize(2);
+  snap.episode_lengths.resize(1);
+  const uint64_t snapshot_bytes = ros::serialization::serializationLength(snap);
+  const uint32_t fit = static_cast<uint32_t>((uint64_t(1) << 20) / snapshot_bytes);
+  ASSERT_GE(fit, 2u);
+  ASSERT_LT(fit, 20u);
+  g = smallGoal(fit, 20);
+  g.snapshot_iterations.clear();
+  for (uint32_t i = 1; i < fit; ++i)  // plus the last one, always returned
+    g.snapshot_iterations.push_back(i);
+  EXPECT_EQ(pgmorl_learner::validateGoal(g, info, limits), "");
+  g.snapshot_iterations.insert(g.snapshot_iterations.end(), g.snapshot_iterations.begin(), g.snapshot_iterations.end());
+  EXPECT_EQ(pgmorl_learner::validateGoal(g, info, limits), "") << "repeated snapshot iterations count once";
+  g = smallGoal(fit + 1, 20);
+  g.snapshot_iterations.clear();
+  for (uint32_t i = 1; i <= fit; ++i)
+    g.snapshot_iterations.push_back(i);
+  const std::string many = pgmorl_learner::validateGoal(g, info, limits);
+  EXPECT_NE(many.find("the result's " + std::to_string(fit + 1) + " snapshots"), std::string::npos) << many;
+  EXPECT_NE(many.find("~max_result_mib 1"), std::string::npos) << many;
 }
 
 TEST(LearnerNode, SmallTaskThroughSimNode)
