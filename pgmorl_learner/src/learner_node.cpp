@@ -47,6 +47,7 @@ pgmorl_learner::LearnerServerParams readParameters(const ros::NodeHandle& pnh)
   readInt("num_threads", p.num_threads);
   check("service_timeout", pnh.getParam("service_timeout", p.service_timeout));
   readInt("max_retries", p.max_retries);
+  check("sim_call_timeout", pnh.getParam("sim_call_timeout", p.sim_call_timeout));
   readInt("max_envs", p.max_envs);
   readInt("max_iterations", p.max_iterations);
   readInt("max_batch_mib", p.max_batch_mib);
@@ -72,10 +73,10 @@ int main(int argc, char** argv)
     const pgmorl_learner::LearnerServerParams p = readParameters(pnh);
     pgmorl_learner::LearnerServer server(pnh, p);
     ROS_INFO("learner_node: problem %s, %s, num_threads %d, service_timeout %.1f s, max_retries %d, "
-             "max_envs %d, max_iterations %d, max_batch_mib %d, max_result_mib %d",
+             "sim_call_timeout %.1f s, max_envs %d, max_iterations %d, max_batch_mib %d, max_result_mib %d",
              p.problem.c_str(), p.in_process ? "in process" : ("rollouts through " + p.sim_node).c_str(),
-             p.num_threads, p.service_timeout, p.max_retries, p.max_envs, p.max_iterations, p.max_batch_mib,
-             p.max_result_mib);
+             p.num_threads, p.service_timeout, p.max_retries, p.sim_call_timeout, p.max_envs, p.max_iterations,
+             p.max_batch_mib, p.max_result_mib);
     ros::AsyncSpinner spinner(2);  // service replies and action callbacks while a goal executes
     spinner.start();
     ros::waitForShutdown();

@@ -68,6 +68,8 @@ std::string LearnerServerParams::validate() const
     return str("service_timeout is ", service_timeout, ", expected finite and > 0");
   if (max_retries < 0)
     return str("max_retries is ", max_retries, ", expected >= 0");
+  if (!(sim_call_timeout > 0.0) || !std::isfinite(sim_call_timeout))
+    return str("sim_call_timeout is ", sim_call_timeout, ", expected finite and > 0");
   if (max_envs < 1 || max_envs > kMaxEnvs)
     return str("max_envs is ", max_envs, ", expected 1..", kMaxEnvs);
   if (max_iterations < 1)
@@ -95,18 +97,79 @@ SimClient::SimClient(const LearnerServerParams& params, const pgmorl_sim::Proble
 
 SimClient::~SimClient()
 {
-  if (session_id_ == 0)
-    return;
+  if (session_id_ == 0 || timed_out_)
+    return;  // after a timeout the node may still be hung: the next goal closes the session
   pgmorl_msgs::Rollout srv;
   srv.request.problem = problem_;
   srv.request.session_id = session_id_;
   srv.request.num_envs = static_cast<uint32_t>(num_envs_);
   srv.request.steps_per_env = 0;
   srv.request.close_session = true;
-  if (rollout_client_.isValid() && rollout_client_.call(srv) && srv.response.success)
-    return;
-  ROS_WARN("learner: could not close session %u on %s: %s", session_id_, params_.sim_node.c_str(),
-           srv.response.message.c_str());
+  std::string why;
+  try
+  {
+    if (rollout_client_.isValid() && timedCall(rollout_client_, params_.sim_node + "/rollout", srv) &&
+        srv.response.success)
+      return;
+    why = srv.response.message;
+  }
+  catch (const std::exception& e)
+  {
+    why = e.what();
+  }
+  ROS_WARN("learner: could not close session %u on %s: %s", session_id_, params_.sim_node.c_str(), why.c_str());
+}
+
+template <typename Srv>
+bool SimClient::timedCall(ros::ServiceClient& client, const std::string& service, Srv& srv)
+{
+  // roscpp service calls have no timeout: the call runs on a helper thread and is waited for.
+  // Everything the helper touches lives in `c`, which it co-owns, so it may outlive this call.
+  struct Call
+  {
+    std::mutex mu;
+    std::condition_variable cv;
+    bool done = false;
+    bool ok = false;
+    ros::ServiceClient client;
+    Srv srv;
+  };
+  auto c = std::make_shared<Call>();
+  c->client = client;
+  c->srv = std::move(srv);
+  std::thread helper([c] {
+    const bool ok = c->client.call(c->srv);
+    std::lock_guard<std::mutex> lk(c->mu);
+    c->ok = ok;
+    c->done = true;
+    c->cv.notify_all();
+  });
+  {
+    std::unique_lock<std::mutex> lk(c->mu);
+    if (c->cv.wait_for(lk, std::chrono::duration<double>(params_.sim_call_timeout), [&] { return c->done; }))
+    {
+      lk.unlock();
+      helper.join();
+      srv = std::move(c->srv);
+      return c->ok;
+    }
+  }
+  // Dropping the connection makes roscpp cancel the pending call, so the helper normally returns
+  // at once; one that does not is left to finish on its own.
+  timed_out_ = true;
+  client.shutdown();
+  client = ros::ServiceClient();
+  bool returned = false;
+  {
+    std::unique_lock<std::mutex> lk(c->mu);
+    returned = c->cv.wait_for(lk, std::chrono::seconds(5), [&] { return c->done; });
+  }
+  if (returned)
+    helper.join();
+  else
+    helper.detach();
+  throw std::runtime_error(str("service ", service, " did not answer within ~sim_call_timeout = ",
+                               params_.sim_call_timeout, " s (sim_node hung or stopped?); connection dropped"));
 }
 
 template <typename Srv>
@@ -115,7 +178,7 @@ void SimClient::call(ros::ServiceClient& client, const std::string& name, Srv& s
   const std::string service = params_.sim_node + "/" + name;
   for (int attempt = 0;; ++attempt)
   {
-    if (client.isValid() && client.call(srv))
+    if (client.isValid() && timedCall(client, service, srv))
       return;
     if (attempt >= params_.max_retries)
       throw std::runtime_error(str("service ", service, " failed after ", attempt, " reconnect attempts"));
@@ -173,6 +236,26 @@ pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::PolicyState& policy, in
   r.episode_objectives = std::move(srv.response.episode_objectives);
   r.episode_lengths = std::move(srv.response.episode_lengths);
   return r;
+}
+
+void SimClient::closeSessions(std::vector<uint32_t>& ids)
+{
+  while (!ids.empty())
+  {
+    pgmorl_msgs::Rollout srv;
+    srv.request.problem = problem_;
+    srv.request.session_id = ids.back();
+    srv.request.steps_per_env = 0;
+    srv.request.close_session = true;
+    call(rollout_client_, "rollout", srv);
+    if (srv.response.success)
+      ROS_INFO("learner: closed session %u left open on %s by a timed-out call", ids.back(),
+               params_.sim_node.c_str());
+    else
+      ROS_WARN("learner: session %u left open on %s by a timed-out call: %s", ids.back(), params_.sim_node.c_str(),
+               srv.response.message.c_str());
+    ids.pop_back();
+  }
 }
 
 // ---------------- goal validation ----------------
@@ -378,6 +461,7 @@ void LearnerServer::execute(GoalHandle& gh)
     ROS_WARN("learner: task %lu aborted: %s", static_cast<unsigned long>(goal->task_id), why.c_str());
     gh.setAborted(result, why);
   };
+  std::unique_ptr<SimClient> sim;  // outlives the try block: a timed-out client leaves a session to close later
   try
   {
     pgmorl::PolicyState state = pgmorl::fromMsg(goal->policy);
@@ -389,12 +473,12 @@ void LearnerServer::execute(GoalHandle& gh)
     cfg.num_threads = params_.num_threads;
     cfg.validate();
 
-    std::unique_ptr<SimClient> sim;
     RolloutFn rollout;
     EvalFn eval;
     if (!params_.in_process)
     {
       sim = std::make_unique<SimClient>(params_, info_, cfg.num_envs, goal->seed);
+      sim->closeSessions(orphaned_sessions_);
       SimClient* s = sim.get();
       rollout = [s](const pgmorl::PolicyState& p, int T, uint64_t seed, pgmorl_sim::Trajectory& out) {
         s->rollout(p, T, seed, out);
@@ -453,6 +537,8 @@ void LearnerServer::execute(GoalHandle& gh)
   }
   catch (const std::exception& e)
   {
+    if (sim && sim->timedOut() && sim->sessionId() != 0)
+      orphaned_sessions_.push_back(sim->sessionId());
     abort(e.what());
   }
 }

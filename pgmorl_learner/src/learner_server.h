@@ -3,7 +3,8 @@
 // (status text and result message name the field and both numbers); a valid goal waits (PENDING)
 // until the worker thread takes it (ACTIVE), and a newer goal preempts the running one, as with a
 // SimpleActionServer. Rollouts and evaluations go through a sim_node's services (SimClient:
-// persistent clients, reconnect on failure) or, with in_process, through the simulator library.
+// persistent clients, reconnect on failure, every call bounded by sim_call_timeout) or, with
+// in_process, through the simulator library.
 // Thread rules: goals run in the server's own worker thread; the caller must spin (ros::spin /
 // AsyncSpinner) for the action callbacks and the service clients.
 #pragma once
@@ -36,6 +37,7 @@ struct LearnerServerParams
   int num_threads = 1;              // env-stepping threads of in-process rollouts [-]
   double service_timeout = 30.0;    // wait for a (re)appearing sim_node service [s]
   int max_retries = 3;              // reconnect attempts per failed service call [-]
+  double sim_call_timeout = 300.0;  // longest wait for the answer to one sim_node service call [s]
   // Limits of a goal (validateGoal); far above the paper's tasks (2048 x 4 steps, <= ~1220 iterations).
   int max_envs = 64;                // largest num_envs (in process each env is one mjData) [-]
   int max_iterations = 100000;      // largest iterations and total_iterations [-]
@@ -53,12 +55,15 @@ struct LearnerServerParams
 // Satisfies pgmorl_learner::RolloutFn / EvalFn. A call that fails at the transport level is
 // retried after reconnecting (max_retries); if the node came back without the session, a new
 // session is opened (its episodes restart). Throws std::runtime_error with the node's message
-// when a call still fails or the node answers success=false.
+// when a call still fails or the node answers success=false. A call not answered within
+// sim_call_timeout is given up: its connection is dropped, timedOut() becomes true and
+// std::runtime_error names the service and the timeout (no retry: a hung node stays hung).
 class SimClient
 {
 public:
   SimClient(const LearnerServerParams& params, const pgmorl_sim::ProblemInfo& info, int num_envs, uint64_t env_seed);
-  // Closes the session on the sim_node (best effort).
+  // Closes the session on the sim_node (best effort, bounded by sim_call_timeout; skipped after a
+  // timeout).
   ~SimClient();
   void rollout(const pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed, pgmorl_sim::Trajectory& out);
   pgmorl_sim::EvalResult evaluate(const pgmorl::PolicyState& policy, int episodes, uint64_t seed);
@@ -66,10 +71,20 @@ public:
   int reconnects() const { return reconnects_; }
   // Sessions the sim_node forgot (it restarted) and that were replaced by new ones [-].
   int sessionsLost() const { return sessions_lost_; }
+  // A call timed out; the client is unusable and its session (if any) was left open.
+  bool timedOut() const { return timed_out_; }
+  // The sim_node session of this client (0: none opened yet).
+  uint32_t sessionId() const { return session_id_; }
+  // Closes sessions an earlier client left open (best effort: ids the node no longer knows are
+  // dropped with a warning); each id handled is removed from `ids`. Throws like rollout().
+  void closeSessions(std::vector<uint32_t>& ids);
 
 private:
   template <typename Srv>
   void call(ros::ServiceClient& client, const std::string& name, Srv& srv);
+  // client.call(srv) waited for at most sim_call_timeout; throws after a timeout (see above).
+  template <typename Srv>
+  bool timedCall(ros::ServiceClient& client, const std::string& service, Srv& srv);
   LearnerServerParams params_;
   std::string problem_;
   int num_envs_;
@@ -79,6 +94,7 @@ private:
   ros::ServiceClient rollout_client_, eval_client_;
   int reconnects_ = 0;
   int sessions_lost_ = 0;
+  bool timed_out_ = false;
 };
 
 // Checks a goal against the problem and the limits in `limits` (max_*); "" if it can be trained,
@@ -109,6 +125,8 @@ private:
   LearnerServerParams params_;
   pgmorl_sim::ProblemInfo info_;
   std::shared_ptr<const mjModel> model_;  // in-process only
+  // sim_node sessions of goals whose calls timed out, closed at the next goal (worker thread only)
+  std::vector<uint32_t> orphaned_sessions_;
   std::mutex mu_;                         // guards the fields below (never held while calling a GoalHandle
                                           // from the worker: the server's lock is taken before mu_)
   std::condition_variable cv_;

@@ -65,6 +65,9 @@ TEST(LearnerNodeArgs, BadNumThreads)
 
 TEST(LearnerNodeArgs, BadTimeouts)
 {
+  expectRefused("learner_bad_timeout", "sim_call_timeout", 0.0, { "sim_call_timeout is 0", "> 0" });
+  expectRefused("learner_bad_timeout", "sim_call_timeout", -5.0, { "sim_call_timeout is -5", "> 0" });
+  expectRefused("learner_bad_timeout", "sim_call_timeout", std::string("soon"), { "wrong type" });
   expectRefused("learner_bad_timeout", "service_timeout", 0.0, { "service_timeout is 0" });
 }
 
@@ -98,11 +101,11 @@ TEST(LearnerNodeArgs, ValidCaseStarts)
   setValid("learner_ok");
   ros::param::set("/learner_ok/max_batch_mib", 1024);
   ros::param::set("/learner_ok/max_result_mib", 900);
-  ros::param::set("/learner_ok/service_timeout", 60);  // an int is read as a double
+  ros::param::set("/learner_ok/sim_call_timeout", 60);  // an int is read as a double
   const Outcome o = runNode("learner_ok", 5);
   EXPECT_EQ(o.status, 124) << o.output;
   EXPECT_NE(o.output.find("learner_node: problem MO-Hopper-v2"), std::string::npos) << o.output;
-  EXPECT_NE(o.output.find("service_timeout 60.0 s"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("sim_call_timeout 60.0 s"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("max_batch_mib 1024, max_result_mib 900"), std::string::npos) << o.output;
   EXPECT_EQ(o.output.find("invalid"), std::string::npos) << o.output;
 }
