@@ -22,7 +22,7 @@ target_link_libraries(bench_mopg pgmorl_mopg)
 get_filename_component(PGMORL_LEARNER_DIR "${PROJECT_SOURCE_DIR}" REALPATH)
 get_filename_component(PGMORL_REPO_ROOT "${PGMORL_LEARNER_DIR}" DIRECTORY)
 target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
-# learning parity against torch_ref
+# learning parity against torch_ref (issue 7)
 add_executable(bench_parity bench/bench_parity.cpp)
 target_link_libraries(bench_parity pgmorl_mopg)
 target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
@@ -36,12 +36,13 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   pgmorl_add_gtest(test_mopg test/test_mopg.cpp LIBS pgmorl_mopg)
   pgmorl_add_gtest(test_mopg_learning test/test_mopg_learning.cpp LIBS pgmorl_mopg)
+  pgmorl_add_gtest(test_mopg_memory test/test_mopg_memory.cpp LIBS pgmorl_mopg)
   if(TEST _ctest_pgmorl_learner_gtest_test_mopg_learning)
     set_tests_properties(_ctest_pgmorl_learner_gtest_test_mopg_learning PROPERTIES TIMEOUT 300)
   endif()
 endif()
 
-# ==== learner_node: node targets and rostests ====
+# ==== BEGIN learner_node block (owned by the "ros" engineer: node targets, rostests) ====
 # pgmorl_ros (root) and pgmorl_sim_ros (pgmorl_sim) are linked by target name (one CMake project).
 add_library(pgmorl_learner_server src/learner_server.cpp)
 target_include_directories(pgmorl_learner_server PUBLIC include src ${catkin_INCLUDE_DIRS})
@@ -62,5 +63,15 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_learner_node test/learner_node.test test/test_learner_node.cpp)
   target_link_libraries(test_learner_node pgmorl_learner_server pgmorl_sim_server ${catkin_LIBRARIES})
   add_dependencies(test_learner_node learner_node sim_node)
+  # a sim_node stopped (SIGSTOP) mid-goal: the goal ends ABORTED after ~sim_call_timeout, the learner recovers
+  add_rostest_gtest(test_learner_timeout test/learner_timeout.test test/test_learner_timeout.cpp)
+  target_link_libraries(test_learner_timeout pgmorl_learner_server ${catkin_LIBRARIES})
+  target_compile_definitions(test_learner_timeout PRIVATE SIM_NODE_BIN="$<TARGET_FILE:sim_node>")
+  add_dependencies(test_learner_timeout learner_node sim_node)
+  # bad parameters refused by the learner_node binary (exit 1, message naming the key)
+  add_rostest_gtest(test_learner_args test/learner_args.test test/test_learner_args.cpp)
+  target_link_libraries(test_learner_args ${catkin_LIBRARIES})
+  target_compile_definitions(test_learner_args PRIVATE LEARNER_NODE_BIN="$<TARGET_FILE:learner_node>")
+  add_dependencies(test_learner_args learner_node)
 endif()
-# ==== end of learner_node ====
+# ==== END learner_node block ====

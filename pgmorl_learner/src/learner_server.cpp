@@ -1,8 +1,12 @@
 #include "learner_server.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -35,6 +39,21 @@ std::string formatVector(const std::vector<double>& v)
   os << ")";
   return os.str();
 }
+
+// bytes rounded up to whole MiB
+uint64_t mib(uint64_t bytes)
+{
+  return (bytes + (uint64_t(1) << 20) - 1) >> 20;
+}
+
+// Physical memory of this machine [MiB]; 0 if unknown.
+uint64_t physicalMib()
+{
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0)
+    return 0;
+  return (static_cast<uint64_t>(pages) * static_cast<uint64_t>(page)) >> 20;
+}
 }  // namespace
 
 std::string LearnerServerParams::validate() const
@@ -45,10 +64,24 @@ std::string LearnerServerParams::validate() const
     return "sim_node is empty (needed unless in_process is true)";
   if (num_threads < 1 || num_threads > 256)
     return str("num_threads is ", num_threads, ", expected 1..256");
-  if (!(service_timeout > 0.0))
-    return str("service_timeout is ", service_timeout, ", expected > 0");
+  if (!(service_timeout > 0.0) || !std::isfinite(service_timeout))
+    return str("service_timeout is ", service_timeout, ", expected finite and > 0");
   if (max_retries < 0)
     return str("max_retries is ", max_retries, ", expected >= 0");
+  if (!(sim_call_timeout > 0.0) || !std::isfinite(sim_call_timeout))
+    return str("sim_call_timeout is ", sim_call_timeout, ", expected finite and > 0");
+  if (max_envs < 1 || max_envs > kMaxEnvs)
+    return str("max_envs is ", max_envs, ", expected 1..", kMaxEnvs);
+  if (max_iterations < 1)
+    return str("max_iterations is ", max_iterations, ", expected >= 1");
+  const uint64_t memory = physicalMib();
+  if (max_batch_mib < 1)
+    return str("max_batch_mib is ", max_batch_mib, ", expected >= 1");
+  if (memory > 0 && static_cast<uint64_t>(max_batch_mib) > memory)
+    return str("max_batch_mib is ", max_batch_mib, ", more than this machine's ", memory, " MiB of memory");
+  if (max_result_mib < 1 || max_result_mib > kMaxResultMib)
+    return str("max_result_mib is ", max_result_mib, ", expected 1..", kMaxResultMib,
+               " (roscpp drops messages over 10^9 bytes)");
   return "";
 }
 
@@ -64,18 +97,79 @@ SimClient::SimClient(const LearnerServerParams& params, const pgmorl_sim::Proble
 
 SimClient::~SimClient()
 {
-  if (session_id_ == 0)
-    return;
+  if (session_id_ == 0 || timed_out_)
+    return;  // after a timeout the node may still be hung: the next goal closes the session
   pgmorl_msgs::Rollout srv;
   srv.request.problem = problem_;
   srv.request.session_id = session_id_;
   srv.request.num_envs = static_cast<uint32_t>(num_envs_);
   srv.request.steps_per_env = 0;
   srv.request.close_session = true;
-  if (rollout_client_.isValid() && rollout_client_.call(srv) && srv.response.success)
-    return;
-  ROS_WARN("learner: could not close session %u on %s: %s", session_id_, params_.sim_node.c_str(),
-           srv.response.message.c_str());
+  std::string why;
+  try
+  {
+    if (rollout_client_.isValid() && timedCall(rollout_client_, params_.sim_node + "/rollout", srv) &&
+        srv.response.success)
+      return;
+    why = srv.response.message;
+  }
+  catch (const std::exception& e)
+  {
+    why = e.what();
+  }
+  ROS_WARN("learner: could not close session %u on %s: %s", session_id_, params_.sim_node.c_str(), why.c_str());
+}
+
+template <typename Srv>
+bool SimClient::timedCall(ros::ServiceClient& client, const std::string& service, Srv& srv)
+{
+  // roscpp service calls have no timeout: the call runs on a helper thread and is waited for.
+  // Everything the helper touches lives in `c`, which it co-owns, so it may outlive this call.
+  struct Call
+  {
+    std::mutex mu;
+    std::condition_variable cv;
+    bool done = false;
+    bool ok = false;
+    ros::ServiceClient client;
+    Srv srv;
+  };
+  auto c = std::make_shared<Call>();
+  c->client = client;
+  c->srv = std::move(srv);
+  std::thread helper([c] {
+    const bool ok = c->client.call(c->srv);
+    std::lock_guard<std::mutex> lk(c->mu);
+    c->ok = ok;
+    c->done = true;
+    c->cv.notify_all();
+  });
+  {
+    std::unique_lock<std::mutex> lk(c->mu);
+    if (c->cv.wait_for(lk, std::chrono::duration<double>(params_.sim_call_timeout), [&] { return c->done; }))
+    {
+      lk.unlock();
+      helper.join();
+      srv = std::move(c->srv);
+      return c->ok;
+    }
+  }
+  // Dropping the connection makes roscpp cancel the pending call, so the helper normally returns
+  // at once; one that does not is left to finish on its own.
+  timed_out_ = true;
+  client.shutdown();
+  client = ros::ServiceClient();
+  bool returned = false;
+  {
+    std::unique_lock<std::mutex> lk(c->mu);
+    returned = c->cv.wait_for(lk, std::chrono::seconds(5), [&] { return c->done; });
+  }
+  if (returned)
+    helper.join();
+  else
+    helper.detach();
+  throw std::runtime_error(str("service ", service, " did not answer within ~sim_call_timeout = ",
+                               params_.sim_call_timeout, " s (sim_node hung or stopped?); connection dropped"));
 }
 
 template <typename Srv>
@@ -84,7 +178,7 @@ void SimClient::call(ros::ServiceClient& client, const std::string& name, Srv& s
   const std::string service = params_.sim_node + "/" + name;
   for (int attempt = 0;; ++attempt)
   {
-    if (client.isValid() && client.call(srv))
+    if (client.isValid() && timedCall(client, service, srv))
       return;
     if (attempt >= params_.max_retries)
       throw std::runtime_error(str("service ", service, " failed after ", attempt, " reconnect attempts"));
@@ -144,10 +238,34 @@ pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::PolicyState& policy, in
   return r;
 }
 
+void SimClient::closeSessions(std::vector<uint32_t>& ids)
+{
+  while (!ids.empty())
+  {
+    pgmorl_msgs::Rollout srv;
+    srv.request.problem = problem_;
+    srv.request.session_id = ids.back();
+    srv.request.steps_per_env = 0;
+    srv.request.close_session = true;
+    call(rollout_client_, "rollout", srv);
+    if (srv.response.success)
+      ROS_INFO("learner: closed session %u left open on %s by a timed-out call", ids.back(),
+               params_.sim_node.c_str());
+    else
+      ROS_WARN("learner: session %u left open on %s by a timed-out call: %s", ids.back(), params_.sim_node.c_str(),
+               srv.response.message.c_str());
+    ids.pop_back();
+  }
+}
+
 // ---------------- goal validation ----------------
 
-std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info)
+std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info,
+                         const LearnerServerParams& limits)
 {
+  // problems of equal sizes (HalfCheetah and Walker2d) are told apart only by the name
+  if (!goal.problem.empty() && goal.problem != info.name)
+    return str("goal is for problem ", goal.problem, " but this learner trains ", info.name);
   const pgmorl_msgs::PolicyState& p = goal.policy;
   if (p.obs_dim != static_cast<uint32_t>(info.obs_dim))
     return str("policy obs_dim is ", p.obs_dim, " but ", info.name, " has obs_dim ", info.obs_dim);
@@ -160,25 +278,67 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
   const std::string weight_error = pgmorl::preferenceWeightError(goal.weight, goal.weight.size());
   if (!weight_error.empty())
     return weight_error;
+  const uint64_t max_iterations = static_cast<uint64_t>(limits.max_iterations);
   if (goal.iterations == 0)
     return "iterations is 0, expected > 0";
+  if (goal.iterations > max_iterations)
+    return str("iterations is ", goal.iterations, ", more than ~max_iterations ", max_iterations);
   if (goal.total_iterations == 0)
     return "total_iterations is 0, expected > 0";
+  if (goal.total_iterations > max_iterations)
+    return str("total_iterations is ", goal.total_iterations, ", more than ~max_iterations ", max_iterations);
   const uint64_t last = static_cast<uint64_t>(goal.global_iteration_offset) + goal.iterations;
   if (last > goal.total_iterations)
     return str("global_iteration_offset + iterations is ", goal.global_iteration_offset, " + ", goal.iterations, " = ",
                last, ", more than total_iterations ", goal.total_iterations);
+  // rollout sizes (0 = the problem's default), in 64 bits: the products outgrow int
+  const MopgConfig defaults = MopgConfig::forProblem(info, 1);
+  const uint64_t T = goal.steps_per_env > 0 ? goal.steps_per_env : static_cast<uint64_t>(defaults.steps_per_env);
+  const uint64_t E = goal.num_envs > 0 ? goal.num_envs : static_cast<uint64_t>(defaults.num_envs);
+  if (E > static_cast<uint64_t>(limits.max_envs))
+    return str("num_envs is ", E, ", more than ~max_envs ", limits.max_envs);
+  const uint64_t batch = T * E;
+  const std::string sizes = str("steps_per_env x num_envs = ", T, " x ", E, " = ", batch, " steps");
+  if (batch < static_cast<uint64_t>(defaults.minibatches))
+    return str(sizes, ", fewer than the ", defaults.minibatches, " minibatches of an update");
+  if (batch > static_cast<uint64_t>(MopgConfig::kMaxBatchSteps))
+    return str(sizes, ", more than the learner's limit of ", MopgConfig::kMaxBatchSteps);
   for (uint32_t s : goal.snapshot_iterations)
     if (s < 1 || s > goal.iterations)
       return str("snapshot iteration ", s, " is outside 1..", goal.iterations);
+  pgmorl::NetShape shape;
   try  // the policy state itself: parameter and statistics lengths, finite values
   {
-    pgmorl::fromMsg(p).validate();
+    const pgmorl::PolicyState state = pgmorl::fromMsg(p);
+    state.validate();
+    shape = state.shape;
   }
   catch (const std::exception& e)
   {
     return e.what();
   }
+  // memory of one iteration; the hidden width is the goal's and bounded by its arrays now
+  const uint64_t per_step = batchBytesPerStep(shape, defaults.minibatches);
+  const uint64_t batch_bytes = batch * per_step;
+  if (batch_bytes > (static_cast<uint64_t>(limits.max_batch_mib) << 20))
+    return str(sizes, " need ", mib(batch_bytes), " MiB of rollout and update buffers (", per_step,
+               " bytes per step), more than ~max_batch_mib ", limits.max_batch_mib);
+  // the result: one full policy state per distinct snapshot iteration, the last one included
+  // (counted in a copy of the list the sender already sent, not in anything sized by iterations)
+  std::vector<uint32_t> wanted = goal.snapshot_iterations;
+  wanted.push_back(goal.iterations);
+  std::sort(wanted.begin(), wanted.end());
+  const uint64_t snapshots =
+      static_cast<uint64_t>(std::distance(wanted.begin(), std::unique(wanted.begin(), wanted.end())));
+  pgmorl_msgs::Snapshot frame;  // a snapshot without its policy arrays
+  frame.objectives.resize(static_cast<size_t>(info.obj_dim));
+  frame.episode_lengths.resize(static_cast<size_t>(defaults.eval_episodes));
+  const uint64_t snapshot_bytes =
+      ros::serialization::serializationLength(frame) + ros::serialization::serializationLength(p);
+  const uint64_t result_bytes = snapshots * snapshot_bytes;
+  if (result_bytes > (static_cast<uint64_t>(limits.max_result_mib) << 20))
+    return str("the result's ", snapshots, " snapshots of ", snapshot_bytes, " bytes need ", mib(result_bytes),
+               " MiB, more than ~max_result_mib ", limits.max_result_mib);
   return "";
 }
 
@@ -215,7 +375,7 @@ void LearnerServer::onGoal(GoalHandle gh)
   const pgmorl_msgs::TaskGoalConstPtr goal = gh.getGoal();
   pgmorl_msgs::TaskResult result;
   result.task_id = goal->task_id;
-  const std::string why = validateGoal(*goal, info_);
+  const std::string why = validateGoal(*goal, info_, params_);
   if (!why.empty())
   {
     result.success = false;
@@ -301,6 +461,7 @@ void LearnerServer::execute(GoalHandle& gh)
     ROS_WARN("learner: task %lu aborted: %s", static_cast<unsigned long>(goal->task_id), why.c_str());
     gh.setAborted(result, why);
   };
+  std::unique_ptr<SimClient> sim;  // outlives the try block: a timed-out client leaves a session to close later
   try
   {
     pgmorl::PolicyState state = pgmorl::fromMsg(goal->policy);
@@ -312,12 +473,12 @@ void LearnerServer::execute(GoalHandle& gh)
     cfg.num_threads = params_.num_threads;
     cfg.validate();
 
-    std::unique_ptr<SimClient> sim;
     RolloutFn rollout;
     EvalFn eval;
     if (!params_.in_process)
     {
       sim = std::make_unique<SimClient>(params_, info_, cfg.num_envs, goal->seed);
+      sim->closeSessions(orphaned_sessions_);
       SimClient* s = sim.get();
       rollout = [s](const pgmorl::PolicyState& p, int T, uint64_t seed, pgmorl_sim::Trajectory& out) {
         s->rollout(p, T, seed, out);
@@ -376,6 +537,8 @@ void LearnerServer::execute(GoalHandle& gh)
   }
   catch (const std::exception& e)
   {
+    if (sim && sim->timedOut() && sim->sessionId() != 0)
+      orphaned_sessions_.push_back(sim->sessionId());
     abort(e.what());
   }
 }
