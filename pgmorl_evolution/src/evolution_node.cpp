@@ -204,13 +204,12 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   int warmup = 0, update = 0;
   positiveInt(prof + "/warmup_iterations", warmup, true);
   positiveInt(prof + "/update_iterations", update, true);
-  boundedInt("ppo/num_steps", p.steps_per_env, true, 1000000);
-  boundedInt("ppo/num_envs", p.num_envs, true, 256);
-  boundedInt(prof + "/steps_per_env", p.steps_per_env, false, 1000000);
-  boundedInt(prof + "/num_envs", p.num_envs, false, 256);
-  if (static_cast<int64_t>(p.steps_per_env) * p.num_envs > (int64_t{ 1 } << 24))
-    badValue(pnh, prof, "steps_per_env x num_envs = " + std::to_string(static_cast<int64_t>(p.steps_per_env) * p.num_envs) +
-                            " env steps per iteration; at most 16777216 are allowed");
+  // the learners' and sim_nodes' own default limits (64 envs; 32768 steps per rollout call), so that a
+  // run accepted here is not refused task by task later
+  boundedInt("ppo/num_steps", p.steps_per_env, true, 32768);
+  boundedInt("ppo/num_envs", p.num_envs, true, 64);
+  boundedInt(prof + "/steps_per_env", p.steps_per_env, false, 32768);
+  boundedInt(prof + "/num_envs", p.num_envs, false, 64);
   boundedInt("eval_episodes", p.eval_episodes, true, 1000);
   try
   {
@@ -635,6 +634,7 @@ private:
     g.feedback_policy = false;
     g.steps_per_env = static_cast<uint32_t>(p_.steps_per_env);
     g.num_envs = static_cast<uint32_t>(p_.num_envs);
+    g.problem = p_.problem;  // a learner of another problem with the same sizes refuses the goal
     return g;
   }
 

@@ -156,10 +156,11 @@ TEST(EvolutionNodeArgs, SizesAreBounded)
     { "evo_size_tiny_delta", "evolution/delta_weight", 1e-18, { "evolution/delta_weight", "at most 100000" } },
     { "evo_size_pbuf", "evolution/pbuffer_num", 1000000000, { "/evo_size_pbuf/evolution/pbuffer_num", "1..100000" } },
     { "evo_size_cand", "evolution/num_weight_candidates", 1, { "evolution/num_weight_candidates", ">= 2" } },
-    { "evo_size_steps", "ppo/num_steps", 200000000, { "/evo_size_steps/ppo/num_steps", "1..1000000" } },
-    { "evo_size_envs", "ppo/num_envs", 100000, { "/evo_size_envs/ppo/num_envs", "1..256" } },
+    { "evo_size_steps", "ppo/num_steps", 200000000, { "/evo_size_steps/ppo/num_steps", "1..32768" } },
+    { "evo_size_envs", "ppo/num_envs", 100000, { "/evo_size_envs/ppo/num_envs", "1..64" } },
     { "evo_size_tasks", "num_tasks", 5000, { "/evo_size_tasks/num_tasks", "1..1024" } },
     { "evo_size_budget", "profile_quick/env_steps_per_task", 1e15, { "env_steps_per_task", "at most 1e11" } },
+    { "evo_size_product", "profile_quick/steps_per_env", 40000, { "/evo_size_product/profile_quick/steps_per_env", "1..32768" } },
   };
   for (const Case& c : cases)
   {
@@ -167,12 +168,6 @@ TEST(EvolutionNodeArgs, SizesAreBounded)
     ros::param::set("/" + c.ns + "/" + c.key, c.value);
     expectRefused(c.ns, c.expect);
   }
-  // the product of two accepted sizes: 1e6 x 256 env steps per iteration
-  setValid("evo_size_product");
-  ros::param::set("/evo_size_product/ppo/num_steps", 1000000);
-  ros::param::set("/evo_size_product/ppo/num_envs", 256);
-  ros::param::del("/evo_size_product/profile_quick/steps_per_env");
-  expectRefused("evo_size_product", { "256000000 env steps per iteration", "at most 16777216" });
 }
 
 TEST(EvolutionNodeArgs, AnEarlierRunIsNotOverwrittenSilently)

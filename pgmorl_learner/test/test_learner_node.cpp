@@ -376,6 +376,36 @@ TEST(LearnerNode, CancellationStopsCleanly)
   EXPECT_EQ(again.result.snapshots.size(), 1u);
 }
 
+TEST(LearnerNode, ANewerGoalPreemptsTheRunningOne)
+{
+  // a second client (as a restarted evolution_node would be) sends a goal while the first one runs:
+  // the first ends PREEMPTED at an iteration boundary with the snapshots so far, the newer one runs
+  Client first("/learner_node/task", true), second("/learner_node/task", true);
+  ASSERT_TRUE(first.waitForServer(ros::Duration(30.0)));
+  ASSERT_TRUE(second.waitForServer(ros::Duration(30.0)));
+  pgmorl_msgs::TaskGoal long_goal = smallGoal(50, 50);
+  long_goal.snapshot_iterations.clear();
+  const auto log = std::make_shared<FeedbackLog>();
+  first.sendGoal(long_goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                 [log](const pgmorl_msgs::TaskFeedbackConstPtr& fb) {
+                   std::lock_guard<std::mutex> lock(log->mu);
+                   log->feedback.push_back(*fb);
+                 });
+  const ros::Time start = ros::Time::now();
+  while (ros::ok() && (ros::Time::now() - start).toSec() < 60.0 && log->size() < 1)
+    ros::Duration(0.01).sleep();
+  ASSERT_GE(log->size(), 1u) << "the first goal never reported an iteration";
+  const TaskRun newer = runGoal(second, smallGoal(2, 10));
+  ASSERT_TRUE(first.waitForResult(ros::Duration(60.0)));
+  EXPECT_EQ(first.getState(), State::PREEMPTED) << first.getState().getText();
+  ASSERT_TRUE(first.getResult());
+  EXPECT_FALSE(first.getResult()->success);
+  EXPECT_LT(log->size(), 50u);
+  EXPECT_EQ(newer.state, State::SUCCEEDED) << newer.result.message;
+  EXPECT_TRUE(newer.result.success);
+  EXPECT_EQ(newer.feedback.size(), 2u);
+}
+
 TEST(LearnerNode, SimClientReconnectsAfterTheServiceRestarts)
 {
   // A SimServer in this process under /restarting_sim; its services are taken down and advertised
