@@ -101,11 +101,11 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_evolution_resume evolution_node learner_node)
   # faults through scripts/run.sh and the shipped launch files (respawned learner/sim_node; killed evolution_node)
   add_rostest_gtest(test_shipped_faults test/shipped_faults.test test/test_shipped_faults.cpp)
-  target_link_libraries(test_shipped_faults ${catkin_LIBRARIES})
+  target_link_libraries(test_shipped_faults pgmorl_evolution_core ${catkin_LIBRARIES})
   add_dependencies(test_shipped_faults evolution_node learner_node sim_node)
   # every shipped launch file on a tiny budget, the baselines at node level, the pgmorl_pick binary
   add_rostest_gtest(test_all_launch_files test/all_launch_files.test test/test_all_launch_files.cpp)
-  target_link_libraries(test_all_launch_files ${catkin_LIBRARIES})
+  target_link_libraries(test_all_launch_files pgmorl_evolution_core ${catkin_LIBRARIES})
   add_dependencies(test_all_launch_files evolution_node learner_node sim_node pgmorl_pick)
   target_compile_definitions(test_all_launch_files PRIVATE PGMORL_PICK_BIN="$<TARGET_FILE:pgmorl_pick>")
   # a learner killed mid-task loses its task to the other one; the ~pick service

@@ -20,6 +20,7 @@
 #include <ros/ros.h>
 
 #include "pgmorl/test_support/run_command.h"
+#include "pgmorl_evolution/experiment.h"
 
 namespace
 {
@@ -33,14 +34,17 @@ std::string slurp(const std::string& path)
   return ss.str();
 }
 
+// run_summary.txt as the experiment runner reads it; empty when the run did not finish
 std::map<std::string, std::string> summary(const std::string& dir)
 {
-  std::map<std::string, std::string> kv;
-  std::ifstream f(dir + "/run_summary.txt");
-  std::string k, v;
-  while (f >> k >> v)
-    kv[k] = v;
-  return kv;
+  try
+  {
+    return pgmorl_evolution::readRunSummary(dir);
+  }
+  catch (const std::exception&)
+  {
+    return {};
+  }
 }
 
 // problem's shipped config plus a tiny profile: warm-up 2 + 2 generations of 2 iterations, 128 x 2 steps

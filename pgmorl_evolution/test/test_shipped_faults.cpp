@@ -19,6 +19,7 @@
 #include <ros/ros.h>
 
 #include "pgmorl/test_support/run_command.h"
+#include "pgmorl_evolution/experiment.h"
 #include "pgmorl/test_support/wait_for.h"
 
 namespace
@@ -91,14 +92,17 @@ bool waitTraining(const Started& s)
       [&] { return slurp(s.log).find("evolution_node: MO-Hopper-v3, pgmorl") != std::string::npos; }, 120.0);
 }
 
+// run_summary.txt as the experiment runner reads it; empty when the run did not finish
 std::map<std::string, std::string> summary(const std::string& dir)
 {
-  std::map<std::string, std::string> kv;
-  std::ifstream f(dir + "/run_summary.txt");
-  std::string k, v;
-  while (f >> k >> v)
-    kv[k] = v;
-  return kv;
+  try
+  {
+    return pgmorl_evolution::readRunSummary(dir);
+  }
+  catch (const std::exception&)
+  {
+    return {};
+  }
 }
 }  // namespace
 
