@@ -58,7 +58,8 @@ install(PROGRAMS scripts/pgmorl_plot_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DES
 install(TARGETS pgmorl_core pgmorl_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+# the test-support headers serve this repository's tests only; they are not part of the installed API
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION} PATTERN "test_support" EXCLUDE)
 
 if(CATKIN_ENABLE_TESTING)
   # every test/unit/test_*.cpp is one gtest executable linked to the core
