@@ -110,6 +110,13 @@ def table(rows, profile):
     return "\n".join(out) + "\n"
 
 
+def save(fig, outdir, kind, problem):
+    name = os.path.join(outdir, "%s_%s.png" % (kind, problem))
+    fig.savefig(name, dpi=90)
+    plt.close(fig)
+    return name
+
+
 def read_curve(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))
@@ -148,10 +155,7 @@ def curves(root, rows, profile, outdir):
         ax[0].legend(fontsize=8)
         fig.suptitle("%s (%s profile): mean ± 1 std over seeds" % (p, profile))
         fig.tight_layout()
-        name = os.path.join(outdir, "curves_%s.png" % p)
-        fig.savefig(name, dpi=90)
-        plt.close(fig)
-        made.append(name)
+        made.append(save(fig, outdir, "curves", p))
     return made
 
 
@@ -213,10 +217,7 @@ def fronts(root, profile, seed, outdir):
             ax2.set_title("barycentric view of min-max normalised objectives", fontsize=9)
         fig.suptitle("%s (%s profile), seed %d: final fronts" % (p, profile, seed))
         fig.tight_layout()
-        name = os.path.join(outdir, "fronts_%s.png" % p)
-        fig.savefig(name, dpi=90)
-        plt.close(fig)
-        made.append(name)
+        made.append(save(fig, outdir, "fronts", p))
     return made
 
 

@@ -341,17 +341,13 @@ public:
     if (stat(checkpoint_path_.c_str(), &st) != 0)
       throw std::runtime_error("evolution_node: resume:=true but there is no checkpoint " + checkpoint_path_);
     const pgmorl_evolution::Checkpoint c = pgmorl_evolution::loadCheckpoint(checkpoint_path_);
-    const std::string why = c.identity.mismatch(run_.identity());
-    if (!why.empty())
-      throw std::invalid_argument("evolution_node: checkpoint " + checkpoint_path_ + " belongs to another run (" + why +
-                                  "); nothing was changed");
     try
     {
-      resume_tasks_ = run_.resume(c);
+      resume_tasks_ = run_.resume(c);  // checks the identity, then replays and verifies
     }
     catch (const std::exception& e)
     {
-      throw std::invalid_argument("evolution_node: checkpoint " + checkpoint_path_ + " is inconsistent: " + e.what() +
+      throw std::invalid_argument("evolution_node: checkpoint " + checkpoint_path_ + ": " + e.what() +
                                   "; nothing was changed");
     }
     resumed_ = true;

@@ -1,4 +1,5 @@
-// Learning parity: the same MOPG task in ours and in ../shared/bench/torch_ref, for several
+// Learning parity: the same MOPG task in ours and in the PyTorch reference harness (torch_ref, kept outside
+// this repository; the comparison is skipped where it is absent), for several
 // seeds, from fresh random policies: MO-Hopper-v2 with weight (0.5, 0.5) and MO-Hopper-v3 with
 // (1/3, 1/3, 1/3), 60 iterations of 2048 x 4 steps, lr decay with T_total = 976, deterministic
 // evaluation after every iteration. Prints mean and spread over seeds of the scalarised evaluated

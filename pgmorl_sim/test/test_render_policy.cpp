@@ -79,8 +79,9 @@ class RenderPolicy : public ::testing::Test {
   void SetUp() override {
     std::string why;
     // A machine without EGL fails here rather than passing silently: the suite's own set-up
-    // (scripts/install_deps.sh) installs Mesa's EGL, so CI must render. PGMORL_ALLOW_NO_EGL=1
-    // turns the failure into a reported skip on machines that cannot render.
+    // (scripts/install_deps.sh) installs Mesa's EGL, so CI must render. Only a user who sets
+    // PGMORL_ALLOW_NO_EGL=1 on a machine that cannot render gets a skip, and ctest reports it as
+    // one; scripts/test.sh and .ci/run never set it.
     if (!eglAvailable(why)) {
       const char* allow = std::getenv("PGMORL_ALLOW_NO_EGL");
       if (allow && std::string(allow) == "1") GTEST_SKIP() << "no EGL display can be created here: " << why;

@@ -62,7 +62,12 @@ std::vector<Task> Run::start(const RootEvaluator& evaluate, uint64_t seed) {
 std::vector<Task> Run::resume(const Checkpoint& c) {
   const std::string why = c.identity.mismatch(identity_);
   if (!why.empty()) throw std::invalid_argument("the checkpoint belongs to another run (" + why + ")");
-  std::vector<Task> tasks = replayCheckpoint(c, evo_);  // throws std::invalid_argument on a difference
+  std::vector<Task> tasks;
+  try {
+    tasks = replayCheckpoint(c, evo_);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("it is inconsistent: ") + e.what());
+  }
   root_ids_ = c.root_ids;
   root_f_ = c.root_objectives;
   stage_log_ = c.stages;
