@@ -26,6 +26,10 @@ add_executable(pgmorl_experiment src/experiment_main.cpp)
 target_link_libraries(pgmorl_experiment pgmorl_evolution_core)
 install(TARGETS pgmorl_experiment RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+add_executable(pgmorl_history src/history_main.cpp)
+target_link_libraries(pgmorl_history pgmorl_evolution_core)
+install(TARGETS pgmorl_history RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # ---- benchmarks (bench/<name>.cpp -> <name>) ----
 file(GLOB PGMORL_EVOLUTION_BENCHES CONFIGURE_DEPENDS bench/*.cpp)
 foreach(src ${PGMORL_EVOLUTION_BENCHES})

@@ -190,6 +190,14 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   readParam(pnh, "evolution/sparsity_weight", p.evo.sparsity_alpha, true);
   if (!(p.evo.sparsity_alpha >= 0.0) || !std::isfinite(p.evo.sparsity_alpha))
     badValue(pnh, "evolution/sparsity_weight", "must be finite and >= 0");
+  {
+    std::string fit = "multistart";
+    readParam(pnh, "evolution/prediction_fit", fit, false);
+    if (fit == "reference_trf")
+      p.evo.prediction.fit = pgmorl_evolution::FitMethod::kReferenceTrf;
+    else if (fit != "multistart")
+      badValue(pnh, "evolution/prediction_fit", "= '" + fit + "' is unknown (multistart|reference_trf)");
+  }
   boundedInt("num_tasks", p.evo.num_tasks, false, 1024);
 
   // budget profile

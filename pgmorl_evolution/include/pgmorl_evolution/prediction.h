@@ -48,7 +48,22 @@ struct FitResult {
 FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>& ys,
                         const std::vector<double>& ss, double f_scale = 20.0);
 
+// The reference's own fit: ONE trust-region-reflective solve (scipy's least_squares method 'trf',
+// soft_l1, exact subproblem, tolerances 1e-8, at most 400 evaluations) from (1, 1, 1, 1) moved
+// strictly inside the bounds. It often stops in a worse local minimum than fitHyperbolic, and that
+// minimum is what the authors' predictions, and hence their selected tasks, were based on
+// (docs/RESULTS.md, density). ok is false only for no data or a non-finite end point.
+FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<double>& ys,
+                           const std::vector<double>& ss, double f_scale = 20.0);
+
+// Which fit the prediction model uses.
+enum class FitMethod {
+  kMultiStart,    // fitHyperbolic: the lowest cost found from several starts
+  kReferenceTrf,  // fitHyperbolicTrf: the authors' single solve, its local minimum included
+};
+
 struct PredictionConfig {
+  FitMethod fit = FitMethod::kMultiStart;
   double tau0 = 0.1;       // initial relative neighbourhood radius
   double sigma0 = 0.03;    // initial importance width
   int min_distinct = 4;    // distinct sample weights wanted

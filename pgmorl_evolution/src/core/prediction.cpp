@@ -312,7 +312,8 @@ Predictor Predictor::build(const OptGraph& graph, int node, const PredictionConf
       xs[i] = s.weights[i][k];
       ys[i] = s.deltas[i][k];
     }
-    p.fits_.push_back(fitHyperbolic(xs, ys, imp, cfg.f_scale));
+    p.fits_.push_back(cfg.fit == FitMethod::kReferenceTrf ? fitHyperbolicTrf(xs, ys, imp, cfg.f_scale)
+                                                          : fitHyperbolic(xs, ys, imp, cfg.f_scale));
     if (!p.fits_.back().ok) {
       p.status_ = Status::kFailed;
       p.message_ = "fit of objective " + std::to_string(k) + " failed: " + p.fits_.back().message;

@@ -152,21 +152,24 @@ TEST(Fit, ImportanceWeightsAndBounds) {
 }
 
 #ifdef PGMORL_SCIPY_FIT_SCRIPT
-TEST(Fit, AtLeastAsGoodAsScipyTrfOnReferenceShapedData) {
-  // 600 data sets shaped like the ones the prediction model sees: 4-40 samples, weight
-  // components in [0, 1] (often repeated, as candidate weights are), improvements in the hundreds
-  // (half from a noisy hyperbolic model, half scattered), importance exp(-d^2 / 2 sigma^2). Each is
-  // fitted by scipy's least_squares (method trf, the reference's solver, from the same start and
-  // bounds) and by ours; ours must reach scipy's cost within 1e-6 relative on >= 98 %.
+namespace {
+struct FitSet {
+  std::vector<double> xs, ys, ss;
+};
+struct ScipyFit {
+  double cost = 0, p[4] = {0, 0, 0, 0};
+};
+// 600 data sets shaped like the ones the prediction model sees: 4-40 samples, weight
+// components in [0, 1] (often repeated, as candidate weights are), improvements in the hundreds
+// (half from a noisy hyperbolic model, half scattered), importance exp(-d^2 / 2 sigma^2), each
+// fitted by scipy's least_squares (method trf, the reference's solver, same start and bounds).
+void scipyFitSets(std::vector<FitSet>& sets, std::vector<ScipyFit>& fits) {
   std::mt19937_64 gen(2020);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::uniform_int_distribution<int> count(4, 40);
   std::normal_distribution<double> normal(0.0, 1.0);
-  struct Data {
-    std::vector<double> xs, ys, ss;
-  };
-  std::vector<Data> sets(600);
-  for (Data& d : sets) {
+  sets.assign(600, FitSet{});
+  for (FitSet& d : sets) {
     const int n = count(gen);
     const bool modelled = u(gen) < 0.5;
     const HyperbolicParams truth{400 * u(gen), 0.1 + 19.9 * u(gen), -1 + 3 * u(gen), -200 + 400 * u(gen)};
@@ -185,7 +188,7 @@ TEST(Fit, AtLeastAsGoodAsScipyTrfOnReferenceShapedData) {
   {
     std::ofstream f(in);
     f.precision(17);
-    for (const Data& d : sets) {
+    for (const FitSet& d : sets) {
       f << d.xs.size();
       for (const auto* v : {&d.xs, &d.ys, &d.ss})
         for (double x : *v) f << ' ' << x;
@@ -196,12 +199,26 @@ TEST(Fit, AtLeastAsGoodAsScipyTrfOnReferenceShapedData) {
                                                    in + " " + out);
   ASSERT_EQ(run.status, 0) << run.output;
   std::ifstream f(out);
+  fits.assign(sets.size(), ScipyFit{});
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    ScipyFit& sf = fits[i];
+    ASSERT_TRUE(static_cast<bool>(f >> sf.cost >> sf.p[0] >> sf.p[1] >> sf.p[2] >> sf.p[3])) << "scipy output line " << i;
+  }
+}
+}  // namespace
+
+TEST(Fit, AtLeastAsGoodAsScipyTrfOnReferenceShapedData) {
+  // ours must reach scipy's cost within 1e-6 relative on >= 98 % of the sets
+  std::vector<FitSet> sets;
+  std::vector<ScipyFit> fits;
+  scipyFitSets(sets, fits);
+  if (HasFatalFailure()) return;
   int as_good = 0, better = 0;
   double worst_ratio = 1.0;
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    double scipy_cost = 0, p[4];
-    ASSERT_TRUE(static_cast<bool>(f >> scipy_cost >> p[0] >> p[1] >> p[2] >> p[3])) << "scipy output line " << i;
-    const Data& d = sets[i];
+    const double scipy_cost = fits[i].cost;
+    const double* p = fits[i].p;
+    const FitSet& d = sets[i];
     // scipy's own point, costed by our function: both sides compute the same cost
     EXPECT_NEAR(softL1Cost({p[0], p[1], p[2], p[3]}, d.xs, d.ys, d.ss, 20.0), scipy_cost, 1e-9 * (1 + scipy_cost));
     const FitResult r = fitHyperbolic(d.xs, d.ys, d.ss);
@@ -224,6 +241,40 @@ TEST(Fit, AtLeastAsGoodAsScipyTrfOnReferenceShapedData) {
   std::printf("fit vs scipy trf: as good on %d of %zu, better on %d, worst cost ratio %.6g\n", as_good, sets.size(),
               better, worst_ratio);
   EXPECT_GE(as_good, static_cast<int>(0.98 * sets.size()));
+}
+
+TEST(Fit, ReferenceTrfEndsWhereScipyTrfEnds) {
+  // The single trf solve must stop in scipy's local minimum, not merely at a cost as low: same
+  // cost within 1e-4 relative and every parameter within 1e-3 of its bound range, on >= 95 %.
+  std::vector<FitSet> sets;
+  std::vector<ScipyFit> fits;
+  scipyFitSets(sets, fits);
+  if (HasFatalFailure()) return;
+  int same = 0, lower = 0, higher = 0;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const FitSet& d = sets[i];
+    const FitResult r = fitHyperbolicTrf(d.xs, d.ys, d.ss);
+    EXPECT_TRUE(r.ok) << i << ": " << r.message;
+    const FitBounds bd = referenceBounds(d.ys);
+    const double q[4] = {r.params.A, r.params.a, r.params.b, r.params.c};
+    bool close = std::fabs(r.cost - fits[i].cost) <= 1e-4 * (1 + fits[i].cost);
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_GE(q[k], bd.lo[k]);
+      EXPECT_LE(q[k], bd.hi[k]);
+      close = close && std::fabs(q[k] - fits[i].p[k]) <= 1e-3 * (bd.hi[k] - bd.lo[k]);
+    }
+    if (close) {
+      ++same;
+    } else {
+      (r.cost < fits[i].cost ? lower : higher)++;
+      std::printf("  set %zu (%zu samples): trf %.10g at (%g, %g, %g, %g) [%s], scipy %.10g at (%g, %g, %g, %g)\n", i,
+                  d.xs.size(), r.cost, q[0], q[1], q[2], q[3], r.message.c_str(), fits[i].cost, fits[i].p[0],
+                  fits[i].p[1], fits[i].p[2], fits[i].p[3]);
+    }
+  }
+  std::printf("reference trf vs scipy trf: same minimum on %d of %zu (elsewhere lower cost %d, higher %d)\n", same,
+              sets.size(), lower, higher);
+  EXPECT_GE(same, static_cast<int>(0.95 * sets.size()));
 }
 #endif
 

@@ -1,0 +1,193 @@
+// pgmorl_history CHECKPOINT OUT_DIR: rebuilds a run stage by stage from its checkpoint (which holds
+// the complete input history of the evolution) and writes, for every stage, the state that the
+// selection of the next tasks saw and what it chose:
+//   OUT_DIR/<stage>/graph.csv       node,parent,w_1..w_m,f_1..f_m  (optimisation graph, L2-normalised weights)
+//   OUT_DIR/<stage>/population.csv  policy_id,node,f_1..f_m
+//   OUT_DIR/<stage>/archive.csv     policy_id,f_1..f_m            (external Pareto archive)
+//   OUT_DIR/<stage>/tasks.csv       index,parent_policy,parent_node,iterations,w_1..w_m,p_1..p_m
+//   OUT_DIR/<stage>/candidates.csv  member,node,status,w_1,w_2,p_1,p_2  (2 objectives, PGMORL: every
+//                                   candidate task with its prediction, in the selection's order)
+// plus OUT_DIR/run.txt with the run's identity. Used to inspect a run after the fact and to drive
+// a second implementation of the selection with exactly our inputs (docs/RESULTS.md, density).
+// Exit status 0 on success, 2 on bad input (unreadable or corrupt checkpoint, unwritable folder).
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pgmorl_evolution/checkpoint.h"
+#include "pgmorl_evolution/evolution.h"
+#include "pgmorl_evolution/prediction.h"
+#include "pgmorl_evolution/schedule.h"
+#include "pgmorl_evolution/selection.h"
+
+namespace {
+
+using pgmorl_evolution::Checkpoint;
+using pgmorl_evolution::Evolution;
+using pgmorl_evolution::EvolutionConfig;
+using pgmorl_evolution::Task;
+
+void makeDir(const std::string& dir) {
+  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
+    throw std::runtime_error("cannot create folder " + dir + ": " + std::strerror(errno));
+}
+
+std::ofstream openOut(const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  f << std::setprecision(17);
+  return f;
+}
+
+void row(std::ostream& o, const std::vector<double>& v) {
+  for (double x : v) o << ',' << x;
+}
+
+std::string header(const char* prefix, int m) {
+  std::string s;
+  for (int j = 1; j <= m; ++j) s += std::string(",") + prefix + std::to_string(j);
+  return s;
+}
+
+// The run's configuration from the identity stored in its checkpoint: the registry settings of
+// its problem with every recorded size and the recorded schedule put back.
+EvolutionConfig configOf(const pgmorl_evolution::RunIdentity& id) {
+  const auto& ps = pgmorl_evolution::problemSettings(id.problem);
+  EvolutionConfig c = EvolutionConfig::fromProblem(ps, pgmorl_evolution::parseAlgorithm(id.algorithm), id.seed);
+  c.obj_dim = id.obj_dim;
+  c.num_tasks = id.num_tasks;
+  c.delta_weight = id.delta_weight;
+  c.min_weight = id.min_weight;
+  c.max_weight = id.max_weight;
+  c.sparsity_alpha = id.sparsity_alpha;
+  c.pbuffer_num = id.pbuffer_num;
+  c.pbuffer_size = id.pbuffer_size;
+  c.num_weight_candidates = id.num_weight_candidates;
+  // a budget of exactly total_iters iterations gives back total_iters (floor of an exact product)
+  c.schedule = pgmorl_evolution::makeSchedule(
+      static_cast<double>(id.total_iters) * id.steps_per_env * id.num_envs, id.steps_per_env, id.num_envs,
+      id.warmup_iters, id.update_iter);
+  c.selection_threads = 1;
+  return c;
+}
+
+void writeStage(const std::string& dir, const Evolution& evo, const std::vector<Task>& tasks) {
+  makeDir(dir);
+  const int m = evo.config().obj_dim;
+  {
+    auto f = openOut(dir + "/graph.csv");
+    f << "node,parent" << header("w_", m) << header("f_", m) << '\n';
+    const auto& nodes = evo.graph().nodes();
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      f << i << ',' << nodes[i].parent;
+      row(f, nodes[i].weight);
+      row(f, nodes[i].objectives);
+      f << '\n';
+    }
+  }
+  {
+    auto f = openOut(dir + "/population.csv");
+    f << "policy_id,node" << header("f_", m) << '\n';
+    for (const auto& mem : evo.population()) {
+      f << mem.policy_id << ',' << mem.node;
+      row(f, mem.objectives);
+      f << '\n';
+    }
+  }
+  {
+    auto f = openOut(dir + "/archive.csv");
+    f << "policy_id" << header("f_", m) << '\n';
+    for (const auto& e : evo.archive().entries()) {
+      f << e.id;
+      row(f, e.objectives);
+      f << '\n';
+    }
+  }
+  {
+    auto f = openOut(dir + "/tasks.csv");
+    f << "index,parent_policy,parent_node,iterations" << header("w_", m) << header("p_", m) << '\n';
+    for (const auto& t : tasks) {
+      f << t.index << ',' << t.parent_policy << ',' << t.parent_node << ',' << t.iterations;
+      row(f, t.weight);
+      if (t.prediction.size() == static_cast<std::size_t>(m))
+        row(f, t.prediction);
+      else
+        for (int j = 0; j < m; ++j) f << ',';
+      f << '\n';
+    }
+  }
+  // The 3-objective candidates depend on the selection RNG's state at that point, so they are
+  // written for 2 objectives only, where candidate weights and predictions are pure functions of
+  // the graph.
+  const auto& cfg = evo.config();
+  if (m == 2 && cfg.algorithm == pgmorl_evolution::Algorithm::kPgmorl && !tasks.empty()) {
+    auto f = openOut(dir + "/candidates.csv");
+    f << "member,node,status,w_1,w_2,p_1,p_2\n";
+    const auto& pop = evo.population();
+    for (std::size_t i = 0; i < pop.size(); ++i) {
+      const auto& node = evo.graph().node(pop[i].node);
+      std::vector<std::vector<double>> tried;
+      for (int ch : node.children) tried.push_back(evo.graph().node(ch).weight);
+      const auto weights = pgmorl_evolution::candidateWeights2d(node.weight, tried, cfg.num_weight_candidates);
+      const auto pred = pgmorl_evolution::Predictor::build(evo.graph(), pop[i].node, cfg.prediction);
+      for (const auto& w : weights) {
+        f << i << ',' << pop[i].node << ',' << static_cast<int>(pred.status());
+        row(f, w);
+        row(f, pred.predict(w));
+        f << '\n';
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool trf = false;
+  if (argc == 4 && std::string(argv[3]) == "--fit=reference_trf") {
+    trf = true;
+    --argc;
+  }
+  if (argc != 3 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::cerr << "usage: pgmorl_history CHECKPOINT OUT_DIR [--fit=reference_trf]\n"
+                 "  writes the optimisation graph, population, archive and chosen tasks of every stage;\n"
+                 "  --fit=reference_trf: the run used evolution/prediction_fit reference_trf\n";
+    return argc == 2 ? 0 : 2;
+  }
+  const std::string out = argv[2];
+  try {
+    const Checkpoint c = pgmorl_evolution::loadCheckpoint(argv[1]);
+    EvolutionConfig cfg = configOf(c.identity);
+    if (trf) cfg.prediction.fit = pgmorl_evolution::FitMethod::kReferenceTrf;
+    Evolution evo(cfg);
+    makeDir(out);
+    {
+      auto f = openOut(out + "/run.txt");
+      const auto& id = c.identity;
+      f << "problem " << id.problem << "\nalgorithm " << id.algorithm << "\nseed " << id.seed << "\nobj_dim "
+        << id.obj_dim << "\nnum_tasks " << id.num_tasks << "\nsparsity_alpha " << id.sparsity_alpha
+        << "\nnum_weight_candidates " << id.num_weight_candidates << "\npbuffer_num " << id.pbuffer_num
+        << "\npbuffer_size " << id.pbuffer_size << "\nstages " << c.stages.size() << '\n';
+    }
+    std::vector<Task> tasks = evo.start(c.root_ids, c.root_objectives);
+    for (std::size_t s = 0; s < c.stages.size(); ++s) {
+      if (tasks.empty()) throw std::invalid_argument("the checkpoint has more stages than its schedule");
+      tasks = evo.finishStage(c.stages[s]);
+      writeStage(out + "/" + std::to_string(s), evo, tasks);
+    }
+    std::cout << "pgmorl_history: " << c.stages.size() << " stages of " << c.identity.problem << " / "
+              << c.identity.algorithm << " seed " << c.identity.seed << " written to " << out << '\n';
+  } catch (const std::exception& e) {
+    std::cerr << "pgmorl_history: " << e.what() << '\n';
+    return 2;
+  }
+  return 0;
+}
