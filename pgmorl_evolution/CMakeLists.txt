@@ -70,6 +70,10 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(evo_test_experiment PRIVATE
       PGMORL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/pgmorl_report.py")
   endif()
+  if(TARGET evo_test_history)
+    target_compile_definitions(evo_test_history PRIVATE PGMORL_HISTORY_BIN="$<TARGET_FILE:pgmorl_history>")
+    add_dependencies(evo_test_history pgmorl_history)
+  endif()
   if(TARGET evo_test_prediction)
     target_compile_definitions(evo_test_prediction PRIVATE
       PGMORL_SCIPY_FIT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/test/unit/scipy_fit.py")

@@ -8,6 +8,9 @@
 // algorithm's description: Coleman-Li scaling, the exact trust-region subproblem by SVD and
 // Moré's iteration on the Levenberg-Marquardt parameter, and a choice between the reflected step,
 // the step shortened to stay strictly inside, and the scaled gradient step.
+// GCC 12 reports maybe-uninitialized lanes inside the AVX-512 intrinsics that Eigen's SVD inlines
+// at -march=native; they are the intrinsics' masked-off lanes, not a defect here.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>

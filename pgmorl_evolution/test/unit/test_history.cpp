@@ -1,0 +1,139 @@
+// pgmorl_history: a short synthetic MO-Swimmer-v2-sized run (policies move a quarter of the way
+// towards 10 w/|w| per iteration) is checkpointed; the tool must rebuild every stage's archive,
+// population, graph size and chosen tasks exactly as the live Evolution had them, list one
+// candidate per (member, candidate weight), and refuse bad input with exit status 2.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pgmorl/test_support/run_command.h"
+#include "pgmorl_evolution/checkpoint.h"
+#include "pgmorl_evolution/selection.h"
+
+using namespace pgmorl_evolution;
+
+namespace {
+
+std::vector<std::vector<double>> readCsv(const std::string& path, std::string* header = nullptr) {
+  std::ifstream f(path);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  if (!std::getline(f, line)) return rows;
+  if (header) *header = line;
+  while (std::getline(f, line)) {
+    std::vector<double> r;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) r.push_back(cell.empty() ? NAN : std::stod(cell));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST(History, RebuildsEveryStageOfARun) {
+  const auto& ps = problemSettings("MO-Swimmer-v2");
+  EvolutionConfig cfg = EvolutionConfig::fromProblem(ps, Algorithm::kPgmorl, 3);
+  cfg.schedule = makeSchedule(12 * 2048 * 4, 2048, 4, 4, 2);  // warm-up 4 + 4 generations of 2
+  std::map<int64_t, pgmorl::Objectives> store;
+  int64_t next = 0;
+  Checkpoint ck;
+  ck.identity = RunIdentity::of(cfg, ps.name, 2048, 4, 1);
+  for (int k = 0; k < cfg.num_tasks; ++k) {
+    pgmorl::Objectives f = {0.5 + 0.1 * k, 0.9 - 0.1 * k};
+    store[next] = f;
+    ck.root_ids.push_back(next++);
+    ck.root_objectives.push_back(f);
+  }
+  Evolution evo(cfg);
+  std::vector<Task> tasks = evo.start(ck.root_ids, ck.root_objectives);
+  struct Seen {
+    std::vector<pgmorl::ArchiveEntry> archive;
+    std::vector<Member> population;
+    int graph = 0;
+    std::vector<Task> tasks;
+    std::size_t candidates = 0;
+  };
+  std::vector<Seen> seen;
+  while (!tasks.empty()) {
+    std::vector<std::vector<Snapshot>> snaps;
+    for (const Task& t : tasks) {
+      pgmorl::Objectives f = store.at(t.parent_policy);
+      const double n = std::hypot(t.weight[0], t.weight[1]);
+      std::vector<Snapshot> out;
+      for (int i = 0; i < t.iterations; ++i) {
+        for (int k = 0; k < 2; ++k) f[k] += 0.25 * (10.0 * t.weight[k] / n - f[k]);
+        store[next] = f;
+        out.push_back({next++, f});
+      }
+      snaps.push_back(out);
+    }
+    tasks = evo.finishStage(snaps);
+    ck.stages.push_back(snaps);
+    Seen s{evo.archive().entries(), evo.population(), evo.graph().size(), tasks, 0};
+    for (const Member& m : evo.population()) {
+      std::vector<std::vector<double>> tried;
+      for (int ch : evo.graph().node(m.node).children) tried.push_back(evo.graph().node(ch).weight);
+      s.candidates += candidateWeights2d(evo.graph().node(m.node).weight, tried, cfg.num_weight_candidates).size();
+    }
+    seen.push_back(s);
+  }
+  ASSERT_EQ(seen.size(), 5u);
+  ck.next_id = next;
+  ck.captureVerification(evo);
+  const std::string dir = "/tmp/pgmorl_test_history_" + std::to_string(::getpid());
+  saveCheckpoint(ck, dir + ".bin");
+  const auto r = pgmorl::test_support::runCommand(std::string(PGMORL_HISTORY_BIN) + " " + dir + ".bin " + dir);
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (std::size_t s = 0; s < seen.size(); ++s) {
+    const std::string d = dir + "/" + std::to_string(s);
+    const auto arch = readCsv(d + "/archive.csv");
+    ASSERT_EQ(arch.size(), seen[s].archive.size()) << "stage " << s;
+    for (std::size_t i = 0; i < arch.size(); ++i) {
+      EXPECT_EQ(static_cast<int64_t>(arch[i][0]), seen[s].archive[i].id);
+      EXPECT_EQ(arch[i][1], seen[s].archive[i].objectives[0]);  // 17 digits: exact round trip
+      EXPECT_EQ(arch[i][2], seen[s].archive[i].objectives[1]);
+    }
+    const auto pop = readCsv(d + "/population.csv");
+    ASSERT_EQ(pop.size(), seen[s].population.size());
+    for (std::size_t i = 0; i < pop.size(); ++i) {
+      EXPECT_EQ(static_cast<int64_t>(pop[i][0]), seen[s].population[i].policy_id);
+      EXPECT_EQ(static_cast<int>(pop[i][1]), seen[s].population[i].node);
+    }
+    EXPECT_EQ(static_cast<int>(readCsv(d + "/graph.csv").size()), seen[s].graph);
+    const auto tk = readCsv(d + "/tasks.csv");
+    ASSERT_EQ(tk.size(), seen[s].tasks.size());
+    for (std::size_t i = 0; i < tk.size(); ++i) {
+      EXPECT_EQ(static_cast<int64_t>(tk[i][1]), seen[s].tasks[i].parent_policy);
+      EXPECT_EQ(tk[i][4], seen[s].tasks[i].weight[0]);
+      EXPECT_EQ(tk[i][6], seen[s].tasks[i].prediction[0]);
+    }
+    if (!seen[s].tasks.empty()) {
+      EXPECT_EQ(readCsv(d + "/candidates.csv").size(), seen[s].candidates) << "stage " << s;
+    }
+  }
+  // bad input: a missing checkpoint, a corrupt one; nothing is written for either
+  EXPECT_EQ(pgmorl::test_support::runCommand(std::string(PGMORL_HISTORY_BIN) + " /nonexistent.bin " + dir + "_x").status,
+            2);
+  {
+    std::ofstream f(dir + "_bad.bin");
+    f << "not a checkpoint";
+  }
+  const auto bad = pgmorl::test_support::runCommand(std::string(PGMORL_HISTORY_BIN) + " " + dir + "_bad.bin " + dir + "_y");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("loadCheckpoint"), std::string::npos) << bad.output;
+  EXPECT_NE(::access((dir + "_y").c_str(), F_OK), 0);
+  pgmorl::test_support::runCommand("rm -rf " + dir + " " + dir + ".bin " + dir + "_bad.bin");
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
