@@ -50,6 +50,9 @@ def main():
     ap.add_argument("hist_dir")
     ap.add_argument("ref_repo")
     ap.add_argument("--csv", help="write one row per stage")
+    ap.add_argument("--our-predictions", action="store_true",
+                    help="feed the authors' candidate generation and greedy selection with our predictions "
+                         "(candidates.csv) instead of their fit: isolates the selection from the fit")
     a = ap.parse_args()
     morl = os.path.join(a.ref_repo, "morl")
     if not os.path.isfile(os.path.join(morl, "population_2d.py")):
@@ -111,6 +114,20 @@ def main():
         ep = Args()
         ep.sample_batch = [Item(r[1:3], -1) for r in arch]
         np.seterr(all="ignore")
+        if a.our_predictions:
+            _, cand = read_csv(os.path.join(d, "candidates.csv"))
+            by_node = {}
+            for c in cand:
+                by_node.setdefault(int(c[1]), []).append(c)
+
+            def ours(_args, _graph, node, weights):
+                cs = by_node.get(node, [])
+                if len(cs) != len(weights) or any(
+                        np.max(np.abs(np.array(c[3:5]) - w / np.sum(w))) > 1e-9 for c, w in zip(cs, weights)):
+                    raise RuntimeError("stage %d node %d: candidate weights differ from ours" % (s, node))
+                return {"sample_index": node, "predictions": [np.array(c[5:7]) for c in cs]}
+
+            population_2d.predict_hyperbolic = ours
         elites, scals, preds = population.prediction_guided_selection(args, 0, ep, g, Scal())
         ref = [(e.optgraph_id, sc.weights, p) for e, sc, p in zip(elites, scals, preds)]
         ours = [(int(t[2]), np.array(t[4:6]), np.array(t[6:8])) for t in tasks]
