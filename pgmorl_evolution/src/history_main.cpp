@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -183,6 +184,25 @@ int main(int argc, char** argv) {
       tasks = evo.finishStage(c.stages[s]);
       writeStage(out + "/" + std::to_string(s), evo, tasks);
     }
+    // The snapshots alone fix the archive; the chosen tasks fix the graph's weights. A run made with
+    // other selection settings (e.g. the other prediction fit) gives its population members other
+    // producing weights than the checkpoint stored for them.
+    std::size_t checked = 0;
+    for (const auto& mem : evo.population()) {
+      for (const auto& pol : c.policies) {
+        if (pol.id != mem.policy_id || pol.weight.empty()) continue;
+        const auto w = pgmorl_evolution::sumNormalized(evo.graph().node(mem.node).weight);
+        const auto v = pgmorl_evolution::sumNormalized(pol.weight);
+        for (std::size_t k = 0; k < w.size(); ++k)
+          if (std::fabs(w[k] - v[k]) > 1e-9)
+            throw std::invalid_argument("the replay does not reproduce the run: policy " + std::to_string(pol.id) +
+                                        " was produced with another weight (was the run made with the other "
+                                        "prediction fit? see --fit=reference_trf)");
+        ++checked;
+      }
+    }
+    if (checked == 0 && !evo.population().empty())
+      std::cerr << "pgmorl_history: warning: the checkpoint holds no population weights to verify the replay\n";
     std::cout << "pgmorl_history: " << c.stages.size() << " stages of " << c.identity.problem << " / "
               << c.identity.algorithm << " seed " << c.identity.seed << " written to " << out << '\n';
   } catch (const std::exception& e) {
