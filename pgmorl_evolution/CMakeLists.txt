@@ -53,14 +53,16 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(n ${src} NAME_WE)
     pgmorl_add_gtest(evo_${n} ${src} LIBS pgmorl_evolution_core)
   endforeach()
-  # Run is tested with the real in-process learner and real MuJoCo
-  if(TARGET evo_test_run)
-    if(TARGET pgmorl_mopg)
-      target_link_libraries(evo_test_run pgmorl_mopg pgmorl_envs)
-    else()
-      target_link_libraries(evo_test_run ${pgmorl_learner_LIBRARIES} ${pgmorl_sim_LIBRARIES})
+  # Run and LearnerPool are tested with the real in-process learner and real MuJoCo
+  foreach(t evo_test_run evo_test_learner_pool)
+    if(TARGET ${t})
+      if(TARGET pgmorl_mopg)
+        target_link_libraries(${t} pgmorl_mopg pgmorl_envs)
+      else()
+        target_link_libraries(${t} ${pgmorl_learner_LIBRARIES} ${pgmorl_sim_LIBRARIES})
+      endif()
     endif()
-  endif()
+  endforeach()
   # the fit test runs scipy (Debian's python3-scipy) as its second method
   if(TARGET evo_test_experiment)
     target_compile_definitions(evo_test_experiment PRIVATE

@@ -1,13 +1,15 @@
-// evolution_node: one PGMORL run (or a baseline) over any number of learner_nodes. Reads the
-// problem config (loaded into the private namespace by the launch file) and the launch
-// overrides, hands each stage's tasks to the learners as they become free, feeds every
-// iteration's snapshot to pgmorl_evolution::Evolution, publishes the archive, the population and
-// statistics (latched) per stage, writes the reference's text layout per stage and, at the end,
-// the archive's policy states with a manifest. Checkpoints every stage (<output_dir>/checkpoint.bin,
-// atomic) and resumes from it (~resume). A learner that dies or stops sending feedback loses its
-// task to another learner. ~pick serves the archived policy nearest an objective vector or best
-// for a preference. Single-threaded main loop; actionlib clients spin their own thread; the pick
-// service runs on a one-thread spinner and only reads a mutex-guarded copy of the archive.
+// evolution_node: one PGMORL run (or a baseline) over any number of learner_nodes; a thin adapter
+// over ROS-free libraries. Reads the problem config (loaded into the private namespace by the
+// launch file) and the launch overrides; pgmorl_evolution::Run owns the run (policies, stages,
+// checkpoint, outputs) and pgmorl_evolution::LearnerPool hands each stage's tasks to the learners
+// as they become free (a learner that dies or stops sending feedback loses its task to another;
+// a failed task is retried). The node sends goals and converts results through the Task action,
+// publishes the archive, the population and statistics (latched) per stage, writes the reference's
+// text layout per stage, checkpoints every stage (<output_dir>/checkpoint.bin, atomic) and resumes
+// from it (~resume), and at the end writes the archive's policy states with a manifest. ~pick
+// serves the archived policy nearest an objective vector or best for a preference.
+// Single-threaded main loop; actionlib clients spin their own thread; the pick service runs on a
+// one-thread spinner and only reads a mutex-guarded copy of the archive.
 // Exit code 0 on a finished run, 1 on bad parameters, a bad checkpoint or a failed task.
 #include <fcntl.h>
 #include <sys/file.h>
@@ -21,12 +23,10 @@
 #include <cstring>
 #include <fstream>
 #include <atomic>
-#include <deque>
-#include <map>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -42,6 +42,7 @@
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_evolution/checkpoint.h>
 #include <pgmorl_evolution/evolution.h>
+#include <pgmorl_evolution/learner_pool.h>
 #include <pgmorl_evolution/output.h>
 #include <pgmorl_evolution/run.h>
 #include <pgmorl_msgs/GenerationStats.h>
@@ -278,22 +279,99 @@ void makeDirs(const std::string& path)
   }
 }
 
-// One learner: its action client (recreated when the learner is lost) and the task it runs.
-struct LearnerSlot
+// One learner_node behind its Task action, as the LearnerPool sees it. The feedback callback runs on
+// actionlib's thread and only counts; everything else runs on the pool's (the main) thread.
+class ActionLearner : public pgmorl_evolution::LearnerClient
 {
-  std::string name;                    // action namespace
-  std::unique_ptr<TaskClient> client;  // current client
-  int task = -1;                       // task index running on it, -1 idle
-  std::shared_ptr<std::atomic<double>> last_heard;  // wall time of the last feedback [s since epoch]
-  Clock::time_point sent;              // when the task was sent
-  Clock::time_point gone_since;        // first time the server was seen disconnected
-  bool gone = false;                   // server currently seen disconnected
-};
+public:
+  using GoalFn = std::function<pgmorl_msgs::TaskGoal(const pgmorl_evolution::Task&)>;
+  // converts a successful result to core types; throws std::exception (a failure of the task) when it
+  // does not convert
+  using ResultFn = std::function<pgmorl_evolution::TaskResult(const pgmorl_msgs::TaskResult&)>;
 
-double wallNow()
-{
-  return ros::WallTime::now().toSec();
-}
+  ActionLearner(std::string name, GoalFn goal, ResultFn result)
+    : name_(std::move(name))
+    , goal_(std::move(goal))
+    , result_(std::move(result))
+    , client_(std::make_unique<TaskClient>(name_, true))
+    , heard_(std::make_shared<std::atomic<uint64_t>>(0))
+  {
+  }
+
+  bool waitForServer(double seconds)
+  {
+    return client_->waitForServer(ros::Duration(seconds));
+  }
+
+  std::string name() const override
+  {
+    return name_;
+  }
+
+  bool connected() override
+  {
+    return client_->isServerConnected();
+  }
+
+  void send(const pgmorl_evolution::Task& task) override
+  {
+    auto heard = heard_;
+    client_->sendGoal(goal_(task), TaskClient::SimpleDoneCallback(), TaskClient::SimpleActiveCallback(),
+                      [heard](const pgmorl_msgs::TaskFeedbackConstPtr&) { ++*heard; });
+  }
+
+  pgmorl_evolution::TaskPoll poll() override
+  {
+    using State = pgmorl_evolution::TaskPoll::State;
+    pgmorl_evolution::TaskPoll p;
+    const auto state = client_->getState();
+    if (!state.isDone())
+      return p;
+    if (state == actionlib::SimpleClientGoalState::LOST)
+    {
+      p.state = State::kLost;
+      p.message = "goal state LOST";
+      return p;
+    }
+    const auto res = client_->getResult();
+    p.state = State::kFailed;
+    if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !res || !res->success)
+    {
+      p.message = state.toString() + ": " + (res ? res->message : std::string("no result"));
+      return p;
+    }
+    try
+    {
+      p.result = result_(*res);
+      p.state = State::kSucceeded;
+    }
+    catch (const std::exception& e)
+    {
+      p.message = e.what();
+    }
+    return p;
+  }
+
+  uint64_t heard() override
+  {
+    return heard_->load();
+  }
+
+  // A lost learner's client is recreated: a restarted learner under the same name is used again
+  // once its server is connected.
+  void reset() override
+  {
+    client_->cancelAllGoals();
+    client_ = std::make_unique<TaskClient>(name_, true);
+  }
+
+private:
+  std::string name_;
+  GoalFn goal_;
+  ResultFn result_;
+  std::unique_ptr<TaskClient> client_;
+  std::shared_ptr<std::atomic<uint64_t>> heard_;  // feedback messages received
+};
 
 class EvolutionNode
 {
@@ -368,7 +446,7 @@ public:
              "generations of %d), %d x %d env steps per iteration, budget %lu env steps, %zu learner(s), output %s",
              p_.problem.c_str(), p_.algorithm_name.c_str(), static_cast<unsigned long>(p_.seed), p_.profile.c_str(),
              p_.evo.num_tasks, sched.total_iters, sched.warmup_iters, sched.numGenerations(), sched.update_iter,
-             p_.steps_per_env, p_.num_envs, static_cast<unsigned long>(budget_steps_), slots_.size(),
+             p_.steps_per_env, p_.num_envs, static_cast<unsigned long>(budget_steps_), pool_->size(),
              p_.output_dir.c_str());
 
     std::vector<pgmorl_evolution::Task> tasks;
@@ -456,33 +534,47 @@ private:
     (void)!::pwrite(lock_fd_, pid.data(), pid.size(), 0);
   }
 
+  // Waits for every learner's action server, then hands them to the pool.
   void connectLearners()
   {
+    std::vector<std::unique_ptr<pgmorl_evolution::LearnerClient>> clients;
     for (const auto& name : p_.learners)
     {
-      LearnerSlot s;
-      s.name = name;
-      s.client = std::make_unique<TaskClient>(name, true);
-      s.last_heard = std::make_shared<std::atomic<double>>(wallNow());
-      if (!s.client->waitForServer(ros::Duration(p_.server_timeout)))
+      auto c = std::make_unique<ActionLearner>(
+          name, [this](const pgmorl_evolution::Task& t) { return makeGoal(t, goal_stage_, goal_offset_); },
+          [this](const pgmorl_msgs::TaskResult& r) { return collect(r); });
+      if (!c->waitForServer(p_.server_timeout))
         throw std::runtime_error("evolution_node: learner action server " + name + " did not appear within " +
                                  std::to_string(p_.server_timeout) + " s");
-      slots_.push_back(std::move(s));
+      clients.push_back(std::move(c));
     }
+    pgmorl_evolution::PoolSettings ps;
+    ps.task_attempts = p_.task_attempts;
+    ps.heartbeat_timeout = p_.heartbeat_timeout;
+    ps.lost_timeout = p_.lost_timeout;
+    ps.server_timeout = p_.server_timeout;
+    pool_ = std::make_unique<pgmorl_evolution::LearnerPool>(std::move(clients), ps);
+    pool_->onEvent([this](const pgmorl_evolution::PoolEvent& e) { logPoolEvent(e); });
   }
 
-  // A learner is lost: its task goes back to the queue and its client is recreated (a restarted
-  // learner under the same name is used again once its server is connected).
-  void loseLearner(LearnerSlot& s, std::deque<int>& queue, uint32_t stage, const std::string& why)
+  void logPoolEvent(const pgmorl_evolution::PoolEvent& e) const
   {
-    ROS_WARN("evolution_node: learner %s lost (%s); task %d of stage %u goes to another learner", s.name.c_str(),
-             why.c_str(), s.task, stage);
-    s.client->cancelAllGoals();
-    queue.push_front(s.task);
-    s.task = -1;
-    s.gone = false;
-    s.client = std::make_unique<TaskClient>(s.name, true);
-    ++lost_learners_;
+    using Kind = pgmorl_evolution::PoolEvent::Kind;
+    switch (e.kind)
+    {
+      case Kind::kLost:
+        ROS_WARN("evolution_node: learner %s lost (%s); task %d of stage %u goes to another learner",
+                 e.learner.c_str(), e.message.c_str(), e.task, e.stage);
+        break;
+      case Kind::kRetry:
+        ROS_WARN("evolution_node: task %d of stage %u failed on learner %s (attempt %d of %d), retrying: %s", e.task,
+                 e.stage, e.learner.c_str(), e.attempt, p_.task_attempts, e.message.c_str());
+        break;
+      case Kind::kDropped:
+        ROS_ERROR("evolution_node: task %d of stage %u failed %d times, the run goes on without it: %s", e.task,
+                  e.stage, e.attempt, e.message.c_str());
+        break;
+    }
   }
 
   void waitForSubscribers()
@@ -500,117 +592,29 @@ private:
     }
   }
 
-  // Trains the stage's tasks on the free learners; returns every task's result (empty for a task
-  // that failed task_attempts times). A learner whose
-  // server disappears for lost_timeout s or that sends no feedback for heartbeat_timeout s loses
-  // its task to the next free learner; all learners gone for server_timeout s ends the run.
+  // Trains the stage's tasks on the learners (LearnerPool: dispatch, failover, retries); returns
+  // every task's result (empty for a task that failed task_attempts times).
   std::vector<std::optional<pgmorl_evolution::TaskResult>> runStage(const std::vector<pgmorl_evolution::Task>& tasks,
                                                                    uint32_t stage, int offset)
   {
-    std::vector<std::optional<pgmorl_evolution::TaskResult>> out(tasks.size());
-    std::deque<int> queue;
-    for (std::size_t t = 0; t < tasks.size(); ++t)
-      queue.push_back(static_cast<int>(t));
-    std::vector<int> attempts(tasks.size(), 0);
-    std::size_t finished = 0;
-    Clock::time_point none_since = Clock::now();
-    while (finished < tasks.size())
+    goal_stage_ = stage;
+    goal_offset_ = offset;
+    try
+    {
+      return pool_->runStage(
+          tasks, stage,
+          [this](const pgmorl_evolution::Task& t, const pgmorl_evolution::TaskResult& r) {
+            const std::string why = run_.checkResult(t, r);
+            return why.empty() ? why : "evolution_node: " + why;
+          },
+          [] { return ros::ok(); });
+    }
+    catch (const std::runtime_error& e)
     {
       if (!ros::ok())
         throw std::runtime_error("evolution_node: shut down during stage " + std::to_string(stage));
-      bool any_connected = false;
-      for (auto& s : slots_)
-      {
-        const bool connected = s.client->isServerConnected();
-        any_connected = any_connected || connected;
-        if (s.task < 0)
-        {
-          if (!queue.empty() && connected)
-          {
-            const int t = queue.front();
-            queue.pop_front();
-            s.task = t;
-            s.sent = Clock::now();
-            s.last_heard->store(wallNow());
-            auto heard = s.last_heard;
-            s.client->sendGoal(makeGoal(tasks[t], stage, offset), TaskClient::SimpleDoneCallback(),
-                               TaskClient::SimpleActiveCallback(),
-                               [heard](const pgmorl_msgs::TaskFeedbackConstPtr&) { heard->store(wallNow()); });
-          }
-          continue;
-        }
-        const auto state = s.client->getState();
-        if (state.isDone())
-        {
-          const auto res = s.client->getResult();
-          const int t = s.task;
-          if (state == actionlib::SimpleClientGoalState::LOST)
-          {
-            loseLearner(s, queue, stage, "goal state LOST");
-            continue;
-          }
-          std::string failure;
-          if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !res || !res->success)
-            failure = state.toString() + ": " + (res ? res->message : std::string("no result"));
-          else
-          {
-            try
-            {
-              out[t] = collect(tasks[t], *res);
-            }
-            catch (const std::exception& e)
-            {
-              failure = e.what();
-            }
-          }
-          s.task = -1;
-          if (!failure.empty())
-          {
-            // one failed task must not end a run of hours: try it again (another learner may take
-            // it), and after task_attempts failures go on without it
-            ++attempts[t];
-            if (attempts[t] < p_.task_attempts)
-            {
-              ROS_WARN("evolution_node: task %d of stage %u failed on learner %s (attempt %d of %d), retrying: %s", t,
-                       stage, s.name.c_str(), attempts[t], p_.task_attempts, failure.c_str());
-              queue.push_back(t);
-            }
-            else
-            {
-              ROS_ERROR("evolution_node: task %d of stage %u failed %d times, the run goes on without it: %s", t, stage,
-                        attempts[t], failure.c_str());
-              out[t].reset();
-              ++finished;
-            }
-            continue;
-          }
-          ++finished;
-          continue;
-        }
-        if (!connected)
-        {
-          if (!s.gone)
-          {
-            s.gone = true;
-            s.gone_since = Clock::now();
-          }
-          else if (secondsSince(s.gone_since) > p_.lost_timeout)
-            loseLearner(s, queue, stage, "its action server has been gone for " + std::to_string(p_.lost_timeout) + " s");
-          continue;
-        }
-        s.gone = false;
-        if (wallNow() - s.last_heard->load() > p_.heartbeat_timeout)
-          loseLearner(s, queue, stage, "no feedback for " + std::to_string(p_.heartbeat_timeout) + " s");
-      }
-      if (any_connected)
-        none_since = Clock::now();
-      else if (secondsSince(none_since) > p_.server_timeout)
-        throw std::runtime_error("evolution_node: no learner action server has been connected for " +
-                                 std::to_string(p_.server_timeout) + " s during stage " + std::to_string(stage) +
-                                 " (" + std::to_string(tasks.size() - finished) + " tasks left)");
-      ros::WallDuration(0.005).sleep();
+      throw std::runtime_error(std::string("evolution_node: ") + e.what());
     }
-    return out;
   }
 
   pgmorl_msgs::TaskGoal makeGoal(const pgmorl_evolution::Task& t, uint32_t stage, int offset)
@@ -634,9 +638,9 @@ private:
     return g;
   }
 
-  // A learner's result in core types; throws std::runtime_error (a failure of the task) when it does
-  // not fit the task.
-  pgmorl_evolution::TaskResult collect(const pgmorl_evolution::Task& t, const pgmorl_msgs::TaskResult& res)
+  // A learner's result in core types; throws std::runtime_error (a failure of the task) when a
+  // snapshot lacks its state. Whether it fits the task is Run::checkResult's (the pool's check).
+  static pgmorl_evolution::TaskResult collect(const pgmorl_msgs::TaskResult& res)
   {
     pgmorl_evolution::TaskResult r;
     r.env_steps = res.env_steps;
@@ -648,9 +652,6 @@ private:
                                  " lacks its policy state");
       r.states.push_back(pgmorl::fromMsg(sn.policy));
     }
-    const std::string why = run_.checkResult(t, r);
-    if (!why.empty())
-      throw std::runtime_error("evolution_node: " + why);
     return r;
   }
 
@@ -822,7 +823,7 @@ private:
         << "hypervolume " << pgmorl::hypervolume(af) << "\n"
         << "sparsity " << pgmorl::sparsity(af) << "\n"
         << "failed_tasks " << run_.failedTasks() << "\n"
-        << "lost_learners " << lost_learners_ << "\n";
+        << "lost_learners " << pool_->lostLearners() << "\n";
       if (!f)
         throw std::runtime_error("evolution_node: write error on " + tmp);
     }
@@ -833,12 +834,13 @@ private:
   NodeParams p_;
   pgmorl_sim::ProblemInfo info_;
   pgmorl_evolution::Run run_;  // the run itself: evolution, policies, counters, checkpoint, outputs
-  std::vector<LearnerSlot> slots_;
+  std::unique_ptr<pgmorl_evolution::LearnerPool> pool_;  // the learners: dispatch and failover
+  uint32_t goal_stage_ = 0;  // stage and global iteration offset of the goals being sent
+  int goal_offset_ = 0;
   std::string checkpoint_path_;
   bool resumed_ = false;             // loadResume() restored run_ from the checkpoint
   double resumed_elapsed_ = 0.0;     // wall time of the run before the resume [s]
   std::vector<pgmorl_evolution::Task> resume_tasks_;
-  int lost_learners_ = 0;
   int lock_fd_ = -1;  // flock on <output_dir>/.lock, held until the process ends
   ros::ServiceServer pick_srv_;
   // the pick service's copy of the archive (updated after every stage; guarded by pick_mutex_)
