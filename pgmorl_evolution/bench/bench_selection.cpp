@@ -23,6 +23,7 @@
 
 #include "pgmorl/policy_state.h"
 #include "pgmorl_evolution/evolution.h"
+#include "pgmorl_evolution/selector.h"
 #include "pgmorl_learner/mopg.h"
 #include "pgmorl_sim/env.h"
 
@@ -115,18 +116,16 @@ int main(int argc, char** argv) {
     }
     pgmorl_evolution::Evolution reference = evo;  // same state, straightforward greedy path
     reference.setSelectionThreads(1);
-    reference.setReferenceSelection(true);
+    reference.setSelector(pgmorl_evolution::makeReferencePgmorlSelector());
     auto s0 = Clock::now();
     const auto tasks_ref = reference.finishStage(res);
     const double sel_ref = since(s0);
     pgmorl_evolution::Evolution single = evo;  // same state, fast path on one thread
     single.setSelectionThreads(1);
-    single.setReferenceSelection(false);
     s0 = Clock::now();
     const auto tasks1 = single.finishStage(res);
     const double sel1 = since(s0);
     evo.setSelectionThreads(0);
-    evo.setReferenceSelection(false);
     s0 = Clock::now();
     tasks = evo.finishStage(res);
     const double sel = since(s0);

@@ -4,6 +4,7 @@
 // reports every task's per-iteration snapshots and receives the next tasks. Policies are opaque
 // ids owned by the caller (the node maps them to policy states). ROS-free; not thread-safe.
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -38,7 +39,6 @@ struct EvolutionConfig {
   Schedule schedule;               // warm-up and generation lengths
   PredictionConfig prediction;     // neighbourhood / fit settings
   int selection_threads = 0;       // threads scoring candidates (<= 0: all hardware threads)
-  bool reference_selection = false;  // greedySelectReference instead of greedySelect (same tasks)
 
   // Settings of a registry problem (§4, §11.3); throws on an unknown problem.
   static EvolutionConfig fromProblem(const ProblemSettings& p, Algorithm a, uint64_t seed);
@@ -67,10 +67,12 @@ struct Member {
   pgmorl::Objectives objectives;
 };
 
+class Selector;  // selector.h
+
 class Evolution {
  public:
   // Throws std::invalid_argument on inconsistent settings (sizes, an empty schedule, PFA with
-  // m != 2, RA/PFA with num_tasks != grid size).
+  // m != 2, RA/PFA with num_tasks != grid size). Selects with makeSelector(cfg.algorithm).
   explicit Evolution(const EvolutionConfig& cfg);
 
   // Starts the warm-up: root_policies[k] is the fresh policy for grid weight k and
@@ -106,8 +108,9 @@ class Evolution {
   const EvolutionConfig& config() const { return cfg_; }
   // Threads scoring the greedy candidates from the next selection on (<= 0: all hardware threads).
   void setSelectionThreads(int n) { cfg_.selection_threads = n; }
-  // From the next selection on: the straightforward greedy path (true) or the fast one (false).
-  void setReferenceSelection(bool on) { cfg_.reference_selection = on; }
+  // From the next selection on, selects with `s` (e.g. makeReferencePgmorlSelector() in tests and
+  // benchmarks); throws std::invalid_argument if it is null or of another algorithm.
+  void setSelector(std::shared_ptr<const Selector> s);
   // The last PGMORL selection's greedy step: its counters and wall time [s] (0 before one ran).
   const GreedyStats& lastGreedyStats() const { return last_greedy_stats_; }
   double lastGreedySeconds() const { return last_greedy_seconds_; }
@@ -116,6 +119,7 @@ class Evolution {
   std::vector<Task> selectNext(const std::vector<int64_t>& last_policy, const std::vector<int>& last_node);
 
   EvolutionConfig cfg_;
+  std::shared_ptr<const Selector> selector_;  // stateless, shared by copies
   std::vector<std::vector<double>> grid_;  // warm-up weights
   OptGraph graph_;
   pgmorl::ParetoArchive archive_;

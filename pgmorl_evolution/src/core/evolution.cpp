@@ -1,12 +1,11 @@
 // PGMORL run state machine (supplement Algorithm 4; implementation_facts §4-§9).
 #include "pgmorl_evolution/evolution.h"
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "pgmorl/weights.h"
+#include "pgmorl_evolution/selector.h"
 
 namespace pgmorl_evolution {
 
@@ -48,6 +47,7 @@ EvolutionConfig EvolutionConfig::fromProblem(const ProblemSettings& p, Algorithm
 
 Evolution::Evolution(const EvolutionConfig& cfg)
     : cfg_(cfg),
+      selector_(makeSelector(cfg.algorithm)),
       grid_(pgmorl::simplexWeightGrid(cfg.obj_dim, cfg.delta_weight, cfg.min_weight, cfg.max_weight)),
       graph_(cfg.obj_dim),
       archive_(cfg.obj_dim),
@@ -195,129 +195,29 @@ std::vector<Task> Evolution::finishStage(const std::vector<std::vector<Snapshot>
   return tasks_;
 }
 
+void Evolution::setSelector(std::shared_ptr<const Selector> s) {
+  if (!s) throw std::invalid_argument("Evolution::setSelector: null selector");
+  if (s->algorithm() != cfg_.algorithm) {
+    throw std::invalid_argument("Evolution::setSelector: a " + algorithmName(s->algorithm()) +
+                                " selector for a " + algorithmName(cfg_.algorithm) + " run");
+  }
+  selector_ = std::move(s);
+}
+
 std::vector<Task> Evolution::selectNext(const std::vector<int64_t>& last_policy,
                                         const std::vector<int>& last_node) {
   notes_.clear();
   const int g = stage_ - 1;  // index of the next generation
   if (g >= cfg_.schedule.numGenerations()) return {};
-  const int iters = cfg_.schedule.generation_lengths[g];
-  std::vector<Task> out;
-  auto fromPopulation = [&](const std::vector<TaskChoice>& choices) {
-    for (const TaskChoice& c : choices) {
-      Task t;
-      t.index = static_cast<int>(out.size());
-      t.parent_policy = population_[c.member].policy_id;
-      t.parent_node = population_[c.member].node;
-      t.weight = c.weight;
-      t.iterations = iters;
-      out.push_back(std::move(t));
-    }
-  };
-  auto fromLastPolicies = [&](const std::vector<TaskChoice>& choices) {
-    for (const TaskChoice& c : choices) {
-      Task t;
-      t.index = static_cast<int>(out.size());
-      t.parent_policy = last_policy[c.member];
-      t.parent_node = last_node[c.member];
-      t.weight = c.weight;
-      t.iterations = iters;
-      out.push_back(std::move(t));
-    }
-  };
-  switch (cfg_.algorithm) {
-    case Algorithm::kRa:
-      if (last_policy.size() != grid_.size()) {
-        notes_.push_back("RA: " + std::to_string(last_policy.size()) + " tasks ran, grid has " +
-                         std::to_string(grid_.size()));
-      }
-      fromLastPolicies(selectRa(std::vector<std::vector<double>>(
-          grid_.begin(), grid_.begin() + std::min(grid_.size(), last_policy.size()))));
-      break;
-    case Algorithm::kPfa: {
-      std::vector<std::vector<double>> grid(grid_.begin(),
-                                            grid_.begin() + std::min(grid_.size(), last_policy.size()));
-      fromLastPolicies(selectPfa(grid, cfg_.delta_weight, iterations_done_, cfg_.schedule.update_iter,
-                                 cfg_.schedule.warmup_iters, cfg_.schedule.total_iters));
-      break;
-    }
-    case Algorithm::kMoead:
-    case Algorithm::kRandom:
-    case Algorithm::kPgmorl: {
-      if (population_.empty()) {
-        notes_.push_back("empty population: no tasks");
-        return {};
-      }
-      if (cfg_.algorithm == Algorithm::kMoead) {
-        pgmorl::Front f;
-        for (const auto& m : population_) f.push_back(m.objectives);
-        fromPopulation(selectMoead(f, grid_));
-        break;
-      }
-      if (cfg_.algorithm == Algorithm::kRandom) {
-        fromPopulation(selectRandom(static_cast<int>(population_.size()), cfg_.num_tasks, cfg_.obj_dim,
-                                    cfg_.min_weight, cfg_.max_weight, rng_));
-        break;
-      }
-      // PGMORL: candidates per member with one prediction fit each, then greedy selection
-      const auto grid3 = cfg_.obj_dim >= 3
-                             ? pgmorl::simplexWeightGrid(cfg_.obj_dim, cfg_.delta_weight / 2.0)
-                             : std::vector<std::vector<double>>{};
-      std::vector<Candidate> cands;     // members with a usable prediction model
-      std::vector<Candidate> fallback;  // members whose fit failed: only to fill up the tasks
-      for (std::size_t i = 0; i < population_.size(); ++i) {
-        const GraphNode& node = graph_.node(population_[i].node);
-        std::vector<std::vector<double>> tried;
-        for (int ch : node.children) tried.push_back(graph_.node(ch).weight);
-        const auto weights =
-            cfg_.obj_dim == 2
-                ? candidateWeights2d(node.weight, tried, cfg_.num_weight_candidates)
-                : candidateWeights3d(node.weight, tried, cfg_.num_weight_candidates, grid3, rng_);
-        const Predictor pred = Predictor::build(graph_, population_[i].node, cfg_.prediction);
-        if (pred.status() != Predictor::Status::kOk) {
-          notes_.push_back("member " + std::to_string(i) + " (policy " +
-                           std::to_string(population_[i].policy_id) + "): " + pred.message() +
-                           (pred.status() == Predictor::Status::kFailed
-                                ? " -> candidates only used to fill up the tasks"
-                                : ""));
-        }
-        auto& dest = pred.status() == Predictor::Status::kFailed ? fallback : cands;
-        for (const auto& w : weights) dest.push_back({static_cast<int>(i), w, pred.predict(w)});
-      }
-      std::vector<const Candidate*> chosen;
-      const auto g0 = std::chrono::steady_clock::now();
-      last_greedy_stats_ = GreedyStats{};
-      const std::vector<int> picks =
-          cfg_.reference_selection
-              ? greedySelectReference(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha,
-                                      nullptr, cfg_.selection_threads)
-              : greedySelect(archive_.objectives(), cands, cfg_.num_tasks, cfg_.sparsity_alpha, nullptr,
-                             cfg_.selection_threads, &last_greedy_stats_);
-      if (cfg_.reference_selection) {
-        last_greedy_stats_.reference = true;
-        last_greedy_stats_.rounds = static_cast<int>(picks.size());
-      }
-      last_greedy_seconds_ =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
-      for (int p : picks) chosen.push_back(&cands[p]);
-      for (std::size_t f = 0; f < fallback.size() && static_cast<int>(chosen.size()) < cfg_.num_tasks; ++f) {
-        chosen.push_back(&fallback[f]);
-      }
-      if (static_cast<int>(chosen.size()) < cfg_.num_tasks) {
-        notes_.push_back("Too few candidates: " + std::to_string(chosen.size()) + " of " +
-                         std::to_string(cfg_.num_tasks) + " tasks");
-      }
-      for (const Candidate* c : chosen) {
-        Task t;
-        t.index = static_cast<int>(out.size());
-        t.parent_policy = population_[c->member].policy_id;
-        t.parent_node = population_[c->member].node;
-        t.weight = c->weight;
-        t.iterations = iters;
-        t.prediction = c->prediction;
-        out.push_back(std::move(t));
-      }
-      break;
-    }
+  const SelectionInput in{cfg_,      grid_,     graph_,           archive_,
+                          population_, last_policy, last_node, iterations_done_,
+                          cfg_.schedule.generation_lengths[g]};
+  SelectionReport report;
+  std::vector<Task> out = selector_->select(in, rng_, report);
+  notes_ = std::move(report.notes);
+  if (report.greedy_ran) {
+    last_greedy_stats_ = report.greedy_stats;
+    last_greedy_seconds_ = report.greedy_seconds;
   }
   return out;
 }

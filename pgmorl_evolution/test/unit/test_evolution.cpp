@@ -11,7 +11,9 @@
 #include <stdexcept>
 
 #include "pgmorl/hypervolume.h"
+#include "pgmorl/weights.h"
 #include "pgmorl_evolution/evolution.h"
+#include "pgmorl_evolution/selector.h"
 
 using namespace pgmorl_evolution;
 
@@ -316,6 +318,80 @@ TEST(Evolution, PgmorlBeatsRandomWhereThePredictionTellsWhereToGo) {
                 sp[0], hv[1], sp[1]);
     EXPECT_LT(sp[0], sp[1]) << "seed " << seed;
     EXPECT_GE(hv[0], hv[1] * (1 - 1e-3)) << "seed " << seed;
+  }
+}
+
+TEST(Selector, EachAlgorithmAgainstItsRuleAndThePgmorlOracle) {
+  for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kRa, Algorithm::kPfa, Algorithm::kMoead, Algorithm::kRandom}) {
+    EXPECT_EQ(makeSelector(a)->algorithm(), a);
+  }
+  Evolution ra(smallConfig(2, Algorithm::kRa, 12));
+  EXPECT_THROW(ra.setSelector(nullptr), std::invalid_argument);
+  EXPECT_THROW(ra.setSelector(makeSelector(Algorithm::kMoead)), std::invalid_argument);
+  EXPECT_THROW(ra.setSelector(makeReferencePgmorlSelector()), std::invalid_argument);
+
+  for (int m : {2, 3}) {
+    for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kRa, Algorithm::kMoead}) {
+      const EvolutionConfig cfg = smallConfig(m, a, 12);
+      const auto grid = pgmorl::simplexWeightGrid(m, cfg.delta_weight, cfg.min_weight, cfg.max_weight);
+      FakeLearner learner;
+      Evolution evo(cfg);
+      std::vector<int64_t> roots;
+      pgmorl::Front rf;
+      for (int k = 0; k < cfg.num_tasks; ++k) {
+        rf.push_back(pgmorl::Objectives(m, 1.0 + 0.1 * k));
+        roots.push_back(learner.fresh(rf.back()));
+      }
+      auto tasks = evo.start(roots, rf);
+      int stages = 0;
+      while (!tasks.empty()) {
+        std::vector<std::vector<Snapshot>> res;
+        for (const Task& t : tasks) res.push_back(learner.train(t));
+        std::vector<Task> next;
+        if (a == Algorithm::kPgmorl) {
+          // the straightforward greedy step on a copy of the same state picks the same tasks
+          Evolution oracle = evo;
+          oracle.setSelector(makeReferencePgmorlSelector());
+          const auto expected = oracle.finishStage(res);
+          next = evo.finishStage(res);
+          ASSERT_EQ(next.size(), expected.size());
+          for (std::size_t i = 0; i < next.size(); ++i) {
+            EXPECT_EQ(next[i].parent_policy, expected[i].parent_policy);
+            EXPECT_EQ(next[i].weight, expected[i].weight);
+            EXPECT_EQ(next[i].prediction, expected[i].prediction);
+          }
+          if (!next.empty()) {
+            EXPECT_TRUE(oracle.lastGreedyStats().reference);
+          }
+        } else {
+          next = evo.finishStage(res);
+        }
+        for (std::size_t k = 0; k < next.size(); ++k) {
+          EXPECT_EQ(next[k].index, static_cast<int>(k));
+          if (a == Algorithm::kRa) {  // task k continues task k's last policy with grid weight k
+            EXPECT_EQ(next[k].parent_policy, res[k].back().policy_id);
+            EXPECT_EQ(next[k].weight, grid[k]);
+          }
+          if (a == Algorithm::kMoead) {  // grid weight k goes to the member maximising w . F (first on ties)
+            std::size_t best = 0;
+            double best_v = -1e300;
+            for (std::size_t i = 0; i < evo.population().size(); ++i) {
+              double v = 0;
+              for (int j = 0; j < m; ++j) v += grid[k][j] * evo.population()[i].objectives[j];
+              if (v > best_v) {
+                best_v = v;
+                best = i;
+              }
+            }
+            EXPECT_EQ(next[k].parent_policy, evo.population()[best].policy_id);
+            EXPECT_EQ(next[k].weight, grid[k]);
+          }
+        }
+        tasks = next;
+        ++stages;
+      }
+      EXPECT_EQ(stages, 5) << algorithmName(a) << " m " << m;
+    }
   }
 }
 
