@@ -46,6 +46,23 @@ void checkBatch(const pgmorl_msgs::TrajectoryBatch& in)
   checkSize(in.episode_objectives, in.episode_lengths.size() * in.obj_dim, "episode_objectives");
 }
 
+void checkEvaluation(const pgmorl_msgs::Evaluate::Response& in)
+{
+  if (in.mean_objectives.empty())
+    throw std::invalid_argument("pgmorl_sim::fromMsg: Evaluate.mean_objectives is empty");
+  if (in.episode_lengths.empty())
+    throw std::invalid_argument("pgmorl_sim::fromMsg: Evaluate.episode_lengths is empty (no episode)");
+  std::ostringstream os;
+  const size_t n = in.episode_lengths.size() * in.mean_objectives.size();
+  if (in.episode_objectives.size() != n)
+  {
+    os << "pgmorl_sim::fromMsg: Evaluate.episode_objectives has " << in.episode_objectives.size()
+       << " values, expected " << n << " (" << in.episode_lengths.size() << " episodes x "
+       << in.mean_objectives.size() << " objectives)";
+    throw std::invalid_argument(os.str());
+  }
+}
+
 void setSizes(const pgmorl_msgs::TrajectoryBatch& in, Trajectory& out)
 {
   out.num_envs = static_cast<int>(in.num_envs);
@@ -81,6 +98,14 @@ void transferArrays(In& in, Out& out)
   out.episode_objectives = pass<Move>(in.episode_objectives);
   out.episode_lengths = pass<Move>(in.episode_lengths);
 }
+
+template <bool Move, typename In, typename Out>
+void transferEvaluation(In& in, Out& out)
+{
+  out.mean_objectives = pass<Move>(in.mean_objectives);
+  out.episode_objectives = pass<Move>(in.episode_objectives);
+  out.episode_lengths = pass<Move>(in.episode_lengths);
+}
 }  // namespace
 
 void toMsg(const Trajectory& in, pgmorl_msgs::TrajectoryBatch& out)
@@ -107,5 +132,27 @@ void fromMsg(pgmorl_msgs::TrajectoryBatch&& in, Trajectory& out)
   checkBatch(in);
   setSizes(in, out);
   transferArrays<true>(in, out);
+}
+
+void toMsg(const EvalResult& in, pgmorl_msgs::Evaluate::Response& out)
+{
+  transferEvaluation<false>(in, out);
+}
+
+void toMsg(EvalResult&& in, pgmorl_msgs::Evaluate::Response& out)
+{
+  transferEvaluation<true>(in, out);
+}
+
+void fromMsg(const pgmorl_msgs::Evaluate::Response& in, EvalResult& out)
+{
+  checkEvaluation(in);
+  transferEvaluation<false>(in, out);
+}
+
+void fromMsg(pgmorl_msgs::Evaluate::Response&& in, EvalResult& out)
+{
+  checkEvaluation(in);
+  transferEvaluation<true>(in, out);
 }
 }  // namespace pgmorl_sim

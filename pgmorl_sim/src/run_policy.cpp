@@ -14,6 +14,7 @@
 #include "pgmorl/policy_state.h"
 #include "pgmorl/ros/conversions.h"
 #include "pgmorl_msgs/Evaluate.h"
+#include "pgmorl_sim/conversions.h"
 #include "pgmorl_sim/env.h"
 #include "pgmorl_sim/rollout.h"
 
@@ -56,13 +57,9 @@ int run(ros::NodeHandle& pnh) {
                    std::to_string(info->obs_dim) + ", act " + std::to_string(info->act_dim) + ", obj " +
                    std::to_string(info->obj_dim) + ")");
 
-  std::vector<double> mean, per_episode;
-  std::vector<uint32_t> lengths;
+  pgmorl_sim::EvalResult r;
   if (in_process) {
-    const auto r = pgmorl_sim::evaluate(policy, problem, episodes, static_cast<uint64_t>(seed));
-    mean = r.mean_objectives;
-    per_episode = r.episode_objectives;
-    lengths = r.episode_lengths;
+    r = pgmorl_sim::evaluate(policy, problem, episodes, static_cast<uint64_t>(seed));
   } else {
     const std::string srv = sim + "/evaluate";
     if (!ros::service::waitForService(srv, ros::Duration(timeout)))
@@ -74,10 +71,15 @@ int run(ros::NodeHandle& pnh) {
     call.request.seed = static_cast<uint64_t>(seed);
     if (!ros::service::call(srv, call)) throw SimFailed("call of " + srv + " failed");
     if (!call.response.success) throw SimFailed(srv + " refused: " + call.response.message);
-    mean = call.response.mean_objectives;
-    per_episode = call.response.episode_objectives;
-    lengths = call.response.episode_lengths;
+    try {
+      pgmorl_sim::fromMsg(std::move(call.response), r);
+    } catch (const std::invalid_argument& e) {
+      throw SimFailed(srv + " answered an inconsistent evaluation: " + e.what());
+    }
   }
+  const std::vector<double>& mean = r.mean_objectives;
+  const std::vector<double>& per_episode = r.episode_objectives;
+  const std::vector<uint32_t>& lengths = r.episode_lengths;
   const int m = info->obj_dim;
   if (static_cast<int>(per_episode.size()) != episodes * m || static_cast<int>(lengths.size()) != episodes)
     throw SimFailed("evaluation returned " + std::to_string(per_episode.size()) + " objective values for " +

@@ -364,9 +364,7 @@ bool SimServer::evaluate(pgmorl_msgs::Evaluate::Request& req, pgmorl_msgs::Evalu
     policy.obs_rms = pgmorl::fromMsg(req.policy.obs_stats, shape.obs_dim);
     policy.obj_rms = pgmorl::RunningMeanStd(shape.obj_dim);
     EvalResult r = pgmorl_sim::evaluate(policy, info_.name, static_cast<int>(req.num_episodes), req.seed + params_.seed, model_);
-    res.mean_objectives = std::move(r.mean_objectives);
-    res.episode_objectives = std::move(r.episode_objectives);
-    res.episode_lengths = std::move(r.episode_lengths);
+    toMsg(std::move(r), res);
     return answer(res, "");
   }
   catch (const std::exception& e)

@@ -1,7 +1,9 @@
-// Trajectory <-> TrajectoryBatch: bit-exact round trip (copy and move, through the wire format)
-// on a real rollout, and the size checks of fromMsg.
+// Trajectory <-> TrajectoryBatch and EvalResult <-> Evaluate answer: bit-exact round trips (copy
+// and move, through the wire format) on a real rollout and a real evaluation, and the size checks
+// of fromMsg.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -126,6 +128,93 @@ TEST(SimConversions, RejectsInconsistentBatches)
   bad = good;
   bad.obs_stats.var.pop_back();
   expectReject(bad, "var");
+}
+
+namespace
+{
+// A real deterministic evaluation of a fresh MO-Hopper-v2 policy over three episodes.
+pgmorl_sim::EvalResult realEvaluation()
+{
+  pgmorl::PolicyState p = pgmorl::PolicyState::fresh(pgmorl::NetShape{ 11, 3, 2, 64 }, 9);
+  return pgmorl_sim::evaluate(p, "MO-Hopper-v2", 3, 5);
+}
+
+void expectSame(const pgmorl_sim::EvalResult& a, const pgmorl_sim::EvalResult& b)
+{
+  EXPECT_TRUE(sameBits(a.mean_objectives, b.mean_objectives));
+  EXPECT_TRUE(sameBits(a.episode_objectives, b.episode_objectives));
+  EXPECT_TRUE(sameBits(a.episode_lengths, b.episode_lengths));
+}
+}  // namespace
+
+TEST(SimConversions, EvaluationRoundTripCopyMoveAndWire)
+{
+  const pgmorl_sim::EvalResult r = realEvaluation();
+  ASSERT_EQ(r.mean_objectives.size(), 2u);
+  ASSERT_EQ(r.episode_lengths.size(), 3u);
+  pgmorl_msgs::Evaluate::Response msg;
+  msg.success = true;
+  pgmorl_sim::toMsg(r, msg);
+  EXPECT_TRUE(msg.success);  // left as the server set it
+  pgmorl_sim::EvalResult back;
+  pgmorl_sim::fromMsg(msg, back);
+  expectSame(r, back);
+  // the mean is the mean of the episodes (the message carries what evaluate computed)
+  for (int j = 0; j < 2; ++j)
+    EXPECT_NEAR(back.mean_objectives[j],
+                (back.episode_objectives[j] + back.episode_objectives[2 + j] + back.episode_objectives[4 + j]) / 3.0,
+                1e-9 * (1.0 + std::abs(back.mean_objectives[j])));
+
+  pgmorl_sim::EvalResult tmp = r;
+  pgmorl_msgs::Evaluate::Response moved;
+  pgmorl_sim::toMsg(std::move(tmp), moved);
+  pgmorl_sim::EvalResult back2;
+  pgmorl_sim::fromMsg(std::move(moved), back2);
+  expectSame(r, back2);
+
+  const uint32_t n = ros::serialization::serializationLength(msg);
+  std::vector<uint8_t> buf(n);
+  ros::serialization::OStream os(buf.data(), n);
+  ros::serialization::serialize(os, msg);
+  pgmorl_msgs::Evaluate::Response wire;
+  ros::serialization::IStream is(buf.data(), n);
+  ros::serialization::deserialize(is, wire);
+  pgmorl_sim::EvalResult back3;
+  pgmorl_sim::fromMsg(wire, back3);
+  expectSame(r, back3);
+}
+
+TEST(SimConversions, RejectsInconsistentEvaluations)
+{
+  pgmorl_msgs::Evaluate::Response good;
+  pgmorl_sim::toMsg(realEvaluation(), good);
+  pgmorl_sim::EvalResult out;
+  auto expectReject = [&](const pgmorl_msgs::Evaluate::Response& bad, const char* field) {
+    try
+    {
+      pgmorl_sim::fromMsg(bad, out);
+      ADD_FAILURE() << "accepted a bad " << field;
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  auto bad = good;
+  bad.mean_objectives.clear();
+  expectReject(bad, "mean_objectives");
+  bad = good;
+  bad.episode_lengths.clear();
+  expectReject(bad, "episode_lengths");
+  bad = good;
+  bad.episode_objectives.pop_back();
+  expectReject(bad, "episode_objectives has 5 values, expected 6");
+  bad = good;
+  bad.episode_lengths.push_back(10);
+  expectReject(bad, "expected 8");
+  bad = good;
+  bad.mean_objectives.push_back(1.0);  // three objectives: 9 values expected
+  expectReject(bad, "expected 9");
 }
 
 int main(int argc, char** argv)
