@@ -76,13 +76,25 @@ endif()
 
 # ==== evolution_node: node targets and launch-level rostests ====
 # pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) are linked by target name (one catkin_make CMake project).
+# pgmorl_evolution_ros: the converter between the evolution's core types and pgmorl_msgs
+add_library(pgmorl_evolution_ros src/ros/conversions.cpp)
+target_link_libraries(pgmorl_evolution_ros PUBLIC pgmorl_evolution_core pgmorl_ros ${catkin_LIBRARIES})
+add_dependencies(pgmorl_evolution_ros ${catkin_EXPORTED_TARGETS})
+install(TARGETS pgmorl_evolution_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 add_executable(evolution_node src/evolution_node.cpp)
-target_link_libraries(evolution_node PRIVATE pgmorl_evolution_core pgmorl_ros pgmorl_envs ${catkin_LIBRARIES})
+target_link_libraries(evolution_node PRIVATE pgmorl_evolution_ros pgmorl_envs ${catkin_LIBRARIES})
 add_dependencies(evolution_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS evolution_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # TaskResult and FrontReport <-> messages: round trips on a real run (real learner, real MuJoCo)
+  pgmorl_add_gtest(test_evolution_conversions test/test_evolution_conversions.cpp LIBS pgmorl_evolution_ros)
+  if(TARGET test_evolution_conversions)
+    target_link_libraries(test_evolution_conversions pgmorl_mopg pgmorl_envs)
+  endif()
   # tiny real run: sim_node + 2 learners + evolution_node + rosbag record; front and bag checked
   add_rostest_gtest(test_evolution_node test/evolution_node.test test/test_evolution_node.cpp)
   target_link_libraries(test_evolution_node pgmorl_evolution_core ${catkin_LIBRARIES})

@@ -42,8 +42,10 @@
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_evolution/checkpoint.h>
 #include <pgmorl_evolution/evolution.h>
+#include <pgmorl_evolution/front_report.h>
 #include <pgmorl_evolution/learner_pool.h>
 #include <pgmorl_evolution/output.h>
+#include <pgmorl_evolution/ros/conversions.h>
 #include <pgmorl_evolution/run.h>
 #include <pgmorl_msgs/GenerationStats.h>
 #include <pgmorl_msgs/ParetoFront.h>
@@ -542,7 +544,7 @@ private:
     {
       auto c = std::make_unique<ActionLearner>(
           name, [this](const pgmorl_evolution::Task& t) { return makeGoal(t, goal_stage_, goal_offset_); },
-          [this](const pgmorl_msgs::TaskResult& r) { return collect(r); });
+          [](const pgmorl_msgs::TaskResult& r) { return pgmorl_evolution::fromMsg(r); });
       if (!c->waitForServer(p_.server_timeout))
         throw std::runtime_error("evolution_node: learner action server " + name + " did not appear within " +
                                  std::to_string(p_.server_timeout) + " s");
@@ -638,72 +640,23 @@ private:
     return g;
   }
 
-  // A learner's result in core types; throws std::runtime_error (a failure of the task) when a
-  // snapshot lacks its state. Whether it fits the task is Run::checkResult's (the pool's check).
-  static pgmorl_evolution::TaskResult collect(const pgmorl_msgs::TaskResult& res)
-  {
-    pgmorl_evolution::TaskResult r;
-    r.env_steps = res.env_steps;
-    for (const auto& sn : res.snapshots)
-    {
-      r.objectives.push_back(sn.objectives);
-      if (sn.policy.actor_params.empty())
-        throw std::runtime_error("evolution_node: learner snapshot of iteration " + std::to_string(sn.iteration) +
-                                 " lacks its policy state");
-      r.states.push_back(pgmorl::fromMsg(sn.policy));
-    }
-    return r;
-  }
-
-  pgmorl_msgs::ParetoFront frontMsg(uint32_t stage, const std::vector<std::pair<int64_t, pgmorl::Objectives>>& pts,
-                                    double hv, double sp) const
+  pgmorl_msgs::ParetoFront frontMsg(const pgmorl_evolution::FrontReport& r) const
   {
     pgmorl_msgs::ParetoFront m;
+    pgmorl_evolution::toMsg(r, m);
     m.header.stamp = ros::Time::now();
-    m.generation = stage;
-    m.num_generations = static_cast<uint32_t>(p_.evo.schedule.numGenerations());
-    m.total_env_steps = run_.envSteps();
-    m.budget_env_steps = budget_steps_;
-    m.problem = p_.problem;
-    m.algorithm = pgmorl_evolution::algorithmName(p_.evo.algorithm);
-    m.objective_names = info_.objective_names;
-    for (const auto& pt : pts)
-    {
-      pgmorl_msgs::ObjectiveVector v;
-      v.policy_id = static_cast<uint64_t>(pt.first);
-      v.objectives = pt.second;
-      if (run_.hasPolicy(pt.first))
-      {
-        v.weight = run_.policy(pt.first).weight;
-        v.generation = run_.policy(pt.first).generation;
-      }
-      m.points.push_back(std::move(v));
-    }
-    m.hypervolume = hv;
-    m.sparsity = sp;
-    m.reference_point.assign(p_.evo.obj_dim, 0.0);
     return m;
   }
 
   void publish(uint32_t stage, double rl_s, double sel_s, uint32_t num_tasks)
   {
-    const pgmorl::Front af = run_.evolution().archive().objectives();
-    const double hv = pgmorl::hypervolume(af);
-    const double sp = pgmorl::sparsity(af);
+    const pgmorl_evolution::FrontReport archive = pgmorl_evolution::archiveReport(run_, stage);
+    const double hv = archive.hypervolume;
+    const double sp = archive.sparsity;
     last_hv_ = hv;
-    std::vector<std::pair<int64_t, pgmorl::Objectives>> apts, ppts;
-    for (const auto& e : run_.evolution().archive().entries())
-      apts.emplace_back(e.id, e.objectives);
-    pgmorl::Front pf;
-    for (const auto& m : run_.evolution().population())
-    {
-      ppts.emplace_back(m.policy_id, m.objectives);
-      pf.push_back(m.objectives);
-    }
-    std::sort(ppts.begin(), ppts.end(), [](const auto& a, const auto& b) { return a.second[0] < b.second[0]; });
     updatePickArchive();
-    front_pub_.publish(frontMsg(stage, apts, hv, sp));
-    pop_pub_.publish(frontMsg(stage, ppts, pgmorl::hypervolume(pf), pgmorl::sparsity(pf)));
+    front_pub_.publish(frontMsg(archive));
+    pop_pub_.publish(frontMsg(pgmorl_evolution::populationReport(run_, stage)));
 
     const double elapsed = secondsSince(t_start_);
     const int done = run_.evolution().iterationsDone(), total = p_.evo.schedule.total_iters;

@@ -1,0 +1,109 @@
+#include <pgmorl_evolution/ros/conversions.h>
+
+#include <stdexcept>
+#include <string>
+
+#include <pgmorl/ros/conversions.h>
+
+namespace pgmorl_evolution
+{
+namespace
+{
+[[noreturn]] void bad(const std::string& what)
+{
+  throw std::invalid_argument("pgmorl_evolution::fromMsg: " + what);
+}
+}  // namespace
+
+void toMsg(const TaskResult& in, pgmorl_msgs::TaskResult& out, uint32_t first_global_iteration)
+{
+  if (in.objectives.size() != in.states.size())
+    throw std::invalid_argument("pgmorl_evolution::toMsg: TaskResult has " + std::to_string(in.objectives.size()) +
+                                " objective vectors but " + std::to_string(in.states.size()) + " states");
+  out.snapshots.clear();
+  for (std::size_t i = 0; i < in.objectives.size(); ++i)
+  {
+    pgmorl_msgs::Snapshot s;
+    s.iteration = static_cast<uint32_t>(i + 1);
+    s.global_iteration = first_global_iteration + static_cast<uint32_t>(i);
+    s.objectives = in.objectives[i];
+    pgmorl::toMsg(in.states[i], s.policy);
+    out.snapshots.push_back(std::move(s));
+  }
+  out.env_steps = in.env_steps;
+}
+
+TaskResult fromMsg(const pgmorl_msgs::TaskResult& in)
+{
+  TaskResult r;
+  r.env_steps = in.env_steps;
+  for (const auto& sn : in.snapshots)
+  {
+    if (sn.policy.actor_params.empty())
+      bad("TaskResult snapshot of iteration " + std::to_string(sn.iteration) + " lacks its policy state");
+    r.objectives.push_back(sn.objectives);
+    r.states.push_back(pgmorl::fromMsg(sn.policy));
+  }
+  return r;
+}
+
+void toMsg(const FrontReport& in, pgmorl_msgs::ParetoFront& out)
+{
+  out.generation = in.generation;
+  out.num_generations = in.num_generations;
+  out.total_env_steps = in.total_env_steps;
+  out.budget_env_steps = in.budget_env_steps;
+  out.problem = in.problem;
+  out.algorithm = in.algorithm;
+  out.objective_names = in.objective_names;
+  out.points.clear();
+  for (const auto& p : in.points)
+  {
+    pgmorl_msgs::ObjectiveVector v;
+    v.policy_id = static_cast<uint64_t>(p.policy_id);
+    v.objectives = p.objectives;
+    v.weight = p.weight;
+    v.generation = p.generation;
+    out.points.push_back(std::move(v));
+  }
+  out.hypervolume = in.hypervolume;
+  out.sparsity = in.sparsity;
+  out.reference_point = in.reference_point;
+}
+
+FrontReport fromMsg(const pgmorl_msgs::ParetoFront& in)
+{
+  const std::size_t m = in.objective_names.size();
+  FrontReport r;
+  r.generation = in.generation;
+  r.num_generations = in.num_generations;
+  r.total_env_steps = in.total_env_steps;
+  r.budget_env_steps = in.budget_env_steps;
+  r.problem = in.problem;
+  r.algorithm = in.algorithm;
+  r.objective_names = in.objective_names;
+  for (std::size_t i = 0; i < in.points.size(); ++i)
+  {
+    const auto& v = in.points[i];
+    if (v.objectives.size() != m)
+      bad("ParetoFront.points[" + std::to_string(i) + "].objectives has " + std::to_string(v.objectives.size()) +
+          " values, expected " + std::to_string(m) + " (one per objective name)");
+    if (!v.weight.empty() && v.weight.size() != m)
+      bad("ParetoFront.points[" + std::to_string(i) + "].weight has " + std::to_string(v.weight.size()) +
+          " values, expected " + std::to_string(m) + " or none");
+    FrontPoint p;
+    p.policy_id = static_cast<int64_t>(v.policy_id);
+    p.objectives = v.objectives;
+    p.weight = v.weight;
+    p.generation = v.generation;
+    r.points.push_back(std::move(p));
+  }
+  if (in.reference_point.size() != m)
+    bad("ParetoFront.reference_point has " + std::to_string(in.reference_point.size()) + " values, expected " +
+        std::to_string(m));
+  r.hypervolume = in.hypervolume;
+  r.sparsity = in.sparsity;
+  r.reference_point = in.reference_point;
+  return r;
+}
+}  // namespace pgmorl_evolution
