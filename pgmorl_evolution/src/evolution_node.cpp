@@ -40,6 +40,7 @@
 #include <pgmorl/policy_state.h>
 #include <pgmorl/weights.h>
 #include <pgmorl/ros/conversions.h>
+#include <pgmorl/ros/params.h>
 #include <pgmorl_evolution/checkpoint.h>
 #include <pgmorl_evolution/evolution.h>
 #include <pgmorl_evolution/front_report.h>
@@ -88,32 +89,12 @@ struct NodeParams
   pgmorl_evolution::EvolutionConfig evo;
 };
 
-// Reads one parameter of the private namespace. required: missing -> error; present with the
-// wrong type -> error; both name the full key.
+// Reads one parameter of the private namespace (pgmorl::readParam: missing required key or wrong
+// type -> std::invalid_argument naming the full key).
 template <typename T>
 bool readParam(const ros::NodeHandle& pnh, const std::string& key, T& out, bool required)
 {
-  if (!pnh.hasParam(key))
-  {
-    if (required)
-      throw std::invalid_argument("evolution_node: required parameter " + pnh.resolveName(key) +
-                                  " is missing (is the problem config loaded?)");
-    return false;
-  }
-  if (!pnh.getParam(key, out))
-  {
-    XmlRpc::XmlRpcValue v;
-    pnh.getParam(key, v);
-    std::string shown = v.valid() ? v.toXml() : "?";
-    if (shown.size() > 80)
-      shown = shown.substr(0, 80) + "...";
-    throw std::invalid_argument("evolution_node: parameter " + pnh.resolveName(key) + " has the wrong type: " +
-                                shown +
-                                (v.getType() == XmlRpc::XmlRpcValue::TypeString
-                                     ? " (a string; note YAML 1.1 reads 1.0e6 as a string, write 1.0e+6)"
-                                     : ""));
-  }
-  return true;
+  return pgmorl::readParam(pnh, key, out, required, "evolution_node", " (is the problem config loaded?)");
 }
 
 [[noreturn]] void badValue(const ros::NodeHandle& pnh, const std::string& key, const std::string& why)

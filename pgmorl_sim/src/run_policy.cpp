@@ -13,6 +13,7 @@
 
 #include "pgmorl/policy_state.h"
 #include "pgmorl/ros/conversions.h"
+#include "pgmorl/ros/params.h"
 #include "pgmorl_msgs/Evaluate.h"
 #include "pgmorl_sim/conversions.h"
 #include "pgmorl_sim/env.h"
@@ -23,11 +24,15 @@ namespace {
 struct BadParam : std::runtime_error { using std::runtime_error::runtime_error; };
 struct SimFailed : std::runtime_error { using std::runtime_error::runtime_error; };
 
+// One parameter (pgmorl::readParam): a missing required key or a wrong type is a BadParam naming it.
 template <class T>
 T param(ros::NodeHandle& pnh, const std::string& name, const T& def, bool required) {
   T v = def;
-  if (!pnh.getParam(name, v) && required)
-    throw BadParam("parameter " + pnh.resolveName(name) + " is required");
+  try {
+    pgmorl::readParam(pnh, name, v, required, "run_policy");
+  } catch (const std::invalid_argument& e) {
+    throw BadParam(e.what());
+  }
   return v;
 }
 

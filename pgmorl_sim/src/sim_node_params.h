@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <pgmorl/ros/params.h>
 #include <ros/ros.h>
 
 #include "sim_server.h"
@@ -16,24 +17,10 @@ namespace pgmorl_sim
 inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
 {
   SimServerParams p;
-  if (!pnh.hasParam("problem"))
-    throw std::invalid_argument("sim_node: required parameter " + pnh.resolveName("problem") + " is missing");
-  if (!pnh.getParam("problem", p.problem))
-    throw std::invalid_argument("sim_node: parameter " + pnh.resolveName("problem") + " is not a string");
-  // read as XmlRpc values: getParam(int) would round a double (num_threads 1.5 would become 2)
-  auto readInt = [&](const char* key, int& value) {
-    XmlRpc::XmlRpcValue v;
-    if (!pnh.getParam(key, v))
-      return;
-    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
-      throw std::invalid_argument(std::string("sim_node: parameter ") + pnh.resolveName(key) + " is not an integer");
-    value = static_cast<int>(v);
-  };
-  // integers are accepted too (roscpp converts them)
-  auto readDouble = [&](const char* key, double& value) {
-    if (pnh.hasParam(key) && !pnh.getParam(key, value))
-      throw std::invalid_argument(std::string("sim_node: parameter ") + pnh.resolveName(key) + " is not a number");
-  };
+  pgmorl::readParam(pnh, "problem", p.problem, true, "sim_node");
+  // integers must be integers (num_threads 1.5 is refused, not rounded); numbers take integers too
+  auto readInt = [&](const char* key, int& value) { pgmorl::readParam(pnh, key, value, false, "sim_node"); };
+  auto readDouble = [&](const char* key, double& value) { pgmorl::readParam(pnh, key, value, false, "sim_node"); };
   int seed = 0;
   readInt("num_threads", p.num_threads);
   readInt("seed", seed);
