@@ -55,12 +55,12 @@ class LearnerClient {
 };
 
 struct PoolSettings {
-  int task_attempts = 3;            // failures of a task before the stage goes on without it [-]
+  int task_attempts = 3;             // failures of a task before the stage goes on without it [-]
   double heartbeat_timeout = 600.0;  // a task with no sign of life for this long loses its learner [s]
-  double lost_timeout = 5.0;        // a busy learner unreachable for this long is lost [s]
-  double server_timeout = 60.0;     // no learner reachable for this long ends the stage (throws) [s]
-  double poll_interval = 0.005;     // sleep between two rounds over the learners [s]
-  void validate() const;            // throws std::invalid_argument naming the field
+  double lost_timeout = 5.0;         // a busy learner unreachable for this long is lost [s]
+  double server_timeout = 60.0;      // no learner reachable for this long ends the stage (throws) [s]
+  double poll_interval = 0.005;      // sleep between two rounds over the learners [s]
+  void validate() const;             // throws std::invalid_argument naming the field
 };
 
 // Something the pool did that its owner may want to log.
@@ -81,8 +81,8 @@ struct PoolEvent {
 // Per task of the last stage: how often it failed and which learner finished it.
 struct TaskRecord {
   int failures = 0;
-  int losses = 0;                 // times its learner was lost while running it
-  std::string finished_by;        // learner that returned its result ("" if dropped)
+  int losses = 0;           // times its learner was lost while running it
+  std::string finished_by;  // learner that returned its result ("" if dropped)
 };
 
 class LearnerPool {
@@ -108,17 +108,17 @@ class LearnerPool {
 
   std::size_t size() const { return slots_.size(); }
   LearnerClient& client(std::size_t i) { return *slots_.at(i).client; }
-  int lostLearners() const { return lost_; }                     // losses over every stage
+  int lostLearners() const { return lost_; }  // losses over every stage
   const std::vector<TaskRecord>& lastStage() const { return records_; }
 
  private:
   using Clock = std::chrono::steady_clock;
   struct Slot {
     std::unique_ptr<LearnerClient> client;
-    int task = -1;                 // index of the task it runs, -1 idle
-    uint64_t heard = 0;            // client's heard() when last seen changed
-    Clock::time_point heard_at;    // when it last changed (or the task was sent)
-    bool gone = false;             // seen unreachable while busy
+    int task = -1;               // index of the task it runs, -1 idle
+    uint64_t heard = 0;          // client's heard() when last seen changed
+    Clock::time_point heard_at;  // when it last changed (or the task was sent)
+    bool gone = false;           // seen unreachable while busy
     Clock::time_point gone_since;
   };
   void lose(Slot& s, std::deque<int>& queue, uint32_t stage, const std::string& why);

@@ -24,11 +24,11 @@ struct SelectionInput {
   const std::vector<std::vector<double>>& grid;  // warm-up weights, task order
   const OptGraph& graph;
   const pgmorl::ParetoArchive& archive;
-  const std::vector<Member>& population;         // after this stage's rebuild
-  const std::vector<int64_t>& last_policy;       // per task of the stage: its final policy (failed: its parent)
-  const std::vector<int>& last_node;             // and that policy's graph node
-  int iterations_done = 0;                       // iterations of every finished stage
-  int iterations = 0;                            // PPO iterations of the next generation
+  const std::vector<Member>& population;    // after this stage's rebuild
+  const std::vector<int64_t>& last_policy;  // per task of the stage: its final policy (failed: its parent)
+  const std::vector<int>& last_node;        // and that policy's graph node
+  int iterations_done = 0;                  // iterations of every finished stage
+  int iterations = 0;                       // PPO iterations of the next generation
 };
 
 // What a selector reports besides the tasks.
@@ -36,7 +36,7 @@ struct SelectionReport {
   std::vector<std::string> notes;  // failed or relaxed prediction fits, too few candidates, ...
   bool greedy_ran = false;         // the PGMORL greedy step ran (the two fields below are set)
   GreedyStats greedy_stats;
-  double greedy_seconds = 0.0;     // wall time of the greedy step [s]
+  double greedy_seconds = 0.0;  // wall time of the greedy step [s]
 };
 
 class Selector {
@@ -45,8 +45,7 @@ class Selector {
   virtual Algorithm algorithm() const = 0;
   // The next generation's tasks (index = position, iterations = in.iterations); empty when nothing
   // can be selected (a note says why). Draws from `rng` where the algorithm is randomised.
-  virtual std::vector<Task> select(const SelectionInput& in, std::mt19937_64& rng,
-                                   SelectionReport& report) const = 0;
+  virtual std::vector<Task> select(const SelectionInput& in, std::mt19937_64& rng, SelectionReport& report) const = 0;
 };
 
 // The selector of an algorithm (PGMORL with the fast greedy step).

@@ -37,8 +37,7 @@ void PoolSettings::validate() const {
   }
 }
 
-LearnerPool::LearnerPool(std::vector<std::unique_ptr<LearnerClient>> clients, PoolSettings settings)
-    : s_(settings) {
+LearnerPool::LearnerPool(std::vector<std::unique_ptr<LearnerClient>> clients, PoolSettings settings) : s_(settings) {
   s_.validate();
   if (clients.empty()) throw std::invalid_argument("LearnerPool: no learner");
   for (auto& c : clients) {

@@ -72,8 +72,8 @@ class PfaSelector : public Selector {
   Algorithm algorithm() const override { return Algorithm::kPfa; }
   std::vector<Task> select(const SelectionInput& in, std::mt19937_64&, SelectionReport&) const override {
     const auto& sc = in.cfg.schedule;
-    return fromLastPolicies(in, selectPfa(gridForLastTasks(in), in.cfg.delta_weight, in.iterations_done,
-                                          sc.update_iter, sc.warmup_iters, sc.total_iters));
+    return fromLastPolicies(in, selectPfa(gridForLastTasks(in), in.cfg.delta_weight, in.iterations_done, sc.update_iter,
+                                          sc.warmup_iters, sc.total_iters));
   }
 };
 
@@ -96,8 +96,8 @@ class RandomSelector : public Selector {
   std::vector<Task> select(const SelectionInput& in, std::mt19937_64& rng, SelectionReport& report) const override {
     if (emptyPopulation(in, report)) return {};
     const auto& c = in.cfg;
-    return fromPopulation(in, selectRandom(static_cast<int>(in.population.size()), c.num_tasks, c.obj_dim,
-                                           c.min_weight, c.max_weight, rng));
+    return fromPopulation(in, selectRandom(static_cast<int>(in.population.size()), c.num_tasks, c.obj_dim, c.min_weight,
+                                           c.max_weight, rng));
   }
 };
 
@@ -124,11 +124,10 @@ class PgmorlSelector : public Selector {
                                : candidateWeights3d(node.weight, tried, cfg.num_weight_candidates, grid3, rng);
       const Predictor pred = Predictor::build(in.graph, in.population[i].node, cfg.prediction);
       if (pred.status() != Predictor::Status::kOk) {
-        report.notes.push_back("member " + std::to_string(i) + " (policy " +
-                               std::to_string(in.population[i].policy_id) + "): " + pred.message() +
-                               (pred.status() == Predictor::Status::kFailed
-                                    ? " -> candidates only used to fill up the tasks"
-                                    : ""));
+        report.notes.push_back(
+            "member " + std::to_string(i) + " (policy " + std::to_string(in.population[i].policy_id) +
+            "): " + pred.message() +
+            (pred.status() == Predictor::Status::kFailed ? " -> candidates only used to fill up the tasks" : ""));
       }
       auto& dest = pred.status() == Predictor::Status::kFailed ? fallback : cands;
       for (const auto& w : weights) dest.push_back({static_cast<int>(i), w, pred.predict(w)});
@@ -136,11 +135,11 @@ class PgmorlSelector : public Selector {
     const auto g0 = std::chrono::steady_clock::now();
     report.greedy_ran = true;
     report.greedy_stats = GreedyStats{};
-    const std::vector<int> picks =
-        reference_ ? greedySelectReference(in.archive.objectives(), cands, cfg.num_tasks, cfg.sparsity_alpha,
-                                           nullptr, cfg.selection_threads)
-                   : greedySelect(in.archive.objectives(), cands, cfg.num_tasks, cfg.sparsity_alpha, nullptr,
-                                  cfg.selection_threads, &report.greedy_stats);
+    const std::vector<int> picks = reference_
+                                       ? greedySelectReference(in.archive.objectives(), cands, cfg.num_tasks,
+                                                               cfg.sparsity_alpha, nullptr, cfg.selection_threads)
+                                       : greedySelect(in.archive.objectives(), cands, cfg.num_tasks, cfg.sparsity_alpha,
+                                                      nullptr, cfg.selection_threads, &report.greedy_stats);
     if (reference_) {
       report.greedy_stats.reference = true;
       report.greedy_stats.rounds = static_cast<int>(picks.size());

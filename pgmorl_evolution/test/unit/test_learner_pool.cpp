@@ -72,7 +72,7 @@ std::optional<TaskResult> trainTask(const Parents& parents, const Task& t, const
 // What the pool did, as the learners saw it (pool thread only).
 struct Log {
   std::vector<std::pair<std::string, int>> sends;  // (learner, task) in send order
-  std::vector<int> completed;                       // tasks in the order their success was reported
+  std::vector<int> completed;                      // tasks in the order their success was reported
 };
 
 // A learner in this process. Its work runs on a thread; connected() is false once it "crashed".
@@ -84,7 +84,7 @@ class InProcessLearner : public LearnerClient {
     bool restarts = false;           // reachable again after reset() (a respawned learner)
     int stall_at = -1;               // first task: hangs before this iteration, reachable, until reset()
     std::size_t hold_until = 0;      // reports its results only once this many tasks completed elsewhere
-    double delay = 0.0;              // sleeps this long before each iteration (a slower machine) [s]
+    double delay = 0.0;              // sleeps this long before a task and each iteration (a slower machine) [s]
   };
 
   InProcessLearner(std::string name, const Parents& parents, Log& log, Behaviour b)
@@ -107,6 +107,7 @@ class InProcessLearner : public LearnerClient {
       std::optional<TaskResult> r;
       std::string error;
       try {
+        if (b_.delay > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(b_.delay));
         r = trainTask(parents_, task, b_.problem, [&](int i) {
           if (first && i == b_.crash_at) {
             alive_ = false;  // the process is gone: no result, no more feedback
@@ -190,8 +191,8 @@ struct Stage {
   Parents parents;
   std::vector<TaskResult> reference;
   Stage() {
-    tasks = run.start([](const pgmorl::PolicyState& st) { return pgmorl_sim::evaluate(st, kProblem, 1, 3).mean_objectives; },
-                      3);
+    tasks = run.start(
+        [](const pgmorl::PolicyState& st) { return pgmorl_sim::evaluate(st, kProblem, 1, 3).mean_objectives; }, 3);
     for (const Task& t : tasks) parents[t.parent_policy] = run.policy(t.parent_policy).state;
     for (const Task& t : tasks) reference.push_back(*trainTask(parents, t, kProblem, nullptr));
   }
@@ -219,8 +220,8 @@ struct Pool {
   Pool(const std::vector<InProcessLearner::Behaviour>& behaviours, PoolSettings s) {
     std::vector<std::unique_ptr<LearnerClient>> clients;
     for (std::size_t i = 0; i < behaviours.size(); ++i) {
-      clients.push_back(std::make_unique<InProcessLearner>("learner_" + std::to_string(i), stage().parents, log,
-                                                           behaviours[i]));
+      clients.push_back(
+          std::make_unique<InProcessLearner>("learner_" + std::to_string(i), stage().parents, log, behaviours[i]));
     }
     pool = std::make_unique<LearnerPool>(std::move(clients), s);
     pool->onEvent([this](const PoolEvent& e) {
@@ -233,9 +234,8 @@ struct Pool {
     return pool->runStage(tasks, 0, [&r](const Task& t, const TaskResult& res) { return r.checkResult(t, res); });
   }
   int count(PoolEvent::Kind k, int task = -1) const {
-    return static_cast<int>(std::count_if(events.begin(), events.end(), [&](const PoolEvent& e) {
-      return e.kind == k && (task < 0 || e.task == task);
-    }));
+    return static_cast<int>(std::count_if(
+        events.begin(), events.end(), [&](const PoolEvent& e) { return e.kind == k && (task < 0 || e.task == task); }));
   }
 };
 
@@ -307,7 +307,8 @@ TEST(LearnerPool, FailedTaskIsRetriedThenDroppedAndTheRunGoesOn) {
   EXPECT_EQ(p.log.sends.size(), 8u);
   // the run takes the dropped task as a failed one
   pgmorl_evolution::Run run(tinySettings());
-  const auto tasks0 = run.start([](const pgmorl::PolicyState& st) { return pgmorl_sim::evaluate(st, kProblem, 1, 3).mean_objectives; }, 3);
+  const auto tasks0 = run.start(
+      [](const pgmorl::PolicyState& st) { return pgmorl_sim::evaluate(st, kProblem, 1, 3).mean_objectives; }, 3);
   const auto base = run.reserveIds(tasks0);
   run.finishStage(tasks0, base, out);
   EXPECT_EQ(run.failedTasks(), 1);
@@ -346,6 +347,7 @@ TEST(LearnerPool, LearnerOfAnotherProblemLosesEveryTaskToTheOthers) {
   s.task_attempts = 100;
   InProcessLearner::Behaviour wrong;
   wrong.problem = "MO-Hopper-v2";
+  wrong.delay = 0.2;  // fails a task every 0.2 s: far fewer than task_attempts failures per task
   Pool p({wrong, {}}, s);
   const auto out = p.run(stage().tasks);
   expectReference(out);
@@ -392,7 +394,7 @@ TEST(LearnerPool, HungLearnerIsLostAfterTheHeartbeatTimeout) {
   InProcessLearner::Behaviour hangs;
   hangs.stall_at = 1;
   PoolSettings s = fast();
-  s.heartbeat_timeout = 0.5;
+  s.heartbeat_timeout = 3.0;  // well above one iteration of the healthy learner on a busy machine
   Pool p({hangs, {}}, s);
   const auto t0 = std::chrono::steady_clock::now();
   const auto out = p.run(stage().tasks);
@@ -401,7 +403,7 @@ TEST(LearnerPool, HungLearnerIsLostAfterTheHeartbeatTimeout) {
   EXPECT_EQ(p.events[0].learner, "learner_0");
   EXPECT_EQ(p.events[0].task, 0);
   EXPECT_NE(p.events[0].message.find("no feedback"), std::string::npos) << p.events[0].message;
-  EXPECT_GE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+  EXPECT_GE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3.0);
   EXPECT_EQ(p.pool->lastStage()[0].losses, 1);
 }
 
