@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <string>
 
+#include "pgmorl/ros/params.h"
 #include "pgmorl_msgs/ParetoFront.h"
 
 namespace {
@@ -32,12 +33,14 @@ std_msgs::ColorRGBA generationColour(uint32_t g, uint32_t n) {
 class FrontMarkers {
  public:
   explicit FrontMarkers(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
-    pnh.param("scale", scale_, 0.001);
-    pnh.param("point_size", point_size_, 0.0);
-    pnh.param<std::string>("frame_id", frame_id_, "pgmorl_front");
-    std::string input, output;
-    pnh.param<std::string>("input", input, "/pgmorl/pareto_front");
-    pnh.param<std::string>("output", output, "/pgmorl/pareto_front_markers");
+    // a value of the wrong type is refused, not replaced by the default
+    const std::string who = "front_markers";
+    pgmorl::readParam(pnh, "scale", scale_, false, who);
+    pgmorl::readParam(pnh, "point_size", point_size_, false, who);
+    pgmorl::readParam(pnh, "frame_id", frame_id_, false, who);
+    std::string input = "/pgmorl/pareto_front", output = "/pgmorl/pareto_front_markers";
+    pgmorl::readParam(pnh, "input", input, false, who);
+    pgmorl::readParam(pnh, "output", output, false, who);
     if (!(scale_ > 0.0) || !std::isfinite(scale_))
       throw std::invalid_argument("FrontMarkers: ~scale must be a positive number, got " + std::to_string(scale_));
     if (!(point_size_ >= 0.0) || !std::isfinite(point_size_))
@@ -140,7 +143,7 @@ class FrontMarkers {
   }
 
   double scale_ = 0.001, point_size_ = 0.0;
-  std::string frame_id_;
+  std::string frame_id_ = "pgmorl_front";
   ros::Publisher pub_;
   ros::Subscriber sub_;
 };

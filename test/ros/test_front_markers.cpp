@@ -1,14 +1,19 @@
 // rostest (front_markers.test): publishes ParetoFronts and checks the markers of front_markers
 // against the fronts themselves: count and layout, positions = scale * objectives, one colour
-// per generation, labels = objective names, a 2-objective front replacing a 3-objective one.
+// per generation, labels = objective names, a 2-objective front replacing a 3-objective one; the
+// binary with parameters of the wrong type or out of range ends with a message naming the key.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <map>
 #include <mutex>
+#include <string>
 #include <tuple>
+#include <utility>
+#include <vector>
 
+#include "pgmorl/test_support/run_command.h"
 #include "pgmorl_msgs/ParetoFront.h"
 
 namespace {
@@ -139,6 +144,24 @@ TEST(FrontMarkers, ThreeObjectivesThenTwo) {
 }
 
 }  // namespace
+
+TEST(FrontMarkers, BadParametersEndTheNodeWithAMessage) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"_scale:=big", {"/fm_bad_0/scale", "not a number", "big"}},
+      {"_scale:=0", {"~scale must be a positive number"}},
+      {"_point_size:=true", {"/fm_bad_2/point_size", "not a number"}},
+      {"_frame_id:=5", {"/fm_bad_3/frame_id", "not a string"}},
+      {"_input:=3.5", {"/fm_bad_4/input", "not a string"}},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto r = pgmorl::test_support::runCommand("timeout 30 " + std::string(PGMORL_FRONT_MARKERS) +
+                                                    " __name:=fm_bad_" + std::to_string(i) + " " + cases[i].first);
+    SCOPED_TRACE(cases[i].first + "\n" + r.output);
+    EXPECT_EQ(r.status, 2);
+    for (const auto& part : cases[i].second) EXPECT_NE(r.output.find(part), std::string::npos) << part;
+    EXPECT_EQ(r.output.find("terminate called"), std::string::npos);
+  }
+}
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
