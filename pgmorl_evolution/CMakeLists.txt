@@ -57,14 +57,16 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(n ${src} NAME_WE)
     pgmorl_add_gtest(evo_${n} ${src} LIBS pgmorl_evolution_core)
   endforeach()
-  # Run is tested with the real in-process learner and real MuJoCo
-  if(TARGET evo_test_run)
-    if(TARGET pgmorl_mopg)
-      target_link_libraries(evo_test_run pgmorl_mopg pgmorl_envs)
-    else()
-      target_link_libraries(evo_test_run ${pgmorl_learner_LIBRARIES} ${pgmorl_sim_LIBRARIES})
+  # Run and LearnerPool are tested with the real in-process learner and real MuJoCo
+  foreach(t evo_test_run evo_test_learner_pool)
+    if(TARGET ${t})
+      if(TARGET pgmorl_mopg)
+        target_link_libraries(${t} pgmorl_mopg pgmorl_envs)
+      else()
+        target_link_libraries(${t} ${pgmorl_learner_LIBRARIES} ${pgmorl_sim_LIBRARIES})
+      endif()
     endif()
-  endif()
+  endforeach()
   # the fit test runs scipy (Debian's python3-scipy) as its second method
   if(TARGET evo_test_experiment)
     target_compile_definitions(evo_test_experiment PRIVATE
@@ -82,13 +84,25 @@ endif()
 
 # ==== evolution_node: node targets and launch-level rostests ====
 # pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) are linked by target name (one catkin_make CMake project).
+# pgmorl_evolution_ros: the converter between the evolution's core types and pgmorl_msgs
+add_library(pgmorl_evolution_ros src/ros/conversions.cpp)
+target_link_libraries(pgmorl_evolution_ros PUBLIC pgmorl_evolution_core pgmorl_ros ${catkin_LIBRARIES})
+add_dependencies(pgmorl_evolution_ros ${catkin_EXPORTED_TARGETS})
+install(TARGETS pgmorl_evolution_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 add_executable(evolution_node src/evolution_node.cpp)
-target_link_libraries(evolution_node PRIVATE pgmorl_evolution_core pgmorl_ros pgmorl_envs ${catkin_LIBRARIES})
+target_link_libraries(evolution_node PRIVATE pgmorl_evolution_ros pgmorl_envs ${catkin_LIBRARIES})
 add_dependencies(evolution_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS evolution_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # TaskResult and FrontReport <-> messages: round trips on a real run (real learner, real MuJoCo)
+  pgmorl_add_gtest(test_evolution_conversions test/test_evolution_conversions.cpp LIBS pgmorl_evolution_ros)
+  if(TARGET test_evolution_conversions)
+    target_link_libraries(test_evolution_conversions pgmorl_mopg pgmorl_envs)
+  endif()
   # tiny real run: sim_node + 2 learners + evolution_node + rosbag record; front and bag checked
   add_rostest_gtest(test_evolution_node test/evolution_node.test test/test_evolution_node.cpp)
   target_link_libraries(test_evolution_node pgmorl_evolution_core ${catkin_LIBRARIES})
