@@ -1,4 +1,6 @@
-# MO-Hopper-v2: PGMORL settings (supplement Tables 2-3, implementation_facts.md §3-§4, §9).
+# MO-Hopper-v2: every setting of a run (the paper's supplement, Tables 2-3, and the reference launchers).
+# Keys are the field names of the structs they fill (pgmorl_evolution/config.h); every key is
+# required and an unknown one is an error.
 problem: MO-Hopper-v2
 profile_paper:               # the paper's budget
   env_steps_per_task: 8000000     # environment steps per task over the whole run (Table 2 env_steps)
@@ -8,7 +10,7 @@ profile_quick:               # short run for this 2-core machine (not the paper'
   env_steps_per_task: 122880
   warmup_iterations: 30
   update_iterations: 10
-  steps_per_env: 512          # rollout length per env per iteration (paper: ppo/num_steps)
+  steps_per_env: 512          # rollout length per env per iteration (replaces learner/steps_per_env)
 evolution:
   num_tasks: 6              # n tasks per generation
   delta_weight: 0.2           # warm-up simplex grid step
@@ -17,19 +19,22 @@ evolution:
   pbuffer_num: 100            # P_num (m=3: number of simplex directions)
   pbuffer_size: 2            # P_size
   num_weight_candidates: 7   # K
-  sparsity_weight: 1.0        # alpha in HV - alpha*S (paper's notation: -alpha)
-ppo:
-  num_steps: 2048            # steps per env per iteration
-  num_envs: 4            # env copies per task
-  lr: 3.0e-4
-  lr_decay: true
-  gamma: 0.995
-  gae_lambda: 0.95
-  num_mini_batch: 32
-  ppo_epoch: 10
-  clip_param: 0.2
-  entropy_coef: 0.0
-  value_loss_coef: 0.5
-  max_grad_norm: 0.5
+  sparsity_alpha: 1.0        # alpha in HV - alpha*S (paper's notation: -alpha)
+learner:                     # pgmorl_learner::MopgConfig, sent to the learners with every task
+  steps_per_env: 2048        # rollout length per env per iteration [steps]
+  num_envs: 4                # env copies per task
+  lr: 3.0e-4                 # initial Adam learning rate
+  lr_decay_ratio: 1.0        # linear decay to 0 over the run's T_total iterations (0: constant)
+  adam_beta1: 0.9
+  adam_beta2: 0.999
   adam_eps: 1.0e-5
-eval_episodes: 1         # deterministic evaluation episodes per snapshot
+  gamma: 0.995               # discount (also of the per-objective reward scaling)
+  gae_lambda: 0.95
+  clip_coef: 0.2             # PPO ratio clip and value clip
+  value_loss_coef: 0.5
+  entropy_coef: 0.0
+  max_grad_norm: 0.5
+  reward_clip: 10.0          # clip of the scaled objective rewards
+  epochs: 10                 # PPO epochs per iteration
+  minibatches: 32            # minibatches per epoch
+  eval_episodes: 1           # deterministic evaluation episodes per snapshot (and per warm-up root)

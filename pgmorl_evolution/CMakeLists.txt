@@ -4,22 +4,26 @@ project(pgmorl_evolution)
 # model with NLopt, task selection, baselines). evolution_node (ROS shell) goes in the marked
 # block at the end.
 
-find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_learner roscpp actionlib rosbag)
+find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag)
 find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pgmorl_evolution_core
-  CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_learner roscpp actionlib rosbag)
+  CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag)
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
 # ---- pgmorl_evolution_core (ROS-free: pgmorl_core + NLopt) ----
 file(GLOB PGMORL_EVOLUTION_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_evolution_core ${PGMORL_EVOLUTION_CORE_SOURCES})
-target_include_directories(pgmorl_evolution_core PUBLIC include ${pgmorl_INCLUDE_DIRS})
-target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} PRIVATE ${NLOPT_LIBRARIES} yaml-cpp)
+# the config loader fills pgmorl_learner's MopgConfig and checks names against pgmorl_sim's registry
+target_include_directories(pgmorl_evolution_core PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} ${pgmorl_learner_LIBRARIES}
+  PRIVATE ${NLOPT_LIBRARIES} yaml-cpp)
+# the shipped run configurations, for tests and benchmarks
+set(PGMORL_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../config")
 
 # pgmorl_experiment: runs experiment plans through the launch files (ROS-free itself)
 add_executable(pgmorl_experiment src/experiment_main.cpp)
@@ -32,13 +36,7 @@ foreach(src ${PGMORL_EVOLUTION_BENCHES})
   get_filename_component(n ${src} NAME_WE)
   add_executable(${n} ${src})
   target_link_libraries(${n} pgmorl_evolution_core)
-  # benchmarks also drive the real learner (bench_selection): by target inside one catkin_make
-  # project, else through the exported library
-  if(TARGET pgmorl_mopg)
-    target_link_libraries(${n} pgmorl_mopg)
-  else()
-    target_link_libraries(${n} ${pgmorl_learner_LIBRARIES})
-  endif()
+  target_compile_definitions(${n} PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
 endforeach()
 
 install(TARGETS pgmorl_evolution_core
@@ -52,15 +50,10 @@ if(CATKIN_ENABLE_TESTING)
   foreach(src ${PGMORL_EVOLUTION_UNIT_TESTS})
     get_filename_component(n ${src} NAME_WE)
     pgmorl_add_gtest(evo_${n} ${src} LIBS pgmorl_evolution_core)
-  endforeach()
-  # Run is tested with the real in-process learner and real MuJoCo
-  if(TARGET evo_test_run)
-    if(TARGET pgmorl_mopg)
-      target_link_libraries(evo_test_run pgmorl_mopg pgmorl_envs)
-    else()
-      target_link_libraries(evo_test_run ${pgmorl_learner_LIBRARIES} ${pgmorl_sim_LIBRARIES})
+    if(TARGET evo_${n})
+      target_compile_definitions(evo_${n} PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
     endif()
-  endif()
+  endforeach()
   # the fit test runs scipy (Debian's python3-scipy) as its second method
   if(TARGET evo_test_experiment)
     target_compile_definitions(evo_test_experiment PRIVATE
@@ -73,9 +66,9 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ==== evolution_node: node targets and launch-level rostests ====
-# pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) are linked by target name (one catkin_make CMake project).
+# pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) come with ${catkin_LIBRARIES}.
 add_executable(evolution_node src/evolution_node.cpp)
-target_link_libraries(evolution_node PRIVATE pgmorl_evolution_core pgmorl_ros pgmorl_envs ${catkin_LIBRARIES})
+target_link_libraries(evolution_node PRIVATE pgmorl_evolution_core ${catkin_LIBRARIES})
 add_dependencies(evolution_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS evolution_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -96,7 +89,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_launch_checked evolution_node learner_node)
   # checkpoint + SIGKILL + resume of a real run equals the uninterrupted run; bad checkpoints refused
   add_rostest_gtest(test_evolution_resume test/evolution_resume.test test/test_evolution_resume.cpp)
-  target_link_libraries(test_evolution_resume pgmorl_evolution_core pgmorl_ros ${catkin_LIBRARIES})
+  target_link_libraries(test_evolution_resume pgmorl_evolution_core ${catkin_LIBRARIES})
   target_compile_definitions(test_evolution_resume PRIVATE EVOLUTION_NODE_BIN="$<TARGET_FILE:evolution_node>")
   add_dependencies(test_evolution_resume evolution_node learner_node)
   # faults through scripts/run.sh and the shipped launch files (respawned learner/sim_node; killed evolution_node)
@@ -110,7 +103,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_all_launch_files PRIVATE PGMORL_PICK_BIN="$<TARGET_FILE:pgmorl_pick>")
   # a learner killed mid-task loses its task to the other one; the ~pick service
   add_rostest_gtest(test_evolution_failover test/evolution_failover.test test/test_evolution_failover.cpp)
-  target_link_libraries(test_evolution_failover pgmorl_ros ${catkin_LIBRARIES})
+  target_link_libraries(test_evolution_failover ${catkin_LIBRARIES})
   add_dependencies(test_evolution_failover evolution_node learner_node)
   # a sim_node killed and restarted mid-run: the learner reconnects and the run completes
   add_rostest_gtest(test_evolution_sim_restart test/evolution_sim_restart.test test/test_evolution_sim_restart.cpp)

@@ -8,10 +8,12 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>pgmorl</depend>
   <depend>pgmorl_msgs</depend>
+  <depend>pgmorl_sim</depend>
   <depend>pgmorl_learner</depend>
   <depend>roscpp</depend>
   <depend>actionlib</depend>
   <depend>rosbag</depend>
   <depend>yaml-cpp</depend>
+  <depend>libnlopt-cxx-dev</depend>
   <test_depend>rostest</test_depend>
 </package>

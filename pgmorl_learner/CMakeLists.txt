@@ -9,23 +9,24 @@ catkin_package(
   CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-# ---- pgmorl_mopg (ROS-free: pgmorl_envs + pgmorl_core) ----
-# pgmorl_envs is linked by target name (one CMake project under catkin_make), so it is built first.
+# ---- pgmorl_mopg (ROS-free and simulator-free: pgmorl_core and pgmorl_sim's Trajectory) ----
+# Other packages are linked through what catkin exports (pgmorl_sim_LIBRARIES, catkin_LIBRARIES),
+# which also works when each package is built on its own (catkin_make_isolated, catkin build).
 add_library(pgmorl_mopg src/mopg.cpp)
-target_include_directories(pgmorl_mopg PUBLIC include)
-target_link_libraries(pgmorl_mopg PUBLIC pgmorl_envs)
+target_include_directories(pgmorl_mopg PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(pgmorl_mopg PUBLIC ${pgmorl_sim_LIBRARIES})
 
 # ---- benchmark program (bench/bench_mopg.cpp) ----
+# The PyTorch reference trainer is not part of this repository: PGMORL_TORCH_REF_DIR names its
+# folder (cmake -DPGMORL_TORCH_REF_DIR=...); unset, the benches run our learner alone.
+set(PGMORL_TORCH_REF_DIR "" CACHE PATH "folder of the optional PyTorch reference trainer (torch_ref)")
 add_executable(bench_mopg bench/bench_mopg.cpp)
 target_link_libraries(bench_mopg pgmorl_mopg)
-# ../shared/bench/torch_ref relative to the repository root (optional at run time)
-get_filename_component(PGMORL_LEARNER_DIR "${PROJECT_SOURCE_DIR}" REALPATH)
-get_filename_component(PGMORL_REPO_ROOT "${PGMORL_LEARNER_DIR}" DIRECTORY)
-target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
-# learning parity against torch_ref (issue 7)
+target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}")
+# learning parity against the PyTorch reference trainer
 add_executable(bench_parity bench/bench_parity.cpp)
 target_link_libraries(bench_parity pgmorl_mopg)
-target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
+target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}")
 
 install(TARGETS pgmorl_mopg bench_mopg bench_parity
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -43,15 +44,15 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ==== BEGIN learner_node block (owned by the "ros" engineer: node targets, rostests) ====
-# pgmorl_ros (root) and pgmorl_sim_ros (pgmorl_sim) are linked by target name (one CMake project).
+# pgmorl_ros (root) and pgmorl_sim_ros (pgmorl_sim) come with ${catkin_LIBRARIES}.
 add_library(pgmorl_learner_server src/learner_server.cpp)
 target_include_directories(pgmorl_learner_server PUBLIC include src ${catkin_INCLUDE_DIRS})
-target_link_libraries(pgmorl_learner_server PUBLIC pgmorl_mopg pgmorl_sim_ros ${catkin_LIBRARIES})
+target_link_libraries(pgmorl_learner_server PUBLIC pgmorl_mopg ${catkin_LIBRARIES})
 add_dependencies(pgmorl_learner_server ${catkin_EXPORTED_TARGETS})
 add_executable(learner_node src/learner_node.cpp)
 target_link_libraries(learner_node PRIVATE pgmorl_learner_server)
 add_executable(bench_learner_node bench/bench_learner_node.cpp)
-target_link_libraries(bench_learner_node PRIVATE pgmorl_sim_ros ${catkin_LIBRARIES})
+target_link_libraries(bench_learner_node PRIVATE ${catkin_LIBRARIES})
 add_dependencies(bench_learner_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS pgmorl_learner_server learner_node bench_learner_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -61,7 +62,7 @@ install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_learner_node test/learner_node.test test/test_learner_node.cpp)
-  target_link_libraries(test_learner_node pgmorl_learner_server pgmorl_sim_server ${catkin_LIBRARIES})
+  target_link_libraries(test_learner_node pgmorl_learner_server ${catkin_LIBRARIES})
   add_dependencies(test_learner_node learner_node sim_node)
   # a sim_node stopped (SIGSTOP) mid-goal: the goal ends ABORTED after ~sim_call_timeout, the learner recovers
   add_rostest_gtest(test_learner_timeout test/learner_timeout.test test/test_learner_timeout.cpp)

@@ -10,9 +10,13 @@ find_package(Threads REQUIRED)
 # absolute path of libmujoco, exported so downstream packages that include env.h also link MuJoCo
 get_target_property(PGMORL_SIM_MUJOCO_LIB mujoco::mujoco LOCATION)
 
+# Other packages link what this exports (${catkin_LIBRARIES} after find_package(catkin COMPONENTS
+# pgmorl_sim)), never these targets by name: that works only inside one catkin_make project.
+# pgmorl_sim_server (with its header in src/) is exported for the learner's rostests, which serve
+# rollouts in process.
 catkin_package(
-  INCLUDE_DIRS include
-  LIBRARIES pgmorl_envs ${PGMORL_SIM_MUJOCO_LIB}
+  INCLUDE_DIRS include src
+  LIBRARIES pgmorl_envs pgmorl_sim_ros pgmorl_sim_server ${PGMORL_SIM_MUJOCO_LIB}
   CATKIN_DEPENDS pgmorl pgmorl_msgs roscpp)
 
 include_directories(include ${catkin_INCLUDE_DIRS})
@@ -66,7 +70,7 @@ endif()
 
 # ==== sim_node: node targets and rostests ====
 # pgmorl_sim_ros: Trajectory <-> pgmorl_msgs/TrajectoryBatch converter (also used by pgmorl_learner,
-# which links this target by name: catkin_make configures all packages in one CMake project).
+# through the catkin export above).
 add_library(pgmorl_sim_ros src/conversions.cpp)
 target_include_directories(pgmorl_sim_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(pgmorl_sim_ros PUBLIC pgmorl_envs ${catkin_LIBRARIES})

@@ -9,5 +9,6 @@
   <depend>pgmorl</depend>
   <depend>pgmorl_msgs</depend>
   <depend>roscpp</depend>
+  <depend>libmujoco-dev</depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -22,9 +22,11 @@
 #include <vector>
 
 #include "pgmorl/policy_state.h"
+#include "pgmorl_evolution/config.h"
 #include "pgmorl_evolution/evolution.h"
 #include "pgmorl_learner/mopg.h"
 #include "pgmorl_sim/env.h"
+#include "pgmorl_sim/rollout.h"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -66,22 +68,27 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--generations")) gens = std::atoi(argv[i + 1]);
   }
   const std::string problem = "MO-Hopper-v3";
-  const auto& ps = pgmorl_evolution::problemSettings(problem);
-  const auto schedule = pgmorl_evolution::makeSchedule(ps);
+  // the paper's budget of config/hopper_v3.yaml
+  const pgmorl_evolution::RunConfig run =
+      pgmorl_evolution::loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/hopper_v3.yaml").run("paper");
+  const auto schedule = run.evolution.schedule;
 
   // ---- RL: real MOPG iterations of one task ----
   const auto& info = pgmorl_sim::problemInfo(problem);
-  auto mcfg = pgmorl_learner::MopgConfig::forProblem(info, schedule.total_iters);
+  const pgmorl_learner::MopgConfig mcfg = run.learner;
   pgmorl::PolicyState st =
       pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64}, 0);
-  pgmorl_learner::MopgLearner learner(mcfg, problem, st, std::vector<double>(3, 1.0 / 3.0), 0);
+  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(problem, mcfg.num_envs, 0);
+  pgmorl_learner::MopgLearner learner(mcfg, st, std::vector<double>(3, 1.0 / 3.0), 0, sim.rollout, sim.evaluate);
   learner.iterate(0);  // first-touch allocations
   const auto t0 = Clock::now();
   for (int j = 1; j <= rl_iters; ++j) learner.iterate(j);
   const double t_iter = since(t0) / rl_iters;
 
   // ---- selection on a grown Hopper-v3 state ----
-  auto cfg = pgmorl_evolution::EvolutionConfig::fromProblem(ps, pgmorl_evolution::Algorithm::kPgmorl, 0);
+  auto cfg = run.evolution;
+  cfg.algorithm = pgmorl_evolution::Algorithm::kPgmorl;
+  cfg.seed = 0;
   pgmorl_evolution::Evolution evo(cfg);
   FakeLearner fake;
   std::vector<int64_t> roots;

@@ -20,7 +20,7 @@ trap 'rm -f "$log"' EXIT
 roslaunch "$@" 2>&1 | tee -i "$log"
 rc=${PIPESTATUS[0]}
 # roslaunch describes a node's non-zero exit as "process has died [pid P, exit code C, cmd <binary> ...]",
-# after "[evolution_node-N]" or, for a required node as in pgmorl_run.launch.xml, after "REQUIRED process
+# after "[evolution_node-N]" or, for a required node as in run.launch, after "REQUIRED process
 # [evolution_node-N] has died!" (which it also prints when the node finished cleanly, exit code 0). So the
 # test is the description with evolution_node's binary; colour codes are removed first.
 died=$(sed 's/\x1b\[[0-9;]*m//g' "$log" |

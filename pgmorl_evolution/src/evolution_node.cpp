@@ -41,6 +41,7 @@
 #include <pgmorl/weights.h>
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_evolution/checkpoint.h>
+#include <pgmorl_evolution/config.h>
 #include <pgmorl_evolution/evolution.h>
 #include <pgmorl_evolution/output.h>
 #include <pgmorl_evolution/run.h>
@@ -48,6 +49,7 @@
 #include <pgmorl_msgs/ParetoFront.h>
 #include <pgmorl_msgs/PickPolicy.h>
 #include <pgmorl_msgs/TaskAction.h>
+#include <pgmorl_learner/config_msg.h>
 #include <pgmorl_sim/env.h>
 #include <pgmorl_sim/rollout.h>
 
@@ -71,9 +73,7 @@ struct NodeParams
   std::string output_dir;              // run folder (created at the first stage end)
   std::vector<std::string> learners;   // action namespaces of the learner_nodes
   double env_steps_per_task = 0;       // per-task budget [env steps]
-  int steps_per_env = 2048;            // rollout length per env per iteration [steps]
-  int num_envs = 4;                    // envs per task [-]
-  int eval_episodes = 1;               // root evaluation episodes [-]
+  pgmorl_learner::MopgConfig learner;  // the learner section with the profile's sizes, sent with every task
   double server_timeout = 60.0;        // wait for each learner's action server [s]
   int wait_subscribers = 0;            // front subscribers to wait for before starting [-]
   double linger = 2.0;                 // stay up after the last publication [s]
@@ -118,22 +118,68 @@ bool readParam(const ros::NodeHandle& pnh, const std::string& key, T& out, bool 
   throw std::invalid_argument("evolution_node: parameter " + pnh.resolveName(key) + " " + why);
 }
 
-// All parameters; throws std::invalid_argument naming the first bad key.
+// The private parameter tree in the config loader's types.
+pgmorl_evolution::ConfigValue fromXmlRpc(XmlRpc::XmlRpcValue& v)
+{
+  using T = pgmorl_evolution::ConfigValue::Type;
+  pgmorl_evolution::ConfigValue c;
+  switch (v.getType())
+  {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      c.type = T::kBool;
+      c.b = static_cast<bool>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeInt:
+      c.type = T::kInt;
+      c.i = static_cast<int>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      c.type = T::kDouble;
+      c.d = static_cast<double>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeString:
+      c.type = T::kString;
+      c.s = static_cast<std::string>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      c.type = T::kMap;
+      for (auto& kv : v)
+        c.map.emplace_back(kv.first, fromXmlRpc(kv.second));
+      break;
+    case XmlRpc::XmlRpcValue::TypeArray:
+      c.type = T::kList;
+      for (int i = 0; i < v.size(); ++i)
+        c.list.push_back(fromXmlRpc(v[i]));
+      break;
+    default:
+      c.type = T::kString;
+      c.s = v.toXml();
+  }
+  return c;
+}
+
+// All parameters; throws std::invalid_argument naming the first bad key. The problem config
+// (config/<problem>.yaml, loaded into the private namespace by the launch file) is read by the
+// same strict loader as the files themselves; the node's own keys are the others allowed there.
 NodeParams readParameters(const ros::NodeHandle& pnh)
 {
   NodeParams p;
-  readParam(pnh, "problem", p.problem, true);
-  pgmorl_sim::ProblemInfo info;
-  const pgmorl_evolution::ProblemSettings* settings = nullptr;
-  try
-  {
-    info = pgmorl_sim::problemInfo(p.problem);
-    settings = &pgmorl_evolution::problemSettings(p.problem);
-  }
-  catch (const std::exception& e)
-  {
-    badValue(pnh, "problem", "= '" + p.problem + "' is not a known problem (" + e.what() + ")");
-  }
+  static const std::set<std::string> kNodeKeys = {
+    "algorithm", "seed",   "num_tasks",         "profile",      "output_dir",    "learners",    "server_timeout",
+    "linger",    "resume", "overwrite",         "wait_subscribers", "heartbeat_timeout", "lost_timeout",
+    "task_attempts", "config_file"
+  };
+  std::string config_file;
+  readParam(pnh, "config_file", config_file, false);
+  XmlRpc::XmlRpcValue tree;
+  if (!ros::param::get(pnh.getNamespace(), tree) || tree.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+    throw std::invalid_argument("evolution_node: no parameters under " + pnh.getNamespace() +
+                                " (is the problem config loaded?)");
+  const pgmorl_evolution::ConfigSource source{ "evolution_node: parameters of " + pnh.getNamespace() +
+                                                   (config_file.empty() ? "" : " (config " + config_file + ")"),
+                                               pnh.getNamespace() + "/" };
+  const pgmorl_evolution::ProblemConfig config = pgmorl_evolution::parseProblemConfig(fromXmlRpc(tree), source, kNodeKeys);
+  p.problem = config.problem;
   readParam(pnh, "algorithm", p.algorithm_name, false);
   pgmorl_evolution::Algorithm alg;
   try
@@ -148,79 +194,19 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   if (readParam(pnh, "seed", seed, false) && seed < 0)
     badValue(pnh, "seed", "must be >= 0, got " + std::to_string(seed));
   p.seed = static_cast<uint64_t>(seed);
-  p.evo = pgmorl_evolution::EvolutionConfig::fromProblem(*settings, alg, p.seed);
 
-  // evolution section of the config, then the num_tasks override
-  // Every size has an upper bound far above any real run, so that a typo cannot make the node (or
-  // the learners its goals go to) allocate without limit.
-  auto boundedInt = [&](const std::string& key, int& v, bool required, int hi) {
-    if (readParam(pnh, key, v, required) && (v < 1 || v > hi))
-      badValue(pnh, key, "must be in 1.." + std::to_string(hi) + ", got " + std::to_string(v));
-  };
-  auto positiveInt = [&](const std::string& key, int& v, bool required) { boundedInt(key, v, required, 1000000); };
-  boundedInt("evolution/num_tasks", p.evo.num_tasks, true, 1024);
-  readParam(pnh, "evolution/delta_weight", p.evo.delta_weight, true);
-  if (!(p.evo.delta_weight > 0.0 && p.evo.delta_weight <= 1.0))
-    badValue(pnh, "evolution/delta_weight", "must be in (0, 1], got " + std::to_string(p.evo.delta_weight));
-  {
-    // warm-up grid size C(k + m - 1, m - 1) with k = ceil(1 / delta) steps per component; the
-    // 3-objective candidate grid uses delta / 2
-    const int m = p.evo.obj_dim;
-    const double k = std::ceil(1.0 / (m >= 3 ? p.evo.delta_weight / 2.0 : p.evo.delta_weight) - 1e-9);
-    double size = 1.0;  // product of (k + i) / i, i = 1 .. m - 1
-    for (int i = 1; i < m && size <= 1e18; ++i)
-      size *= (k + i) / i;
-    constexpr double kMaxGrid = 100000.0;
-    if (!(size <= kMaxGrid))
-      badValue(pnh, "evolution/delta_weight",
-               "= " + std::to_string(p.evo.delta_weight) + " gives a weight grid of about " +
-                   (size < 1e18 ? std::to_string(static_cast<long long>(size)) : std::string("more than 1e18")) +
-                   " points for " + std::to_string(m) + " objectives; at most " +
-                   std::to_string(static_cast<int>(kMaxGrid)) + " are allowed");
-  }
-  readParam(pnh, "evolution/min_weight", p.evo.min_weight, true);
-  readParam(pnh, "evolution/max_weight", p.evo.max_weight, true);
-  if (!(p.evo.min_weight >= 0.0 && p.evo.min_weight < p.evo.max_weight && p.evo.max_weight <= 1.0))
-    badValue(pnh, "evolution/min_weight", "and max_weight must satisfy 0 <= min < max <= 1");
-  boundedInt("evolution/pbuffer_num", p.evo.pbuffer_num, true, 100000);
-  boundedInt("evolution/pbuffer_size", p.evo.pbuffer_size, true, 10000);
-  boundedInt("evolution/num_weight_candidates", p.evo.num_weight_candidates, true, 1000);
-  if (p.evo.num_weight_candidates < 2)
-    badValue(pnh, "evolution/num_weight_candidates", "must be >= 2, got " + std::to_string(p.evo.num_weight_candidates));
-  readParam(pnh, "evolution/sparsity_weight", p.evo.sparsity_alpha, true);
-  if (!(p.evo.sparsity_alpha >= 0.0) || !std::isfinite(p.evo.sparsity_alpha))
-    badValue(pnh, "evolution/sparsity_weight", "must be finite and >= 0");
-  boundedInt("num_tasks", p.evo.num_tasks, false, 1024);
-
-  // budget profile
+  // budget profile: the config's evolution and learner settings with the profile's sizes
   readParam(pnh, "profile", p.profile, false);
-  const std::string prof = "profile_" + p.profile;
-  if (!pnh.hasParam(prof))
-    badValue(pnh, prof, "is missing: profile '" + p.profile + "' is not in the config (paper|quick)");
-  readParam(pnh, prof + "/env_steps_per_task", p.env_steps_per_task, true);
-  if (!(p.env_steps_per_task > 0.0) || !(p.env_steps_per_task <= 1e11))
-    badValue(pnh, prof + "/env_steps_per_task",
-             "must be a positive budget of at most 1e11 env steps, got " + std::to_string(p.env_steps_per_task));
-  int warmup = 0, update = 0;
-  positiveInt(prof + "/warmup_iterations", warmup, true);
-  positiveInt(prof + "/update_iterations", update, true);
-  // the learners' and sim_nodes' own default limits (64 envs; 32768 steps per rollout call), so that a
-  // run accepted here is not refused task by task later
-  boundedInt("ppo/num_steps", p.steps_per_env, true, 32768);
-  boundedInt("ppo/num_envs", p.num_envs, true, 64);
-  boundedInt(prof + "/steps_per_env", p.steps_per_env, false, 32768);
-  boundedInt(prof + "/num_envs", p.num_envs, false, 64);
-  boundedInt("eval_episodes", p.eval_episodes, true, 1000);
-  try
-  {
-    p.evo.schedule = pgmorl_evolution::makeSchedule(p.env_steps_per_task, p.steps_per_env, p.num_envs, warmup, update);
-    if (p.evo.schedule.total_iters > 1000000)
-      throw std::invalid_argument(std::to_string(p.evo.schedule.total_iters) + " iterations per task, at most 1000000");
-  }
-  catch (const std::exception& e)
-  {
-    badValue(pnh, prof, std::string("gives no valid schedule: ") + e.what());
-  }
+  const pgmorl_evolution::RunConfig run = config.run(p.profile);
+  p.evo = run.evolution;
+  p.evo.algorithm = alg;
+  p.evo.seed = p.seed;
+  p.learner = run.learner;
+  p.env_steps_per_task = run.budget.env_steps_per_task;
+  if (readParam(pnh, "num_tasks", p.evo.num_tasks, false) &&
+      (p.evo.num_tasks < 1 || p.evo.num_tasks > pgmorl_evolution::kMaxTasks))
+    badValue(pnh, "num_tasks", "must be in 1.." + std::to_string(pgmorl_evolution::kMaxTasks) + ", got " +
+                                   std::to_string(p.evo.num_tasks));
 
   readParam(pnh, "output_dir", p.output_dir, true);
   if (p.output_dir.empty())
@@ -254,9 +240,6 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
     badValue(pnh, "lost_timeout", "must be in (0, 1e6] s");
   if (readParam(pnh, "task_attempts", p.task_attempts, false) && (p.task_attempts < 1 || p.task_attempts > 100))
     badValue(pnh, "task_attempts", "must be in 1..100, got " + std::to_string(p.task_attempts));
-  if (info.obj_dim != p.evo.obj_dim)
-    badValue(pnh, "problem", "has " + std::to_string(info.obj_dim) + " objectives in the simulator but " +
-                                 std::to_string(p.evo.obj_dim) + " in the evolution settings");
   return p;
 }
 
@@ -314,9 +297,9 @@ public:
     s.evo = p.evo;
     s.problem = p.problem;
     s.shape = pgmorl::NetShape{ info.obs_dim, info.act_dim, info.obj_dim, 64 };
-    s.steps_per_env = p.steps_per_env;
-    s.num_envs = p.num_envs;
-    s.eval_episodes = p.eval_episodes;
+    s.steps_per_env = p.learner.steps_per_env;
+    s.num_envs = p.learner.num_envs;
+    s.eval_episodes = p.learner.eval_episodes;
     s.objective_names = info.objective_names;
     return s;
   }
@@ -368,7 +351,7 @@ public:
              "generations of %d), %d x %d env steps per iteration, budget %lu env steps, %zu learner(s), output %s",
              p_.problem.c_str(), p_.algorithm_name.c_str(), static_cast<unsigned long>(p_.seed), p_.profile.c_str(),
              p_.evo.num_tasks, sched.total_iters, sched.warmup_iters, sched.numGenerations(), sched.update_iter,
-             p_.steps_per_env, p_.num_envs, static_cast<unsigned long>(budget_steps_), slots_.size(),
+             p_.learner.steps_per_env, p_.learner.num_envs, static_cast<unsigned long>(budget_steps_), slots_.size(),
              p_.output_dir.c_str());
 
     std::vector<pgmorl_evolution::Task> tasks;
@@ -395,7 +378,7 @@ public:
       std::remove((p_.output_dir + "/run_summary.txt").c_str());  // this run is not finished
       // warm-up roots: one fresh policy per grid weight (graph roots only), evaluated as snapshots are
       const std::string problem = p_.problem;
-      const int episodes = p_.eval_episodes;
+      const int episodes = p_.learner.eval_episodes;
       const uint64_t seed = p_.seed;
       tasks = run_.start(
           [&](const pgmorl::PolicyState& st) {
@@ -628,8 +611,7 @@ private:
     for (int i = 1; i <= t.iterations; ++i)
       g.snapshot_iterations.push_back(static_cast<uint32_t>(i));
     g.feedback_policy = false;
-    g.steps_per_env = static_cast<uint32_t>(p_.steps_per_env);
-    g.num_envs = static_cast<uint32_t>(p_.num_envs);
+    pgmorl_learner::toMsg(p_.learner, g.config);
     g.problem = p_.problem;  // a learner of another problem with the same sizes refuses the goal
     return g;
   }
@@ -815,7 +797,7 @@ private:
         << "budget_env_steps " << budget_steps_ << "\n"
         << "selected_env_steps " << run_.selectedEnvSteps() << "\n"
         << "env_steps_per_iteration "
-        << static_cast<uint64_t>(p_.evo.num_tasks) * static_cast<uint64_t>(p_.steps_per_env) * p_.num_envs << "\n"
+        << static_cast<uint64_t>(p_.evo.num_tasks) * static_cast<uint64_t>(p_.learner.steps_per_env) * p_.learner.num_envs << "\n"
         << "wall_seconds " << secondsSince(t_start_) << "\n"
         << "stages " << run_.stagesDone() << "\n"
         << "archive_size " << af.size() << "\n"

@@ -109,8 +109,24 @@ TEST(EvolutionNodeArgs, WrongType)
 {
   // YAML 1.1 reads "1.0e6" as a string: the message names the key and shows the value
   setValid("evo_wrong_type");
-  ros::param::set("/evo_wrong_type/evolution/sparsity_weight", std::string("1.0e6"));
-  expectRefused("evo_wrong_type", { "/evo_wrong_type/evolution/sparsity_weight", "wrong type", "1.0e6" });
+  ros::param::set("/evo_wrong_type/evolution/sparsity_alpha", std::string("1.0e6"));
+  expectRefused("evo_wrong_type", { "/evo_wrong_type/evolution/sparsity_alpha", "wrong type", "1.0e6" });
+}
+
+TEST(EvolutionNodeArgs, UnknownConfigKey)
+{
+  // a key of no component (the old name of sparsity_alpha; a misspelt learner setting) is refused,
+  // naming the key and where the config came from, with the nearest known key
+  setValid("evo_unknown_key");
+  ros::param::set("/evo_unknown_key/evolution/sparsity_weight", 1.0);
+  expectRefused("evo_unknown_key", { "/evo_unknown_key/evolution/sparsity_weight", "not a known key",
+                                     "did you mean sparsity_alpha", "parameters of /evo_unknown_key" });
+  ros::param::del("/evo_unknown_key/evolution/sparsity_weight");
+  ros::param::set("/evo_unknown_key/learner/gama", 0.99);
+  expectRefused("evo_unknown_key", { "/evo_unknown_key/learner/gama", "did you mean gamma" });
+  ros::param::del("/evo_unknown_key/learner/gama");
+  ros::param::set("/evo_unknown_key/ppo/num_steps", 2048);
+  expectRefused("evo_unknown_key", { "/evo_unknown_key/ppo", "not a known key" });
 }
 
 TEST(EvolutionNodeArgs, LearnerNotRunning)
@@ -156,8 +172,8 @@ TEST(EvolutionNodeArgs, SizesAreBounded)
     { "evo_size_tiny_delta", "evolution/delta_weight", 1e-18, { "evolution/delta_weight", "at most 100000" } },
     { "evo_size_pbuf", "evolution/pbuffer_num", 1000000000, { "/evo_size_pbuf/evolution/pbuffer_num", "1..100000" } },
     { "evo_size_cand", "evolution/num_weight_candidates", 1, { "evolution/num_weight_candidates", ">= 2" } },
-    { "evo_size_steps", "ppo/num_steps", 200000000, { "/evo_size_steps/ppo/num_steps", "1..32768" } },
-    { "evo_size_envs", "ppo/num_envs", 100000, { "/evo_size_envs/ppo/num_envs", "1..64" } },
+    { "evo_size_steps", "learner/steps_per_env", 200000000, { "/evo_size_steps/learner/steps_per_env", "1..32768" } },
+    { "evo_size_envs", "learner/num_envs", 100000, { "/evo_size_envs/learner/num_envs", "1..64" } },
     { "evo_size_tasks", "num_tasks", 5000, { "/evo_size_tasks/num_tasks", "1..1024" } },
     { "evo_size_budget", "profile_quick/env_steps_per_task", 1e15, { "env_steps_per_task", "at most 1e11" } },
     { "evo_size_product", "profile_quick/steps_per_env", 40000, { "/evo_size_product/profile_quick/steps_per_env", "1..32768" } },

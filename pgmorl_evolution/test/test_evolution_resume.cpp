@@ -25,6 +25,7 @@
 #include <pgmorl/policy_state.h>
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_evolution/checkpoint.h>
+#include <pgmorl_learner/config_msg.h>
 #include <pgmorl_msgs/TaskAction.h>
 
 namespace
@@ -114,8 +115,9 @@ TEST(EvolutionResume, LearnersGiveTheSameResultForTheSameGoal)
   g.total_iterations = 6;
   g.seed = 3;
   g.snapshot_iterations = { 1, 2 };
-  g.steps_per_env = 128;
-  g.num_envs = 2;
+  g.config = pgmorl_learner::toMsg(pgmorl_learner::MopgConfig());
+  g.config.steps_per_env = 128;
+  g.config.num_envs = 2;
   a.sendGoal(g);
   b.sendGoal(g);
   ASSERT_TRUE(a.waitForResult(ros::Duration(120.0)));

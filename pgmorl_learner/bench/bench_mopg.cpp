@@ -1,7 +1,8 @@
 // Benchmark: env-steps/s of one full MOPG iteration (rollout + update + evaluation) on MO-Hopper-v2
 // and MO-Hopper-v3, with a breakdown (mj_step / env stepping, policy forward + sampling, PPO
 // update, evaluation), the share of the bare mj_step limit (frame_skip x mj_step on the same model,
-// one thread) and, when ../shared/bench/torch_ref exists, the PyTorch reference run in the same
+// one thread) and, when the PyTorch reference trainer is given (--torch-dir, or the
+// PGMORL_TORCH_REF_DIR of the build), the PyTorch reference run in the same
 // process session on the same model file, with the ratio ours/torch.
 // Usage: bench_mopg [--iters N] [--threads K] [--no-torch] [--torch-dir DIR]
 #include <mujoco/mujoco.h>
@@ -20,6 +21,8 @@
 #include "pgmorl/policy_state.h"
 #include "pgmorl/rng.h"
 #include "pgmorl_learner/mopg.h"
+#include "pgmorl_sim/env.h"
+#include "pgmorl_sim/rollout.h"
 #include "pgmorl_sim/env.h"
 
 namespace {
@@ -82,15 +85,16 @@ double median(std::vector<double> v) {
 
 Ours runOurs(const std::string& problem, int iters, int threads) {
   const auto& info = pgmorl_sim::problemInfo(problem);
-  pgmorl_learner::MopgConfig cfg = pgmorl_learner::MopgConfig::forProblem(info, 976);
-  cfg.num_threads = threads;
+  pgmorl_learner::MopgConfig cfg;  // the reference's settings of both Hopper problems
+  cfg.total_iterations = 976;
   pgmorl::PolicyState st =
       pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64}, 0);
   std::vector<double> w(info.obj_dim, 1.0 / info.obj_dim);
-  pgmorl_learner::MopgLearner learner(cfg, problem, st, w, 0);
+  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(problem, cfg.num_envs, 0, threads);
+  pgmorl_learner::MopgLearner learner(cfg, st, w, 0, sim.rollout, sim.evaluate);
   learner.iterate(0);  // warm-up (first-touch allocations)
   Ours o;
-  learner.session()->resetTiming();
+  sim.session->resetTiming();
   std::vector<double> per_iter;
   for (int j = 1; j <= iters; ++j) {
     const pgmorl_learner::IterationReport r = learner.iterate(j);
@@ -100,8 +104,8 @@ Ours runOurs(const std::string& problem, int iters, int threads) {
     o.eval += r.eval_seconds;
     o.eval_len += r.eval_lengths[0];
   }
-  o.physics = learner.session()->timing().physics;
-  o.policy = learner.session()->timing().policy;
+  o.physics = sim.session->timing().physics;
+  o.policy = sim.session->timing().policy;
   o.total = o.rollout + o.update + o.eval;
   o.median_total = median(per_iter);
   o.steps_per_s = static_cast<double>(iters) * cfg.steps_per_env * cfg.num_envs / o.total;

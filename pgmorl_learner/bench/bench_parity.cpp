@@ -19,6 +19,8 @@
 #include "pgmorl/policy_state.h"
 #include "pgmorl_learner/mopg.h"
 #include "pgmorl_sim/env.h"
+#include "pgmorl_sim/rollout.h"
+#include "pgmorl_sim/env.h"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -37,10 +39,12 @@ double dot(const std::vector<double>& w, const std::vector<double>& f) {
 
 Run runOurs(const std::string& problem, const std::vector<double>& w, int seed, int iters) {
   const auto& info = pgmorl_sim::problemInfo(problem);
-  pgmorl_learner::MopgConfig cfg = pgmorl_learner::MopgConfig::forProblem(info, 976);
+  pgmorl_learner::MopgConfig cfg;  // the reference's settings of the Hopper problems
+  cfg.total_iterations = 976;
   pgmorl::PolicyState st = pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64},
                                                       static_cast<uint64_t>(seed));
-  pgmorl_learner::MopgLearner learner(cfg, problem, st, w, static_cast<uint64_t>(seed));
+  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(problem, cfg.num_envs, static_cast<uint64_t>(seed));
+  pgmorl_learner::MopgLearner learner(cfg, st, w, static_cast<uint64_t>(seed), sim.rollout, sim.evaluate);
   Run r;
   const auto t0 = Clock::now();
   for (int j = 0; j < iters; ++j) r.wf.push_back(dot(w, learner.iterate(static_cast<uint32_t>(j)).objectives));

@@ -14,7 +14,9 @@
 
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl/weights.h>
+#include <pgmorl_learner/config_msg.h>
 #include <pgmorl_sim/conversions.h>
+#include <pgmorl_sim/rollout.h>
 
 namespace pgmorl_learner
 {
@@ -291,18 +293,35 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
   if (last > goal.total_iterations)
     return str("global_iteration_offset + iterations is ", goal.global_iteration_offset, " + ", goal.iterations, " = ",
                last, ", more than total_iterations ", goal.total_iterations);
-  // rollout sizes (0 = the problem's default), in 64 bits: the products outgrow int
-  const MopgConfig defaults = MopgConfig::forProblem(info, 1);
-  const uint64_t T = goal.steps_per_env > 0 ? goal.steps_per_env : static_cast<uint64_t>(defaults.steps_per_env);
-  const uint64_t E = goal.num_envs > 0 ? goal.num_envs : static_cast<uint64_t>(defaults.num_envs);
+  // the learner's settings come with the goal; the sizes in 64 bits: the products outgrow int
+  const pgmorl_msgs::LearnerConfig& lc = goal.config;
+  const MopgConfig cfg = fromMsg(lc, goal.total_iterations);
+  const uint64_t T = lc.steps_per_env;
+  const uint64_t E = lc.num_envs;
+  if (T == 0)
+    return "config.steps_per_env is 0, expected > 0";
+  if (E == 0)
+    return "config.num_envs is 0, expected > 0";
   if (E > static_cast<uint64_t>(limits.max_envs))
-    return str("num_envs is ", E, ", more than ~max_envs ", limits.max_envs);
+    return str("config.num_envs is ", E, ", more than ~max_envs ", limits.max_envs);
+  if (lc.minibatches == 0)
+    return "config.minibatches is 0, expected > 0";
+  if (lc.eval_episodes == 0 || lc.eval_episodes > 1000)
+    return str("config.eval_episodes is ", lc.eval_episodes, ", expected 1..1000");
   const uint64_t batch = T * E;
   const std::string sizes = str("steps_per_env x num_envs = ", T, " x ", E, " = ", batch, " steps");
-  if (batch < static_cast<uint64_t>(defaults.minibatches))
-    return str(sizes, ", fewer than the ", defaults.minibatches, " minibatches of an update");
+  if (batch < static_cast<uint64_t>(lc.minibatches))
+    return str(sizes, ", fewer than the ", lc.minibatches, " minibatches of an update");
   if (batch > static_cast<uint64_t>(MopgConfig::kMaxBatchSteps))
     return str(sizes, ", more than the learner's limit of ", MopgConfig::kMaxBatchSteps);
+  try
+  {
+    cfg.validate();
+  }
+  catch (const std::exception& e)
+  {
+    return str("config: ", e.what());
+  }
   for (uint32_t s : goal.snapshot_iterations)
     if (s < 1 || s > goal.iterations)
       return str("snapshot iteration ", s, " is outside 1..", goal.iterations);
@@ -318,7 +337,7 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
     return e.what();
   }
   // memory of one iteration; the hidden width is the goal's and bounded by its arrays now
-  const uint64_t per_step = batchBytesPerStep(shape, defaults.minibatches);
+  const uint64_t per_step = batchBytesPerStep(shape, cfg.minibatches);
   const uint64_t batch_bytes = batch * per_step;
   if (batch_bytes > (static_cast<uint64_t>(limits.max_batch_mib) << 20))
     return str(sizes, " need ", mib(batch_bytes), " MiB of rollout and update buffers (", per_step,
@@ -332,7 +351,7 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
       static_cast<uint64_t>(std::distance(wanted.begin(), std::unique(wanted.begin(), wanted.end())));
   pgmorl_msgs::Snapshot frame;  // a snapshot without its policy arrays
   frame.objectives.resize(static_cast<size_t>(info.obj_dim));
-  frame.episode_lengths.resize(static_cast<size_t>(defaults.eval_episodes));
+  frame.episode_lengths.resize(static_cast<size_t>(cfg.eval_episodes));
   const uint64_t snapshot_bytes =
       ros::serialization::serializationLength(frame) + ros::serialization::serializationLength(p);
   const uint64_t result_bytes = snapshots * snapshot_bytes;
@@ -465,17 +484,19 @@ void LearnerServer::execute(GoalHandle& gh)
   try
   {
     pgmorl::PolicyState state = pgmorl::fromMsg(goal->policy);
-    MopgConfig cfg = MopgConfig::forProblem(info_, static_cast<int>(goal->total_iterations));
-    if (goal->steps_per_env > 0)
-      cfg.steps_per_env = static_cast<int>(goal->steps_per_env);
-    if (goal->num_envs > 0)
-      cfg.num_envs = static_cast<int>(goal->num_envs);
-    cfg.num_threads = params_.num_threads;
+    const MopgConfig cfg = fromMsg(goal->config, goal->total_iterations);
     cfg.validate();
 
     RolloutFn rollout;
     EvalFn eval;
-    if (!params_.in_process)
+    if (params_.in_process)
+    {
+      pgmorl_sim::InProcessSim local =
+          pgmorl_sim::inProcessSim(info_.name, cfg.num_envs, goal->seed, params_.num_threads, model_);
+      rollout = std::move(local.rollout);
+      eval = std::move(local.evaluate);
+    }
+    else
     {
       sim = std::make_unique<SimClient>(params_, info_, cfg.num_envs, goal->seed);
       sim->closeSessions(orphaned_sessions_);
@@ -485,7 +506,7 @@ void LearnerServer::execute(GoalHandle& gh)
       };
       eval = [s](const pgmorl::PolicyState& p, int n, uint64_t seed) { return s->evaluate(p, n, seed); };
     }
-    MopgLearner learner(cfg, info_.name, std::move(state), goal->weight, goal->seed, rollout, eval, model_);
+    MopgLearner learner(cfg, std::move(state), goal->weight, goal->seed, std::move(rollout), std::move(eval));
 
     std::set<uint32_t> wanted(goal->snapshot_iterations.begin(), goal->snapshot_iterations.end());
     wanted.insert(goal->iterations);

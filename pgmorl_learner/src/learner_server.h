@@ -22,6 +22,7 @@
 #include <ros/ros.h>
 
 #include <pgmorl_learner/mopg.h>
+#include <pgmorl_sim/env.h>
 #include <pgmorl_msgs/Evaluate.h>
 #include <pgmorl_msgs/Rollout.h>
 #include <pgmorl_msgs/TaskAction.h>

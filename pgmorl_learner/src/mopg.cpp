@@ -20,23 +20,18 @@ constexpr double kHalfLog2Pi = 0.91893853320467274178;
 }  // namespace
 
 // ---------------- MopgConfig ----------------
-MopgConfig MopgConfig::forProblem(const pgmorl_sim::ProblemInfo& info, int total_iterations) {
-  MopgConfig c;
-  c.num_envs = info.num_envs;
-  c.gamma = info.gamma;
-  c.eval_episodes = info.name == "MO-Humanoid-v2" ? 6 : 1;
-  c.total_iterations = total_iterations;
-  return c;
-}
-
 void MopgConfig::validate() const {
   const std::string w = "MopgConfig::validate";
   if (!(lr > 0) || !std::isfinite(lr)) bad(w, "lr must be finite and > 0");
   if (total_iterations < 1) bad(w, "total_iterations must be >= 1, got " + std::to_string(total_iterations));
   if (!(gamma > 0 && gamma <= 1)) bad(w, "gamma must be in (0, 1]");
   if (!(gae_lambda >= 0 && gae_lambda <= 1)) bad(w, "gae_lambda must be in [0, 1]");
-  if (!(clip_coef > 0)) bad(w, "clip_coef must be > 0");
-  if (!(max_grad_norm > 0)) bad(w, "max_grad_norm must be > 0");
+  if (!(lr_decay_ratio >= 0 && lr_decay_ratio <= 1)) bad(w, "lr_decay_ratio must be in [0, 1]");
+  if (!(clip_coef > 0) || !std::isfinite(clip_coef)) bad(w, "clip_coef must be finite and > 0");
+  if (!(value_loss_coef >= 0) || !std::isfinite(value_loss_coef)) bad(w, "value_loss_coef must be finite and >= 0");
+  if (!(entropy_coef >= 0) || !std::isfinite(entropy_coef)) bad(w, "entropy_coef must be finite and >= 0");
+  if (!(reward_clip > 0)) bad(w, "reward_clip must be > 0");
+  if (!(max_grad_norm > 0) || !std::isfinite(max_grad_norm)) bad(w, "max_grad_norm must be finite and > 0");
   if (!(adam_beta1 >= 0 && adam_beta1 < 1) || !(adam_beta2 >= 0 && adam_beta2 < 1)) bad(w, "Adam betas must be in [0, 1)");
   if (!(adam_eps > 0)) bad(w, "adam_eps must be > 0");
   if (steps_per_env < 1 || num_envs < 1) bad(w, "steps_per_env and num_envs must be >= 1");
@@ -48,7 +43,6 @@ void MopgConfig::validate() const {
   if (batch < minibatches)
     bad(w, "batch " + std::to_string(batch) + " smaller than minibatches " + std::to_string(minibatches));
   if (eval_episodes < 1) bad(w, "eval_episodes must be >= 1, got " + std::to_string(eval_episodes));
-  if (num_threads < 1) bad(w, "num_threads must be >= 1, got " + std::to_string(num_threads));
 }
 
 uint64_t batchBytesPerStep(const pgmorl::NetShape& shape, int minibatches) {
@@ -254,50 +248,27 @@ double criticLoss(const pgmorl::NetShape& s, const float* critic, const float* o
 }
 
 // ---------------- MopgLearner ----------------
-MopgLearner::MopgLearner(const MopgConfig& cfg, const std::string& problem, pgmorl::PolicyState state,
-                         std::vector<double> weight, uint64_t env_seed, RolloutFn rollout, EvalFn eval,
-                         std::shared_ptr<const mjModel> model)
+MopgLearner::MopgLearner(const MopgConfig& cfg, pgmorl::PolicyState state, std::vector<double> weight,
+                         uint64_t env_seed, RolloutFn rollout, EvalFn eval)
     : cfg_(cfg),
-      info_(pgmorl_sim::problemInfo(problem)),
       state_(std::move(state)),
       weight_(std::move(weight)),
       env_seed_(env_seed),
-      model_(std::move(model)),
       rollout_(std::move(rollout)),
       eval_(std::move(eval)),
-      scaler_(cfg.num_envs, std::max(1, info_.obj_dim), cfg.gamma, cfg.reward_clip) {
+      scaler_(cfg.num_envs, std::max(1, state_.shape.obj_dim), cfg.gamma, cfg.reward_clip) {
   const std::string w = "MopgLearner::MopgLearner";
   cfg_.validate();
-  const pgmorl::NetShape& s = state_.shape;
-  if (s.obs_dim != info_.obs_dim) bad(w, "policy obs_dim " + std::to_string(s.obs_dim) + " but " + problem + " has " + std::to_string(info_.obs_dim));
-  if (s.act_dim != info_.act_dim) bad(w, "policy act_dim " + std::to_string(s.act_dim) + " but " + problem + " has " + std::to_string(info_.act_dim));
-  if (s.obj_dim != info_.obj_dim) bad(w, "policy obj_dim " + std::to_string(s.obj_dim) + " but " + problem + " has " + std::to_string(info_.obj_dim));
-  if (static_cast<int>(weight_.size()) != info_.obj_dim)
-    bad(w, "weight has " + std::to_string(weight_.size()) + " entries but " + problem + " has " +
-               std::to_string(info_.obj_dim) + " objectives");
+  if (!rollout_ || !eval_) bad(w, "a rollout and an evaluation function are required");
+  const int obj_dim = state_.shape.obj_dim;
+  if (static_cast<int>(weight_.size()) != obj_dim)
+    bad(w, "weight has " + std::to_string(weight_.size()) + " entries but the policy has " + std::to_string(obj_dim) +
+               " objectives");
   for (double x : weight_)
     if (!std::isfinite(x)) bad(w, "weight entries must be finite");
   state_.validate();
-  if (!rollout_ || !eval_) {
-    if (!model_) model_ = pgmorl_sim::loadModel(info_);
-  }
-  if (!rollout_) {
-    session_ = std::make_unique<pgmorl_sim::RolloutSession>(problem, cfg_.num_envs, env_seed_, cfg_.num_threads, model_);
-    pgmorl_sim::RolloutSession* sess = session_.get();
-    rollout_ = [sess](const pgmorl::PolicyState& p, int T, uint64_t seed, pgmorl_sim::Trajectory& out) {
-      pgmorl::RunningMeanStd rms = p.obs_rms;
-      sess->collect(p.shape, p.actor.data(), rms, T, seed, out);
-    };
-  }
-  if (!eval_) {
-    const std::string name = info_.name;
-    auto mdl = model_;
-    eval_ = [name, mdl](const pgmorl::PolicyState& p, int episodes, uint64_t seed) {
-      return pgmorl_sim::evaluate(p, name, episodes, seed, mdl);
-    };
-  }
   const size_t N = static_cast<size_t>(cfg_.steps_per_env) * cfg_.num_envs;
-  const int m = info_.obj_dim;
+  const int m = state_.shape.obj_dim;
   const int mb = static_cast<int>(N) / cfg_.minibatches;
   values_.resize(N * m);
   returns_.resize(N * m);
@@ -309,8 +280,8 @@ MopgLearner::MopgLearner(const MopgConfig& cfg, const std::string& problem, pgmo
   ret_f_.resize(N * m);
   adv_f_.resize(N);
   perm_.resize(N);
-  mb_obs_.resize(static_cast<size_t>(mb) * info_.obs_dim);
-  mb_act_.resize(static_cast<size_t>(mb) * info_.act_dim);
+  mb_obs_.resize(static_cast<size_t>(mb) * state_.shape.obs_dim);
+  mb_act_.resize(static_cast<size_t>(mb) * state_.shape.act_dim);
   mb_logp_.resize(mb);
   mb_adv_.resize(mb);
   mb_ret_.resize(static_cast<size_t>(mb) * m);
@@ -330,8 +301,9 @@ IterationReport MopgLearner::iterate(uint32_t j) {
   auto t0 = Clock::now();
   rollout_(state_, cfg_.steps_per_env, static_cast<uint64_t>(j), traj_);
   traj_.validate();
+  const pgmorl::NetShape& shape = state_.shape;
   if (traj_.num_envs != cfg_.num_envs || traj_.steps_per_env != cfg_.steps_per_env ||
-      traj_.obs_dim != info_.obs_dim || traj_.act_dim != info_.act_dim || traj_.obj_dim != info_.obj_dim)
+      traj_.obs_dim != shape.obs_dim || traj_.act_dim != shape.act_dim || traj_.obj_dim != shape.obj_dim)
     bad("MopgLearner::iterate", "rollout returned E " + std::to_string(traj_.num_envs) + " x T " +
                                     std::to_string(traj_.steps_per_env) + ", expected " +
                                     std::to_string(cfg_.num_envs) + " x " + std::to_string(cfg_.steps_per_env));

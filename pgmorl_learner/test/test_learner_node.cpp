@@ -15,6 +15,7 @@
 
 #include <pgmorl/policy_state.h>
 #include <pgmorl/ros/conversions.h>
+#include <pgmorl_learner/config_msg.h>
 #include <pgmorl_msgs/TaskAction.h>
 #include <pgmorl_sim/rollout.h>
 
@@ -47,8 +48,10 @@ pgmorl_msgs::TaskGoal smallGoal(uint32_t iterations, uint32_t total)
   g.total_iterations = total;
   g.seed = 1;
   g.snapshot_iterations = {1};
-  g.steps_per_env = 64;
-  g.num_envs = 2;
+  // the learner's settings travel with the task (the learner section of a config file)
+  g.config = pgmorl_learner::toMsg(pgmorl_learner::MopgConfig());
+  g.config.steps_per_env = 64;
+  g.config.num_envs = 2;
   return g;
 }
 
@@ -201,18 +204,18 @@ TEST(LearnerNode, OversizedGoalsAreRejected)
       EXPECT_NE(run.result.message.find(part), std::string::npos) << "'" << part << "' not in " << run.result.message;
   };
   pgmorl_msgs::TaskGoal g = smallGoal(2, 10);
-  g.steps_per_env = 200000000;
-  g.num_envs = 4;
+  g.config.steps_per_env = 200000000;
+  g.config.num_envs = 4;
   expectRejected(g, {"200000000 x 4 = 800000000 steps", "MiB of rollout and update buffers", "~max_batch_mib 2048"});
   g = smallGoal(2, 10);
-  g.steps_per_env = 1u << 31;
-  g.num_envs = 2;  // 2^32 steps: 0 as a 32-bit product
+  g.config.steps_per_env = 1u << 31;
+  g.config.num_envs = 2;  // 2^32 steps: 0 as a 32-bit product
   expectRejected(g, {"= 4294967296 steps", "more than the learner's limit of 2147483647"});
   g = smallGoal(2, 10);
-  g.num_envs = 100000;
+  g.config.num_envs = 100000;
   expectRejected(g, {"num_envs is 100000", "~max_envs 64"});
   g = smallGoal(2, 10);
-  g.steps_per_env = 4;
+  g.config.steps_per_env = 4;
   expectRejected(g, {"4 x 2 = 8 steps", "fewer than the 32 minibatches"});
   g = smallGoal(2, 4000000000u);
   expectRejected(g, {"total_iterations is 4000000000", "~max_iterations 100000"});
@@ -238,25 +241,31 @@ TEST(LearnerNode, GoalLimitsHoldAtTheirBoundaries)
   // truth is checked in test_mopg_memory) passes, one step more does not
   const uint64_t per_step = pgmorl_learner::batchBytesPerStep(hopperShape(), 32);
   pgmorl_msgs::TaskGoal g = smallGoal(1, 10);
-  g.num_envs = 1;
-  g.steps_per_env = static_cast<uint32_t>((uint64_t(1) << 20) / per_step);
+  g.config.num_envs = 1;
+  g.config.steps_per_env = static_cast<uint32_t>((uint64_t(1) << 20) / per_step);
   EXPECT_EQ(pgmorl_learner::validateGoal(g, info, limits), "");
-  ++g.steps_per_env;
+  ++g.config.steps_per_env;
   const std::string big = pgmorl_learner::validateGoal(g, info, limits);
-  EXPECT_NE(big.find(std::to_string(g.steps_per_env) + " x 1 = "), std::string::npos) << big;
+  EXPECT_NE(big.find(std::to_string(g.config.steps_per_env) + " x 1 = "), std::string::npos) << big;
   EXPECT_NE(big.find("~max_batch_mib 1"), std::string::npos) << big;
-  // the problem's default rollout (2048 x 4 for Hopper) is counted when the goal gives 0
+  // a goal without the learner's settings is refused: the learner has no defaults of its own
   g = smallGoal(1, 10);
-  g.steps_per_env = 0;
-  g.num_envs = 0;
-  const std::string dflt = pgmorl_learner::validateGoal(g, info, limits);
-  EXPECT_NE(dflt.find("2048 x 4 = 8192 steps"), std::string::npos) << dflt;
+  g.config = pgmorl_msgs::LearnerConfig();
+  EXPECT_NE(pgmorl_learner::validateGoal(g, info, limits).find("config.steps_per_env is 0"), std::string::npos);
+  g = smallGoal(1, 10);
+  g.config.gamma = 0.0;
+  const std::string gamma = pgmorl_learner::validateGoal(g, info, limits);
+  EXPECT_NE(gamma.find("config: "), std::string::npos) << gamma;
+  EXPECT_NE(gamma.find("gamma must be in (0, 1]"), std::string::npos) << gamma;
+  g = smallGoal(1, 10);
+  g.config.eval_episodes = 0;
+  EXPECT_NE(pgmorl_learner::validateGoal(g, info, limits).find("config.eval_episodes is 0"), std::string::npos);
   // envs and iterations
   limits.max_envs = 3;
   g = smallGoal(1, 10);
-  g.num_envs = 3;
+  g.config.num_envs = 3;
   EXPECT_EQ(pgmorl_learner::validateGoal(g, info, limits), "");
-  g.num_envs = 4;
+  g.config.num_envs = 4;
   EXPECT_NE(pgmorl_learner::validateGoal(g, info, limits).find("num_envs is 4, more than ~max_envs 3"),
             std::string::npos);
   g = smallGoal(20, 20);
@@ -477,7 +486,7 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_learner_node");
-  ros::NodeHandle keep;  // ros_stack.md P5
+  ros::NodeHandle keep;  // keeps this node up between the tests (roscpp shuts a node down when its last NodeHandle goes)
   ros::AsyncSpinner spinner(1);
   spinner.start();
   if (!serviceLearner().waitForServer(ros::Duration(60.0)) || !inProcessLearner().waitForServer(ros::Duration(60.0)))

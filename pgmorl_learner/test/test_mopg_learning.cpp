@@ -35,6 +35,18 @@ pgmorl::PolicyState freshFor(const pgmorl_sim::ProblemInfo& info, uint64_t seed)
 }
 }  // namespace
 
+namespace {
+// A learner on the in-process MuJoCo simulator (what learner_node does with in_process:=true).
+struct Local {
+  pgmorl_sim::InProcessSim sim;
+  MopgLearner learner;
+  Local(const MopgConfig& cfg, const pgmorl::PolicyState& state, std::vector<double> w, uint64_t seed,
+        const std::string& problem = kProblem)
+      : sim(pgmorl_sim::inProcessSim(problem, cfg.num_envs, seed)),
+        learner(cfg, state, std::move(w), seed, sim.rollout, sim.evaluate) {}
+};
+}  // namespace
+
 TEST(MopgLearning, HopperSpeedImproves) {
   // Three policy/env seeds, so the verdict does not hang on one trajectory: floating-point results
   // differ between CPUs (vector width, FMA) and compilers, and one seed's curve moves with them. The
@@ -43,8 +55,10 @@ TEST(MopgLearning, HopperSpeedImproves) {
   const int iters = std::getenv("PGMORL_LEARN_ITERS") ? std::atoi(std::getenv("PGMORL_LEARN_ITERS")) : kIters;
   std::vector<double> lasts;
   for (uint64_t seed : {0u, 1u, 2u}) {
-    MopgConfig cfg = MopgConfig::forProblem(info, 976);
-    MopgLearner learner(cfg, kProblem, freshFor(info, seed), {1.0, 0.0}, seed);
+    MopgConfig cfg;  // the reference's settings (config/hopper_v2.yaml's learner section)
+    cfg.total_iterations = 976;
+    Local local(cfg, freshFor(info, seed), {1.0, 0.0}, seed);
+    MopgLearner& learner = local.learner;
     const double f0 = pgmorl_sim::evaluate(learner.state(), kProblem, 1, seed).mean_objectives[0];
     double best = -1e9, last = 0;
     for (int j = 0; j < iters; ++j) {
@@ -66,8 +80,9 @@ TEST(MopgLearning, HopperSpeedImproves) {
 }
 
 namespace {
-MopgConfig smallConfig(const pgmorl_sim::ProblemInfo& info) {
-  MopgConfig cfg = MopgConfig::forProblem(info, 100);
+MopgConfig smallConfig(const pgmorl_sim::ProblemInfo&) {
+  MopgConfig cfg;
+  cfg.total_iterations = 100;
   cfg.steps_per_env = 128;  // 512 transitions, minibatches of 16
   return cfg;
 }
@@ -76,8 +91,9 @@ MopgConfig smallConfig(const pgmorl_sim::ProblemInfo& info) {
 TEST(MopgLearner, DeterministicAndSameWithInjectedRollout) {
   const auto& info = pgmorl_sim::problemInfo(kProblem);
   const MopgConfig cfg = smallConfig(info);
-  MopgLearner a(cfg, kProblem, freshFor(info, 1), {0.3, 0.7}, 5);
-  MopgLearner b(cfg, kProblem, freshFor(info, 1), {0.3, 0.7}, 5);
+  Local la(cfg, freshFor(info, 1), {0.3, 0.7}, 5), lb(cfg, freshFor(info, 1), {0.3, 0.7}, 5);
+  MopgLearner& a = la.learner;
+  MopgLearner& b = lb.learner;
   // injected rollout / evaluation functions (what learner_node does through sim_node's services)
   auto sess = std::make_shared<pgmorl_sim::RolloutSession>(kProblem, cfg.num_envs, 5, 2);
   int rollout_calls = 0, eval_calls = 0;
@@ -91,8 +107,7 @@ TEST(MopgLearner, DeterministicAndSameWithInjectedRollout) {
     ++eval_calls;
     return pgmorl_sim::evaluate(p, kProblem, episodes, seed);
   };
-  MopgLearner c(cfg, kProblem, freshFor(info, 1), {0.3, 0.7}, 5, roll, ev);
-  EXPECT_EQ(c.session(), nullptr);
+  MopgLearner c(cfg, freshFor(info, 1), {0.3, 0.7}, 5, roll, ev);
   for (uint32_t j = 10; j < 12; ++j) {
     const IterationReport ra = a.iterate(j), rb = b.iterate(j), rc = c.iterate(j);
     EXPECT_EQ(ra.objectives, rb.objectives);
@@ -109,7 +124,8 @@ TEST(MopgLearner, DeterministicAndSameWithInjectedRollout) {
   EXPECT_DOUBLE_EQ(a.state().obs_rms.count, 1e-4 + cfg.num_envs + 2.0 * 128 * cfg.num_envs);
   EXPECT_DOUBLE_EQ(a.state().obj_rms.count, 1e-4 + 2.0 * 128 * cfg.num_envs);
   // the inherited state continues: a new task from a's state (new weight) starts from its Adam moments
-  MopgLearner d(cfg, kProblem, a.state(), {1.0, 0.0}, 5);
+  Local ld(cfg, a.state(), {1.0, 0.0}, 5);
+  MopgLearner& d = ld.learner;
   d.iterate(12);
   EXPECT_EQ(d.state().adam_step, 3u * 10 * 32);
 }
@@ -118,18 +134,30 @@ TEST(MopgLearner, RejectsMismatchedTasks) {
   const auto& info = pgmorl_sim::problemInfo(kProblem);
   const MopgConfig cfg = smallConfig(info);
   try {
-    MopgLearner bad(cfg, kProblem, freshFor(info, 0), {0.2, 0.3, 0.5}, 0);
+    Local bad(cfg, freshFor(info, 0), {0.2, 0.3, 0.5}, 0);
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("weight has 3"), std::string::npos) << m;
     EXPECT_NE(m.find("2 objectives"), std::string::npos) << m;
   }
+  // a 3-objective policy on the 2-objective simulator: the simulator refuses the first rollout,
+  // naming both sizes
   const auto& v3 = pgmorl_sim::problemInfo("MO-Hopper-v3");
-  EXPECT_THROW(MopgLearner(cfg, kProblem, freshFor(v3, 0), {0.5, 0.5}, 0), std::invalid_argument);
+  Local wrong(cfg, freshFor(v3, 0), {0.2, 0.3, 0.5}, 0);
+  try {
+    wrong.learner.iterate(0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3"), std::string::npos) << e.what();
+  }
   MopgConfig badcfg = cfg;
   badcfg.minibatches = 0;
-  EXPECT_THROW(MopgLearner(badcfg, kProblem, freshFor(info, 0), {0.5, 0.5}, 0), std::invalid_argument);
+  EXPECT_THROW(Local(badcfg, freshFor(info, 0), {0.5, 0.5}, 0), std::invalid_argument);
+  // the simulator is the caller's: a learner without one is refused
+  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(kProblem, cfg.num_envs, 0);
+  EXPECT_THROW(MopgLearner(cfg, freshFor(info, 0), {0.5, 0.5}, 0, nullptr, sim.evaluate), std::invalid_argument);
+  EXPECT_THROW(MopgLearner(cfg, freshFor(info, 0), {0.5, 0.5}, 0, sim.rollout, nullptr), std::invalid_argument);
 }
 
 int main(int argc, char** argv) {

@@ -11,6 +11,8 @@
 
 #include "pgmorl/policy_state.h"
 #include "pgmorl_learner/mopg.h"
+#include "pgmorl_sim/env.h"
+#include "pgmorl_sim/rollout.h"
 
 extern "C" {
 void* __libc_malloc(size_t n);
@@ -81,7 +83,8 @@ using pgmorl_learner::MopgLearner;
 // The evaluation, whose memory does not grow with the batch (a fresh env, ~13 MB here) and would
 // hide the batch's peak at small sizes, is replaced by a constant answer.
 int64_t learnerPeak(const pgmorl_sim::ProblemInfo& info, int steps_per_env) {
-  MopgConfig cfg = MopgConfig::forProblem(info, 10);
+  MopgConfig cfg;
+  cfg.total_iterations = 10;
   cfg.steps_per_env = steps_per_env;
   cfg.num_envs = 2;
   const pgmorl::NetShape shape{info.obs_dim, info.act_dim, info.obj_dim, 64};
@@ -96,8 +99,9 @@ int64_t learnerPeak(const pgmorl_sim::ProblemInfo& info, int steps_per_env) {
   const int64_t base = g_live.load();
   g_peak = base;
   {
-    MopgLearner learner(cfg, info.name, std::move(state), std::vector<double>(info.obj_dim, 1.0 / info.obj_dim), 3,
-                        nullptr, eval);
+    pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(info.name, cfg.num_envs, 3);
+    MopgLearner learner(cfg, std::move(state), std::vector<double>(info.obj_dim, 1.0 / info.obj_dim), 3, sim.rollout,
+                        eval);
     learner.iterate(0);
     learner.iterate(1);
   }

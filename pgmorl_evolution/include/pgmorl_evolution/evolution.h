@@ -39,9 +39,6 @@ struct EvolutionConfig {
   PredictionConfig prediction;     // neighbourhood / fit settings
   int selection_threads = 0;       // threads scoring candidates (<= 0: all hardware threads)
   bool reference_selection = false;  // greedySelectReference instead of greedySelect (same tasks)
-
-  // Settings of a registry problem (§4, §11.3); throws on an unknown problem.
-  static EvolutionConfig fromProblem(const ProblemSettings& p, Algorithm a, uint64_t seed);
 };
 
 // One task handed to a learner: train parent_policy with weight for `iterations` PPO iterations.

@@ -31,21 +31,6 @@ std::string algorithmName(Algorithm a) {
   return "?";
 }
 
-EvolutionConfig EvolutionConfig::fromProblem(const ProblemSettings& p, Algorithm a, uint64_t seed) {
-  EvolutionConfig c;
-  c.obj_dim = p.obj_dim;
-  c.num_tasks = p.num_tasks;
-  c.delta_weight = p.delta_weight;
-  c.pbuffer_num = p.pbuffer_num;
-  c.pbuffer_size = p.pbuffer_size;
-  c.num_weight_candidates = p.num_weight_candidates;
-  c.sparsity_alpha = p.sparsity_alpha;
-  c.algorithm = a;
-  c.seed = seed;
-  c.schedule = makeSchedule(p);
-  return c;
-}
-
 Evolution::Evolution(const EvolutionConfig& cfg)
     : cfg_(cfg),
       grid_(pgmorl::simplexWeightGrid(cfg.obj_dim, cfg.delta_weight, cfg.min_weight, cfg.max_weight)),

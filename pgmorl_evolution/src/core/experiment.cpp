@@ -16,32 +16,17 @@
 #include "pgmorl/hypervolume.h"
 #include "pgmorl_evolution/evolution.h"
 #include "pgmorl_evolution/schedule.h"
+#include "pgmorl_sim/env.h"
 
 namespace fs = std::filesystem;
 
 namespace pgmorl_evolution {
 
-std::string launchName(const std::string& registry_name) {
-  std::string s = registry_name;
-  if (s.rfind("MO-", 0) == 0) s = s.substr(3);
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    if (c == '-') {
-      out += '_';
-    } else if (std::isupper(static_cast<unsigned char>(c))) {
-      if (i > 0 && s[i - 1] != '-') out += '_';
-      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+std::string launchName(const std::string& registry_name) { return pgmorl_sim::fileName(registry_name); }
 
 std::string registryName(const std::string& name) {
   std::string known;
-  for (const ProblemSettings& p : problemSettings()) {
+  for (const pgmorl_sim::ProblemInfo& p : pgmorl_sim::registry()) {
     if (name == p.name || name == launchName(p.name)) return p.name;
     known += (known.empty() ? "" : ", ") + launchName(p.name);
   }
@@ -199,7 +184,7 @@ Plan parsePlan(const std::string& text, const std::string& file) {
         } catch (const PlanError& err) {
           throw PlanError(where(file, e["problems"]) + ": " + err.what());
         }
-        const int m = problemSettings(reg).obj_dim;
+        const int m = pgmorl_sim::problemInfo(reg).obj_dim;
         for (const auto& a : algorithms) {
           Algorithm alg;
           try {

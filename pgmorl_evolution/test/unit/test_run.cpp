@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "pgmorl_evolution/config.h"
 #include "pgmorl_evolution/run.h"
 #include "pgmorl_evolution/schedule.h"
 #include "pgmorl_learner/mopg.h"
@@ -31,7 +32,9 @@ RunSettings tinySettings() {
   const auto& info = pgmorl_sim::problemInfo(kProblem);
   RunSettings s;
   s.problem = kProblem;
-  s.evo = EvolutionConfig::fromProblem(problemSettings(kProblem), Algorithm::kPgmorl, 3);
+  s.evo = pgmorl_evolution::loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml").evolution;
+  s.evo.algorithm = Algorithm::kPgmorl;
+  s.evo.seed = 3;
   s.evo.schedule = makeSchedule(6.0 * kSteps * kEnvs, kSteps, kEnvs, 2, 2);  // warm-up 2 + 2 generations of 2
   s.shape = pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64};
   s.steps_per_env = kSteps;
@@ -46,12 +49,14 @@ pgmorl::Objectives evaluateRoot(const pgmorl::PolicyState& st) {
 
 // A task trained by the real learner, as learner_node does for a goal.
 TaskResult train(const pgmorl_evolution::Run& run, const Task& t, int offset) {
-  const auto& info = pgmorl_sim::problemInfo(kProblem);
-  pgmorl_learner::MopgConfig cfg = pgmorl_learner::MopgConfig::forProblem(info, run.settings().evo.schedule.total_iters);
+  pgmorl_learner::MopgConfig cfg;
+  cfg.total_iterations = run.settings().evo.schedule.total_iters;
   cfg.steps_per_env = kSteps;
   cfg.num_envs = kEnvs;
-  pgmorl_learner::MopgLearner learner(cfg, kProblem, run.policy(t.parent_policy).state, t.weight,
-                                      3 * 1000 + static_cast<uint64_t>(t.index));
+  const uint64_t env_seed = 3 * 1000 + static_cast<uint64_t>(t.index);
+  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(kProblem, kEnvs, env_seed);
+  pgmorl_learner::MopgLearner learner(cfg, run.policy(t.parent_policy).state, t.weight, env_seed, sim.rollout,
+                                      sim.evaluate);
   TaskResult r;
   for (int i = 0; i < t.iterations; ++i) {
     const auto rep = learner.iterate(static_cast<uint32_t>(offset + i));

@@ -1,57 +1,75 @@
-// Generation schedule of implementation_facts §4 for all seven problems (the facts' table).
+// Generation schedules: the seven problems' paper budgets as config/*.yaml holds them, and makeSchedule itself.
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
+#include "pgmorl_evolution/config.h"
 #include "pgmorl_evolution/schedule.h"
 
+using pgmorl_evolution::loadProblemConfig;
 using pgmorl_evolution::makeSchedule;
-using pgmorl_evolution::problemSettings;
 
-TEST(Schedule, TableOfTheFactsForAllSevenProblems) {
+namespace {
+std::string config(const std::string& name) { return std::string(PGMORL_CONFIG_DIR) + "/" + name + ".yaml"; }
+}  // namespace
+
+// The paper profiles of config/*.yaml give the reference launchers' schedules (T_total, warm-up,
+// update-iter, generations and the last one's length, n, delta), written here from the paper's
+// Table 2 budgets by hand: T_total = floor(env_steps / (2048 * num_envs)).
+TEST(Schedule, PaperProfilesOfTheConfigsGiveTheReferenceSchedules) {
   struct Row {
+    const char* file;
     const char* name;
     int total, warmup, update, generations, last, n;
     double delta;
   };
-  // §4 table: T_total, warm-up, update-iter, evolutionary generations (last length), n, delta
   const Row rows[] = {
-      {"MO-HalfCheetah-v2", 610, 80, 20, 27, 10, 6, 0.2},
-      {"MO-Walker2d-v2", 610, 80, 20, 27, 10, 6, 0.2},
-      {"MO-Hopper-v2", 976, 200, 40, 20, 16, 6, 0.2},
-      {"MO-Ant-v2", 976, 200, 40, 20, 16, 6, 0.2},
-      {"MO-Swimmer-v2", 244, 40, 10, 21, 4, 6, 0.2},
-      {"MO-Humanoid-v2", 1220, 200, 40, 26, 20, 6, 0.2},
-      {"MO-Hopper-v3", 976, 200, 40, 20, 16, 15, 0.25},
+      {"half_cheetah_v2", "MO-HalfCheetah-v2", 610, 80, 20, 27, 10, 6, 0.2},
+      {"walker2d_v2", "MO-Walker2d-v2", 610, 80, 20, 27, 10, 6, 0.2},
+      {"hopper_v2", "MO-Hopper-v2", 976, 200, 40, 20, 16, 6, 0.2},
+      {"ant_v2", "MO-Ant-v2", 976, 200, 40, 20, 16, 6, 0.2},
+      {"swimmer_v2", "MO-Swimmer-v2", 244, 40, 10, 21, 4, 6, 0.2},
+      {"humanoid_v2", "MO-Humanoid-v2", 1220, 200, 40, 26, 20, 6, 0.2},
+      {"hopper_v3", "MO-Hopper-v3", 976, 200, 40, 20, 16, 15, 0.25},
   };
-  EXPECT_EQ(problemSettings().size(), 7u);
   for (const Row& r : rows) {
-    const auto& p = problemSettings(r.name);
-    const auto s = makeSchedule(p);
-    EXPECT_EQ(s.total_iters, r.total) << r.name;
-    EXPECT_EQ(s.warmup_iters, r.warmup) << r.name;
-    EXPECT_EQ(s.update_iter, r.update) << r.name;
-    EXPECT_EQ(s.numGenerations(), r.generations) << r.name;
+    SCOPED_TRACE(r.file);
+    const auto c = loadProblemConfig(config(r.file));
+    EXPECT_EQ(c.problem, r.name);
+    const auto run = c.run("paper");
+    const auto& s = run.evolution.schedule;
+    EXPECT_EQ(s.total_iters, r.total);
+    EXPECT_EQ(run.learner.total_iterations, r.total);
+    EXPECT_EQ(s.warmup_iters, r.warmup);
+    EXPECT_EQ(s.update_iter, r.update);
+    EXPECT_EQ(s.numGenerations(), r.generations);
     ASSERT_FALSE(s.generation_lengths.empty());
-    EXPECT_EQ(s.generation_lengths.back(), r.last) << r.name;
+    EXPECT_EQ(s.generation_lengths.back(), r.last);
     for (int g = 0; g + 1 < s.numGenerations(); ++g) EXPECT_EQ(s.generation_lengths[g], r.update);
-    EXPECT_EQ(s.stageEnds().back(), r.total) << r.name;
-    EXPECT_EQ(p.num_tasks, r.n) << r.name;
-    EXPECT_EQ(p.delta_weight, r.delta) << r.name;
+    EXPECT_EQ(s.stageEnds().back(), r.total);
+    EXPECT_EQ(run.evolution.num_tasks, r.n);
+    EXPECT_EQ(run.evolution.delta_weight, r.delta);
+    EXPECT_EQ(run.learner.steps_per_env, 2048);
   }
-  // per-problem settings of §11.3
-  EXPECT_EQ(problemSettings("MO-Hopper-v3").obj_dim, 3);
-  EXPECT_EQ(problemSettings("MO-Hopper-v3").pbuffer_num, 20);
-  EXPECT_EQ(problemSettings("MO-Hopper-v3").sparsity_alpha, 1e6);
-  EXPECT_EQ(problemSettings("MO-Humanoid-v2").num_processes, 8);
-  EXPECT_EQ(problemSettings("MO-Humanoid-v2").eval_num, 6);
-  EXPECT_EQ(problemSettings("MO-Humanoid-v2").gamma, 0.99);
-  EXPECT_EQ(problemSettings("MO-Swimmer-v2").seed_base, 2000);
-  EXPECT_EQ(problemSettings("MO-Walker2d-v2").seed_base, 1000);
+  // the problem-specific settings of the reference, now in the files
+  const auto v3 = loadProblemConfig(config("hopper_v3")).run("paper");
+  EXPECT_EQ(v3.evolution.obj_dim, 3);
+  EXPECT_EQ(v3.evolution.pbuffer_num, 20);
+  EXPECT_EQ(v3.evolution.sparsity_alpha, 1e6);
+  const auto humanoid = loadProblemConfig(config("humanoid_v2")).run("paper");
+  EXPECT_EQ(humanoid.learner.num_envs, 8);
+  EXPECT_EQ(humanoid.learner.eval_episodes, 6);
+  EXPECT_EQ(humanoid.learner.gamma, 0.99);
+  for (const char* f : {"half_cheetah_v2", "walker2d_v2", "hopper_v2", "ant_v2", "swimmer_v2", "hopper_v3"}) {
+    const auto r = loadProblemConfig(config(f)).run("paper");
+    EXPECT_EQ(r.learner.num_envs, 4) << f;
+    EXPECT_EQ(r.learner.eval_episodes, 1) << f;
+    EXPECT_EQ(r.learner.gamma, 0.995) << f;
+  }
 }
 
 TEST(Schedule, StageEndsAreTheOutputFolders) {
-  const auto s = makeSchedule(problemSettings("MO-HalfCheetah-v2"));
+  const auto s = loadProblemConfig(config("half_cheetah_v2")).run("paper").evolution.schedule;
   const auto ends = s.stageEnds();
   ASSERT_EQ(ends.size(), 28u);
   EXPECT_EQ(ends[0], 80);
@@ -82,12 +100,6 @@ TEST(Schedule, SmallBudgetsAndBadInput) {
   EXPECT_THROW(makeSchedule(100, 2048, 4, 2, 1), std::invalid_argument);
   EXPECT_THROW(makeSchedule(1e6, 2048, 0, 2, 1), std::invalid_argument);
   EXPECT_THROW(makeSchedule(1e6, 2048, 4, 2, 0), std::invalid_argument);
-  try {
-    problemSettings("MO-Nope-v0");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'MO-Nope-v0'"), std::string::npos);
-  }
 }
 
 int main(int argc, char** argv) {

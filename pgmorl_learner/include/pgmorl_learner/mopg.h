@@ -1,6 +1,7 @@
 #pragma once
-// MOPG: the vector-value PPO learner of PGMORL (supplement A.1, implementation_facts.md §3),
-// ROS-free. The caller owns the loop: MopgLearner::iterate() runs one PPO iteration (rollout,
+// MOPG: the vector-value PPO learner of PGMORL (supplement A.1), ROS-free and simulator-free: it
+// is given its rollout and evaluation functions (pgmorl_sim::inProcessSim for MuJoCo in process,
+// the sim_node client in learner_node). The caller owns the loop: MopgLearner::iterate() runs one PPO iteration (rollout,
 // per-objective reward scaling, GAE per objective, scalarised normalised advantages, 10 epochs of
 // clipped-surrogate + clipped vector value loss with Adam) and evaluates the new policy.
 // Networks float32 (pgmorl/network.h), returns and advantages in double.
@@ -14,12 +15,13 @@
 #include "pgmorl/policy_state.h"
 #include "pgmorl/rng.h"
 #include "pgmorl/running_stats.h"
-#include "pgmorl_sim/env.h"
-#include "pgmorl_sim/rollout.h"
+#include "pgmorl_sim/trajectory.h"
 
 namespace pgmorl_learner {
 
-// Hyper-parameters of one learner (defaults = the reference's forced settings, §3).
+// Hyper-parameters of one learner. A run fills every field from the `learner:` section of its
+// config/<problem>.yaml (the key names are the field names; pgmorl_evolution/config.h) and sends
+// them with each task; the initialisers are the reference's common values, for tests and tools.
 struct MopgConfig {
   double lr = 3e-4;              // initial Adam learning rate [-]
   double lr_decay_ratio = 1.0;   // lr_j = lr * (1 - j * ratio / total_iterations) [-]
@@ -35,13 +37,10 @@ struct MopgConfig {
   double max_grad_norm = 0.5;    // global gradient-norm clip [-]
   double reward_clip = 10.0;     // clip of the scaled objective rewards [-]
   int steps_per_env = 2048;      // rollout length per env per iteration [steps]
-  int num_envs = 4;              // envs per task (Humanoid 8) [-]
+  int num_envs = 4;              // envs per task [-]
   int epochs = 10;               // PPO epochs per iteration [-]
   int minibatches = 32;          // minibatches per epoch (size = steps*envs/minibatches, drop-last) [-]
-  int eval_episodes = 1;         // deterministic evaluation episodes (Humanoid 6) [-]
-  int num_threads = 1;           // threads of the in-process rollout (env stepping) [-]
-  // The reference's settings for a problem (num_envs, gamma, eval episodes) and its T_total.
-  static MopgConfig forProblem(const pgmorl_sim::ProblemInfo& info, int total_iterations);
+  int eval_episodes = 1;         // deterministic evaluation episodes per iteration [-]
   // Throws std::invalid_argument("MopgConfig::validate: <field> ...") on an invalid value,
   // including a batch steps_per_env * num_envs above kMaxBatchSteps.
   void validate() const;
@@ -74,12 +73,9 @@ struct IterationReport {
   std::vector<double> train_episode_objectives;  // sums of training episodes completed in the rollout, K*obj_dim
 };
 
-// Collects steps_per_env steps per env with policy (actor + obs_rms); must fill out completely,
-// including out.obs_stats (the updated observation statistics). Episodes must continue across calls.
-using RolloutFn = std::function<void(const pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed,
-                                     pgmorl_sim::Trajectory& out)>;
-// Deterministic evaluation of policy over `episodes` episodes, episode k reset with seed + k.
-using EvalFn = std::function<pgmorl_sim::EvalResult(const pgmorl::PolicyState& policy, int episodes, uint64_t seed)>;
+// The learner's simulator: rollouts and deterministic evaluations (pgmorl_sim/trajectory.h).
+using RolloutFn = pgmorl_sim::RolloutFn;
+using EvalFn = pgmorl_sim::EvalFn;
 
 // ---------------- building blocks (public for tests) ----------------
 
@@ -131,13 +127,13 @@ double criticLoss(const pgmorl::NetShape& shape, const float* critic, const floa
 // ---------------- the learner ----------------
 class MopgLearner {
  public:
-  // A task: `state` (inherited whole, validated against the problem), scalarisation `weight`
-  // (obj_dim entries), env seed of the task. Rollouts: `rollout` if given, else an in-process
-  // RolloutSession (cfg.num_envs envs, cfg.num_threads threads); evaluation likewise.
-  // Throws std::invalid_argument naming both numbers when dims or weight length do not fit.
-  MopgLearner(const MopgConfig& cfg, const std::string& problem, pgmorl::PolicyState state,
-              std::vector<double> weight, uint64_t env_seed, RolloutFn rollout = nullptr, EvalFn eval = nullptr,
-              std::shared_ptr<const mjModel> model = nullptr);
+  // A task: `state` (inherited whole, validated), scalarisation `weight` (state.shape.obj_dim
+  // entries), env seed of the task (the evaluation's seed), and the simulator: `rollout` must
+  // return cfg.num_envs x steps_per_env batches of the state's sizes (checked every iteration),
+  // `eval` evaluates. Throws std::invalid_argument naming both numbers when the weight length does
+  // not fit, or when a function is missing.
+  MopgLearner(const MopgConfig& cfg, pgmorl::PolicyState state, std::vector<double> weight, uint64_t env_seed,
+              RolloutFn rollout, EvalFn eval);
   ~MopgLearner();
   // One PPO iteration with global iteration index j (lr schedule; noise and minibatch streams
   // seeded with j, as the reference reseeds torch with j), then the evaluation. Learner thread only.
@@ -145,9 +141,6 @@ class MopgLearner {
   const pgmorl::PolicyState& state() const { return state_; }
   const std::vector<double>& weight() const { return weight_; }
   const MopgConfig& config() const { return cfg_; }
-  const pgmorl_sim::ProblemInfo& info() const { return info_; }
-  // The in-process session (nullptr when an injected rollout function is used).
-  pgmorl_sim::RolloutSession* session() { return session_.get(); }
   // The last rollout (for tests and tools).
   const pgmorl_sim::Trajectory& lastTrajectory() const { return traj_; }
   // The normalised per-objective returns / scalar advantages of the last update (for tests).
@@ -157,12 +150,9 @@ class MopgLearner {
  private:
   void update(IterationReport& rep, uint32_t j);
   MopgConfig cfg_;
-  pgmorl_sim::ProblemInfo info_;
   pgmorl::PolicyState state_;
   std::vector<double> weight_;
   uint64_t env_seed_;
-  std::shared_ptr<const mjModel> model_;
-  std::unique_ptr<pgmorl_sim::RolloutSession> session_;
   RolloutFn rollout_;
   EvalFn eval_;
   RewardScaler scaler_;

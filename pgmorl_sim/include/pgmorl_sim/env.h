@@ -7,7 +7,7 @@
 //   MO-Ant-v2          0 x-axis speed       1 y-axis speed
 //   MO-Walker2d-v2     0 forward speed      1 energy efficiency
 //   MO-Humanoid-v2     0 forward speed      1 energy efficiency
-// Formulas: ../shared/spec/implementation_facts.md §1; models: pgmorl_sim/models/*.xml.
+// Rewards, termination and observations of each problem: docs/PROBLEMS.md; models: pgmorl_sim/models/*.xml.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -19,7 +19,13 @@
 
 namespace pgmorl_sim {
 
-// Static description of one problem (one registry entry).
+class Env;
+struct ProblemInfo;
+// Builds the problem's Env on a model whose sizes were checked against the entry.
+using EnvFactory = std::unique_ptr<Env> (*)(const ProblemInfo& info, std::shared_ptr<const mjModel> model);
+
+// Static description of one problem: its registry entry, the only place that names the problem,
+// its sizes, its model file and its Env class. Learner and run settings live in config/*.yaml.
 struct ProblemInfo {
   std::string name;                        // registry name, e.g. "MO-Hopper-v2"
   std::string model_file;                  // MJCF file name in pgmorl_sim/models/
@@ -29,7 +35,8 @@ struct ProblemInfo {
                                                 // (Humanoid: ctrlrange, applied by MuJoCo only)
   int horizon = 0;                         // time limit [steps] (500, Humanoid 1000)
   int frame_skip = 0; double dt = 0.0;     // mj_step calls per env step; dt = timestep * frame_skip [s]
-  int num_envs = 0; double gamma = 0.0;    // PPO defaults for the problem (4 / 0.995; Humanoid 8 / 0.99)
+  int nq = 0, nv = 0, nu = 0, nbody = 0;   // sizes the compiled model must have (checked by makeEnv)
+  EnvFactory create = nullptr;             // the problem's Env class
 };
 
 // Outcome flags of one env step. terminated: the problem's own end condition (or unstable);
@@ -95,7 +102,12 @@ class Env {
 };
 
 const std::vector<ProblemInfo>& registry();                    // all seven problems
-const ProblemInfo& problemInfo(const std::string& name);       // throws std::invalid_argument naming it
+// The entry of a registry name ("MO-Hopper-v3") or of its file name ("hopper_v3", see fileName);
+// throws std::invalid_argument naming it.
+const ProblemInfo& problemInfo(const std::string& name);
+// The problem's name in file names (config/<name>.yaml, <name>.launch): "MO-HalfCheetah-v2" ->
+// "half_cheetah_v2" (no "MO-", words joined by '_', lower case).
+std::string fileName(const std::string& registry_name);
 // Loads info.model_file from $PGMORL_MODEL_DIR or the package's models/ folder; RAII (mj_deleteModel);
 // throws std::runtime_error naming the path on a missing file or a compile error.
 std::shared_ptr<const mjModel> loadModel(const ProblemInfo&);

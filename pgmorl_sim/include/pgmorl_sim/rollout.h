@@ -2,7 +2,8 @@
 // Vectorised rollouts in process: a small thread pool, RolloutSession (E envs of one problem,
 // one mjData each sharing one mjModel, batched policy forward, observation normaliser updated
 // with each batch then applied, Gaussian action noise from a seeded Rng, auto-reset, episodes
-// continuing across collect() calls) and deterministic policy evaluation (§2 of the spec).
+// continuing across collect() calls) and deterministic policy evaluation; inProcessSim() wraps
+// both as the learner's RolloutFn / EvalFn.
 #include <condition_variable>
 #include <exception>
 #include <cstdint>
@@ -18,28 +19,9 @@
 #include "pgmorl/rng.h"
 #include "pgmorl/running_stats.h"
 #include "pgmorl_sim/env.h"
+#include "pgmorl_sim/trajectory.h"
 
 namespace pgmorl_sim {
-
-// A rollout of E envs for T steps, time-major (index t * E + e); twin of pgmorl_msgs/TrajectoryBatch.
-struct Trajectory {
-  int num_envs = 0, steps_per_env = 0, obs_dim = 0, act_dim = 0, obj_dim = 0;
-  std::vector<float> observations;        // normalised obs fed to the policy, T*E*obs_dim [-]
-  std::vector<float> actions;             // sampled unclipped actions, T*E*act_dim [action units]
-  std::vector<float> log_probs;           // log-probability of each action, T*E [nats]
-  std::vector<double> rewards;            // raw objective reward vectors, T*E*obj_dim [objective units]
-  std::vector<uint8_t> terminated;        // 1: episode ended by the termination rule (or instability), T*E
-  std::vector<uint8_t> truncated;         // 1: step reached the time limit (may also be terminated), T*E
-  std::vector<uint8_t> unstable;          // 1: physics went non-finite, env was reset, T*E
-  std::vector<float> final_observations;  // normalised obs after the last step, E*obs_dim [-]
-  std::vector<double> episode_objectives; // sums of episodes completed in this rollout, K*obj_dim
-  std::vector<uint32_t> episode_lengths;  // lengths of those K episodes [steps]
-  pgmorl::RunningMeanStd obs_stats;       // observation statistics after the rollout's updates
-  // Sizes all arrays for (E, T, dims) and clears the episode lists (no allocation when unchanged).
-  void resize(int E, int T, int obs, int act, int obj);
-  // Throws std::invalid_argument("Trajectory::validate: ...") naming the array and both sizes.
-  void validate() const;
-};
 
 // Fixed set of worker threads running parallelFor jobs; the calling thread takes part.
 // Not re-entrant: one parallelFor at a time, from one thread.
@@ -120,17 +102,22 @@ class RolloutSession {
   RolloutTiming timing_;
 };
 
-// Result of evaluate(): mean and per-episode raw undiscounted objective sums.
-struct EvalResult {
-  std::vector<double> mean_objectives;     // obj_dim [objective units]
-  std::vector<double> episode_objectives;  // episodes*obj_dim [objective units]
-  std::vector<uint32_t> episode_lengths;   // episodes [steps]
-};
-
-// Deterministic evaluation (spec §2): for k = 0..episodes-1 a fresh env reset with seed + k,
+// Deterministic evaluation: for k = 0..episodes-1 a fresh env reset with seed + k,
 // Gaussian mean action, frozen policy.obs_rms (clip 10), raw undiscounted objective sums up to
 // the time limit. Throws std::invalid_argument on episodes < 1 or a shape mismatch.
 EvalResult evaluate(const pgmorl::PolicyState& policy, const std::string& problem, int episodes, uint64_t seed,
                     std::shared_ptr<const mjModel> model = nullptr);
+
+// The MuJoCo-backed rollout and evaluation functions of one learner task: a RolloutSession of
+// num_envs envs of `problem` (env e reset with env_seed + e, num_threads stepping threads) and
+// evaluate() on the same model (loaded from the registry when null). `session` is the session the
+// rollout function uses (for timing and tests); the functions keep it alive.
+struct InProcessSim {
+  RolloutFn rollout;
+  EvalFn evaluate;
+  std::shared_ptr<RolloutSession> session;
+};
+InProcessSim inProcessSim(const std::string& problem, int num_envs, uint64_t env_seed, int num_threads = 1,
+                          std::shared_ptr<const mjModel> model = nullptr);
 
 }  // namespace pgmorl_sim

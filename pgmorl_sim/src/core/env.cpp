@@ -3,6 +3,7 @@
 
 #include "problems.h"
 
+#include <cctype>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -210,8 +211,27 @@ std::shared_ptr<const mjModel> loadModel(const ProblemInfo& info) {
   return std::shared_ptr<const mjModel>(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
 }
 
+std::string fileName(const std::string& registry_name) {
+  std::string s = registry_name;
+  if (s.rfind("MO-", 0) == 0) s = s.substr(3);
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '-') {
+      out += '_';
+    } else if (std::isupper(static_cast<unsigned char>(c))) {
+      if (i > 0 && s[i - 1] != '-') out += '_';
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 const ProblemInfo& problemInfo(const std::string& name) {
   for (const auto& p : registry()) if (p.name == name) return p;
+  for (const auto& p : registry()) if (fileName(p.name) == name) return p;
   std::string known;
   for (const auto& p : registry()) known += (known.empty() ? "" : ", ") + p.name;
   throw std::invalid_argument("problemInfo: unknown problem '" + name + "' (known: " + known + ")");

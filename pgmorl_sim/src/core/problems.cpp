@@ -1,6 +1,6 @@
 // The seven PGMORL problems: registry entries and observation / reward / termination rules
-// (../shared/spec/implementation_facts.md §1, models.md §0). All quantities are read directly
-// after the last mj_step of an env step, without an extra mj_forward (as the reference does).
+// (docs/PROBLEMS.md). All quantities are read directly after the last mj_step of an env step,
+// without an extra mj_forward (as the reference does).
 #include "problems.h"
 
 #include <algorithm>
@@ -14,9 +14,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Humanoid energy term. The reference reads data.ctrl after mj_step; MuJoCo 2.0 clamped ctrl to
-// ctrlrange (±0.4) in place, 2.2.2 no longer does (mujoco_versions.md, 2.2.1 row). We reproduce
-// the reference's runtime, so the term uses the clamped control (true). false would use the raw
-// policy output, as implementation_facts.md §1.7 reads the code without the engine's side effect.
+// ctrlrange (±0.4) in place, 2.2.2 no longer does (the 2.2.1 changelog). We reproduce the
+// reference's runtime, so the term uses the clamped control (true). false would use the raw policy
+// output, which is what the reference's code says when read without the engine's side effect
+// (docs/PROBLEMS.md, MO-Humanoid-v2).
 constexpr bool kHumanoidEnergyFromClampedCtrl = true;
 
 double sumSq(const double* a, int n) {
@@ -32,26 +33,6 @@ void qposQvelObs(const mjModel* m, const mjData* d, int from, bool clip_vel, dou
   int k = 0;
   for (int i = from; i < m->nq; ++i) obs[k++] = d->qpos[i];
   for (int i = 0; i < m->nv; ++i) obs[k++] = clip_vel ? clip10(d->qvel[i]) : d->qvel[i];
-}
-
-ProblemInfo makeInfo(const char* name, const char* file, int obs, int act, std::vector<std::string> objs,
-                     std::vector<double> lo, std::vector<double> hi, int horizon, int frame_skip,
-                     double timestep, int num_envs, double gamma) {
-  ProblemInfo p;
-  p.name = name;
-  p.model_file = file;
-  p.obs_dim = obs;
-  p.act_dim = act;
-  p.obj_dim = static_cast<int>(objs.size());
-  p.objective_names = std::move(objs);
-  p.action_low = std::move(lo);
-  p.action_high = std::move(hi);
-  p.horizon = horizon;
-  p.frame_skip = frame_skip;
-  p.dt = timestep * frame_skip;
-  p.num_envs = num_envs;
-  p.gamma = gamma;
-  return p;
 }
 
 std::vector<double> fill(int n, double v) { return std::vector<double>(n, v); }
@@ -192,69 +173,101 @@ class Humanoid : public Env {
   bool resetNoise() const override { return true; }
 };
 
-struct Sizes { const char* name; int nq, nv, nu, nbody; };
-constexpr Sizes kSizes[] = {
-    {"MO-HalfCheetah-v2", 9, 9, 6, 8}, {"MO-Hopper-v2", 6, 6, 3, 5},  {"MO-Hopper-v3", 6, 6, 3, 5},
-    {"MO-Swimmer-v2", 5, 5, 2, 4},     {"MO-Ant-v2", 15, 14, 8, 14},  {"MO-Walker2d-v2", 9, 9, 6, 8},
-    {"MO-Humanoid-v2", 24, 23, 17, 14}};
+
+template <class E>
+std::unique_ptr<Env> create(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
+  return std::unique_ptr<Env>(new E(info, std::move(model)));
+}
+std::unique_ptr<Env> createHopperV2(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
+  return std::unique_ptr<Env>(new Hopper(info, std::move(model), false));
+}
+std::unique_ptr<Env> createHopperV3(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
+  return std::unique_ptr<Env>(new Hopper(info, std::move(model), true));
+}
+
+// Everything the simulator knows about a problem, in one place.
+struct Entry {
+  const char* name;
+  const char* model_file;
+  int obs_dim, act_dim;
+  std::vector<std::string> objectives;
+  std::vector<double> action_low, action_high;
+  int horizon, frame_skip;
+  double timestep;               // the model's opt.timestep [s]
+  int nq, nv, nu, nbody;         // the compiled model's sizes
+  EnvFactory create;
+};
+
+ProblemInfo toInfo(const Entry& e) {
+  ProblemInfo p;
+  p.name = e.name;
+  p.model_file = e.model_file;
+  p.obs_dim = e.obs_dim;
+  p.act_dim = e.act_dim;
+  p.obj_dim = static_cast<int>(e.objectives.size());
+  p.objective_names = e.objectives;
+  p.action_low = e.action_low;
+  p.action_high = e.action_high;
+  p.horizon = e.horizon;
+  p.frame_skip = e.frame_skip;
+  p.dt = e.timestep * e.frame_skip;
+  p.nq = e.nq;
+  p.nv = e.nv;
+  p.nu = e.nu;
+  p.nbody = e.nbody;
+  p.create = e.create;
+  return p;
+}
 
 }  // namespace
 
 const std::vector<ProblemInfo>& registry() {
   static const std::vector<ProblemInfo> r = [] {
     const std::vector<std::string> speed_energy = {"Forward Speed", "Energy Efficiency"};
+    // name, model, obs, act, objectives, action bounds, horizon, frame_skip, timestep, nq nv nu nbody, Env
+    const Entry entries[] = {
+        {"MO-HalfCheetah-v2", "half_cheetah.xml", 17, 6, speed_energy, fill(6, -1), fill(6, 1), 500, 5, 0.01,
+         9, 9, 6, 8, &create<HalfCheetah>},
+        {"MO-Hopper-v2", "hopper.xml", 11, 3, {"Running Speed", "Jumping Height"}, {-2, -2, -4}, {2, 2, 4}, 500, 5,
+         0.002, 6, 6, 3, 5, &createHopperV2},
+        {"MO-Hopper-v3", "hopper.xml", 11, 3, {"Running Speed", "Jumping Height", "Energy Efficiency"},
+         {-2, -2, -4}, {2, 2, 4}, 500, 5, 0.002, 6, 6, 3, 5, &createHopperV3},
+        {"MO-Swimmer-v2", "swimmer.xml", 8, 2, speed_energy, fill(2, -1), fill(2, 1), 500, 4, 0.01,
+         5, 5, 2, 4, &create<Swimmer>},
+        {"MO-Ant-v2", "ant.xml", 27, 8, {"X-Axis Speed", "Y-Axis Speed"}, fill(8, -1), fill(8, 1), 500, 5, 0.01,
+         15, 14, 8, 14, &create<Ant>},
+        {"MO-Walker2d-v2", "walker2d.xml", 17, 6, speed_energy, fill(6, -1), fill(6, 1), 500, 4, 0.002,
+         9, 9, 6, 8, &create<Walker2d>},
+        // Humanoid: the bounds are the model's ctrlrange, applied by MuJoCo only
+        {"MO-Humanoid-v2", "humanoid.xml", 376, 17, speed_energy, fill(17, -0.4), fill(17, 0.4), 1000, 5, 0.003,
+         24, 23, 17, 14, &create<Humanoid>},
+    };
     std::vector<ProblemInfo> v;
-    v.push_back(makeInfo("MO-HalfCheetah-v2", "half_cheetah.xml", 17, 6, speed_energy, fill(6, -1), fill(6, 1),
-                         500, 5, 0.01, 4, 0.995));
-    v.push_back(makeInfo("MO-Hopper-v2", "hopper.xml", 11, 3, {"Running Speed", "Jumping Height"}, {-2, -2, -4},
-                         {2, 2, 4}, 500, 5, 0.002, 4, 0.995));
-    v.push_back(makeInfo("MO-Hopper-v3", "hopper.xml", 11, 3,
-                         {"Running Speed", "Jumping Height", "Energy Efficiency"}, {-2, -2, -4}, {2, 2, 4}, 500, 5,
-                         0.002, 4, 0.995));
-    v.push_back(makeInfo("MO-Swimmer-v2", "swimmer.xml", 8, 2, speed_energy, fill(2, -1), fill(2, 1), 500, 4, 0.01,
-                         4, 0.995));
-    v.push_back(makeInfo("MO-Ant-v2", "ant.xml", 27, 8, {"X-Axis Speed", "Y-Axis Speed"}, fill(8, -1), fill(8, 1),
-                         500, 5, 0.01, 4, 0.995));
-    v.push_back(makeInfo("MO-Walker2d-v2", "walker2d.xml", 17, 6, speed_energy, fill(6, -1), fill(6, 1), 500, 4,
-                         0.002, 4, 0.995));
-    v.push_back(makeInfo("MO-Humanoid-v2", "humanoid.xml", 376, 17, speed_energy, fill(17, -0.4), fill(17, 0.4),
-                         1000, 5, 0.003, 8, 0.99));
+    for (const Entry& e : entries) v.push_back(toInfo(e));
     return v;
   }();
   return r;
 }
 
 void checkModel(const ProblemInfo& info, const mjModel* m) {
-  for (const auto& s : kSizes) {
-    if (info.name != s.name) continue;
-    auto bad = [&](const char* what, int got, int want) {
-      if (got != want)
-        throw std::invalid_argument("makeEnv: model for " + info.name + " has " + what + " = " +
-                                    std::to_string(got) + ", expected " + std::to_string(want));
-    };
-    bad("nq", m->nq, s.nq);
-    bad("nv", m->nv, s.nv);
-    bad("nu", m->nu, s.nu);
-    bad("nbody", m->nbody, s.nbody);
-    const double ts = info.dt / info.frame_skip;
-    if (std::abs(m->opt.timestep - ts) > 1e-12 * ts)
-      throw std::invalid_argument("makeEnv: model for " + info.name + " has timestep " +
-                                  std::to_string(m->opt.timestep) + ", expected " + std::to_string(ts));
-    return;
-  }
-  throw std::invalid_argument("makeEnv: no size table for problem " + info.name);
+  auto bad = [&](const char* what, int got, int want) {
+    if (got != want)
+      throw std::invalid_argument("makeEnv: model for " + info.name + " has " + what + " = " + std::to_string(got) +
+                                  ", expected " + std::to_string(want));
+  };
+  bad("nq", m->nq, info.nq);
+  bad("nv", m->nv, info.nv);
+  bad("nu", m->nu, info.nu);
+  bad("nbody", m->nbody, info.nbody);
+  const double ts = info.dt / info.frame_skip;
+  if (std::abs(m->opt.timestep - ts) > 1e-12 * ts)
+    throw std::invalid_argument("makeEnv: model for " + info.name + " has timestep " +
+                                std::to_string(m->opt.timestep) + ", expected " + std::to_string(ts));
 }
 
 std::unique_ptr<Env> createEnv(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
-  const std::string& n = info.name;
-  if (n == "MO-HalfCheetah-v2") return std::unique_ptr<Env>(new HalfCheetah(info, std::move(model)));
-  if (n == "MO-Hopper-v2") return std::unique_ptr<Env>(new Hopper(info, std::move(model), false));
-  if (n == "MO-Hopper-v3") return std::unique_ptr<Env>(new Hopper(info, std::move(model), true));
-  if (n == "MO-Swimmer-v2") return std::unique_ptr<Env>(new Swimmer(info, std::move(model)));
-  if (n == "MO-Ant-v2") return std::unique_ptr<Env>(new Ant(info, std::move(model)));
-  if (n == "MO-Walker2d-v2") return std::unique_ptr<Env>(new Walker2d(info, std::move(model)));
-  if (n == "MO-Humanoid-v2") return std::unique_ptr<Env>(new Humanoid(info, std::move(model)));
-  throw std::invalid_argument("makeEnv: no environment class for problem " + n);
+  if (!info.create) throw std::invalid_argument("makeEnv: problem " + info.name + " has no Env class");
+  return info.create(info, std::move(model));
 }
 
 }  // namespace pgmorl_sim

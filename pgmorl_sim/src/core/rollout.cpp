@@ -334,4 +334,23 @@ EvalResult evaluate(const pgmorl::PolicyState& policy, const std::string& proble
   return res;
 }
 
+// ---------------- in-process functions for a learner ----------------
+InProcessSim inProcessSim(const std::string& problem, int num_envs, uint64_t env_seed, int num_threads,
+                          std::shared_ptr<const mjModel> model) {
+  const ProblemInfo& info = problemInfo(problem);
+  if (!model) model = loadModel(info);
+  InProcessSim sim;
+  sim.session = std::make_shared<RolloutSession>(problem, num_envs, env_seed, num_threads, model);
+  std::shared_ptr<RolloutSession> sess = sim.session;
+  sim.rollout = [sess](const pgmorl::PolicyState& p, int T, uint64_t seed, Trajectory& out) {
+    pgmorl::RunningMeanStd rms = p.obs_rms;
+    sess->collect(p.shape, p.actor.data(), rms, T, seed, out);
+  };
+  const std::string name = info.name;
+  sim.evaluate = [name, model](const pgmorl::PolicyState& p, int episodes, uint64_t seed) {
+    return evaluate(p, name, episodes, seed, model);
+  };
+  return sim;
+}
+
 }  // namespace pgmorl_sim

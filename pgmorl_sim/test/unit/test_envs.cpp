@@ -18,7 +18,7 @@ using namespace pgmorl_sim;
 namespace {
 
 struct Expected { const char* name; int obs, act, obj, frame_skip; double dt; int horizon; };
-// implementation_facts.md §1.8 summary table
+// sizes of docs/PROBLEMS.md, written independently of the registry
 const Expected kExpected[] = {
     {"MO-HalfCheetah-v2", 17, 6, 2, 5, 0.05, 500}, {"MO-Hopper-v2", 11, 3, 2, 5, 0.01, 500},
     {"MO-Hopper-v3", 11, 3, 3, 5, 0.01, 500},      {"MO-Swimmer-v2", 8, 2, 2, 4, 0.04, 500},
@@ -43,7 +43,7 @@ void progress(const std::string& n, const mjModel* m, const mjData* d, double* p
   }
 }
 
-// Rewards of implementation_facts.md §1 from the state after the step and the applied action.
+// Rewards of docs/PROBLEMS.md from the state after the step and the applied action.
 std::vector<double> handReward(const std::string& n, const mjData* d, const double* a, int na, const double* b,
                                const double* e, double dt) {
   double sq = 0;
@@ -77,7 +77,7 @@ bool handTerminated(const std::string& n, const mjData* d) {
   return false;  // Swimmer, Ant (Ant: only non-finite states, reported as unstable)
 }
 
-// Observation layout of implementation_facts.md §1 rebuilt from the data.
+// Observation layout of docs/PROBLEMS.md rebuilt from the data.
 std::vector<double> handObs(const std::string& n, const mjModel* m, const mjData* d) {
   std::vector<double> o;
   const int from = (n == "MO-Swimmer-v2" || n == "MO-Ant-v2" || n == "MO-Humanoid-v2") ? 2 : 1;
@@ -118,8 +118,7 @@ TEST(Registry, ListsAllSevenProblemsWithTheirSizes) {
     EXPECT_EQ(p.horizon, e.horizon);
     EXPECT_EQ(static_cast<int>(p.objective_names.size()), e.obj);
     EXPECT_EQ(static_cast<int>(p.action_low.size()), e.act);
-    EXPECT_EQ(p.num_envs, std::string(e.name) == "MO-Humanoid-v2" ? 8 : 4);
-    EXPECT_DOUBLE_EQ(p.gamma, std::string(e.name) == "MO-Humanoid-v2" ? 0.99 : 0.995);
+    EXPECT_NE(p.create, nullptr);
   }
   try {
     problemInfo("MO-Nope-v0");

@@ -1,4 +1,4 @@
-// Every model compiles and matches the check table of models.md §7: sizes, qpos0, body masses,
+// Every model compiles and matches the check table (check_table.h): sizes, qpos0, body masses,
 // COMs and inertias (MuJoCo 2.0 capsule rule, explicit inertials), joint ranges, gears and
 // ctrlranges; the collision geoms reproduce the table's MuJoCo-2.2.2 inertia-from-geoms column.
 #include "check_table.h"
@@ -67,6 +67,45 @@ TEST(Models, SizesAndQpos0MatchCheckTable) {
     EXPECT_DOUBLE_EQ(m->opt.timestep, t.timestep);
     ASSERT_EQ(static_cast<int>(t.qpos0.size()), m->nq);
     for (int i = 0; i < m->nq; ++i) EXPECT_NEAR(m->qpos0[i], t.qpos0[i], 1e-12) << "qpos0[" << i << "]";
+  }
+}
+
+// The registry entry is the only place that holds a problem's sizes: they must be the compiled
+// model's, and the check table (written from the reference's files, independently of the registry)
+// must agree with both.
+TEST(Models, RegistrySizesMatchTheCompiledModelsAndTheCheckTable) {
+  ASSERT_EQ(pgmorl_sim::registry().size(), check_table::models().size());
+  for (const auto& info : pgmorl_sim::registry()) {
+    SCOPED_TRACE(info.name);
+    auto m = loadModel(info);
+    EXPECT_EQ(info.nq, m->nq);
+    EXPECT_EQ(info.nv, m->nv);
+    EXPECT_EQ(info.nu, m->nu);
+    EXPECT_EQ(info.nbody, m->nbody);
+    EXPECT_EQ(info.act_dim, m->nu);
+    EXPECT_DOUBLE_EQ(info.dt, m->opt.timestep * info.frame_skip);
+    const auto t = std::find_if(check_table::models().begin(), check_table::models().end(),
+                                [&](const check_table::Model& x) { return info.name == x.problem; });
+    ASSERT_NE(t, check_table::models().end());
+    EXPECT_EQ(info.nq, t->nq);
+    EXPECT_EQ(info.nv, t->nv);
+    EXPECT_EQ(info.nu, t->nu);
+    EXPECT_EQ(info.nbody, t->nbody);
+    // observation sizes from the model's sizes by each problem's rule (docs/PROBLEMS.md)
+    const int skip = (info.name == "MO-Swimmer-v2" || info.name == "MO-Ant-v2" || info.name == "MO-Humanoid-v2") ? 2 : 1;
+    int obs = m->nq - skip + m->nv;
+    if (info.name == "MO-Humanoid-v2") obs += 10 * m->nbody + 6 * m->nbody + m->nv + 6 * m->nbody;
+    EXPECT_EQ(info.obs_dim, obs);
+    // a model with the wrong sizes is refused by the entry's check, naming the size
+    if (info.name == "MO-Hopper-v3") {
+      auto walker = loadModel(pgmorl_sim::problemInfo("MO-Walker2d-v2"));
+      try {
+        pgmorl_sim::makeEnv(info.name, walker);
+        ADD_FAILURE() << "a Walker2d model was accepted for Hopper";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("nq = 9, expected 6"), std::string::npos) << e.what();
+      }
+    }
   }
 }
 

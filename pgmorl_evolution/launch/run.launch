@@ -1,16 +1,20 @@
 <launch>
-  <!-- One PGMORL run, shared by the per-problem launch files: sim_node per learner (unless
-       in_process), num_learners learner_nodes (1..8), evolution_node, front_markers (RViz), rosbag record of the
-       /pgmorl topics into <output_dir>/front.bag (front_resumed.bag with resume:=true, so the first
-       part's bag is kept). -->
-  <arg name="config_name"/>                        <!-- config/<config_name>.yaml, e.g. hopper_v3 -->
-  <arg name="problem"/>                            <!-- registry name, e.g. MO-Hopper-v3 -->
-  <arg name="config" default="$(find pgmorl)/config/$(arg config_name).yaml"/>
+  <!-- One PGMORL run of any problem: roslaunch pgmorl_evolution run.launch problem:=hopper_v3
+       [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random] [seed:=0] [num_tasks:=N] [num_learners:=2]
+       [in_process:=false] [output_dir:=...] [record:=true] [markers:=true] [resume:=false] [overwrite:=false]
+       [config:=FILE]. The per-problem launch files (<problem>.launch) include this one.
+       Starts a sim_node per learner (unless in_process), num_learners learner_nodes (1..8),
+       evolution_node, front_markers (RViz) and a rosbag record of the /pgmorl topics into
+       <output_dir>/front.bag (front_resumed.bag with resume:=true, so the first part's bag is kept).
+       Everything about the run is in the config file; the nodes get the problem's name from it
+       (evolution_node) or from `problem` (its file name, which the simulator's registry resolves). -->
+  <arg name="problem"/>                            <!-- config/<problem>.yaml, e.g. hopper_v3 -->
+  <arg name="config" default="$(find pgmorl)/config/$(arg problem).yaml"/>
   <arg name="algorithm" default="pgmorl"/>         <!-- pgmorl | ra | pfa | moead | random -->
   <arg name="seed" default="0"/>
   <arg name="num_tasks" default=""/>               <!-- empty: the config's evolution/num_tasks -->
   <arg name="profile" default="quick"/>            <!-- quick | paper (Table 2) -->
-  <arg name="output_dir" default="$(env HOME)/pgmorl_runs/$(arg config_name)_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
+  <arg name="output_dir" default="$(env HOME)/pgmorl_runs/$(arg problem)_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
   <arg name="num_learners" default="2"/>           <!-- 1..8; default = the 2 cores of this machine -->
   <arg name="in_process" default="false"/>         <!-- true: learners simulate in process, no sim_nodes -->
   <arg name="record" default="true"/>
@@ -35,6 +39,7 @@
 
   <node pkg="pgmorl_evolution" type="evolution_node" name="evolution_node" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
+    <param name="config_file" value="$(arg config)"/>
     <param name="algorithm" value="$(arg algorithm)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="num_tasks" value="$(arg num_tasks)" if="$(eval num_tasks != '')"/>

@@ -1,0 +1,105 @@
+#pragma once
+// The run configuration of a problem, config/<problem>.yaml: the one place that holds the run's
+// settings. It fills one struct per component with the struct's own field names:
+//   problem: <registry name>
+//   evolution: {...}        -> EvolutionConfig (num_tasks, delta_weight, min_weight, max_weight,
+//                              pbuffer_num, pbuffer_size, num_weight_candidates, sparsity_alpha)
+//   learner: {...}          -> pgmorl_learner::MopgConfig (every field but total_iterations, which
+//                              is the schedule's T_total), sent to the learners with each task
+//   profile_<name>: {...}   -> BudgetProfile (env_steps_per_task, warmup_iterations,
+//                              update_iterations; optional steps_per_env, num_envs that replace the
+//                              learner's for this profile)
+// Every key is required, an unknown or misspelt key is an error, and values are typed as rosparam
+// (YAML 1.1) reads them, so a file that loads here loads the same way into a node's parameters.
+// Errors are ConfigError: the file (and line) or parameter namespace, the full key and why.
+#include <cstdint>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pgmorl_evolution/evolution.h"
+#include "pgmorl_learner/mopg.h"
+
+namespace pgmorl_evolution {
+
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// A typed value tree: YAML read with YAML 1.1's (rosparam's) scalar rules, or a ROS parameter tree.
+struct ConfigValue {
+  enum class Type { kNull, kBool, kInt, kDouble, kString, kMap, kList };
+  Type type = Type::kNull;
+  bool b = false;
+  int64_t i = 0;
+  double d = 0.0;
+  std::string s;                                           // kString (and the scalar's text)
+  std::vector<std::pair<std::string, ConfigValue>> map;    // kMap, in file order
+  std::vector<ConfigValue> list;                           // kList
+  int line = 0;                                            // 1-based line in the file, 0 if unknown
+  const ConfigValue* find(const std::string& key) const;   // kMap entry or nullptr
+  std::string typeName() const;                            // "an integer", "a string", ...
+  std::string shown() const;                               // the value as text (at most 80 characters)
+};
+
+// Parses YAML text; throws ConfigError naming `source` and the line on a syntax error.
+ConfigValue parseYaml(const std::string& text, const std::string& source);
+// Reads and parses a file; throws ConfigError naming it when it cannot be read.
+ConfigValue readYamlFile(const std::string& path);
+
+// Budget of one profile_<name> section.
+struct BudgetProfile {
+  double env_steps_per_task = 0;   // environment steps per task over the whole run [env steps]
+  int warmup_iterations = 0;       // m_w [iterations]
+  int update_iterations = 0;       // m_t [iterations]
+  int steps_per_env = 0;           // replaces learner.steps_per_env when > 0 [steps]
+  int num_envs = 0;                // replaces learner.num_envs when > 0 [-]
+};
+
+// What the messages say about where the values came from.
+struct ConfigSource {
+  std::string name;         // file path, or e.g. "parameters of /evolution_node (config FILE)"
+  std::string key_prefix;   // put before every key in messages, e.g. "/evolution_node/"
+};
+
+// The settings of one run: the config with one profile applied.
+struct RunConfig {
+  std::string problem;
+  std::string profile;
+  BudgetProfile budget;
+  EvolutionConfig evolution;            // schedule filled, algorithm and seed left to the caller
+  pgmorl_learner::MopgConfig learner;   // sizes of the profile, total_iterations = T_total
+};
+
+struct ProblemConfig {
+  std::string problem;                           // registry name
+  EvolutionConfig evolution;                     // obj_dim from the registry; no schedule yet
+  pgmorl_learner::MopgConfig learner;            // total_iterations unset (1)
+  std::map<std::string, BudgetProfile> profiles; // by <name> of profile_<name>
+  ConfigSource source;
+
+  // The run of `profile`; throws ConfigError naming profile_<name> when it is missing.
+  RunConfig run(const std::string& profile) const;
+};
+
+// Checks and converts a whole config. Top-level keys outside the config's own (problem,
+// evolution, learner, profile_*) must be in `other_keys` (a node's own parameters), else they are
+// errors too. Throws ConfigError naming the first bad key.
+ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& source,
+                                 const std::set<std::string>& other_keys = {});
+// readYamlFile + parseProblemConfig with the path as source.
+ProblemConfig loadProblemConfig(const std::string& path);
+
+// Upper bounds of the config's sizes: far above any real run, so that a typo cannot make a node
+// (or the learners its goals go to) allocate without limit; the sizes are the learners' and
+// sim_nodes' own default limits (64 envs, 32768 steps per rollout call).
+constexpr int kMaxTasks = 1024;
+constexpr int kMaxEnvs = 64;
+constexpr int kMaxStepsPerEnv = 32768;
+constexpr double kMaxWeightGrid = 100000.0;
+
+}  // namespace pgmorl_evolution

@@ -1,0 +1,420 @@
+// Run configuration files (config.h).
+#include "pgmorl_evolution/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "pgmorl_evolution/schedule.h"
+#include "pgmorl_sim/env.h"
+
+namespace pgmorl_evolution {
+
+// ---------------- ConfigValue ----------------
+
+const ConfigValue* ConfigValue::find(const std::string& key) const {
+  for (const auto& kv : map)
+    if (kv.first == key) return &kv.second;
+  return nullptr;
+}
+
+std::string ConfigValue::typeName() const {
+  switch (type) {
+    case Type::kNull: return "empty";
+    case Type::kBool: return "a boolean";
+    case Type::kInt: return "an integer";
+    case Type::kDouble: return "a number";
+    case Type::kString: return "a string";
+    case Type::kMap: return "a map";
+    case Type::kList: return "a list";
+  }
+  return "?";
+}
+
+std::string ConfigValue::shown() const {
+  std::string out;
+  switch (type) {
+    case Type::kNull: out = "(empty)"; break;
+    case Type::kBool: out = b ? "true" : "false"; break;
+    case Type::kInt: out = std::to_string(i); break;
+    case Type::kDouble: {
+      std::ostringstream os;
+      os << d;
+      out = os.str();
+      break;
+    }
+    case Type::kString: out = "'" + s + "'"; break;
+    case Type::kMap: out = "{...}"; break;
+    case Type::kList: out = "[...]"; break;
+  }
+  return out.size() > 80 ? out.substr(0, 80) + "..." : out;
+}
+
+namespace {
+
+// YAML 1.1 plain scalars as PyYAML (rosparam) resolves them: a number needs a dot to be a float
+// and its exponent needs a sign (1.0e6 is a string), yes/no/on/off are booleans.
+ConfigValue scalar(const std::string& text, bool plain, int line) {
+  static const std::regex kNull("^(~|null|Null|NULL|)$");
+  static const std::regex kTrue("^(yes|Yes|YES|true|True|TRUE|on|On|ON)$");
+  static const std::regex kFalse("^(no|No|NO|false|False|FALSE|off|Off|OFF)$");
+  static const std::regex kInt("^[-+]?(0|[1-9][0-9_]*)$");
+  static const std::regex kFloat("^([-+]?[0-9][0-9_]*\\.[0-9_]*([eE][-+][0-9]+)?|\\.[0-9_]+([eE][-+][0-9]+)?)$");
+  static const std::regex kInf("^[-+]?\\.(inf|Inf|INF)$");
+  static const std::regex kNan("^\\.(nan|NaN|NAN)$");
+  ConfigValue v;
+  v.line = line;
+  v.s = text;
+  auto noUnderscore = [](std::string t) {
+    t.erase(std::remove(t.begin(), t.end(), '_'), t.end());
+    return t;
+  };
+  if (!plain) {
+    v.type = ConfigValue::Type::kString;
+  } else if (std::regex_match(text, kNull)) {
+    v.type = ConfigValue::Type::kNull;
+  } else if (std::regex_match(text, kTrue) || std::regex_match(text, kFalse)) {
+    v.type = ConfigValue::Type::kBool;
+    v.b = std::regex_match(text, kTrue);
+  } else if (std::regex_match(text, kInt)) {
+    try {
+      v.i = std::stoll(noUnderscore(text));
+      v.type = ConfigValue::Type::kInt;
+    } catch (const std::exception&) {
+      v.type = ConfigValue::Type::kString;  // out of range: no use as a count
+    }
+  } else if (std::regex_match(text, kFloat)) {
+    v.type = ConfigValue::Type::kDouble;
+    v.d = std::stod(noUnderscore(text));
+  } else if (std::regex_match(text, kInf)) {
+    v.type = ConfigValue::Type::kDouble;
+    v.d = text[0] == '-' ? -HUGE_VAL : HUGE_VAL;
+  } else if (std::regex_match(text, kNan)) {
+    v.type = ConfigValue::Type::kDouble;
+    v.d = std::nan("");
+  } else {
+    v.type = ConfigValue::Type::kString;
+  }
+  return v;
+}
+
+ConfigValue convert(const YAML::Node& n, const std::string& source) {
+  const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
+  ConfigValue v;
+  v.line = line;
+  switch (n.Type()) {
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      v.type = ConfigValue::Type::kNull;
+      return v;
+    case YAML::NodeType::Scalar:
+      return scalar(n.Scalar(), n.Tag() == "?", line);
+    case YAML::NodeType::Sequence:
+      v.type = ConfigValue::Type::kList;
+      for (const auto& e : n) v.list.push_back(convert(e, source));
+      return v;
+    case YAML::NodeType::Map:
+      v.type = ConfigValue::Type::kMap;
+      for (const auto& kv : n) {
+        if (!kv.first.IsScalar())
+          throw ConfigError(source + ":" + std::to_string(line) + ": a key that is not a name");
+        const std::string key = kv.first.Scalar();
+        for (const auto& prev : v.map)
+          if (prev.first == key)
+            throw ConfigError(source + ":" + std::to_string(kv.first.Mark().line + 1) + ": key '" + key +
+                              "' appears twice");
+        v.map.emplace_back(key, convert(kv.second, source));
+        if (v.map.back().second.line == 0) v.map.back().second.line = kv.first.Mark().line + 1;
+      }
+      return v;
+  }
+  return v;
+}
+
+// Edit distance, for "did you mean" on a misspelt key.
+size_t distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// Reads the keys of one section, each at most once; everything reports through one place.
+class Section {
+ public:
+  Section(const ConfigValue& v, const ConfigSource& src, std::string path) : v_(v), src_(src), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& key, const ConfigValue* at, const std::string& why) const {
+    const int line = at && at->line > 0 ? at->line : v_.line;
+    throw ConfigError(src_.name + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + src_.key_prefix +
+                      path_ + key + " " + why);
+  }
+
+  const ConfigValue& need(const std::string& key) {
+    used_.insert(key);
+    const ConfigValue* v = v_.find(key);
+    if (!v) fail(key, nullptr, "is missing");
+    return *v;
+  }
+  const ConfigValue* optional(const std::string& key) {
+    used_.insert(key);
+    return v_.find(key);
+  }
+
+  double number(const std::string& key, const ConfigValue& v) const {
+    if (v.type == ConfigValue::Type::kDouble) return v.d;
+    if (v.type == ConfigValue::Type::kInt) return static_cast<double>(v.i);
+    fail(key, &v, "has the wrong type: " + v.shown() + " is " + v.typeName() + ", expected a number" +
+                      (v.type == ConfigValue::Type::kString
+                           ? " (YAML 1.1 reads 1.0e6 as a string: write 1.0e+6)"
+                           : std::string()));
+  }
+  double number(const std::string& key) { return number(key, need(key)); }
+
+  int integer(const std::string& key, const ConfigValue& v, int lo, int hi) const {
+    if (v.type != ConfigValue::Type::kInt)
+      fail(key, &v, "has the wrong type: " + v.shown() + " is " + v.typeName() + ", expected an integer");
+    if (v.i < lo || v.i > hi)
+      fail(key, &v, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v.i));
+    return static_cast<int>(v.i);
+  }
+  int integer(const std::string& key, int lo, int hi) { return integer(key, need(key), lo, hi); }
+
+  std::string text(const std::string& key) {
+    const ConfigValue& v = need(key);
+    if (v.type != ConfigValue::Type::kString)
+      fail(key, &v, "has the wrong type: " + v.shown() + " is " + v.typeName() + ", expected a string");
+    return v.s;
+  }
+
+  const ConfigValue& map(const std::string& key) {
+    const ConfigValue& v = need(key);
+    if (v.type != ConfigValue::Type::kMap)
+      fail(key, &v, "has the wrong type: " + v.shown() + " is " + v.typeName() + ", expected a map of settings");
+    return v;
+  }
+
+  // Every key not read (and not in `others`) is unknown.
+  void noOthers(const std::set<std::string>& others = {}) const {
+    for (const auto& kv : v_.map) {
+      if (used_.count(kv.first) || others.count(kv.first)) continue;
+      std::string best;
+      size_t best_d = 3;  // suggest only near misses
+      std::string list;
+      for (const auto& k : used_) {
+        list += (list.empty() ? "" : ", ") + k;
+        const size_t d = distance(kv.first, k);
+        if (d < best_d) {
+          best_d = d;
+          best = k;
+        }
+      }
+      fail(kv.first, &kv.second,
+           "is not a known key" + (best.empty() ? std::string() : " (did you mean " + best + "?)") + "; known: " + list);
+    }
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  const ConfigValue& v_;
+  const ConfigSource& src_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+BudgetProfile readProfile(Section& s) {
+  BudgetProfile b;
+  b.env_steps_per_task = s.number("env_steps_per_task");
+  if (!(b.env_steps_per_task > 0.0) || !(b.env_steps_per_task <= 1e11))
+    s.fail("env_steps_per_task", s.optional("env_steps_per_task"),
+           "must be a positive budget of at most 1e11 env steps, got " + std::to_string(b.env_steps_per_task));
+  b.warmup_iterations = s.integer("warmup_iterations", 1, 1000000);
+  b.update_iterations = s.integer("update_iterations", 1, 1000000);
+  if (const ConfigValue* v = s.optional("steps_per_env")) b.steps_per_env = s.integer("steps_per_env", *v, 1, kMaxStepsPerEnv);
+  if (const ConfigValue* v = s.optional("num_envs")) b.num_envs = s.integer("num_envs", *v, 1, kMaxEnvs);
+  s.noOthers();
+  return b;
+}
+
+void readEvolution(Section& s, EvolutionConfig& e) {
+  e.num_tasks = s.integer("num_tasks", 1, kMaxTasks);
+  e.delta_weight = s.number("delta_weight");
+  if (!(e.delta_weight > 0.0 && e.delta_weight <= 1.0))
+    s.fail("delta_weight", s.optional("delta_weight"), "must be in (0, 1], got " + std::to_string(e.delta_weight));
+  {
+    // warm-up grid size C(k + m - 1, m - 1) with k = ceil(1 / delta) steps per component; the
+    // 3-objective candidate grid uses delta / 2
+    const int m = e.obj_dim;
+    const double k = std::ceil(1.0 / (m >= 3 ? e.delta_weight / 2.0 : e.delta_weight) - 1e-9);
+    double size = 1.0;  // product of (k + i) / i, i = 1 .. m - 1
+    for (int i = 1; i < m && size <= 1e18; ++i) size *= (k + i) / i;
+    if (!(size <= kMaxWeightGrid))
+      s.fail("delta_weight", s.optional("delta_weight"),
+             "= " + std::to_string(e.delta_weight) + " gives a weight grid of about " +
+                 (size < 1e18 ? std::to_string(static_cast<long long>(size)) : std::string("more than 1e18")) +
+                 " points for " + std::to_string(m) + " objectives; at most " +
+                 std::to_string(static_cast<int>(kMaxWeightGrid)) + " are allowed");
+  }
+  e.min_weight = s.number("min_weight");
+  e.max_weight = s.number("max_weight");
+  if (!(e.min_weight >= 0.0 && e.min_weight < e.max_weight && e.max_weight <= 1.0))
+    s.fail("min_weight", s.optional("min_weight"), "and max_weight must satisfy 0 <= min < max <= 1");
+  e.pbuffer_num = s.integer("pbuffer_num", 1, 100000);
+  e.pbuffer_size = s.integer("pbuffer_size", 1, 10000);
+  e.num_weight_candidates = s.integer("num_weight_candidates", 1, 1000);
+  if (e.num_weight_candidates < 2)
+    s.fail("num_weight_candidates", s.optional("num_weight_candidates"),
+           "must be >= 2, got " + std::to_string(e.num_weight_candidates));
+  e.sparsity_alpha = s.number("sparsity_alpha");
+  if (!(e.sparsity_alpha >= 0.0) || !std::isfinite(e.sparsity_alpha))
+    s.fail("sparsity_alpha", s.optional("sparsity_alpha"), "must be finite and >= 0");
+  s.noOthers();
+}
+
+void readLearner(Section& s, pgmorl_learner::MopgConfig& c) {
+  c.steps_per_env = s.integer("steps_per_env", 1, kMaxStepsPerEnv);
+  c.num_envs = s.integer("num_envs", 1, kMaxEnvs);
+  c.lr = s.number("lr");
+  c.lr_decay_ratio = s.number("lr_decay_ratio");
+  c.adam_beta1 = s.number("adam_beta1");
+  c.adam_beta2 = s.number("adam_beta2");
+  c.adam_eps = s.number("adam_eps");
+  c.gamma = s.number("gamma");
+  c.gae_lambda = s.number("gae_lambda");
+  c.clip_coef = s.number("clip_coef");
+  c.value_loss_coef = s.number("value_loss_coef");
+  c.entropy_coef = s.number("entropy_coef");
+  c.max_grad_norm = s.number("max_grad_norm");
+  c.reward_clip = s.number("reward_clip");
+  c.epochs = s.integer("epochs", 1, 1000);
+  c.minibatches = s.integer("minibatches", 1, 1000000);
+  c.eval_episodes = s.integer("eval_episodes", 1, 1000);
+  s.noOthers();
+  c.total_iterations = 1;
+  try {
+    c.validate();
+  } catch (const std::exception& e) {
+    // "MopgConfig::validate: <field> ...": name the field's key when the message starts with one
+    std::string why = e.what();
+    const auto colon = why.find(": ");
+    if (colon != std::string::npos) why = why.substr(colon + 2);
+    const std::string first = why.substr(0, why.find(' '));
+    const ConfigValue* at = s.optional(first);
+    if (at) s.fail(first, at, why.substr(first.size() + 1));
+    s.fail("", nullptr, why);
+  }
+}
+
+}  // namespace
+
+ConfigValue parseYaml(const std::string& text, const std::string& source) {
+  YAML::Node n;
+  try {
+    n = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  return convert(n, source);
+}
+
+ConfigValue readYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot read the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseYaml(ss.str(), path);
+}
+
+ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& source,
+                                 const std::set<std::string>& other_keys) {
+  if (root.type != ConfigValue::Type::kMap)
+    throw ConfigError(source.name + ": expected a map of settings at the top, got " + root.typeName());
+  ProblemConfig c;
+  c.source = source;
+  Section top(root, source, "");
+  c.problem = top.text("problem");
+  try {
+    c.evolution.obj_dim = pgmorl_sim::problemInfo(c.problem).obj_dim;
+  } catch (const std::exception& e) {
+    top.fail("problem", root.find("problem"), "= '" + c.problem + "' is not a known problem (" + e.what() + ")");
+  }
+  {
+    Section s(top.map("evolution"), source, "evolution/");
+    readEvolution(s, c.evolution);
+  }
+  {
+    Section s(top.map("learner"), source, "learner/");
+    readLearner(s, c.learner);
+  }
+  std::set<std::string> others = other_keys;
+  for (const auto& kv : root.map) {
+    if (kv.first.rfind("profile_", 0) != 0 || kv.first.size() == 8) continue;
+    others.insert(kv.first);
+    const std::string name = kv.first.substr(8);
+    Section s(top.map(kv.first), source, kv.first + "/");
+    BudgetProfile b = readProfile(s);
+    // the profile must give a schedule
+    const int T = b.steps_per_env > 0 ? b.steps_per_env : c.learner.steps_per_env;
+    const int E = b.num_envs > 0 ? b.num_envs : c.learner.num_envs;
+    try {
+      const Schedule sched = makeSchedule(b.env_steps_per_task, T, E, b.warmup_iterations, b.update_iterations);
+      if (sched.total_iters > 1000000)
+        throw std::invalid_argument(std::to_string(sched.total_iters) + " iterations per task, at most 1000000");
+    } catch (const std::exception& e) {
+      top.fail(kv.first, &kv.second, std::string("gives no valid schedule: ") + e.what());
+    }
+    pgmorl_learner::MopgConfig sized = c.learner;
+    sized.steps_per_env = T;
+    sized.num_envs = E;
+    try {
+      sized.validate();
+    } catch (const std::exception& e) {
+      top.fail(kv.first, &kv.second, std::string("gives learner sizes that do not work: ") + e.what());
+    }
+    c.profiles[name] = b;
+  }
+  if (c.profiles.empty()) top.fail("profile_<name>", nullptr, "is missing: the config has no budget profile");
+  top.noOthers(others);
+  return c;
+}
+
+ProblemConfig loadProblemConfig(const std::string& path) {
+  return parseProblemConfig(readYamlFile(path), ConfigSource{path, ""});
+}
+
+RunConfig ProblemConfig::run(const std::string& profile) const {
+  const auto it = profiles.find(profile);
+  if (it == profiles.end()) {
+    std::string known;
+    for (const auto& kv : profiles) known += (known.empty() ? "" : "|") + kv.first;
+    throw ConfigError(source.name + ": " + source.key_prefix + "profile_" + profile + " is missing: profile '" +
+                      profile + "' is not in the config (" + known + ")");
+  }
+  RunConfig r;
+  r.problem = problem;
+  r.profile = profile;
+  r.budget = it->second;
+  r.evolution = evolution;
+  r.learner = learner;
+  if (r.budget.steps_per_env > 0) r.learner.steps_per_env = r.budget.steps_per_env;
+  if (r.budget.num_envs > 0) r.learner.num_envs = r.budget.num_envs;
+  r.evolution.schedule = makeSchedule(r.budget.env_steps_per_task, r.learner.steps_per_env, r.learner.num_envs,
+                                      r.budget.warmup_iterations, r.budget.update_iterations);
+  r.learner.total_iterations = r.evolution.schedule.total_iters;
+  return r;
+}
+
+}  // namespace pgmorl_evolution

@@ -1,0 +1,193 @@
+// The run configuration loader (config.h): every shipped config/*.yaml loads, and a misspelt or
+// unknown key, a value of the wrong type or a missing key is refused with a message that names the
+// file, the line and the full key. Scalars are typed as rosparam types them: PyYAML (Debian's
+// python3-yaml) is the second method.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "pgmorl_evolution/config.h"
+#include "pgmorl_evolution/experiment.h"
+#include "pgmorl_sim/env.h"
+
+namespace fs = std::filesystem;
+using pgmorl_evolution::ConfigError;
+using pgmorl_evolution::ConfigValue;
+using pgmorl_evolution::loadProblemConfig;
+
+namespace {
+
+const std::string kDir = PGMORL_CONFIG_DIR;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The shipped swimmer config with the line that starts with `from` (after indentation) replaced.
+std::string edited(const std::string& from, const std::string& to) {
+  std::istringstream in(slurp(kDir + "/swimmer_v2.yaml"));
+  std::string out, line;
+  bool found = false;
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(' ');
+    if (!found && first != std::string::npos && line.compare(first, from.size(), from) == 0) {
+      line = line.substr(0, first) + to;
+      found = true;
+    }
+    out += line + "\n";
+  }
+  EXPECT_TRUE(found) << "no line starts with " << from;
+  return out;
+}
+
+std::string writeTemp(const std::string& text, const std::string& name) {
+  const std::string path = "/tmp/pgmorl_test_config_" + std::to_string(getpid()) + "_" + name + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Loads `text` and expects a ConfigError whose message holds the file and every part.
+void expectRefused(const std::string& text, const std::string& name, std::initializer_list<std::string> parts) {
+  const std::string path = writeTemp(text, name);
+  try {
+    loadProblemConfig(path);
+    ADD_FAILURE() << name << ": accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << "no file name: " << what;
+    for (const auto& p : parts) EXPECT_NE(what.find(p), std::string::npos) << "lacks '" << p << "': " << what;
+  }
+  std::remove(path.c_str());
+}
+
+int lineOf(const std::string& text, const std::string& start) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const auto first = line.find_first_not_of(' ');
+    if (first != std::string::npos && line.compare(first, start.size(), start) == 0) return n;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(Config, EveryShippedConfigLoadsAndNamesItsRegistryProblem) {
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(kDir)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    SCOPED_TRACE(e.path().string());
+    const auto c = loadProblemConfig(e.path().string());
+    // one file per problem, named as its launch file
+    EXPECT_EQ(pgmorl_evolution::launchName(c.problem), e.path().stem().string());
+    EXPECT_EQ(c.evolution.obj_dim, pgmorl_sim::problemInfo(c.problem).obj_dim);
+    EXPECT_EQ(c.profiles.count("paper"), 1u);
+    EXPECT_EQ(c.profiles.count("quick"), 1u);
+    for (const auto& kv : c.profiles) {
+      const auto run = c.run(kv.first);
+      EXPECT_GE(run.evolution.schedule.total_iters, 1);
+      EXPECT_EQ(run.learner.total_iterations, run.evolution.schedule.total_iters);
+      EXPECT_NO_THROW(run.learner.validate());
+    }
+  }
+  EXPECT_EQ(files, static_cast<int>(pgmorl_sim::registry().size()));
+}
+
+TEST(Config, ProfileSizesReplaceTheLearnersAndGiveTheSchedule) {
+  const auto c = loadProblemConfig(kDir + "/hopper_v3.yaml");
+  const auto quick = c.run("quick");
+  EXPECT_EQ(quick.learner.steps_per_env, 512);
+  EXPECT_EQ(quick.learner.num_envs, 4);
+  // 204800 env steps / (512 x 4) = 100 iterations: warm-up 40 + 6 generations of 10
+  EXPECT_EQ(quick.evolution.schedule.total_iters, 100);
+  EXPECT_EQ(quick.evolution.schedule.numGenerations(), 6);
+  EXPECT_EQ(c.run("paper").learner.steps_per_env, 2048);
+  try {
+    c.run("fast");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("profile_fast is missing"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, UnknownAndMisspeltKeysAreRefusedNamingKeyFileAndLine) {
+  const std::string gama = edited("gamma:", "gama: 0.99");
+  expectRefused(gama, "gama",
+                {"learner/gama", "not a known key", "did you mean gamma", ":" + std::to_string(lineOf(gama, "gama:"))});
+  // the names of other parts of the code are not this file's names
+  expectRefused(edited("clip_coef:", "clip_param: 0.2"), "clip_param", {"learner/clip_param", "not a known key"});
+  expectRefused(edited("sparsity_alpha:", "sparsity_weight: 1.0"), "sparsity_weight",
+                {"evolution/sparsity_weight", "did you mean sparsity_alpha"});
+  expectRefused(slurp(kDir + "/swimmer_v2.yaml") + "ppo: {num_steps: 2048}\n", "ppo", {"ppo", "not a known key"});
+  expectRefused(edited("warmup_iterations:", "warmup_iteration: 40"), "profile_key",
+                {"profile_paper/warmup_iteration", "did you mean warmup_iterations"});
+  expectRefused(edited("evolution:", "evolutoin:"), "section", {"evolutoin", "did you mean evolution"});
+  expectRefused(slurp(kDir + "/swimmer_v2.yaml") + "problem: MO-Hopper-v3\n", "twice", {"problem", "twice"});
+}
+
+TEST(Config, WrongTypesAndMissingKeysAreRefusedNamingTheKey) {
+  // YAML 1.1 (rosparam) reads 1.0e6 as a string
+  expectRefused(edited("sparsity_alpha:", "sparsity_alpha: 1.0e6"), "string_number",
+                {"evolution/sparsity_alpha", "wrong type", "'1.0e6'", "a string", "1.0e+6"});
+  expectRefused(edited("num_envs:", "num_envs: 4.0"), "float_count", {"learner/num_envs", "wrong type", "an integer"});
+  expectRefused(edited("gamma:", "gamma: yes"), "bool", {"learner/gamma", "wrong type", "a boolean"});
+  expectRefused(edited("learner:", "learner: 3"), "section_type", {"learner", "expected a map"});
+  expectRefused(edited("eval_episodes:", "# eval_episodes removed"), "missing", {"learner/eval_episodes", "is missing"});
+  expectRefused(edited("problem:", "problem: MO-Foo-v0"), "problem", {"problem", "MO-Foo-v0", "not a known problem"});
+  // values out of range name the key too
+  expectRefused(edited("gamma:", "gamma: 1.5"), "gamma_range", {"learner/gamma", "(0, 1]"});
+  expectRefused(edited("num_envs:", "num_envs: 100000"), "envs_range", {"learner/num_envs", "1..64"});
+  expectRefused(edited("pbuffer_num:", "pbuffer_num: 1000000000"), "pbuf", {"evolution/pbuffer_num", "1..100000"});
+  expectRefused(edited("env_steps_per_task:", "env_steps_per_task: -5000.0"), "budget",
+                {"profile_paper/env_steps_per_task", "positive"});
+  expectRefused("[1, 2]\n", "top", {"expected a map"});
+  expectRefused("problem: [unclosed\n", "syntax", {"not valid YAML"});
+  try {
+    loadProblemConfig("/nonexistent/pgmorl.yaml");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/pgmorl.yaml"), std::string::npos);
+  }
+}
+
+TEST(Config, ScalarsAreTypedAsPyYamlTypesThem) {
+  const char* scalars[] = {"1.0e6", "1.0e+6", "3.0e-4", "1e+6", "42", "-7", "0.995", ".5", "yes", "off", "True",
+                           "~", "'12'", "abc", "1_000", "+3", ".inf"};
+  std::string yaml, py = "import yaml,sys\nd=yaml.safe_load(sys.stdin)\nfor k in sorted(d, key=int): "
+                         "v=d[k]; print(type(v).__name__)\n";
+  for (size_t i = 0; i < sizeof(scalars) / sizeof(*scalars); ++i)
+    yaml += "\"" + std::to_string(i) + "\": " + scalars[i] + "\n";
+  const std::string in = writeTemp(yaml, "scalars");
+  const std::string script = writeTemp(py, "script");
+  FILE* f = popen(("/usr/bin/python3 " + script + " < " + in).c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::string out;
+  char buf[256];
+  while (fgets(buf, sizeof(buf), f)) out += buf;
+  ASSERT_EQ(pclose(f), 0) << "python3-yaml missing?";
+  const ConfigValue v = pgmorl_evolution::readYamlFile(in);
+  std::istringstream types(out);
+  for (size_t i = 0; i < sizeof(scalars) / sizeof(*scalars); ++i) {
+    std::string t;
+    std::getline(types, t);
+    const ConfigValue* c = v.find(std::to_string(i));
+    ASSERT_NE(c, nullptr);
+    const std::string ours = c->type == ConfigValue::Type::kInt      ? "int"
+                             : c->type == ConfigValue::Type::kDouble ? "float"
+                             : c->type == ConfigValue::Type::kBool   ? "bool"
+                             : c->type == ConfigValue::Type::kNull   ? "NoneType"
+                                                                     : "str";
+    EXPECT_EQ(ours, t) << scalars[i];
+  }
+  std::remove(in.c_str());
+  std::remove(script.c_str());
+}
