@@ -1,5 +1,5 @@
-# Sourced by the other scripts: Debian's python first (pyenv's python3 lacks catkin_pkg/rospy,
-# ros_stack.md P1), workspace location, ROS_HOME inside the workspace.
+# Sourced by the other scripts: Debian's python first (a pyenv python3 earlier in PATH lacks
+# catkin_pkg/rospy, and catkin_make would pick it), workspace location, ROS_HOME inside the workspace.
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 PGMORL_REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 export PGMORL_REPO

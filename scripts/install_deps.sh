@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages pgmorl needs (idempotent; a no-op in ~1 s when all are present).
-# Usage: scripts/install_deps.sh [--bench] [--rviz]   (--bench: python3-torch for ../shared/bench/torch_ref; --rviz: rviz)
+# Usage: scripts/install_deps.sh [--bench] [--rviz]   (--bench: python3-torch for the optional PyTorch reference trainer of bench_mopg/bench_parity; --rviz: rviz)
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 PKGS=(
@@ -16,7 +16,7 @@ PKGS=(
   python3-matplotlib python3-numpy python3-scipy python3-sklearn
   ffmpeg libegl-dev libpng-dev libegl1 libegl-mesa0 libgl1-mesa-dri
 )
-# optional: --bench adds python3-torch (../shared/bench/torch_ref); --rviz adds rviz (viewer, not for CI)
+# optional: --bench adds python3-torch (PyTorch reference trainer, see bench_mopg); --rviz adds rviz (viewer, not for CI)
 for a in "$@"; do
   case "$a" in
     --bench) PKGS+=(python3-torch) ;;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Creates (or refreshes) a catkin workspace whose src/ links the repo root (package pgmorl)
 # and every pgmorl_* sub-package; prints the workspace path.  Usage: scripts/make_ws.sh [WS]
-# (default <repo>/.ws, which is gitignored).  See ../shared/spec/ros_stack.md §4.
+# (default <repo>/.ws, which is gitignored): catkin_make needs every package under one src/ folder.
 set -euo pipefail
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 WS=${1:-$REPO/.ws}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: set-up, build, build the tests, run them with ctest.
-# The verdict is ctest's (catkin_make run_tests always exits 0, ros_stack.md P2).
+# The verdict is ctest's (catkin_make run_tests exits 0 even when tests fail).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 "$PGMORL_REPO/scripts/build.sh"

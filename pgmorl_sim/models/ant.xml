@@ -1,4 +1,4 @@
-<!-- MO-Ant-v2 robot, written from ../shared/spec/models.md §4 and §7. Body inertials are explicit
+<!-- MO-Ant-v2 robot, written from the reference's robot file (docs/PROBLEMS.md). Body inertials are explicit
      (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns; full double precision from
      tools/mj20_inertials.cpp); geoms carry only collision.
      The unused custom numeric "init_qpos" of the reference file is omitted (nothing reads it). -->

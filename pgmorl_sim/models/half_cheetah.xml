@@ -1,4 +1,4 @@
-<!-- MO-HalfCheetah-v2 robot, written from ../shared/spec/models.md §1 and §7. Body inertials are
+<!-- MO-HalfCheetah-v2 robot, written from the reference's robot file (docs/PROBLEMS.md). Body inertials are
      explicit (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns; full double precision from
      tools/mj20_inertials.cpp, already rescaled to the
      reference's total mass of 14 kg, so no settotalmass); geoms carry only collision. -->

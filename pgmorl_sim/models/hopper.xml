@@ -1,8 +1,8 @@
 <!-- MO-Hopper-v2 / MO-Hopper-v3 robot (PGMORL's modified Gym hopper), written from
-     ../shared/spec/models.md §2 and §7. The reference file uses global coordinates; this file
+     the reference's robot file (docs/PROBLEMS.md). The reference file uses global coordinates; this file
      uses local coordinates (every position converted to its parent frame; same kinematics,
      qpos0 = 0 1.25 0 0 0 0). Body inertials are explicit, computed with the MuJoCo 2.0 capsule
-     rule (models.md §0.1, check-table "2.0-rule" columns; full double precision from
+     rule (check-table "2.0-rule" columns; full double precision from
      tools/mj20_inertials.cpp); geoms carry only collision. -->
 <mujoco model="hopper">
   <compiler angle="degree" coordinate="local" inertiafromgeom="false"/>

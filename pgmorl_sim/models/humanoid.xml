@@ -1,4 +1,4 @@
-<!-- MO-Humanoid-v2 robot (Gym humanoid), written from ../shared/spec/models.md §6 and §7. Body
+<!-- MO-Humanoid-v2 robot (Gym humanoid), written from the reference's robot file (docs/PROBLEMS.md). Body
      inertials are explicit (MuJoCo 2.0 capsule rule = check-table "2.0-rule" columns, in body axes
      about the COM; full double precision from tools/mj20_inertials.cpp); geoms carry only collision. -->
 <mujoco model="humanoid">

@@ -1,4 +1,4 @@
-<!-- MO-Swimmer-v2 robot, written from ../shared/spec/models.md §3 and §7. Body inertials are
+<!-- MO-Swimmer-v2 robot, written from the reference's robot file (docs/PROBLEMS.md). Body inertials are
      explicit (MuJoCo 2.0 capsule rule, check-table "2.0-rule" columns; full double precision from
      tools/mj20_inertials.cpp); they also set the
      inertia boxes of the fluid model (density 4000, viscosity 0.1). Collision = predefined pairs

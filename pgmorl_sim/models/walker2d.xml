@@ -1,4 +1,4 @@
-<!-- MO-Walker2d-v2 robot, written from ../shared/spec/models.md §5 and §7. The reference file uses
+<!-- MO-Walker2d-v2 robot, written from the reference's robot file (docs/PROBLEMS.md). The reference file uses
      global coordinates; this file uses local coordinates (positions converted to the parent frame;
      qpos0 = 0 1.25 0 0 0 0 0 0 0). Body inertials are explicit (MuJoCo 2.0 capsule rule,
      check-table "2.0-rule" columns; full double precision from

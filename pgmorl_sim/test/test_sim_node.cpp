@@ -350,7 +350,7 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_sim_node");
-  ros::NodeHandle keep;  // keeps this node registered between the tests (ros_stack.md P5)
+  ros::NodeHandle keep;  // keeps this node registered between the tests (roscpp shuts a node down when its last NodeHandle goes)
   if (!ros::service::waitForService(kNode + "evaluate", ros::Duration(30.0)))
   {
     ADD_FAILURE() << "sim_node services did not come up";

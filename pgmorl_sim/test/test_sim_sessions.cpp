@@ -240,7 +240,7 @@ int main(int argc, char** argv)
   const bool leak = argc > 1 && std::strcmp(argv[1], "--leak") == 0;
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_sim_sessions");
-  ros::NodeHandle keep;  // keeps this node registered between the tests (ros_stack.md P5)
+  ros::NodeHandle keep;  // keeps this node registered between the tests (roscpp shuts a node down when its last NodeHandle goes)
   if (leak)
     return leakAndDie();
   if (!ros::service::waitForService(kNode + "close", ros::Duration(30.0)))

@@ -1,7 +1,7 @@
 // pgmorl_sim_mj20_inertials: prints, for every body of a model, the <inertial> element that the
 // MuJoCo 2.0 (pre-2.1.1) capsule rule gives from the body's collision geoms (capsule = cylinder
 // of radius r and length 2h + r; spheres exact), in shortest round-trip decimal form (full double
-// precision, models.md §0.1, mujoco_versions.md §4). Used to write the explicit inertials of models/*.xml.
+// precision; the 2.0 rule is the one the reference runtime used, docs/PROBLEMS.md "Models"). Used to write the explicit inertials of models/*.xml.
 // Usage: pgmorl_sim_mj20_inertials <model.xml> <geom density [kg/m^3]> [total mass [kg], 0 = keep]
 #include <mujoco/mujoco.h>
 

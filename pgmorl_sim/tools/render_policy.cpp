@@ -87,7 +87,7 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-// Surfaceless Mesa EGL context with desktop OpenGL (ros_stack.md §10.3: R1 needs EGL_PBUFFER_BIT).
+// Surfaceless Mesa EGL context with desktop OpenGL (the surfaceless driver needs EGL_PBUFFER_BIT in the config).
 class EglContext {
  public:
   EglContext() {

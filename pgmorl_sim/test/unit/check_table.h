@@ -1,5 +1,5 @@
-// Check table of ../shared/spec/models.md §7 (MuJoCo 2.2.2 compile of the reference files and the
-// MuJoCo 2.0 capsule-rule values), transcribed as data for test_models.cpp.
+// Check table of the models: the MuJoCo 2.2.2 compile of the reference's robot files and the
+// MuJoCo 2.0 capsule-rule values (docs/PROBLEMS.md, "Models"), transcribed as data for test_models.cpp.
 #pragma once
 #include <vector>
 

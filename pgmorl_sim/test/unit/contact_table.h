@@ -1,4 +1,4 @@
-// Geom contact parameters and joint dynamics of ../shared/spec/models.md §1-§6 (compiled values),
+// Geom contact parameters and joint dynamics of the reference's robot files (compiled values),
 // transcribed as data for test_models.cpp.
 #pragma once
 #include <vector>
