@@ -20,7 +20,7 @@ file(GLOB PGMORL_EVOLUTION_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_evolution_core ${PGMORL_EVOLUTION_CORE_SOURCES})
 # the config loader fills pgmorl_learner's MopgConfig and checks names against pgmorl_sim's registry
 target_include_directories(pgmorl_evolution_core PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} ${pgmorl_learner_LIBRARIES}
+target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} ${pgmorl_sim_LIBRARIES} ${pgmorl_learner_LIBRARIES}
   PRIVATE ${NLOPT_LIBRARIES} yaml-cpp)
 # the shipped run configurations, for tests and benchmarks
 set(PGMORL_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../config")

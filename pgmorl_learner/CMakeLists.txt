@@ -9,23 +9,24 @@ catkin_package(
   CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-# ---- pgmorl_mopg (ROS-free and simulator-free: pgmorl_core and pgmorl_sim's Trajectory) ----
-# Other packages are linked through what catkin exports (pgmorl_sim_LIBRARIES, catkin_LIBRARIES),
-# which also works when each package is built on its own (catkin_make_isolated, catkin build).
+# ---- pgmorl_mopg (ROS-free and simulator-free: pgmorl_core and the header pgmorl_sim/trajectory.h) ----
+# Other packages are linked through what catkin exports (pgmorl_LIBRARIES, pgmorl_sim_LIBRARIES,
+# catkin_LIBRARIES), which also works when each package is built on its own (catkin_make_isolated,
+# catkin build), not only inside one catkin_make project.
 add_library(pgmorl_mopg src/mopg.cpp)
 target_include_directories(pgmorl_mopg PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(pgmorl_mopg PUBLIC ${pgmorl_sim_LIBRARIES})
+target_link_libraries(pgmorl_mopg PUBLIC ${pgmorl_LIBRARIES})
 
 # ---- benchmark program (bench/bench_mopg.cpp) ----
 # The PyTorch reference trainer is not part of this repository: PGMORL_TORCH_REF_DIR names its
 # folder (cmake -DPGMORL_TORCH_REF_DIR=...); unset, the benches run our learner alone.
 set(PGMORL_TORCH_REF_DIR "" CACHE PATH "folder of the optional PyTorch reference trainer (torch_ref)")
 add_executable(bench_mopg bench/bench_mopg.cpp)
-target_link_libraries(bench_mopg pgmorl_mopg)
+target_link_libraries(bench_mopg pgmorl_mopg ${pgmorl_sim_LIBRARIES})
 target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}")
 # learning parity against the PyTorch reference trainer
 add_executable(bench_parity bench/bench_parity.cpp)
-target_link_libraries(bench_parity pgmorl_mopg)
+target_link_libraries(bench_parity pgmorl_mopg ${pgmorl_sim_LIBRARIES})
 target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}")
 
 install(TARGETS pgmorl_mopg bench_mopg bench_parity
@@ -35,9 +36,10 @@ install(TARGETS pgmorl_mopg bench_mopg bench_parity
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  pgmorl_add_gtest(test_mopg test/test_mopg.cpp LIBS pgmorl_mopg)
-  pgmorl_add_gtest(test_mopg_learning test/test_mopg_learning.cpp LIBS pgmorl_mopg)
-  pgmorl_add_gtest(test_mopg_memory test/test_mopg_memory.cpp LIBS pgmorl_mopg)
+  # the learner's tests run it on the real in-process simulator
+  pgmorl_add_gtest(test_mopg test/test_mopg.cpp LIBS pgmorl_mopg ${pgmorl_sim_LIBRARIES})
+  pgmorl_add_gtest(test_mopg_learning test/test_mopg_learning.cpp LIBS pgmorl_mopg ${pgmorl_sim_LIBRARIES})
+  pgmorl_add_gtest(test_mopg_memory test/test_mopg_memory.cpp LIBS pgmorl_mopg ${pgmorl_sim_LIBRARIES})
   if(TEST _ctest_pgmorl_learner_gtest_test_mopg_learning)
     set_tests_properties(_ctest_pgmorl_learner_gtest_test_mopg_learning PROPERTIES TIMEOUT 300)
   endif()

@@ -12,10 +12,9 @@ get_target_property(PGMORL_SIM_MUJOCO_LIB mujoco::mujoco LOCATION)
 
 # Other packages link what this exports (${catkin_LIBRARIES} after find_package(catkin COMPONENTS
 # pgmorl_sim)), never these targets by name: that works only inside one catkin_make project.
-# pgmorl_sim_server (with its header in src/) is exported for the learner's rostests, which serve
-# rollouts in process.
+# pgmorl_sim_server is exported for the learner's rostests, which serve rollouts in process.
 catkin_package(
-  INCLUDE_DIRS include src
+  INCLUDE_DIRS include
   LIBRARIES pgmorl_envs pgmorl_sim_ros pgmorl_sim_server ${PGMORL_SIM_MUJOCO_LIB}
   CATKIN_DEPENDS pgmorl pgmorl_msgs roscpp)
 
@@ -78,7 +77,6 @@ add_dependencies(pgmorl_sim_ros ${catkin_EXPORTED_TARGETS})
 # the service logic (NodeHandle-free) and the node
 add_library(pgmorl_sim_server src/sim_server.cpp)
 target_link_libraries(pgmorl_sim_server PUBLIC pgmorl_sim_ros)
-target_include_directories(pgmorl_sim_server PUBLIC src)  # sim_server.h for in-process servers in tests
 add_executable(sim_node src/sim_node.cpp)
 target_link_libraries(sim_node PRIVATE pgmorl_sim_server)
 # the service benchmark is globbed above with pgmorl_envs; it also needs ROS

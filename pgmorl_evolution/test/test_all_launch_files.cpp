@@ -57,13 +57,15 @@ std::string tinyConfig(const std::string& problem)
   return cfg;
 }
 
-// Runs <problem>.launch through launch_checked.sh; returns the run folder after checking the run.
+// Runs <problem>.launch (or run.launch problem:=<problem> when `generic`) through launch_checked.sh;
+// returns the run folder after checking the run.
 std::string runLaunch(const std::string& problem, const std::string& algorithm, const std::string& registry_name,
-                      const std::string& tag = "")
+                      const std::string& tag = "", bool generic = false)
 {
   const std::string out = g_tmp + "/" + problem + "_" + algorithm + tag;
-  const auto r = pgmorl::test_support::runCommand(g_script + " pgmorl_evolution " + problem +
-                                                  ".launch profile:=tiny algorithm:=" + algorithm +
+  const std::string file = generic ? "run.launch problem:=" + problem : problem + ".launch";
+  const auto r = pgmorl::test_support::runCommand(g_script + " pgmorl_evolution " + file +
+                                                  " profile:=tiny algorithm:=" + algorithm +
                                                   " config:=" + tinyConfig(problem) + " output_dir:=" + out +
                                                   " markers:=false record:=false");
   EXPECT_EQ(r.status, 0) << problem << " " << algorithm << ":\n" << r.output;
@@ -98,6 +100,12 @@ TEST(AllLaunchFiles, EveryProblemRunsToItsBudget)
   };
   for (const auto& p : problems)
     runLaunch(p.first, "pgmorl", p.second);
+}
+
+TEST(AllLaunchFiles, TheRunLaunchFileTakesTheProblem)
+{
+  // the one run file the per-problem files include; the problem's name reaches the nodes from its config
+  runLaunch("hopper_v2", "pgmorl", "MO-Hopper-v2", "_generic", true);
 }
 
 TEST(AllLaunchFiles, EveryBaselineRunsAtNodeLevel)

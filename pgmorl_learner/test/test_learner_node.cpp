@@ -20,8 +20,8 @@
 #include <pgmorl_sim/rollout.h>
 
 #include "learner_server.h"
-#include "sim_server.h"
-#include "sim_node_params.h"
+#include <pgmorl_sim/sim_server.h>
+#include <pgmorl_sim/sim_node_params.h>
 
 namespace
 {

@@ -21,6 +21,7 @@
 
 #include <pgmorl/policy_state.h>
 #include <pgmorl/ros/conversions.h>
+#include <pgmorl_learner/config_msg.h>
 #include <pgmorl_msgs/TaskAction.h>
 
 #include "pgmorl/test_support/wait_for.h"
@@ -79,8 +80,9 @@ pgmorl_msgs::TaskGoal goal(uint32_t iterations)
   g.iterations = iterations;
   g.total_iterations = iterations;
   g.seed = 1;
-  g.steps_per_env = 64;
-  g.num_envs = 2;
+  g.config = pgmorl_learner::toMsg(pgmorl_learner::MopgConfig());
+  g.config.steps_per_env = 64;
+  g.config.num_envs = 2;
   g.problem = "MO-Hopper-v2";
   return g;
 }

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <ros/ros.h>
 
-#include "sim_node_params.h"
+#include <pgmorl_sim/sim_node_params.h>
 
 int main(int argc, char** argv)
 {

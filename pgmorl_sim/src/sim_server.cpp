@@ -1,4 +1,4 @@
-#include "sim_server.h"
+#include <pgmorl_sim/sim_server.h>
 
 #include <cmath>
 #include <exception>

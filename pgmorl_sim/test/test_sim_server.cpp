@@ -13,7 +13,7 @@
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_sim/conversions.h>
 
-#include "sim_server.h"
+#include <pgmorl_sim/sim_server.h>
 
 namespace
 {

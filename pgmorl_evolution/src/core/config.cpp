@@ -151,25 +151,25 @@ size_t distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// Reads the keys of one section, each at most once; everything reports through one place.
+// Reads the keys of one section; every message goes through fail().
 class Section {
  public:
   Section(const ConfigValue& v, const ConfigSource& src, std::string path) : v_(v), src_(src), path_(std::move(path)) {}
 
   [[noreturn]] void fail(const std::string& key, const ConfigValue* at, const std::string& why) const {
     const int line = at && at->line > 0 ? at->line : v_.line;
+    // an empty key names the section itself ("learner", not "learner/")
+    const std::string name = key.empty() && !path_.empty() ? path_.substr(0, path_.size() - 1) : path_ + key;
     throw ConfigError(src_.name + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + src_.key_prefix +
-                      path_ + key + " " + why);
+                      name + " " + why);
   }
 
   const ConfigValue& need(const std::string& key) {
-    used_.insert(key);
     const ConfigValue* v = v_.find(key);
     if (!v) fail(key, nullptr, "is missing");
     return *v;
   }
   const ConfigValue* optional(const std::string& key) {
-    used_.insert(key);
     return v_.find(key);
   }
 
@@ -206,21 +206,28 @@ class Section {
     return v;
   }
 
-  // Every key not read (and not in `others`) is unknown.
-  void noOthers(const std::set<std::string>& others = {}) const {
+  // The section's keys: any other key (not in `others` either) is refused before a value is read,
+  // so that a misspelt key is reported as such (with the nearest known key), not as a missing one.
+  void allow(const std::set<std::string>& keys, const std::set<std::string>& others = {}) const {
     for (const auto& kv : v_.map) {
-      if (used_.count(kv.first) || others.count(kv.first)) continue;
-      std::string best;
-      size_t best_d = 3;  // suggest only near misses
+      if (keys.count(kv.first) || others.count(kv.first)) continue;
+      // suggest a near miss (edit distance <= 2), else a key with the same first word (at least 4
+      // letters: sparsity_weight -> sparsity_alpha)
+      std::string best, same_word;
+      size_t best_d = 3;
       std::string list;
-      for (const auto& k : used_) {
+      const std::string word = kv.first.substr(0, kv.first.find('_'));
+      for (const auto& k : keys) {
         list += (list.empty() ? "" : ", ") + k;
         const size_t d = distance(kv.first, k);
         if (d < best_d) {
           best_d = d;
           best = k;
         }
+        if (word.size() >= 4 && word.size() < kv.first.size() && k.rfind(word + "_", 0) == 0 && same_word.empty())
+          same_word = k;
       }
+      if (best.empty()) best = same_word;
       fail(kv.first, &kv.second,
            "is not a known key" + (best.empty() ? std::string() : " (did you mean " + best + "?)") + "; known: " + list);
     }
@@ -232,10 +239,10 @@ class Section {
   const ConfigValue& v_;
   const ConfigSource& src_;
   std::string path_;
-  std::set<std::string> used_;
 };
 
 BudgetProfile readProfile(Section& s) {
+  s.allow({"env_steps_per_task", "warmup_iterations", "update_iterations", "steps_per_env", "num_envs"});
   BudgetProfile b;
   b.env_steps_per_task = s.number("env_steps_per_task");
   if (!(b.env_steps_per_task > 0.0) || !(b.env_steps_per_task <= 1e11))
@@ -245,11 +252,12 @@ BudgetProfile readProfile(Section& s) {
   b.update_iterations = s.integer("update_iterations", 1, 1000000);
   if (const ConfigValue* v = s.optional("steps_per_env")) b.steps_per_env = s.integer("steps_per_env", *v, 1, kMaxStepsPerEnv);
   if (const ConfigValue* v = s.optional("num_envs")) b.num_envs = s.integer("num_envs", *v, 1, kMaxEnvs);
-  s.noOthers();
   return b;
 }
 
 void readEvolution(Section& s, EvolutionConfig& e) {
+  s.allow({"num_tasks", "delta_weight", "min_weight", "max_weight", "pbuffer_num", "pbuffer_size",
+           "num_weight_candidates", "sparsity_alpha"});
   e.num_tasks = s.integer("num_tasks", 1, kMaxTasks);
   e.delta_weight = s.number("delta_weight");
   if (!(e.delta_weight > 0.0 && e.delta_weight <= 1.0))
@@ -281,10 +289,12 @@ void readEvolution(Section& s, EvolutionConfig& e) {
   e.sparsity_alpha = s.number("sparsity_alpha");
   if (!(e.sparsity_alpha >= 0.0) || !std::isfinite(e.sparsity_alpha))
     s.fail("sparsity_alpha", s.optional("sparsity_alpha"), "must be finite and >= 0");
-  s.noOthers();
 }
 
 void readLearner(Section& s, pgmorl_learner::MopgConfig& c) {
+  s.allow({"steps_per_env", "num_envs", "lr", "lr_decay_ratio", "adam_beta1", "adam_beta2", "adam_eps", "gamma",
+           "gae_lambda", "clip_coef", "value_loss_coef", "entropy_coef", "max_grad_norm", "reward_clip", "epochs",
+           "minibatches", "eval_episodes"});
   c.steps_per_env = s.integer("steps_per_env", 1, kMaxStepsPerEnv);
   c.num_envs = s.integer("num_envs", 1, kMaxEnvs);
   c.lr = s.number("lr");
@@ -302,7 +312,6 @@ void readLearner(Section& s, pgmorl_learner::MopgConfig& c) {
   c.epochs = s.integer("epochs", 1, 1000);
   c.minibatches = s.integer("minibatches", 1, 1000000);
   c.eval_episodes = s.integer("eval_episodes", 1, 1000);
-  s.noOthers();
   c.total_iterations = 1;
   try {
     c.validate();
@@ -345,6 +354,10 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
   ProblemConfig c;
   c.source = source;
   Section top(root, source, "");
+  std::set<std::string> others = other_keys;
+  for (const auto& kv : root.map)
+    if (kv.first.rfind("profile_", 0) == 0 && kv.first.size() > 8) others.insert(kv.first);
+  top.allow({"problem", "evolution", "learner"}, others);
   c.problem = top.text("problem");
   try {
     c.evolution.obj_dim = pgmorl_sim::problemInfo(c.problem).obj_dim;
@@ -359,10 +372,8 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
     Section s(top.map("learner"), source, "learner/");
     readLearner(s, c.learner);
   }
-  std::set<std::string> others = other_keys;
   for (const auto& kv : root.map) {
     if (kv.first.rfind("profile_", 0) != 0 || kv.first.size() == 8) continue;
-    others.insert(kv.first);
     const std::string name = kv.first.substr(8);
     Section s(top.map(kv.first), source, kv.first + "/");
     BudgetProfile b = readProfile(s);
@@ -387,7 +398,6 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
     c.profiles[name] = b;
   }
   if (c.profiles.empty()) top.fail("profile_<name>", nullptr, "is missing: the config has no budget profile");
-  top.noOthers(others);
   return c;
 }
 

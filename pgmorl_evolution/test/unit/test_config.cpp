@@ -140,7 +140,7 @@ TEST(Config, WrongTypesAndMissingKeysAreRefusedNamingTheKey) {
                 {"evolution/sparsity_alpha", "wrong type", "'1.0e6'", "a string", "1.0e+6"});
   expectRefused(edited("num_envs:", "num_envs: 4.0"), "float_count", {"learner/num_envs", "wrong type", "an integer"});
   expectRefused(edited("gamma:", "gamma: yes"), "bool", {"learner/gamma", "wrong type", "a boolean"});
-  expectRefused(edited("learner:", "learner: 3"), "section_type", {"learner", "expected a map"});
+  expectRefused("problem: MO-Swimmer-v2\nevolution: [1, 2]\n", "section_type", {"evolution", "a list", "expected a map"});
   expectRefused(edited("eval_episodes:", "# eval_episodes removed"), "missing", {"learner/eval_episodes", "is missing"});
   expectRefused(edited("problem:", "problem: MO-Foo-v0"), "problem", {"problem", "MO-Foo-v0", "not a known problem"});
   // values out of range name the key too
@@ -190,4 +190,9 @@ TEST(Config, ScalarsAreTypedAsPyYamlTypesThem) {
   }
   std::remove(in.c_str());
   std::remove(script.c_str());
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
 }

@@ -2,8 +2,11 @@
 // What a learner exchanges with a simulator, without the simulator: a rollout batch, an evaluation
 // result and the two function types a learner is given (MuJoCo-free; the in-process MuJoCo
 // implementations are pgmorl_sim::inProcessSim in rollout.h, the sim_node ones in learner_node).
+// Header only, so that a learner links no simulator library.
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "pgmorl/policy_state.h"
@@ -37,6 +40,49 @@ struct EvalResult {
   std::vector<double> episode_objectives;  // episodes*obj_dim [objective units]
   std::vector<uint32_t> episode_lengths;   // episodes [steps]
 };
+
+inline void Trajectory::resize(int E, int T, int obs, int act, int obj) {
+  num_envs = E;
+  steps_per_env = T;
+  obs_dim = obs;
+  act_dim = act;
+  obj_dim = obj;
+  const size_t n = static_cast<size_t>(E) * T;
+  observations.resize(n * obs);
+  actions.resize(n * act);
+  log_probs.resize(n);
+  rewards.resize(n * obj);
+  terminated.resize(n);
+  truncated.resize(n);
+  unstable.resize(n);
+  final_observations.resize(static_cast<size_t>(E) * obs);
+  episode_objectives.clear();
+  episode_lengths.clear();
+}
+
+inline void Trajectory::validate() const {
+  auto check = [](const char* name, size_t got, size_t want) {
+    if (got != want)
+      throw std::invalid_argument(std::string("Trajectory::validate: ") + name + " has " + std::to_string(got) +
+                                  " entries, expected " + std::to_string(want));
+  };
+  if (num_envs < 1 || steps_per_env < 1 || obs_dim < 1 || act_dim < 1 || obj_dim < 1)
+    throw std::invalid_argument("Trajectory::validate: non-positive size (E " + std::to_string(num_envs) + ", T " +
+                                std::to_string(steps_per_env) + ")");
+  const size_t n = static_cast<size_t>(num_envs) * steps_per_env;
+  check("observations", observations.size(), n * obs_dim);
+  check("actions", actions.size(), n * act_dim);
+  check("log_probs", log_probs.size(), n);
+  check("rewards", rewards.size(), n * obj_dim);
+  check("terminated", terminated.size(), n);
+  check("truncated", truncated.size(), n);
+  check("unstable", unstable.size(), n);
+  check("final_observations", final_observations.size(), static_cast<size_t>(num_envs) * obs_dim);
+  check("episode_objectives", episode_objectives.size(), episode_lengths.size() * obj_dim);
+  if (obs_stats.dim() != obs_dim)
+    throw std::invalid_argument("Trajectory::validate: obs_stats has " + std::to_string(obs_stats.dim()) +
+                                " entries, expected " + std::to_string(obs_dim));
+}
 
 // Collects steps_per_env steps per env with policy (actor + obs_rms); must fill out completely,
 // including out.obs_stats (the updated observation statistics). Episodes continue across calls.

@@ -12,52 +12,7 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 constexpr float kHalfLog2Pi = 0.91893853320467274178f;
 
-template <class T>
-void checkLen(const char* name, const std::vector<T>& v, size_t want) {
-  if (v.size() != want)
-    throw std::invalid_argument(std::string("Trajectory::validate: ") + name + " has " + std::to_string(v.size()) +
-                                " entries, expected " + std::to_string(want));
-}
 }  // namespace
-
-// ---------------- Trajectory ----------------
-void Trajectory::resize(int E, int T, int obs, int act, int obj) {
-  num_envs = E;
-  steps_per_env = T;
-  obs_dim = obs;
-  act_dim = act;
-  obj_dim = obj;
-  const size_t n = static_cast<size_t>(E) * T;
-  observations.resize(n * obs);
-  actions.resize(n * act);
-  log_probs.resize(n);
-  rewards.resize(n * obj);
-  terminated.resize(n);
-  truncated.resize(n);
-  unstable.resize(n);
-  final_observations.resize(static_cast<size_t>(E) * obs);
-  episode_objectives.clear();
-  episode_lengths.clear();
-}
-
-void Trajectory::validate() const {
-  if (num_envs < 1 || steps_per_env < 1 || obs_dim < 1 || act_dim < 1 || obj_dim < 1)
-    throw std::invalid_argument("Trajectory::validate: non-positive size (E " + std::to_string(num_envs) + ", T " +
-                                std::to_string(steps_per_env) + ")");
-  const size_t n = static_cast<size_t>(num_envs) * steps_per_env;
-  checkLen("observations", observations, n * obs_dim);
-  checkLen("actions", actions, n * act_dim);
-  checkLen("log_probs", log_probs, n);
-  checkLen("rewards", rewards, n * obj_dim);
-  checkLen("terminated", terminated, n);
-  checkLen("truncated", truncated, n);
-  checkLen("unstable", unstable, n);
-  checkLen("final_observations", final_observations, static_cast<size_t>(num_envs) * obs_dim);
-  checkLen("episode_objectives", episode_objectives, episode_lengths.size() * obj_dim);
-  if (obs_stats.dim() != obs_dim)
-    throw std::invalid_argument("Trajectory::validate: obs_stats has " + std::to_string(obs_stats.dim()) +
-                                " entries, expected " + std::to_string(obs_dim));
-}
 
 // ---------------- ThreadPool ----------------
 ThreadPool::ThreadPool(int num_threads) {

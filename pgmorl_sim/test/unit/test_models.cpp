@@ -74,7 +74,7 @@ TEST(Models, SizesAndQpos0MatchCheckTable) {
 // model's, and the check table (written from the reference's files, independently of the registry)
 // must agree with both.
 TEST(Models, RegistrySizesMatchTheCompiledModelsAndTheCheckTable) {
-  ASSERT_EQ(pgmorl_sim::registry().size(), check_table::models().size());
+  ASSERT_EQ(pgmorl_sim::registry().size(), 7u);
   for (const auto& info : pgmorl_sim::registry()) {
     SCOPED_TRACE(info.name);
     auto m = loadModel(info);
@@ -84,8 +84,10 @@ TEST(Models, RegistrySizesMatchTheCompiledModelsAndTheCheckTable) {
     EXPECT_EQ(info.nbody, m->nbody);
     EXPECT_EQ(info.act_dim, m->nu);
     EXPECT_DOUBLE_EQ(info.dt, m->opt.timestep * info.frame_skip);
-    const auto t = std::find_if(check_table::models().begin(), check_table::models().end(),
-                                [&](const check_table::Model& x) { return info.name == x.problem; });
+    // the table lists each model file once (both Hopper problems share hopper.xml)
+    const auto t = std::find_if(check_table::models().begin(), check_table::models().end(), [&](const check_table::Model& x) {
+      return problemInfo(x.problem).model_file == info.model_file;
+    });
     ASSERT_NE(t, check_table::models().end());
     EXPECT_EQ(info.nq, t->nq);
     EXPECT_EQ(info.nv, t->nv);

@@ -8,7 +8,7 @@
 
 #include <ros/ros.h>
 
-#include "sim_server.h"
+#include <pgmorl_sim/sim_server.h>
 
 namespace pgmorl_sim
 {
