@@ -4,22 +4,26 @@ project(pgmorl_evolution)
 # model with NLopt, task selection, baselines). evolution_node (ROS shell) goes in the marked
 # block at the end.
 
-find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_learner roscpp actionlib rosbag)
+find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag)
 find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pgmorl_evolution_core
-  CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_learner roscpp actionlib rosbag)
+  CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag)
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
 # ---- pgmorl_evolution_core (ROS-free: pgmorl_core + NLopt) ----
 file(GLOB PGMORL_EVOLUTION_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_evolution_core ${PGMORL_EVOLUTION_CORE_SOURCES})
-target_include_directories(pgmorl_evolution_core PUBLIC include ${pgmorl_INCLUDE_DIRS})
-target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} PRIVATE ${NLOPT_LIBRARIES} yaml-cpp)
+# the config loader fills pgmorl_learner's MopgConfig and checks names against pgmorl_sim's registry
+target_include_directories(pgmorl_evolution_core PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} ${pgmorl_sim_LIBRARIES} ${pgmorl_learner_LIBRARIES}
+  PRIVATE ${NLOPT_LIBRARIES} yaml-cpp)
+# the shipped run configurations, for tests and benchmarks
+set(PGMORL_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../config")
 
 # pgmorl_experiment: runs experiment plans through the launch files (ROS-free itself)
 add_executable(pgmorl_experiment src/experiment_main.cpp)
@@ -36,13 +40,7 @@ foreach(src ${PGMORL_EVOLUTION_BENCHES})
   get_filename_component(n ${src} NAME_WE)
   add_executable(${n} ${src})
   target_link_libraries(${n} pgmorl_evolution_core)
-  # benchmarks also drive the real learner (bench_selection): by target inside one catkin_make
-  # project, else through the exported library
-  if(TARGET pgmorl_mopg)
-    target_link_libraries(${n} pgmorl_mopg)
-  else()
-    target_link_libraries(${n} ${pgmorl_learner_LIBRARIES})
-  endif()
+  target_compile_definitions(${n} PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
 endforeach()
 
 install(TARGETS pgmorl_evolution_core
@@ -56,15 +54,8 @@ if(CATKIN_ENABLE_TESTING)
   foreach(src ${PGMORL_EVOLUTION_UNIT_TESTS})
     get_filename_component(n ${src} NAME_WE)
     pgmorl_add_gtest(evo_${n} ${src} LIBS pgmorl_evolution_core)
-  endforeach()
-  # Run and LearnerPool are tested with the real in-process learner and real MuJoCo
-  foreach(t evo_test_run evo_test_learner_pool)
-    if(TARGET ${t})
-      if(TARGET pgmorl_mopg)
-        target_link_libraries(${t} pgmorl_mopg pgmorl_envs)
-      else()
-        target_link_libraries(${t} ${pgmorl_learner_LIBRARIES} ${pgmorl_sim_LIBRARIES})
-      endif()
+    if(TARGET evo_${n})
+      target_compile_definitions(evo_${n} PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
     endif()
   endforeach()
   # the fit test runs scipy (Debian's python3-scipy) as its second method
@@ -83,16 +74,16 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ==== evolution_node: node targets and launch-level rostests ====
-# pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) are linked by target name (one catkin_make CMake project).
+# pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) come with ${catkin_LIBRARIES}.
 # pgmorl_evolution_ros: the converter between the evolution's core types and pgmorl_msgs
 add_library(pgmorl_evolution_ros src/ros/conversions.cpp)
-target_link_libraries(pgmorl_evolution_ros PUBLIC pgmorl_evolution_core pgmorl_ros ${catkin_LIBRARIES})
+target_link_libraries(pgmorl_evolution_ros PUBLIC pgmorl_evolution_core ${catkin_LIBRARIES})
 add_dependencies(pgmorl_evolution_ros ${catkin_EXPORTED_TARGETS})
 install(TARGETS pgmorl_evolution_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 add_executable(evolution_node src/evolution_node.cpp)
-target_link_libraries(evolution_node PRIVATE pgmorl_evolution_ros pgmorl_envs ${catkin_LIBRARIES})
+target_link_libraries(evolution_node PRIVATE pgmorl_evolution_ros ${catkin_LIBRARIES})
 add_dependencies(evolution_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS evolution_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -101,12 +92,13 @@ if(CATKIN_ENABLE_TESTING)
   # TaskResult and FrontReport <-> messages: round trips on a real run (real learner, real MuJoCo)
   pgmorl_add_gtest(test_evolution_conversions test/test_evolution_conversions.cpp LIBS pgmorl_evolution_ros)
   if(TARGET test_evolution_conversions)
-    target_link_libraries(test_evolution_conversions pgmorl_mopg pgmorl_envs)
+    target_compile_definitions(test_evolution_conversions PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
   endif()
   # tiny real run: sim_node + 2 learners + evolution_node + rosbag record; front and bag checked
   add_rostest_gtest(test_evolution_node test/evolution_node.test test/test_evolution_node.cpp)
   target_link_libraries(test_evolution_node pgmorl_evolution_core ${catkin_LIBRARIES})
-  add_dependencies(test_evolution_node evolution_node learner_node sim_node)
+  add_dependencies(test_evolution_node evolution_node)
+  pgmorl_depend_on(test_evolution_node learner_node sim_node)
   # bad parameters: the node binary run as a child process must fail cleanly, writing nothing
   add_rostest_gtest(test_evolution_args test/evolution_args.test test/test_evolution_args.cpp)
   target_link_libraries(test_evolution_args ${catkin_LIBRARIES})
@@ -115,28 +107,35 @@ if(CATKIN_ENABLE_TESTING)
   # launch_checked.sh (run.sh's wrapper): exit status 1 when evolution_node fails, where roslaunch says 0
   add_rostest_gtest(test_launch_checked test/evolution_launch_checked.test test/test_launch_checked.cpp)
   target_link_libraries(test_launch_checked ${catkin_LIBRARIES})
-  add_dependencies(test_launch_checked evolution_node learner_node)
+  add_dependencies(test_launch_checked evolution_node)
+  pgmorl_depend_on(test_launch_checked learner_node)
   # checkpoint + SIGKILL + resume of a real run equals the uninterrupted run; bad checkpoints refused
   add_rostest_gtest(test_evolution_resume test/evolution_resume.test test/test_evolution_resume.cpp)
-  target_link_libraries(test_evolution_resume pgmorl_evolution_core pgmorl_ros ${catkin_LIBRARIES})
+  target_link_libraries(test_evolution_resume pgmorl_evolution_core ${catkin_LIBRARIES})
   target_compile_definitions(test_evolution_resume PRIVATE EVOLUTION_NODE_BIN="$<TARGET_FILE:evolution_node>")
-  add_dependencies(test_evolution_resume evolution_node learner_node)
+  add_dependencies(test_evolution_resume evolution_node)
+  pgmorl_depend_on(test_evolution_resume learner_node)
   # faults through scripts/run.sh and the shipped launch files (respawned learner/sim_node; killed evolution_node)
   add_rostest_gtest(test_shipped_faults test/shipped_faults.test test/test_shipped_faults.cpp)
   target_link_libraries(test_shipped_faults pgmorl_evolution_core ${catkin_LIBRARIES})
-  add_dependencies(test_shipped_faults evolution_node learner_node sim_node)
+  add_dependencies(test_shipped_faults evolution_node)
+  pgmorl_depend_on(test_shipped_faults learner_node sim_node)
   # every shipped launch file on a tiny budget, the baselines at node level, the pgmorl_pick binary
   add_rostest_gtest(test_all_launch_files test/all_launch_files.test test/test_all_launch_files.cpp)
   target_link_libraries(test_all_launch_files pgmorl_evolution_core ${catkin_LIBRARIES})
-  add_dependencies(test_all_launch_files evolution_node learner_node sim_node pgmorl_pick)
-  target_compile_definitions(test_all_launch_files PRIVATE PGMORL_PICK_BIN="$<TARGET_FILE:pgmorl_pick>")
+  add_dependencies(test_all_launch_files evolution_node)
+  pgmorl_depend_on(test_all_launch_files learner_node sim_node pgmorl_pick)
+  pgmorl_executable(PGMORL_PICK_PATH pgmorl pgmorl_pick)
+  target_compile_definitions(test_all_launch_files PRIVATE PGMORL_PICK_BIN="${PGMORL_PICK_PATH}")
   # a learner killed mid-task loses its task to the other one; the ~pick service
   add_rostest_gtest(test_evolution_failover test/evolution_failover.test test/test_evolution_failover.cpp)
-  target_link_libraries(test_evolution_failover pgmorl_ros ${catkin_LIBRARIES})
-  add_dependencies(test_evolution_failover evolution_node learner_node)
+  target_link_libraries(test_evolution_failover ${catkin_LIBRARIES})
+  add_dependencies(test_evolution_failover evolution_node)
+  pgmorl_depend_on(test_evolution_failover learner_node)
   # a sim_node killed and restarted mid-run: the learner reconnects and the run completes
   add_rostest_gtest(test_evolution_sim_restart test/evolution_sim_restart.test test/test_evolution_sim_restart.cpp)
   target_link_libraries(test_evolution_sim_restart ${catkin_LIBRARIES})
-  add_dependencies(test_evolution_sim_restart evolution_node learner_node sim_node)
+  add_dependencies(test_evolution_sim_restart evolution_node)
+  pgmorl_depend_on(test_evolution_sim_restart learner_node sim_node)
 endif()
 # ==== end of evolution_node ====

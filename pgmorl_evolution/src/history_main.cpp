@@ -58,11 +58,13 @@ std::string header(const char* prefix, int m) {
   return s;
 }
 
-// The run's configuration from the identity stored in its checkpoint: the registry settings of
-// its problem with every recorded size and the recorded schedule put back.
+// The run's configuration from the identity stored in its checkpoint: every selection setting the
+// identity records (obj_dim, sizes, alpha, the schedule) put back over the defaults; the
+// prediction fit is not recorded and comes from the command line.
 EvolutionConfig configOf(const pgmorl_evolution::RunIdentity& id) {
-  const auto& ps = pgmorl_evolution::problemSettings(id.problem);
-  EvolutionConfig c = EvolutionConfig::fromProblem(ps, pgmorl_evolution::parseAlgorithm(id.algorithm), id.seed);
+  EvolutionConfig c;
+  c.algorithm = pgmorl_evolution::parseAlgorithm(id.algorithm);
+  c.seed = id.seed;
   c.obj_dim = id.obj_dim;
   c.num_tasks = id.num_tasks;
   c.delta_weight = id.delta_weight;

@@ -12,6 +12,7 @@
 #include <pgmorl_evolution/front_report.h>
 #include <pgmorl_evolution/ros/conversions.h>
 #include <pgmorl_evolution/schedule.h>
+#include <pgmorl_evolution/config.h>
 #include <pgmorl_learner/mopg.h>
 #include <pgmorl_sim/env.h>
 #include <pgmorl_sim/rollout.h>
@@ -28,7 +29,9 @@ RunSettings tinySettings()
   const auto& info = pgmorl_sim::problemInfo(kProblem);
   RunSettings s;
   s.problem = kProblem;
-  s.evo = EvolutionConfig::fromProblem(problemSettings(kProblem), Algorithm::kPgmorl, 3);
+  s.evo = loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml").evolution;
+  s.evo.algorithm = Algorithm::kPgmorl;
+  s.evo.seed = 3;
   s.evo.schedule = makeSchedule(6.0 * kSteps * kEnvs, kSteps, kEnvs, 2, 2);
   s.shape = pgmorl::NetShape{ info.obs_dim, info.act_dim, info.obj_dim, 64 };
   s.steps_per_env = kSteps;
@@ -40,10 +43,14 @@ RunSettings tinySettings()
 TaskResult train(const pgmorl_evolution::Run& run, const Task& t)
 {
   const auto& info = pgmorl_sim::problemInfo(kProblem);
-  auto cfg = pgmorl_learner::MopgConfig::forProblem(info, run.settings().evo.schedule.total_iters);
+  pgmorl_learner::MopgConfig cfg;
+  cfg.total_iterations = run.settings().evo.schedule.total_iters;
   cfg.steps_per_env = kSteps;
   cfg.num_envs = kEnvs;
-  pgmorl_learner::MopgLearner learner(cfg, kProblem, run.policy(t.parent_policy).state, t.weight, 3000 + t.index);
+  const uint64_t env_seed = 3000 + static_cast<uint64_t>(t.index);
+  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(kProblem, kEnvs, env_seed);
+  pgmorl_learner::MopgLearner learner(cfg, run.policy(t.parent_policy).state, t.weight, env_seed, sim.rollout,
+                                      sim.evaluate);
   TaskResult r;
   for (int i = 0; i < t.iterations; ++i)
   {

@@ -14,6 +14,7 @@
 
 #include "pgmorl/test_support/run_command.h"
 #include "pgmorl_evolution/checkpoint.h"
+#include "pgmorl_evolution/config.h"
 #include "pgmorl_evolution/selection.h"
 
 using namespace pgmorl_evolution;
@@ -39,13 +40,14 @@ std::vector<std::vector<double>> readCsv(const std::string& path, std::string* h
 }  // namespace
 
 TEST(History, RebuildsEveryStageOfARun) {
-  const auto& ps = problemSettings("MO-Swimmer-v2");
-  EvolutionConfig cfg = EvolutionConfig::fromProblem(ps, Algorithm::kPgmorl, 3);
+  EvolutionConfig cfg = loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml").evolution;
+  cfg.algorithm = Algorithm::kPgmorl;
+  cfg.seed = 3;
   cfg.schedule = makeSchedule(12 * 2048 * 4, 2048, 4, 4, 2);  // warm-up 4 + 4 generations of 2
   std::map<int64_t, pgmorl::Objectives> store;
   int64_t next = 0;
   Checkpoint ck;
-  ck.identity = RunIdentity::of(cfg, ps.name, 2048, 4, 1);
+  ck.identity = RunIdentity::of(cfg, "MO-Swimmer-v2", 2048, 4, 1);
   for (int k = 0; k < cfg.num_tasks; ++k) {
     pgmorl::Objectives f = {0.5 + 0.1 * k, 0.9 - 0.1 * k};
     store[next] = f;

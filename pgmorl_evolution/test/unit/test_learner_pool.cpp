@@ -22,6 +22,7 @@
 #include "pgmorl_evolution/learner_pool.h"
 #include "pgmorl_evolution/run.h"
 #include "pgmorl_evolution/schedule.h"
+#include "pgmorl_evolution/config.h"
 #include "pgmorl_learner/mopg.h"
 #include "pgmorl_sim/env.h"
 #include "pgmorl_sim/rollout.h"
@@ -37,7 +38,9 @@ RunSettings tinySettings() {
   const auto& info = pgmorl_sim::problemInfo(kProblem);
   RunSettings s;
   s.problem = kProblem;
-  s.evo = EvolutionConfig::fromProblem(problemSettings(kProblem), Algorithm::kPgmorl, 3);
+  s.evo = loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml").evolution;
+  s.evo.algorithm = Algorithm::kPgmorl;
+  s.evo.seed = 3;
   s.evo.schedule = makeSchedule(6.0 * kSteps * kEnvs, kSteps, kEnvs, 2, 2);  // warm-up of 2 iterations
   s.shape = pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64};
   s.steps_per_env = kSteps;
@@ -53,11 +56,14 @@ using Parents = std::map<int64_t, pgmorl::PolicyState>;
 std::optional<TaskResult> trainTask(const Parents& parents, const Task& t, const std::string& problem,
                                     const std::function<bool(int)>& at_iteration) {
   const auto& info = pgmorl_sim::problemInfo(problem);
-  pgmorl_learner::MopgConfig cfg = pgmorl_learner::MopgConfig::forProblem(info, 6);
+  pgmorl_learner::MopgConfig cfg;
+  cfg.total_iterations = 6;
   cfg.steps_per_env = kSteps;
   cfg.num_envs = kEnvs;
-  pgmorl_learner::MopgLearner learner(cfg, problem, parents.at(t.parent_policy), t.weight,
-                                      3000 + static_cast<uint64_t>(t.index));
+  const uint64_t env_seed = 3000 + static_cast<uint64_t>(t.index);
+  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(problem, kEnvs, env_seed);
+  pgmorl_learner::MopgLearner learner(cfg, parents.at(t.parent_policy), t.weight, env_seed, sim.rollout,
+                                      sim.evaluate);
   TaskResult r;
   for (int i = 0; i < t.iterations; ++i) {
     if (at_iteration && !at_iteration(i)) return std::nullopt;

@@ -9,7 +9,7 @@
 #include <pgmorl/ros/params.h>
 #include <ros/ros.h>
 
-#include "sim_server.h"
+#include <pgmorl_sim/sim_server.h>
 
 namespace pgmorl_sim
 {
