@@ -26,6 +26,13 @@ file(GLOB PGMORL_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_core ${PGMORL_CORE_SOURCES})
 target_link_libraries(pgmorl_core Eigen3::Eigen)
 
+# ---- Pareto analysis library (ROS-free: families by embedding + k-means, continuous front with
+# qhull's Delaunay triangulation, policy blending); linked by target name by the tools and pgmorl_sim ----
+find_package(Qhull CONFIG REQUIRED)
+file(GLOB PGMORL_ANALYSIS_SOURCES CONFIGURE_DEPENDS src/analysis/*.cpp)
+add_library(pgmorl_analysis ${PGMORL_ANALYSIS_SOURCES})
+target_link_libraries(pgmorl_analysis PUBLIC pgmorl_core Qhull::qhull_r)
+
 # ---- ROS converter library: core types <-> pgmorl_msgs (the only root code that sees ROS) ----
 file(GLOB PGMORL_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
 add_library(pgmorl_ros ${PGMORL_ROS_SOURCES})
@@ -40,12 +47,15 @@ foreach(src ${PGMORL_TOOLS})
   add_executable(pgmorl_${n} ${src})
   target_link_libraries(pgmorl_${n} pgmorl_core)
 endforeach()
+# pgmorl_pick also returns blended policies between archive members
+target_link_libraries(pgmorl_pick pgmorl_analysis)
 file(GLOB PGMORL_BENCHES CONFIGURE_DEPENDS bench/*.cpp)
 foreach(src ${PGMORL_BENCHES})
   get_filename_component(n ${src} NAME_WE)
   add_executable(${n} ${src})
   target_link_libraries(${n} pgmorl_core)
 endforeach()
+target_link_libraries(bench_tsne pgmorl_analysis)
 
 # ---- workflow nodes: src/nodes/<name>.cpp -> node <name> ----
 add_executable(front_markers src/nodes/front_markers.cpp)
@@ -55,7 +65,7 @@ add_dependencies(front_markers ${catkin_EXPORTED_TARGETS})
 install(TARGETS front_markers RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/pgmorl_plot_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS pgmorl_core pgmorl_ros
+install(TARGETS pgmorl_core pgmorl_ros pgmorl_analysis
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 # the test-support headers serve this repository's tests only; they are not part of the installed API
@@ -68,7 +78,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(n ${src} NAME_WE)
     catkin_add_gtest(${n} ${src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     if(TARGET ${n})
-      target_link_libraries(${n} pgmorl_core)
+      target_link_libraries(${n} pgmorl_core pgmorl_analysis)
     endif()
   endforeach()
   # the scripts' ROS environment keeps the master and the nodes on the loopback (real roscore, ss)

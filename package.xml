@@ -10,6 +10,7 @@
   <depend>pgmorl_msgs</depend>
   <depend>visualization_msgs</depend>
   <build_depend>eigen</build_depend>
+  <depend>libqhull</depend>
   <exec_depend>rosbag</exec_depend>
   <!-- rviz (launch/replay.launch rviz:=true) is optional: scripts/install_deps.sh with the rviz option -->
   <test_depend>rostest</test_depend>

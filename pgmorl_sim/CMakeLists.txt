@@ -133,4 +133,19 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_run_policy PRIVATE PGMORL_RUN_POLICY="$<TARGET_FILE:run_policy>")
   add_dependencies(test_run_policy run_policy sim_node)
 endif()
+# pgmorl_analyze: Pareto analysis of a run's archive (families, continuous front, Table 4)
+add_executable(pgmorl_analyze src/analyze.cpp)
+target_link_libraries(pgmorl_analyze pgmorl_envs pgmorl_analysis)
+target_compile_definitions(pgmorl_analyze PRIVATE
+  PGMORL_ANALYSIS_PLOT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/pgmorl_analysis_plot.py")
+install(TARGETS pgmorl_analyze RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  # the analysis on a small real archive (real MuJoCo evaluations) and the CLI's bad-input answers
+  pgmorl_add_gtest(test_analyze test/test_analyze.cpp LIBS pgmorl_envs pgmorl_analysis)
+  if(TARGET test_analyze)
+    target_compile_definitions(test_analyze PRIVATE PGMORL_ANALYZE_BIN="$<TARGET_FILE:pgmorl_analyze>"
+      PGMORL_PICK_BIN="$<TARGET_FILE:pgmorl_pick>")
+    add_dependencies(test_analyze pgmorl_analyze pgmorl_pick)
+  endif()
+endif()
 # ==== end of workflow ====
