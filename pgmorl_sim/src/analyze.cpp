@@ -50,6 +50,8 @@ const char* kUsage =
     "  --problem NAME        problem (default: the 'problem' line of RUN_DIR/run_summary.txt)\n"
     "  --eval-episodes N     deterministic episodes per evaluation (1)   --eval-seed S (0)\n"
     "  --threads T           evaluation threads (1)\n"
+    "  --blend fold|plain    fold (default): normalisers folded into the first layers before blending;\n"
+    "                        plain: every stored number blended linearly (for comparison)\n"
     "  --study               t-SNE parameter study (perplexity 40-80, learning rate 10-200, iterations 500-5000)\n"
     "  --compare-methods     PCA, Isomap, LLE and t-SNE with the same k, ARI against t-SNE\n"
     "  --plot                pictures (PNG) via scripts/pgmorl_analysis_plot.py (/usr/bin/python3, matplotlib)\n";
@@ -107,6 +109,7 @@ int main(int argc, char** argv) {
     int intra = -1, inter = -1, episodes = 1, threads = 1;
     uint64_t eval_seed = 0;
     bool accuracy = true, study = false, compare = false, plot = false;
+    BlendMode blend = BlendMode::kFoldNormaliser;
     try {
       for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -140,7 +143,11 @@ int main(int argc, char** argv) {
         else if (a == "--eval-episodes") episodes = integer(a, val());
         else if (a == "--eval-seed") eval_seed = static_cast<uint64_t>(integer(a, val()));
         else if (a == "--threads") threads = integer(a, val());
-        else if (a == "--study") study = true;
+        else if (a == "--blend") {
+          const std::string b = val();
+          if (b != "fold" && b != "plain") throw BadInput("--blend must be fold or plain, got '" + b + "'");
+          blend = b == "fold" ? BlendMode::kFoldNormaliser : BlendMode::kPlain;
+        } else if (a == "--study") study = true;
         else if (a == "--compare-methods") compare = true;
         else if (a == "--plot") plot = true;
         else if (!a.empty() && a[0] == '-') throw BadInput("unknown option " + a);
@@ -273,7 +280,7 @@ int main(int argc, char** argv) {
       double floor_sum = 0;
       for (size_t i = 0; i < n; ++i) floor_sum += relativeError(eval(archive.policies[i]), objectives[i]);
       const AccuracyReport rep =
-          measureAccuracy(front, archive.policies, intra, inter, fo.seed, eval, threads);
+          measureAccuracy(front, archive.policies, intra, inter, fo.seed, eval, threads, blend);
       std::ofstream tc(fs::path(out) / "table4.csv");
       tc.precision(10);
       tc << "kind,family,policy_ids,coefficients";
@@ -291,8 +298,9 @@ int main(int argc, char** argv) {
         tc << ',' << s.error << '\n';
       }
       const auto paper = kPaperTable4.find(problem);
-      std::printf("Table 4 (%s, relative error ||F - T|| / ||T||, %d episode(s), seed %llu, %.1f s):\n",
-                  problem.c_str(), episodes, static_cast<unsigned long long>(eval_seed), rep.seconds);
+      std::printf("Table 4 (%s, relative error ||F - T|| / ||T||, %s blend, %d episode(s), seed %llu, %.1f s):\n",
+                  problem.c_str(), blend == BlendMode::kPlain ? "plain" : "folded-normaliser", episodes,
+                  static_cast<unsigned long long>(eval_seed), rep.seconds);
       std::printf("  %-13s %8s %10s %10s\n", "", "samples", "ours", "paper");
       auto row = [&](const char* name, int count, double ours, double pap) {
         char paper_txt[32] = "-";
@@ -304,7 +312,7 @@ int main(int argc, char** argv) {
       row("inter-family", rep.count_inter, rep.mean_inter, paper == kPaperTable4.end() ? nan : paper->second.second);
       std::printf("  archive re-evaluated: %.2f%% mean relative error against the manifest (noise floor)\n",
                   100 * floor_sum / n);
-      summary << "problem " << problem << "\neval_episodes " << episodes << "\neval_seed " << eval_seed
+      summary << "problem " << problem << "\nblend " << (blend == BlendMode::kPlain ? "plain" : "fold") << "\neval_episodes " << episodes << "\neval_seed " << eval_seed
               << "\nintra_samples " << rep.count_intra << "\nintra_mean_relative_error " << rep.mean_intra
               << "\ninter_samples " << rep.count_inter << "\ninter_mean_relative_error " << rep.mean_inter
               << "\narchive_reevaluation_error " << floor_sum / n << "\naccuracy_seconds " << rep.seconds << "\n";
@@ -314,6 +322,7 @@ int main(int argc, char** argv) {
     if (plot) {
       const std::string cmd = std::string("/usr/bin/python3 '") + PGMORL_ANALYSIS_PLOT + "' '" + out + "' '" +
                               families_out + "' '" + archive.manifest.path + "'";
+      std::fflush(stdout);
       const int rc = std::system(cmd.c_str());
       if (rc != 0) {
         std::fprintf(stderr, "pgmorl_analyze: the plot script failed (%s)\n", cmd.c_str());

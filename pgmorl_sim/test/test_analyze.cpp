@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "pgmorl/analysis/continuous_front.h"
 #include "pgmorl/analysis/families.h"
 #include "pgmorl/policy_state.h"
+#include "pgmorl/rng.h"
 #include "pgmorl/test_support/run_command.h"
 #include "pgmorl_sim/env.h"
 #include "pgmorl_sim/rollout.h"
@@ -29,7 +31,16 @@ std::vector<double> evalObjectives(const pgmorl::PolicyState& p) {
   return pgmorl_sim::evaluate(p, kProblem, 1, 0).mean_objectives;
 }
 
-// Two groups of 6: blends of a pair of fresh actors (seeds 1, 2) and of another pair (seeds 3, 4),
+// A fresh network with every actor weight moved by N(0, 0.3^2) (a fresh mean head alone barely
+// moves the swimmer).
+pgmorl::PolicyState randomActor(const pgmorl::NetShape& shape, uint64_t seed) {
+  pgmorl::PolicyState p = pgmorl::PolicyState::fresh(shape, seed);
+  pgmorl::Rng rng(seed + 100);
+  for (float& w : p.actor) w += static_cast<float>(0.3 * rng.normal());
+  return p;
+}
+
+// Two groups of 6: blends of a pair of random actors (seeds 1, 2) and of another pair (seeds 3, 4),
 // so the parameter vectors lie on two separate lines in parameter space.
 fs::path makeRun() {
   const fs::path dir = fs::temp_directory_path() / ("pgmorl_analyze_test_" + std::to_string(::getpid()));
@@ -42,8 +53,8 @@ fs::path makeRun() {
   man << "policy_id,obj_Forward_Speed,obj_Energy_Efficiency,w1,w2,generation,file\n";
   int id = 10;
   for (int group = 0; group < 2; ++group) {
-    const pgmorl::PolicyState a = pgmorl::PolicyState::fresh(shape, 1 + 2 * group);
-    const pgmorl::PolicyState b = pgmorl::PolicyState::fresh(shape, 2 + 2 * group);
+    const pgmorl::PolicyState a = randomActor(shape, 1 + 2 * group);
+    const pgmorl::PolicyState b = randomActor(shape, 2 + 2 * group);
     for (int k = 0; k < 6; ++k) {
       const double t = k / 5.0;
       const pgmorl::PolicyState p = blendPolicies({&a, &b}, {1 - t, t});
@@ -60,7 +71,7 @@ fs::path makeRun() {
 class AnalyzeRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { dir_ = makeRun(); }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void TearDownTestSuite() { if (!std::getenv("KEEP")) fs::remove_all(dir_); }
   static fs::path dir_;
 };
 fs::path AnalyzeRun::dir_;

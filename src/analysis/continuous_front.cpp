@@ -324,7 +324,7 @@ std::vector<FrontLocation> ContinuousFront::sample(const std::vector<FrontElemen
 }
 
 pgmorl::PolicyState blendPolicies(const std::vector<const pgmorl::PolicyState*>& corners,
-                                  const std::vector<double>& coefficients) {
+                                  const std::vector<double>& coefficients, BlendMode mode) {
   if (corners.empty()) throw std::invalid_argument("blendPolicies: no policies");
   if (corners.size() != coefficients.size())
     throw std::invalid_argument("blendPolicies: " + std::to_string(corners.size()) + " policies but " +
@@ -339,7 +339,8 @@ pgmorl::PolicyState blendPolicies(const std::vector<const pgmorl::PolicyState*>&
     p->validate();
   }
   const int obs = sh.obs_dim, h = sh.hidden;
-  auto mix = [&](auto get) {  // moment mixture of one RunningMeanStd per corner
+  const bool plain = mode == BlendMode::kPlain;
+  auto mix = [&](auto get) {  // moment mixture (plain: linear) of one RunningMeanStd per corner
     const pgmorl::RunningMeanStd& r0 = get(*corners[0]);
     pgmorl::RunningMeanStd out(r0.dim());
     out.count = 0;
@@ -352,6 +353,10 @@ pgmorl::PolicyState blendPolicies(const std::vector<const pgmorl::PolicyState*>&
       }
       out.mean[j] = mean;
       out.var[j] = std::max(second - mean * mean, 0.0);
+      if (plain) {
+        out.var[j] = 0;
+        for (size_t k = 0; k < corners.size(); ++k) out.var[j] += c[k] * get(*corners[k]).var[j];
+      }
     }
     for (size_t k = 0; k < corners.size(); ++k) out.count += c[k] * get(*corners[k]).count;
     return out;
@@ -365,6 +370,15 @@ pgmorl::PolicyState blendPolicies(const std::vector<const pgmorl::PolicyState*>&
   // one network (actor or critic): the first layer through the raw-observation fold, the rest linear
   auto blendNet = [&](auto get) {
     const size_t total = get(*corners[0]).size();
+    if (plain) {
+      std::vector<float> res(total);
+      for (size_t i = 0; i < total; ++i) {
+        double v = 0;
+        for (size_t k = 0; k < corners.size(); ++k) v += c[k] * get(*corners[k])[i];
+        res[i] = static_cast<float>(v);
+      }
+      return res;
+    }
     std::vector<double> acc(total, 0.0);
     for (size_t k = 0; k < corners.size(); ++k) {
       const std::vector<float>& p = get(*corners[k]);
@@ -418,7 +432,7 @@ double relativeError(const std::vector<double>& evaluated, const std::vector<dou
 
 AccuracyReport measureAccuracy(const ContinuousFront& front, const std::vector<pgmorl::PolicyState>& policies,
                                int intra_count, int inter_count, uint64_t seed, const EvaluateFn& evaluate,
-                               int threads) {
+                               int threads, BlendMode mode) {
   if (policies.size() != front.size())
     throw std::invalid_argument("measureAccuracy: " + std::to_string(policies.size()) + " policies for a front of " +
                                 std::to_string(front.size()));
@@ -447,7 +461,7 @@ AccuracyReport measureAccuracy(const ContinuousFront& front, const std::vector<p
         AccuracySample& s = rep.samples[i];
         std::vector<const pgmorl::PolicyState*> corners;
         for (int v : s.vertices) corners.push_back(&policies[v]);
-        s.evaluated = evaluate(blendPolicies(corners, s.coefficients));
+        s.evaluated = evaluate(blendPolicies(corners, s.coefficients, mode));
         s.error = relativeError(s.evaluated, s.target);
       } catch (...) {
         std::lock_guard<std::mutex> lk(mu);

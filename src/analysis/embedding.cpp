@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -17,6 +18,12 @@ namespace pgmorl::analysis {
 namespace {
 
 constexpr double kMachineEps = 2.220446049250313e-16;
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
 
 void needRows(const Matrix& x, int min_rows, const char* who) {
   if (x.rows() < min_rows)
@@ -114,7 +121,7 @@ Matrix tsneJointProbabilities(const Matrix& sq_dist, double perplexity) {
   const Eigen::Index n = sq_dist.rows();
   if (sq_dist.cols() != n) throw std::invalid_argument("tsneJointProbabilities: distance matrix is not square");
   if (!(static_cast<double>(n - 1) > perplexity))
-    throw std::invalid_argument("t-SNE: perplexity " + std::to_string(perplexity) + " needs more than " +
+    throw std::invalid_argument("t-SNE: perplexity " + fmt(perplexity) + " needs more than " +
                                 std::to_string(static_cast<long long>(std::floor(perplexity)) + 1) +
                                 " samples, got " + std::to_string(n) + " (lower --perplexity)");
   const double target = std::log(perplexity);

@@ -344,6 +344,10 @@ TEST(Blend, CornersComeBackAndFirstLayerIsTheBlendOnRawObservations) {
     EXPECT_NEAR(m.obs_rms.var[j], second - mean * mean, 1e-12);
   }
   EXPECT_EQ(m.adam_step, 0u);
+  // plain: every number linear, the normaliser too
+  const pgmorl::PolicyState pl = blendPolicies({&a, &b}, {0.3, 0.7}, BlendMode::kPlain);
+  for (size_t i = 0; i < a.actor.size(); ++i) EXPECT_NEAR(pl.actor[i], 0.3 * a.actor[i] + 0.7 * b.actor[i], 1e-6);
+  for (int j = 0; j < 5; ++j) EXPECT_NEAR(pl.obs_rms.var[j], 0.3 * a.obs_rms.var[j] + 0.7 * b.obs_rms.var[j], 1e-12);
   EXPECT_THROW(blendPolicies({&a, &b}, {0.5}), std::invalid_argument);
   EXPECT_THROW(blendPolicies({&a, &b}, {-0.5, 1.5}), std::invalid_argument);
   pgmorl::PolicyState other = pgmorl::PolicyState::fresh({5, 2, 2, 4}, 3);

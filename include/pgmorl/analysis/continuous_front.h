@@ -98,8 +98,11 @@ class ContinuousFront {
 // linearly; the objective normaliser mixes like the observation one; Adam state starts afresh.
 // A corner with c = 1 comes back as itself up to float rounding. Throws std::invalid_argument on
 // an empty list, a size mismatch, differing shapes or bad coefficients.
+// kPlain blends every stored number linearly instead, the normaliser's mean and variance included
+// (for comparison: each corner's first layer then meets another normalisation than it was trained with).
+enum class BlendMode { kFoldNormaliser, kPlain };
 pgmorl::PolicyState blendPolicies(const std::vector<const pgmorl::PolicyState*>& corners,
-                                  const std::vector<double>& c);
+                                  const std::vector<double>& c, BlendMode mode = BlendMode::kFoldNormaliser);
 
 // Relative error of an evaluated objective vector against its target: ||F - T|| / ||T||.
 double relativeError(const std::vector<double>& evaluated, const std::vector<double>& target);
@@ -123,6 +126,6 @@ struct AccuracyReport {
 using EvaluateFn = std::function<std::vector<double>(const pgmorl::PolicyState&)>;
 AccuracyReport measureAccuracy(const ContinuousFront& front, const std::vector<pgmorl::PolicyState>& policies,
                                int intra_count, int inter_count, uint64_t seed, const EvaluateFn& evaluate,
-                               int threads = 1);
+                               int threads = 1, BlendMode mode = BlendMode::kFoldNormaliser);
 
 }  // namespace pgmorl::analysis
