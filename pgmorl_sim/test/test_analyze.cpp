@@ -167,6 +167,45 @@ TEST_F(AnalyzeRun, CommandLineWritesEverythingAndPickInterpolates) {
   EXPECT_EQ(pref.status, 0) << pref.output;
 }
 
+TEST_F(AnalyzeRun, PickReportsATargetBetweenFamilies) {
+  // the same policy files under a hand-made front: f = (k, 11 - k), family 0 for k < 6, 1 after
+  const fs::path d = dir_ / "handmade";
+  fs::create_directories(d / "policies");
+  {
+    std::ofstream man(d / "policies" / "manifest.csv");
+    std::ofstream fam(d / "policies" / "families.csv");
+    man << "policy_id,obj_a,obj_b,w1,w2,generation,file\n";
+    fam << "policy_id,family,embed_x,embed_y\n";
+    for (int k = 0; k < 12; ++k) {
+      man << 10 + k << ',' << k << ',' << 11 - k << ",0.5,0.5,0," << (dir_ / "policies").string() << '/' << 10 + k
+          << ".policy\n";
+      fam << 10 + k << ',' << (k < 6 ? 0 : 1) << ",0,0\n";
+    }
+  }
+  const pgmorl::PolicyState p5 = pgmorl::PolicyState::load((dir_ / "policies" / "15.policy").string());
+  const pgmorl::PolicyState p6 = pgmorl::PolicyState::load((dir_ / "policies" / "16.policy").string());
+  const std::string pick = std::string(PGMORL_PICK_BIN) + " " + d.string() + " --objectives 5.4,5.6 --interpolate --out ";
+  // 40 % of the way from policy 15 (family 0) to 16 (family 1): the hard switch keeps policy 15
+  const auto r = runCommand(pick + (d / "switch.policy").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("between families (0, 1)"), std::string::npos) << r.output;
+  EXPECT_TRUE(pgmorl::PolicyState::load((d / "switch.policy").string()) == p5);
+  const auto b = runCommand(pick + (d / "across.policy").string() + " --blend-across");
+  ASSERT_EQ(b.status, 0) << b.output;
+  const pgmorl::PolicyState across = pgmorl::PolicyState::load((d / "across.policy").string());
+  const pgmorl::PolicyState expect = blendPolicies({&p5, &p6}, {0.6, 0.4});
+  for (size_t i = 0; i < across.actor.size(); ++i) EXPECT_NEAR(across.actor[i], expect.actor[i], 1e-5);
+  // inside family 0: its own segment
+  const auto in = runCommand(std::string(PGMORL_PICK_BIN) + " " + d.string() +
+                             " --objectives 2.5,8.5 --interpolate --out " + (d / "in.policy").string());
+  EXPECT_NE(in.output.find("family 0"), std::string::npos) << in.output;
+  // 0.1 normalised above the front: more than the default tolerance 0.05
+  const auto above = runCommand(std::string(PGMORL_PICK_BIN) + " " + d.string() +
+                                " --objectives 3.8,8.8 --interpolate --out " + (d / "above.policy").string());
+  EXPECT_EQ(above.status, 2) << above.output;
+  EXPECT_NE(above.output.find("off the continuous front"), std::string::npos) << above.output;
+}
+
 TEST_F(AnalyzeRun, BadInputExitsWithStatus2) {
   const std::string bin = PGMORL_ANALYZE_BIN;
   struct Case {
