@@ -2,8 +2,10 @@
 // 2000 iterations) and of k-means with the silhouette choice of k on n synthetic policies.
 //   bench_tsne [n 3000] [dim 200] [iterations 2000]
 // The data: n points in 6 Gaussian clusters in `dim` dimensions (one thread; the cost is O(n^2)
-// per iteration, so the time scales with n^2 x iterations).
+// per iteration, so the time scales with n^2 x iterations). CPU time is printed beside wall time
+// because a shared machine stretches the latter.
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <random>
 
@@ -28,11 +30,13 @@ int main(int argc, char** argv) {
   }
   pgmorl::analysis::TsneOptions o;
   o.iterations = iters;
+  const std::clock_t c0 = std::clock();
   const auto r = pgmorl::analysis::tsne(x, o);
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
   const auto ck = pgmorl::analysis::chooseK(r.embedding, 8, 10, 0);
-  std::printf("t-SNE n=%d dim=%d iterations=%d: %.1f s (%.2f ms per iteration), KL %.4f; k-means chose k=%d, "
-              "ARI vs truth %.4f\n",
-              n, dim, iters, r.seconds, 1e3 * r.seconds / iters, r.kl, ck.k,
+  std::printf("t-SNE n=%d dim=%d iterations=%d: %.1f s wall, %.1f s CPU (%.2f ms CPU per iteration), KL %.4f; "
+              "k-means chose k=%d, ARI vs truth %.4f\n",
+              n, dim, iters, r.seconds, cpu, 1e3 * cpu / iters, r.kl, ck.k,
               pgmorl::analysis::adjustedRandIndex(truth, ck.best.labels));
   return 0;
 }
