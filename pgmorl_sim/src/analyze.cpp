@@ -102,6 +102,7 @@ void writeFront(const std::string& path, const Archive& a, const ContinuousFront
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines appear as they happen, also through pipes
   try {
     std::string run, out, families_out, problem;
     FamilyOptions fo;
