@@ -5,7 +5,8 @@ usage: pgmorl_analysis_plot.py OUT_DIR FAMILIES_CSV MANIFEST_CSV
 Reads families.csv (policy_id,family,embed_x,embed_y), the manifest (objectives), OUT_DIR/front.csv
 (segments or triangles) and, when present, OUT_DIR/table4.csv and OUT_DIR/methods.csv; writes
 embedding.png (embedding coloured by family), front.png (objectives coloured by family),
-continuous_front.png (the continuous front per family), table4.png and methods.png.
+continuous_front.png (the continuous front per family; 3 objectives also continuous_front_flat.png,
+the barycentric view), table4.png and methods.png.
 """
 import csv
 import os
@@ -87,6 +88,34 @@ def main():
     fig.tight_layout()
     fig.savefig(os.path.join(out, "continuous_front.png"), dpi=120)
     plt.close(fig)
+
+    if three:
+        # barycentric view: min-max normalised objectives projected along (1, 1, 1), as the mesh is built
+        lo = [min(v[d] for v in obj.values()) for d in range(3)]
+        hi = [max(v[d] for v in obj.values()) for d in range(3)]
+        span = [h - l if h > l else 1.0 for l, h in zip(lo, hi)]
+
+        def flat(v):
+            g = [(v[d] - lo[d]) / span[d] for d in range(3)]
+            return ((g[0] - g[1]) / 2 ** 0.5, (g[0] + g[1] - 2 * g[2]) / 6 ** 0.5)
+
+        fig, ax = plt.subplots(figsize=(6, 5))
+        for r in front:
+            vs = [int(r[c]) for c in ("v0", "v1", "v2") if r[c] != ""]
+            f = int(r["family"])
+            ax.add_patch(plt.Polygon([flat(obj[v]) for v in vs], facecolor=colour(f),
+                                     alpha=0.25 if f < 0 else 0.55, edgecolor="k", linewidth=0.2))
+        for f in range(k):
+            pts = [flat(obj[i]) for i in ids if family[i] == f]
+            ax.scatter(*zip(*pts), s=6, color=colour(f), label="family %d" % f)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("(f1 - f2) / sqrt 2, normalised (f = %s)" % ", ".join(names))
+        ax.set_ylabel("(f1 + f2 - 2 f3) / sqrt 6, normalised")
+        ax.set_title("continuous front, barycentric view (grey: between families)")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "continuous_front_flat.png"), dpi=120)
+        plt.close(fig)
 
     t4 = os.path.join(out, "table4.csv")
     if os.path.exists(t4):

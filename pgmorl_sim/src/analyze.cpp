@@ -175,6 +175,9 @@ int main(int argc, char** argv) {
     }
     const size_t n = archive.policies.size();
     const int m = static_cast<int>(archive.manifest.objective_names.size());
+    if (m != 2 && m != 3)
+      throw BadInput(archive.manifest.path + " has " + std::to_string(m) +
+                     " objectives; the continuous front is built for 2 or 3");
     const fs::path policies_dir = fs::path(archive.manifest.path).parent_path();
     const fs::path run_dir = policies_dir.filename() == "policies" ? policies_dir.parent_path() : policies_dir;
     if (out.empty()) out = (run_dir / "analysis").string();
