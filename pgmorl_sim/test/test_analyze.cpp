@@ -122,11 +122,12 @@ TEST_F(AnalyzeRun, CommandLineWritesEverythingAndPickInterpolates) {
   const fs::path out = dir_ / "analysis";
   const auto r = runCommand(std::string(PGMORL_ANALYZE_BIN) + " " + dir_.string() +
                             " --perplexity 3 --iterations 500 --k 2 --intra 10 --inter 3 --study --compare-methods"
-                            " --neighbours 4");
+                            " --neighbours 4 --plot");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("intra-family"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("0.47%"), std::string::npos) << r.output;  // the paper's Swimmer figure beside ours
-  for (const char* f : {"front.csv", "table4.csv", "summary.txt", "study.csv", "methods.csv"})
+  for (const char* f : {"front.csv", "table4.csv", "summary.txt", "study.csv", "methods.csv", "embedding.png", "front.png",
+                        "continuous_front.png", "table4.png", "methods.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const Archive a = loadArchive(dir_.string());
   const std::vector<int> fam = readFamilies((dir_ / "policies" / "families.csv").string(), a.manifest);
