@@ -123,7 +123,8 @@ std::vector<int> readFamilies(const std::string& path, const pgmorl::Manifest& m
     char* e2 = nullptr;
     const long long pid = std::strtoll(id.c_str(), &e1, 10);
     const long fv = std::strtol(fa.c_str(), &e2, 10);
-    if (id.empty() || fa.empty() || *e1 || *e2 || fv < 0)
+    // a label is at most the archive size: families are numbered 0..k-1 with k <= n
+    if (id.empty() || fa.empty() || *e1 || *e2 || fv < 0 || static_cast<size_t>(fv) >= m.entries.size())
       throw std::invalid_argument(path + ": line " + std::to_string(row) + ": malformed row '" + line + "'");
     const size_t i = fam.size();
     if (i >= m.entries.size() || m.entries[i].policy_id != pid)

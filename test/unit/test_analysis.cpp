@@ -371,6 +371,12 @@ TEST(Families, FileRoundTripAndStaleFile) {
   const fs::path p = tmp("families.csv");
   writeFamilies(p.string(), m, r);
   EXPECT_EQ(readFamilies(p.string(), m), r.family);
+  {
+    std::ofstream bad(p);
+    bad << "policy_id,family,embed_x,embed_y\n10,0,0,0\n11,1000000000,0,0\n12,1,0,0\n";
+  }
+  EXPECT_THROW(readFamilies(p.string(), m), std::invalid_argument);  // a label beyond any k <= n
+  writeFamilies(p.string(), m, r);
   m.entries[1].policy_id = 99;
   EXPECT_THROW(readFamilies(p.string(), m), std::invalid_argument);
   fs::remove(p);
