@@ -5,7 +5,7 @@ project(pgmorl_learner)
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pgmorl_mopg
+  LIBRARIES pgmorl_mopg pgmorl_meta_core
   CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 include_directories(include ${catkin_INCLUDE_DIRS})
 
@@ -14,6 +14,13 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 add_library(pgmorl_mopg src/mopg.cpp)
 target_include_directories(pgmorl_mopg PUBLIC include)
 target_link_libraries(pgmorl_mopg PUBLIC pgmorl_envs)
+
+# ---- pgmorl_meta: the META baseline (MAML-TRPO meta-policy over preferences), ROS-free ----
+add_library(pgmorl_meta_core src/meta_math.cpp src/meta.cpp)
+target_include_directories(pgmorl_meta_core PUBLIC include)
+target_link_libraries(pgmorl_meta_core PUBLIC pgmorl_mopg)
+add_executable(pgmorl_meta src/meta_main.cpp)
+target_link_libraries(pgmorl_meta pgmorl_meta_core)
 
 # ---- benchmark program (bench/bench_mopg.cpp) ----
 add_executable(bench_mopg bench/bench_mopg.cpp)
@@ -27,7 +34,7 @@ add_executable(bench_parity bench/bench_parity.cpp)
 target_link_libraries(bench_parity pgmorl_mopg)
 target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_REPO_ROOT}/../shared/bench/torch_ref")
 
-install(TARGETS pgmorl_mopg bench_mopg bench_parity
+install(TARGETS pgmorl_mopg pgmorl_meta_core pgmorl_meta bench_mopg bench_parity
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -37,6 +44,12 @@ if(CATKIN_ENABLE_TESTING)
   pgmorl_add_gtest(test_mopg test/test_mopg.cpp LIBS pgmorl_mopg)
   pgmorl_add_gtest(test_mopg_learning test/test_mopg_learning.cpp LIBS pgmorl_mopg)
   pgmorl_add_gtest(test_mopg_memory test/test_mopg_memory.cpp LIBS pgmorl_mopg)
+  pgmorl_add_gtest(test_meta_math test/test_meta_math.cpp LIBS pgmorl_meta_core)
+  pgmorl_add_gtest(test_meta_run test/test_meta_run.cpp LIBS pgmorl_meta_core)
+  if(TARGET test_meta_run)
+    target_compile_definitions(test_meta_run PRIVATE PGMORL_META_BIN="$<TARGET_FILE:pgmorl_meta>")
+    add_dependencies(test_meta_run pgmorl_meta)
+  endif()
   if(TEST _ctest_pgmorl_learner_gtest_test_mopg_learning)
     set_tests_properties(_ctest_pgmorl_learner_gtest_test_mopg_learning PROPERTIES TIMEOUT 300)
   endif()

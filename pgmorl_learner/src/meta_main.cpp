@@ -1,0 +1,151 @@
+// pgmorl_meta: the META baseline (MAML-TRPO meta-policy over preferences, then adaptation to N
+// preferences) on one problem, in process, without ROS.
+//   pgmorl_meta --problem MO-Swimmer-v2 --env-steps 12000000 --seed 0 --out DIR [options]
+// Exit status: 0 done, 1 run-time failure, 2 bad arguments (the message names the argument).
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "pgmorl/hypervolume.h"
+#include "pgmorl/pareto.h"
+#include "pgmorl_learner/meta.h"
+
+namespace {
+
+void usage(FILE* to) {
+  std::fprintf(to,
+               "usage: pgmorl_meta --problem NAME --env-steps N --out DIR [--seed S] [--resume] [--plan]\n"
+               "  [--threads T] [--meta-batch 40] [--fast-batch 20] [--inner-steps 1] [--fast-lr 0.1]\n"
+               "  [--first-order] [--adapt-weights N | --adapt-fraction 0.25] [--adapt-steps 2]\n"
+               "  [--rollout-steps horizon] [--max-kl 0.01] [--cg-iters 10] [--cg-damping 1e-5]\n"
+               "  [--ls-steps 15] [--ls-ratio 0.8] [--gamma 0.99] [--gae-lambda 1.0] [--hidden 64]\n"
+               "  [--eval-episodes problem default]\n"
+               "--plan prints how the budget is split and exits. Outputs in DIR: policies/manifest.csv and\n"
+               "policies/<id>.policy (the front), adapted.csv (every adapted policy), front.txt, meta_log.csv,\n"
+               "meta.policy, meta_checkpoint/ (continued with --resume).\n");
+}
+
+struct BadArg : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+uint64_t parseU64(const std::string& opt, const std::string& s) {
+  errno = 0;
+  char* e = nullptr;
+  if (s.empty() || s[0] == '-') throw BadArg(opt + ": '" + s + "' is not a non-negative integer");
+  const unsigned long long v = std::strtoull(s.c_str(), &e, 10);
+  if (*e != '\0' || errno == ERANGE) throw BadArg(opt + ": '" + s + "' is not a non-negative integer");
+  return v;
+}
+
+int parseInt(const std::string& opt, const std::string& s) {
+  const uint64_t v = parseU64(opt, s);
+  if (v > 1000000000ULL) throw BadArg(opt + ": " + s + " is too large");
+  return static_cast<int>(v);
+}
+
+double parseDouble(const std::string& opt, const std::string& s) {
+  char* e = nullptr;
+  const double v = std::strtod(s.c_str(), &e);
+  if (s.empty() || *e != '\0' || !std::isfinite(v)) throw BadArg(opt + ": '" + s + "' is not a finite number");
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pgmorl_learner::MetaConfig cfg;
+  std::string out;
+  bool resume = false, plan_only = false, have_steps = false;
+  try {
+    std::map<std::string, std::function<void(const std::string&)>> valued = {
+        {"--problem", [&](const std::string& v) { cfg.problem = v; }},
+        {"--env-steps", [&](const std::string& v) { cfg.env_steps = parseU64("--env-steps", v); have_steps = true; }},
+        {"--seed", [&](const std::string& v) { cfg.seed = parseU64("--seed", v); }},
+        {"--out", [&](const std::string& v) { out = v; }},
+        {"--threads", [&](const std::string& v) { cfg.num_threads = parseInt("--threads", v); }},
+        {"--meta-batch", [&](const std::string& v) { cfg.meta_batch = parseInt("--meta-batch", v); }},
+        {"--fast-batch", [&](const std::string& v) { cfg.fast_batch = parseInt("--fast-batch", v); }},
+        {"--inner-steps", [&](const std::string& v) { cfg.inner_steps = parseInt("--inner-steps", v); }},
+        {"--fast-lr", [&](const std::string& v) { cfg.fast_lr = parseDouble("--fast-lr", v); }},
+        {"--adapt-weights", [&](const std::string& v) { cfg.adapt_weights = parseInt("--adapt-weights", v); }},
+        {"--adapt-fraction", [&](const std::string& v) { cfg.adapt_fraction = parseDouble("--adapt-fraction", v); }},
+        {"--adapt-steps", [&](const std::string& v) { cfg.adapt_steps = parseInt("--adapt-steps", v); }},
+        {"--rollout-steps", [&](const std::string& v) { cfg.rollout_steps = parseInt("--rollout-steps", v); }},
+        {"--max-kl", [&](const std::string& v) { cfg.max_kl = parseDouble("--max-kl", v); }},
+        {"--cg-iters", [&](const std::string& v) { cfg.cg_iters = parseInt("--cg-iters", v); }},
+        {"--cg-damping", [&](const std::string& v) { cfg.cg_damping = parseDouble("--cg-damping", v); }},
+        {"--ls-steps", [&](const std::string& v) { cfg.ls_max_steps = parseInt("--ls-steps", v); }},
+        {"--ls-ratio", [&](const std::string& v) { cfg.ls_backtrack = parseDouble("--ls-ratio", v); }},
+        {"--gamma", [&](const std::string& v) { cfg.gamma = parseDouble("--gamma", v); }},
+        {"--gae-lambda", [&](const std::string& v) { cfg.gae_lambda = parseDouble("--gae-lambda", v); }},
+        {"--hidden", [&](const std::string& v) { cfg.hidden = parseInt("--hidden", v); }},
+        {"--eval-episodes", [&](const std::string& v) { cfg.eval_episodes = parseInt("--eval-episodes", v); }},
+    };
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "-h" || a == "--help") {
+        usage(stdout);
+        return 0;
+      } else if (a == "--resume") {
+        resume = true;
+      } else if (a == "--plan") {
+        plan_only = true;
+      } else if (a == "--first-order") {
+        cfg.first_order = true;
+      } else if (valued.count(a)) {
+        if (i + 1 >= argc) throw BadArg(a + " needs a value");
+        valued[a](argv[++i]);
+      } else {
+        throw BadArg("unknown argument '" + a + "'");
+      }
+    }
+    if (cfg.problem.empty()) throw BadArg("--problem is required (e.g. MO-Swimmer-v2)");
+    if (!have_steps) throw BadArg("--env-steps is required");
+    if (out.empty() && !plan_only) throw BadArg("--out is required");
+    pgmorl_learner::MetaPlan p;
+    try {
+      p = pgmorl_learner::planMeta(cfg);  // unknown problem, bad values, a budget that does not fit
+    } catch (const std::invalid_argument& e) {
+      throw BadArg(e.what());
+    }
+    std::printf("plan: %d meta-iterations of %llu env steps (%llu), %d preferences x %d adaptation steps of %llu "
+                "(%llu), %llu of %llu budget steps used (adaptation %.1f %%), %d evaluation episode(s) each\n",
+                p.meta_iterations, static_cast<unsigned long long>(p.iteration_steps),
+                static_cast<unsigned long long>(p.meta_steps), p.adapt_weights, cfg.adapt_steps,
+                static_cast<unsigned long long>(p.batch_steps), static_cast<unsigned long long>(p.adapt_steps),
+                static_cast<unsigned long long>(p.meta_steps + p.adapt_steps),
+                static_cast<unsigned long long>(cfg.env_steps),
+                100.0 * static_cast<double>(p.adapt_steps) / static_cast<double>(p.meta_steps + p.adapt_steps),
+                p.eval_episodes);
+    if (plan_only) return 0;
+  } catch (const BadArg& e) {
+    std::fprintf(stderr, "pgmorl_meta: %s\n", e.what());
+    usage(stderr);
+    return 2;
+  }
+  try {
+    const pgmorl_learner::MetaResult r = pgmorl_learner::runMeta(cfg, out, resume, [](const std::string& s) {
+      std::printf("%s\n", s.c_str());
+      std::fflush(stdout);
+    });
+    pgmorl::Front front;
+    for (const auto& a : r.adapted)
+      if (a.on_front) front.push_back(a.objectives);
+    const double hv = front.empty() ? 0.0 : pgmorl::hypervolume(front, pgmorl::Objectives(front[0].size(), 0.0));
+    std::printf("finished: %zu adapted policies, %zu on the front, HV %.6g, %llu env steps; front in %s/policies\n",
+                r.adapted.size(), front.size(), hv, static_cast<unsigned long long>(r.env_steps), out.c_str());
+    return 0;
+  } catch (const std::invalid_argument& e) {  // e.g. a checkpoint of another run
+    std::fprintf(stderr, "pgmorl_meta: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pgmorl_meta: failed: %s\n", e.what());
+    return 1;
+  }
+}

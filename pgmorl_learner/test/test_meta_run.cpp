@@ -1,0 +1,258 @@
+// META end to end on the real MO-Swimmer-v2 at a tiny budget: the budget plan, the output layout
+// (manifest readable by the policy picker, PolicyState files that re-evaluate to the manifest's
+// objectives), the front against a brute-force non-dominated filter, determinism across thread
+// counts, a resumed run equal to an uninterrupted one, and the pgmorl_meta command line.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pgmorl/policy_pick.h"
+#include "pgmorl/policy_state.h"
+#include "pgmorl_learner/meta.h"
+#include "pgmorl_sim/rollout.h"
+
+namespace fs = std::filesystem;
+using pgmorl_learner::MetaConfig;
+
+namespace {
+
+const char* kProblem = "MO-Swimmer-v2";
+
+MetaConfig tinyConfig() {
+  MetaConfig c;
+  c.problem = kProblem;
+  c.seed = 4;
+  c.meta_batch = 2;
+  c.fast_batch = 2;
+  c.rollout_steps = 100;
+  c.adapt_weights = 5;
+  c.adapt_steps = 2;
+  // one iteration: 2 tasks x 2 batches x 2 x 100 = 800 steps; adaptation 5 x 2 x 200 = 2000
+  c.env_steps = 3 * 800 + 2000 + 799;
+  return c;
+}
+
+std::string readFile(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& tag) {
+    path = fs::temp_directory_path() / ("pgmorl_meta_" + tag + "_" + std::to_string(::getpid()));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string str() const { return path.string(); }
+};
+
+bool dominatesVec(const std::vector<double>& a, const std::vector<double>& b) {
+  bool strict = false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i] < b[i]) return false;
+    if (a[i] > b[i]) strict = true;
+  }
+  return strict;
+}
+
+struct Cmd {
+  int status = -1;
+  std::string output;
+};
+Cmd run(const std::string& args) {
+  Cmd c;
+  const std::string cmd = std::string(PGMORL_META_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return c;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) c.output += buf;
+  const int st = pclose(p);
+  c.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return c;
+}
+
+}  // namespace
+
+TEST(MetaRun, PlanSplitsTheBudgetExactly) {
+  MetaConfig c;
+  c.problem = kProblem;
+  c.env_steps = 12000000;  // the paper's Swimmer budget (6 tasks x 2e6)
+  const pgmorl_learner::MetaPlan p = pgmorl_learner::planMeta(c);
+  EXPECT_EQ(p.rollout_steps, 500);
+  EXPECT_EQ(p.batch_steps, 10000u);          // 20 x 500
+  EXPECT_EQ(p.iteration_steps, 800000u);     // 40 tasks x 2 batches
+  EXPECT_EQ(p.adapt_weights, 150);           // 0.25 x 12e6 / (2 x 10000)
+  EXPECT_EQ(p.adapt_steps, 3000000u);
+  EXPECT_EQ(p.meta_iterations, 11);          // (12e6 - 3e6) / 8e5 = 11.25
+  EXPECT_EQ(p.meta_steps, 8800000u);
+  EXPECT_EQ(p.eval_episodes, 1);
+  c.adapt_weights = 400;
+  EXPECT_EQ(pgmorl_learner::planMeta(c).meta_iterations, 5);  // (12e6 - 8e6) / 8e5
+  c.adapt_weights = 1200;                                      // adaptation alone uses the budget
+  try {
+    pgmorl_learner::planMeta(c);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("at least 24800000 needed"), std::string::npos) << e.what();
+  }
+  c.adapt_weights = 0;
+  c.env_steps = 50000;
+  EXPECT_THROW(pgmorl_learner::planMeta(c), std::invalid_argument);  // no preference fits
+  c.problem = "MO-Nothing-v0";
+  EXPECT_THROW(pgmorl_learner::planMeta(c), std::invalid_argument);
+  c = tinyConfig();
+  c.fast_lr = -1;
+  EXPECT_THROW(pgmorl_learner::planMeta(c), std::invalid_argument);
+}
+
+TEST(MetaRun, TinyRunWritesAValidFrontDeterministically) {
+  const MetaConfig cfg = tinyConfig();
+  TempDir d1("a"), d2("b");
+  const pgmorl_learner::MetaResult r = pgmorl_learner::runMeta(cfg, d1.str(), false);
+  ASSERT_EQ(r.plan.meta_iterations, 3);
+  EXPECT_EQ(r.env_steps, 3u * 800u + 2000u);
+  ASSERT_EQ(r.log.size(), 3u);
+  int accepted = 0;
+  for (const auto& l : r.log) {
+    if (l.accepted) {
+      ++accepted;
+      EXPECT_LT(l.loss_after, l.loss_before);
+      EXPECT_LT(l.kl_after, cfg.max_kl);
+    }
+  }
+  EXPECT_GE(accepted, 1) << "no TRPO step was taken";
+  const pgmorl::PolicyState init = pgmorl::PolicyState::fresh(r.meta_policy.shape, 0);
+  EXPECT_EQ(r.meta_policy.shape.hidden, 64);
+  ASSERT_EQ(r.adapted.size(), 5u);
+
+  // the front is exactly the non-dominated, non-negative subset (brute force)
+  size_t on_front = 0;
+  for (const auto& a : r.adapted) {
+    ASSERT_EQ(a.objectives.size(), 2u);
+    bool nd = a.objectives[0] >= 0 && a.objectives[1] >= 0;
+    for (const auto& b : r.adapted)
+      if (dominatesVec(b.objectives, a.objectives)) nd = false;
+    EXPECT_EQ(a.on_front, nd) << "policy " << a.id;
+    on_front += a.on_front;
+    EXPECT_FALSE(a.state.actor == r.meta_policy.actor) << "adaptation changed nothing";
+    double s = 0;
+    for (double w : a.weight) s += w;
+    EXPECT_NEAR(s, 1.0, 1e-12);
+  }
+  ASSERT_GE(on_front, 1u);
+
+  // the manifest: readable by the picker, its files re-evaluate to its objectives
+  const pgmorl::Manifest m = pgmorl::readManifest(d1.str());
+  ASSERT_EQ(m.entries.size(), on_front);
+  EXPECT_EQ(m.objective_names.size(), 2u);
+  for (size_t i = 0; i < m.entries.size(); ++i) {
+    const auto& e = m.entries[i];
+    const auto& a = r.adapted[static_cast<size_t>(e.policy_id)];
+    EXPECT_TRUE(a.on_front);
+    EXPECT_EQ(e.objectives, a.objectives);
+    EXPECT_EQ(e.weight, a.weight);
+    const pgmorl::PolicyState p = pgmorl::PolicyState::load(e.file);
+    EXPECT_TRUE(p == a.state);
+    EXPECT_EQ(pgmorl_sim::evaluate(p, kProblem, 1, cfg.seed).mean_objectives, e.objectives);
+    if (i > 0) EXPECT_LE(m.entries[i - 1].objectives[0], e.objectives[0]);  // archive order
+  }
+  for (const char* f : {"adapted.csv", "front.txt", "meta_log.csv", "meta.policy", "meta_checkpoint/state.txt"})
+    EXPECT_TRUE(fs::exists(d1.path / f)) << f;
+  std::istringstream ad(readFile(d1.str() + "/adapted.csv"));
+  std::string line;
+  int rows = -1;
+  while (std::getline(ad, line)) ++rows;
+  EXPECT_EQ(rows, 5);
+
+  // the same run on 2 threads gives byte-identical outputs
+  MetaConfig c2 = cfg;
+  c2.num_threads = 2;
+  pgmorl_learner::runMeta(c2, d2.str(), false);
+  for (const char* f : {"policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy"})
+    EXPECT_EQ(readFile(d1.str() + "/" + f), readFile(d2.str() + "/" + f)) << f;
+}
+
+TEST(MetaRun, ResumedRunEqualsAnUninterruptedOne) {
+  const MetaConfig cfg = tinyConfig();
+  TempDir full("full"), cut("cut");
+  pgmorl_learner::runMeta(cfg, full.str(), false);
+  // stop right after iteration 1's checkpoint, as a crash would
+  struct Stop {};
+  try {
+    pgmorl_learner::runMeta(cfg, cut.str(), false, [](const std::string& s) {
+      if (s.rfind("meta-iteration 1/", 0) == 0) throw Stop();
+    });
+    FAIL() << "not interrupted";
+  } catch (const Stop&) {
+  }
+  EXPECT_FALSE(fs::exists(cut.path / "policies/manifest.csv"));
+  EXPECT_NE(readFile(cut.str() + "/meta_checkpoint/state.txt").find("iterations 1\n"), std::string::npos);
+  std::vector<std::string> said;
+  const pgmorl_learner::MetaResult r =
+      pgmorl_learner::runMeta(cfg, cut.str(), true, [&](const std::string& s) { said.push_back(s); });
+  EXPECT_EQ(r.resumed_iterations, 1);
+  EXPECT_EQ(r.log.size(), 2u);
+  ASSERT_FALSE(said.empty());
+  EXPECT_EQ(said[0].rfind("resumed after meta-iteration 1", 0), 0u) << said[0];
+  for (const char* f : {"policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy"})
+    EXPECT_EQ(readFile(full.str() + "/" + f), readFile(cut.str() + "/" + f)) << f;
+  // the log differs only in the wall-time column: compare all but the last field
+  std::istringstream a(readFile(full.str() + "/meta_log.csv")), b(readFile(cut.str() + "/meta_log.csv"));
+  std::string la, lb;
+  int n = 0;
+  while (std::getline(a, la) && std::getline(b, lb)) {
+    EXPECT_EQ(la.substr(0, la.rfind(',')), lb.substr(0, lb.rfind(',')));
+    ++n;
+  }
+  EXPECT_EQ(n, 4);
+  // another run's checkpoint is refused
+  MetaConfig other = cfg;
+  other.seed = 5;
+  EXPECT_THROW(pgmorl_learner::runMeta(other, cut.str(), true), std::invalid_argument);
+}
+
+TEST(MetaRun, CommandLine) {
+  Cmd c = run("--problem MO-Swimmer-v2 --env-steps 1000");
+  EXPECT_EQ(c.status, 2) << c.output;
+  EXPECT_NE(c.output.find("--out is required"), std::string::npos) << c.output;
+  c = run("--problem MO-Nope --env-steps 1000 --out /tmp/x");
+  EXPECT_EQ(c.status, 2) << c.output;
+  EXPECT_NE(c.output.find("MO-Nope"), std::string::npos) << c.output;
+  c = run("--problem MO-Swimmer-v2 --env-steps 12abc --out /tmp/x");
+  EXPECT_EQ(c.status, 2) << c.output;
+  EXPECT_NE(c.output.find("--env-steps: '12abc'"), std::string::npos) << c.output;
+  c = run("--problem MO-Swimmer-v2 --env-steps 1000 --out /tmp/x --fast-lr nan");
+  EXPECT_EQ(c.status, 2) << c.output;
+  c = run("--problem MO-Swimmer-v2 --env-steps 1000 --out /tmp/x --bogus 1");
+  EXPECT_EQ(c.status, 2) << c.output;
+  EXPECT_NE(c.output.find("unknown argument '--bogus'"), std::string::npos) << c.output;
+  c = run("--problem MO-Swimmer-v2 --env-steps 1000 --out /tmp/x");  // below one iteration
+  EXPECT_EQ(c.status, 2) << c.output;
+  EXPECT_NE(c.output.find("leaves no adapted preference"), std::string::npos) << c.output;
+  c = run("--problem MO-Swimmer-v2 --env-steps 12000000 --plan");
+  EXPECT_EQ(c.status, 0) << c.output;
+  EXPECT_NE(c.output.find("plan: 11 meta-iterations of 800000 env steps (8800000), 150 preferences x 2"),
+            std::string::npos)
+      << c.output;
+  TempDir d("cli");
+  c = run("--problem MO-Swimmer-v2 --env-steps 3000 --seed 1 --meta-batch 2 --fast-batch 2 --rollout-steps 50 "
+          "--adapt-weights 3 --adapt-steps 1 --out " + d.str());
+  EXPECT_EQ(c.status, 0) << c.output;
+  EXPECT_NE(c.output.find("finished: 3 adapted policies"), std::string::npos) << c.output;
+  const pgmorl::Manifest m = pgmorl::readManifest(d.str());
+  EXPECT_GE(m.entries.size(), 1u);
+  for (const auto& a : m.entries)
+    for (const auto& b : m.entries) EXPECT_FALSE(dominatesVec(a.objectives, b.objectives));
+}
