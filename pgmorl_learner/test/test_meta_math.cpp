@@ -3,6 +3,8 @@
 // and two inner steps), a brute-force per-sample KL and Fisher matrix, an SVD least-squares solve
 // for the linear baseline, hand-computed returns/GAE, a direct solve for conjugate gradient and
 // a scripted loss for the line search.
+// GCC 12 reports false -Wmaybe-uninitialized positives inside Eigen's vectorised kernels.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -284,10 +286,11 @@ TEST(MetaMath, LinearBaselineIsTheRidgeLeastSquaresSolution) {
   const Vec c = A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(rhs);
   expectClose(bl.coef, c, 1e-8, "ridge solution");
   expectClose(bl.predict(X), X.transpose() * c, 1e-8, "prediction");
-  // a target inside the feature span is recovered (tiny ridge)
+  // a target inside the feature span is fitted exactly (tiny ridge; the cubic time features are
+  // nearly collinear on t < 0.17, so the fitted values, not the coefficients, are compared)
   const Vec c_true = randomVec(rng, 10, 1.0);
   bl.fit(X, X.transpose() * c_true, 1e-10);
-  expectClose(bl.coef, c_true, 1e-5, "exact recovery");
+  expectClose(bl.predict(X), X.transpose() * c_true, 1e-6, "exact fit");
   EXPECT_THROW(bl.fit(X, Vec::Zero(n - 1)), std::invalid_argument);
 }
 
@@ -390,8 +393,16 @@ TEST(MetaMath, UniformSimplexSamples) {
     }
     for (int j = 0; j < m; ++j) EXPECT_NEAR(mean[j], 1.0 / m, 0.01);
     // first component's distribution: uniform on [0,1] for m = 2, Beta(1,2) for m = 3
-    if (m == 2) EXPECT_NEAR(below / double(N), 0.25, 0.01);
-    if (m == 3) EXPECT_NEAR(below / double(N), 1 - 0.75 * 0.75, 0.01);
+    if (m == 2) {
+      EXPECT_NEAR(below / double(N), 0.25, 0.01);
+    } else if (m == 3) {
+      EXPECT_NEAR(below / double(N), 1 - 0.75 * 0.75, 0.01);
+    }
   }
   EXPECT_THROW(uniformSimplex(0, u), std::invalid_argument);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
 }

@@ -133,7 +133,6 @@ TEST(MetaRun, TinyRunWritesAValidFrontDeterministically) {
     }
   }
   EXPECT_GE(accepted, 1) << "no TRPO step was taken";
-  const pgmorl::PolicyState init = pgmorl::PolicyState::fresh(r.meta_policy.shape, 0);
   EXPECT_EQ(r.meta_policy.shape.hidden, 64);
   ASSERT_EQ(r.adapted.size(), 5u);
 
@@ -166,7 +165,9 @@ TEST(MetaRun, TinyRunWritesAValidFrontDeterministically) {
     const pgmorl::PolicyState p = pgmorl::PolicyState::load(e.file);
     EXPECT_TRUE(p == a.state);
     EXPECT_EQ(pgmorl_sim::evaluate(p, kProblem, 1, cfg.seed).mean_objectives, e.objectives);
-    if (i > 0) EXPECT_LE(m.entries[i - 1].objectives[0], e.objectives[0]);  // archive order
+    if (i > 0) {
+      EXPECT_LE(m.entries[i - 1].objectives[0], e.objectives[0]);  // archive order
+    }
   }
   for (const char* f : {"adapted.csv", "front.txt", "meta_log.csv", "meta.policy", "meta_checkpoint/state.txt"})
     EXPECT_TRUE(fs::exists(d1.path / f)) << f;
@@ -255,4 +256,9 @@ TEST(MetaRun, CommandLine) {
   EXPECT_GE(m.entries.size(), 1u);
   for (const auto& a : m.entries)
     for (const auto& b : m.entries) EXPECT_FALSE(dominatesVec(a.objectives, b.objectives));
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
 }
