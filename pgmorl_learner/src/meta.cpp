@@ -128,13 +128,14 @@ void savePolicyAtomically(const pgmorl::PolicyState& p, const std::string& path)
 
 std::string logHeader() {
   return "iteration,env_steps,pre_adapt_return,post_adapt_return,loss_before,loss_after,kl_after,ls_tries,accepted,"
-         "seconds\n";
+         "seconds,rollout_seconds\n";
 }
 std::string logRow(const MetaIterationLog& l) {
   std::ostringstream o;
   o.precision(10);
   o << l.iteration << ',' << l.env_steps << ',' << l.pre_return << ',' << l.post_return << ',' << l.loss_before << ','
-    << l.loss_after << ',' << l.kl_after << ',' << l.ls_tries << ',' << (l.accepted ? 1 : 0) << ',' << l.seconds << '\n';
+    << l.loss_after << ',' << l.kl_after << ',' << l.ls_tries << ',' << (l.accepted ? 1 : 0) << ',' << l.seconds << ','
+    << l.rollout_seconds << '\n';
   return o.str();
 }
 
@@ -318,6 +319,7 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
     const Vec theta = meta::fromFloat(res.meta_policy.actor);
     pgmorl::Rng wrng(streamSeed(cfg.seed, kTaskWeights, static_cast<uint64_t>(it)));
     std::vector<TaskData> tasks(static_cast<size_t>(cfg.meta_batch));
+    MetaIterationLog lg;
     // Rollouts task by task: they share (and update) the meta-policy's observation normaliser.
     for (int t = 0; t < cfg.meta_batch; ++t) {
       TaskData& td = tasks[static_cast<size_t>(t)];
@@ -343,6 +345,7 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
       }
       td.old = meta::snapshot(shape, td.path.back(), td.outer);
     }
+    lg.rollout_seconds = secondsSince(t0);
     const double inv_t = 1.0 / cfg.meta_batch;
     const auto meanOverTasks = [&](const std::function<Vec(const TaskData&)>& f) {
       std::vector<Vec> parts(tasks.size());
@@ -367,7 +370,6 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
                  }) +
                  cfg.cg_damping * v);
     };
-    MetaIterationLog lg;
     lg.iteration = it + 1;
     lg.loss_before = loss0;
     lg.loss_after = loss0;
@@ -407,10 +409,10 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
     char line[320];
     std::snprintf(line, sizeof line,
                   "meta-iteration %d/%d | env steps %llu | return pre %.4g post %.4g | loss %.4g -> %.4g | kl %.3g | "
-                  "line search %d%s | %.1f s",
+                  "line search %d%s | %.1f s (rollouts %.1f s)",
                   it + 1, plan.meta_iterations, static_cast<unsigned long long>(res.env_steps), lg.pre_return,
                   lg.post_return, lg.loss_before, lg.loss_after, lg.kl_after, lg.ls_tries,
-                  lg.accepted ? "" : " (no step)", lg.seconds);
+                  lg.accepted ? "" : " (no step)", lg.seconds, lg.rollout_seconds);
     say(line);
   }
 

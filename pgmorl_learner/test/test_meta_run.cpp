@@ -209,12 +209,13 @@ TEST(MetaRun, ResumedRunEqualsAnUninterruptedOne) {
   EXPECT_EQ(said[0].rfind("resumed after meta-iteration 1", 0), 0u) << said[0];
   for (const char* f : {"policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy"})
     EXPECT_EQ(readFile(full.str() + "/" + f), readFile(cut.str() + "/" + f)) << f;
-  // the log differs only in the wall-time column: compare all but the last field
+  // the log differs only in the two wall-time columns: compare all but the last two fields
   std::istringstream a(readFile(full.str() + "/meta_log.csv")), b(readFile(cut.str() + "/meta_log.csv"));
   std::string la, lb;
   int n = 0;
+  const auto head = [](const std::string& l) { return l.substr(0, l.rfind(',', l.rfind(',') - 1)); };
   while (std::getline(a, la) && std::getline(b, lb)) {
-    EXPECT_EQ(la.substr(0, la.rfind(',')), lb.substr(0, lb.rfind(',')));
+    EXPECT_EQ(head(la), head(lb));
     ++n;
   }
   EXPECT_EQ(n, 4);

@@ -69,7 +69,8 @@ struct MetaIterationLog {
   double loss_before = 0.0, loss_after = 0.0, kl_after = 0.0;
   int ls_tries = 0;
   bool accepted = false;
-  double seconds = 0.0;
+  double seconds = 0.0;               // wall time of the iteration [s]
+  double rollout_seconds = 0.0;       // of which collecting batches (and the inner steps) [s]
 };
 
 struct AdaptedPolicy {
