@@ -289,6 +289,10 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
   Checkpoint ck;
   ck.identity = cfg.identity();
   int start = 0;
+  if (!resume && !out_dir.empty() &&
+      (fs::exists(ckpt_dir + "/state.txt") || fs::exists(out_dir + "/policies/manifest.csv")))
+    throw std::invalid_argument("runMeta: " + out_dir +
+                                " already holds a META run (checkpoint or manifest): resume it or use another folder");
   if (resume && !ckpt_dir.empty() && fs::exists(ckpt_dir + "/state.txt")) {
     Checkpoint c = loadCheckpoint(ckpt_dir);
     if (c.identity != ck.identity)

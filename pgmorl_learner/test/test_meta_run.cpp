@@ -177,6 +177,11 @@ TEST(MetaRun, TinyRunWritesAValidFrontDeterministically) {
   while (std::getline(ad, line)) ++rows;
   EXPECT_EQ(rows, 5);
 
+  // a second fresh run into the same folder is refused, leaving it untouched
+  const std::string manifest = readFile(d1.str() + "/policies/manifest.csv");
+  EXPECT_THROW(pgmorl_learner::runMeta(cfg, d1.str(), false), std::invalid_argument);
+  EXPECT_EQ(readFile(d1.str() + "/policies/manifest.csv"), manifest);
+
   // the same run on 2 threads gives byte-identical outputs
   MetaConfig c2 = cfg;
   c2.num_threads = 2;
@@ -255,6 +260,10 @@ TEST(MetaRun, CommandLine) {
   EXPECT_NE(c.output.find("finished: 3 adapted policies"), std::string::npos) << c.output;
   const pgmorl::Manifest m = pgmorl::readManifest(d.str());
   EXPECT_GE(m.entries.size(), 1u);
+  c = run("--problem MO-Swimmer-v2 --env-steps 3000 --seed 1 --meta-batch 2 --fast-batch 2 --rollout-steps 50 "
+          "--adapt-weights 3 --adapt-steps 1 --out " + d.str());
+  EXPECT_EQ(c.status, 2) << c.output;  // the folder holds a run
+  EXPECT_NE(c.output.find("already holds a META run"), std::string::npos) << c.output;
   for (const auto& a : m.entries)
     for (const auto& b : m.entries) EXPECT_FALSE(dominatesVec(a.objectives, b.objectives));
 }

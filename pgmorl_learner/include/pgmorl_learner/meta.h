@@ -91,7 +91,8 @@ struct MetaResult {
 };
 
 // Runs META. out_dir (may be empty: no files) receives meta_checkpoint/ after every iteration
-// (resumed from when `resume` and it exists with the same identity, else std::invalid_argument),
+// (resumed from when `resume` and it exists with the same identity, else std::invalid_argument;
+// without `resume` a folder that already holds a checkpoint or manifest is refused the same way),
 // meta_log.csv, adapted.csv (all N adapted policies), policies/<id>.policy + policies/manifest.csv
 // (the front), front.txt. `progress` (may be null) gets one line per iteration and phase.
 MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resume,
