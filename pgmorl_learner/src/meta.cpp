@@ -256,7 +256,9 @@ MetaPlan planMeta(const MetaConfig& cfg) {
         " steps): at least " + std::to_string(p.iteration_steps + p.adapt_steps) + " needed");
   p.meta_iterations = static_cast<int>((cfg.env_steps - p.adapt_steps) / p.iteration_steps);
   p.meta_steps = static_cast<uint64_t>(p.meta_iterations) * p.iteration_steps;
-  p.eval_episodes = cfg.eval_episodes > 0 ? cfg.eval_episodes : MopgConfig::forProblem(info, 1).eval_episodes;
+  // the run settings (config/<problem>.yaml learner.eval_episodes) are not this library's to read:
+  // 1 unless given, as every config but Humanoid's (6: pass --eval-episodes 6 there)
+  p.eval_episodes = cfg.eval_episodes > 0 ? cfg.eval_episodes : 1;
   return p;
 }
 

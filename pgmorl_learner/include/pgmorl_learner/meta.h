@@ -37,7 +37,7 @@ struct MetaConfig {
   double adapt_fraction = 0.25; // share of the budget for adaptation (when adapt_weights = 0) [-]
   int adapt_weights = 0;        // N preferences adapted to (0: from adapt_fraction) [-]
   int adapt_steps = 2;          // inner steps per adapted preference (fresh batch each) [-]
-  int eval_episodes = 0;        // deterministic evaluation episodes (0: the problem's default) [-]
+  int eval_episodes = 0;        // deterministic evaluation episodes (0: 1; Humanoid's config uses 6) [-]
   int num_threads = 1;          // threads for env stepping and per-task math [-]
   int rollout_steps = 0;        // steps per trajectory (0: the problem's horizon) [steps]
   // Throws std::invalid_argument("MetaConfig: <field> ...") naming the first bad field.
