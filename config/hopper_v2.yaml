@@ -20,7 +20,7 @@ evolution:
   pbuffer_size: 2            # P_size
   num_weight_candidates: 7   # K
   sparsity_alpha: 1.0        # alpha in HV - alpha*S (paper's notation: -alpha)
-  prediction_fit: multistart  # prediction-model fit: multistart (lowest cost of several starts) or reference_trf (the authors' single trf solve)
+  prediction_fit: reference_trf  # the authors' single trust-region-reflective solve (their selection, docs/RESULTS.md "Density"); multistart: lowest cost of several starts
 learner:                     # pgmorl_learner::MopgConfig, sent to the learners with every task
   steps_per_env: 2048        # rollout length per env per iteration [steps]
   num_envs: 4                # env copies per task
