@@ -48,6 +48,10 @@ struct FitResult {
 FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>& ys,
                         const std::vector<double>& ss, double f_scale = 20.0);
 
+// Throws std::invalid_argument("<who>: ...") on size mismatches, non-finite samples or f_scale <= 0.
+void checkFitInput(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& ss,
+                   double f_scale, const char* who);
+
 // The reference's own fit: ONE trust-region-reflective solve (scipy's least_squares method 'trf',
 // soft_l1, exact subproblem, tolerances 1e-8, at most 400 evaluations) from (1, 1, 1, 1) moved
 // strictly inside the bounds. It often stops in a worse local minimum than fitHyperbolic, and that

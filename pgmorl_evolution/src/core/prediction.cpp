@@ -66,19 +66,21 @@ double objective(const std::vector<double>& x, std::vector<double>& grad, void* 
 
 }  // namespace
 
-FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>& ys,
-                        const std::vector<double>& ss, double f_scale) {
-  if (xs.size() != ys.size() || xs.size() != ss.size()) {
-    throw std::invalid_argument("fitHyperbolic: " + std::to_string(xs.size()) + " x, " +
+void checkFitInput(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& ss,
+                   double f_scale, const char* who) {
+  if (xs.size() != ys.size() || xs.size() != ss.size())
+    throw std::invalid_argument(std::string(who) + ": " + std::to_string(xs.size()) + " x, " +
                                 std::to_string(ys.size()) + " y and " + std::to_string(ss.size()) +
                                 " importance values");
-  }
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    if (!std::isfinite(xs[i]) || !std::isfinite(ys[i]) || !std::isfinite(ss[i])) {
-      throw std::invalid_argument("fitHyperbolic: sample " + std::to_string(i) + " is not finite");
-    }
-  }
-  if (!(f_scale > 0.0)) throw std::invalid_argument("fitHyperbolic: f_scale must be > 0");
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    if (!std::isfinite(xs[i]) || !std::isfinite(ys[i]) || !std::isfinite(ss[i]))
+      throw std::invalid_argument(std::string(who) + ": sample " + std::to_string(i) + " is not finite");
+  if (!(f_scale > 0.0)) throw std::invalid_argument(std::string(who) + ": f_scale must be > 0");
+}
+
+FitResult fitHyperbolic(const std::vector<double>& xs, const std::vector<double>& ys,
+                        const std::vector<double>& ss, double f_scale) {
+  checkFitInput(xs, ys, ss, f_scale, "fitHyperbolic");
   FitResult res;
   if (xs.empty()) {
     res.message = "no samples";

@@ -213,14 +213,7 @@ Vec trustRegionStep(int m_residuals, const Eigen::VectorXd& uf, const Vec& s, co
 
 FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<double>& ys,
                            const std::vector<double>& ss, double f_scale) {
-  if (xs.size() != ys.size() || xs.size() != ss.size())
-    throw std::invalid_argument("fitHyperbolicTrf: " + std::to_string(xs.size()) + " x, " +
-                                std::to_string(ys.size()) + " y and " + std::to_string(ss.size()) +
-                                " importance values");
-  for (std::size_t i = 0; i < xs.size(); ++i)
-    if (!std::isfinite(xs[i]) || !std::isfinite(ys[i]) || !std::isfinite(ss[i]))
-      throw std::invalid_argument("fitHyperbolicTrf: sample " + std::to_string(i) + " is not finite");
-  if (!(f_scale > 0.0)) throw std::invalid_argument("fitHyperbolicTrf: f_scale must be > 0");
+  checkFitInput(xs, ys, ss, f_scale, "fitHyperbolicTrf");
   FitResult res;
   if (xs.empty()) {
     res.message = "no samples";

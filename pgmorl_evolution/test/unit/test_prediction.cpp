@@ -284,6 +284,12 @@ TEST(Fit, BadAndEmptyData) {
   EXPECT_EQ(r.message, "no samples");
   EXPECT_THROW(fitHyperbolic({0.1}, {1.0, 2.0}, {1.0}), std::invalid_argument);
   EXPECT_THROW(fitHyperbolic({0.1}, {NAN}, {1.0}), std::invalid_argument);
+  const FitResult t = fitHyperbolicTrf({}, {}, {});
+  EXPECT_FALSE(t.ok);
+  EXPECT_EQ(t.message, "no samples");
+  EXPECT_THROW(fitHyperbolicTrf({0.1}, {1.0, 2.0}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(fitHyperbolicTrf({0.1}, {NAN}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(fitHyperbolicTrf({0.1}, {1.0}, {1.0}, 0.0), std::invalid_argument);
 }
 
 TEST(Samples, NeighbourhoodIsStrictAndRelative) {
