@@ -154,22 +154,28 @@ void writeStage(const std::string& dir, const Evolution& evo, const std::vector<
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool trf = false;
-  if (argc == 4 && std::string(argv[3]) == "--fit=reference_trf") {
-    trf = true;
-    --argc;
+  // the checkpoint does not record the prediction fit: the configs' default unless told otherwise
+  pgmorl_evolution::FitMethod fit = pgmorl_evolution::FitMethod::kReferenceTrf;
+  if (argc == 4) {
+    const std::string opt = argv[3];
+    if (opt == "--fit=reference_trf") {
+      --argc;
+    } else if (opt == "--fit=multistart") {
+      fit = pgmorl_evolution::FitMethod::kMultiStart;
+      --argc;
+    }
   }
   if (argc != 3 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::cerr << "usage: pgmorl_history CHECKPOINT OUT_DIR [--fit=reference_trf]\n"
+    std::cerr << "usage: pgmorl_history CHECKPOINT OUT_DIR [--fit=reference_trf|--fit=multistart]\n"
                  "  writes the optimisation graph, population, archive and chosen tasks of every stage;\n"
-                 "  --fit=reference_trf: the run used evolution/prediction_fit reference_trf\n";
+                 "  --fit: the run's evolution/prediction_fit (default reference_trf, the configs' default)\n";
     return argc == 2 ? 0 : 2;
   }
   const std::string out = argv[2];
   try {
     const Checkpoint c = pgmorl_evolution::loadCheckpoint(argv[1]);
     EvolutionConfig cfg = configOf(c.identity);
-    if (trf) cfg.prediction.fit = pgmorl_evolution::FitMethod::kReferenceTrf;
+    cfg.prediction.fit = fit;
     Evolution evo(cfg);
     makeDir(out);
     {
@@ -199,7 +205,7 @@ int main(int argc, char** argv) {
           if (std::fabs(w[k] - v[k]) > 1e-9)
             throw std::invalid_argument("the replay does not reproduce the run: policy " + std::to_string(pol.id) +
                                         " was produced with another weight (was the run made with the other "
-                                        "prediction fit? see --fit=reference_trf)");
+                                        "prediction fit? see --fit)");
         ++checked;
       }
     }

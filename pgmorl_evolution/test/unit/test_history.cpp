@@ -92,7 +92,9 @@ TEST(History, RebuildsEveryStageOfARun) {
   ck.captureVerification(evo);
   const std::string dir = "/tmp/pgmorl_test_history_" + std::to_string(::getpid());
   saveCheckpoint(ck, dir + ".bin");
-  const auto r = pgmorl::test_support::runCommand(std::string(PGMORL_HISTORY_BIN) + " " + dir + ".bin " + dir);
+  const std::string fit =
+      cfg.prediction.fit == FitMethod::kReferenceTrf ? " --fit=reference_trf" : " --fit=multistart";
+  const auto r = pgmorl::test_support::runCommand(std::string(PGMORL_HISTORY_BIN) + " " + dir + ".bin " + dir + fit);
   ASSERT_EQ(r.status, 0) << r.output;
   for (std::size_t s = 0; s < seen.size(); ++s) {
     const std::string d = dir + "/" + std::to_string(s);
@@ -132,7 +134,7 @@ TEST(History, RebuildsEveryStageOfARun) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("loadCheckpoint"), std::string::npos) << bad.output;
   EXPECT_NE(::access((dir + "_y").c_str(), F_OK), 0);
-  pgmorl::test_support::runCommand("rm -rf " + dir + " " + dir + ".bin " + dir + "_bad.bin");
+  pgmorl::test_support::runCommand("rm -rf " + dir + " " + dir + "_w " + dir + ".bin " + dir + "_bad.bin");
 }
 
 int main(int argc, char** argv) {
