@@ -18,7 +18,7 @@
 
 namespace pgmorl_evolution {
 
-// What a selector sees at the end of a stage (all owned by the Evolution).
+// What a selector sees at the end of a stage: references into the Evolution's own state, valid during the call.
 struct SelectionInput {
   const EvolutionConfig& cfg;
   const std::vector<std::vector<double>>& grid;  // warm-up weights, task order
