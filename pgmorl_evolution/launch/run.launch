@@ -1,16 +1,16 @@
 <launch>
   <!-- One PGMORL run of any problem: roslaunch pgmorl_evolution run.launch problem:=hopper_v3
-       [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random] [seed:=0] [num_tasks:=N] [num_learners:=2]
+       [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random|meta] [seed:=0] [num_tasks:=N] [num_learners:=2]
        [in_process:=false] [output_dir:=...] [record:=true] [markers:=true] [resume:=false] [overwrite:=false]
        [config:=FILE]. The per-problem launch files (<problem>.launch) include this one.
        Starts a sim_node per learner (unless in_process), num_learners learner_nodes (1..8),
-       evolution_node, front_markers (RViz) and a rosbag record of the /pgmorl topics into
+       evolution_node (meta_node for algorithm:=meta: the META baseline, docs/META.md), front_markers (RViz) and a rosbag record of the /pgmorl topics into
        <output_dir>/front.bag (front_resumed.bag with resume:=true, so the first part's bag is kept).
        Everything about the run is in the config file; the nodes get the problem's name from it
        (evolution_node) or from `problem` (its file name, which the simulator's registry resolves). -->
   <arg name="problem"/>                            <!-- config/<problem>.yaml, e.g. hopper_v3 -->
   <arg name="config" default="$(find pgmorl)/config/$(arg problem).yaml"/>
-  <arg name="algorithm" default="pgmorl"/>         <!-- pgmorl | ra | pfa | moead | random -->
+  <arg name="algorithm" default="pgmorl"/>         <!-- pgmorl | ra | pfa | moead | random | meta -->
   <arg name="seed" default="0"/>
   <arg name="num_tasks" default=""/>               <!-- empty: the config's evolution/num_tasks -->
   <arg name="profile" default="quick"/>            <!-- quick | paper (Table 2) -->
@@ -37,10 +37,24 @@
   <group if="$(eval num_learners >= 7)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="6"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
   <group if="$(eval num_learners >= 8)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="7"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
 
-  <node pkg="pgmorl_evolution" type="evolution_node" name="evolution_node" output="screen" required="true">
+  <node unless="$(eval algorithm == 'meta')" pkg="pgmorl_evolution" type="evolution_node" name="evolution_node" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="config_file" value="$(arg config)"/>
     <param name="algorithm" value="$(arg algorithm)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="num_tasks" value="$(arg num_tasks)" if="$(eval num_tasks != '')"/>
+    <param name="profile" value="$(arg profile)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <rosparam param="learners" subst_value="true">$(eval str(['/learner_%d/task' % i for i in range(int(num_learners))]))</rosparam>
+    <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
+    <param name="resume" value="$(arg resume)"/>
+    <param name="overwrite" value="$(arg overwrite)"/>
+  </node>
+
+  <!-- META: the same learners do its meta-batch tasks and adaptations; its budget is the PGMORL
+       run's of this config and profile (META's own settings: docs/META.md, as ~parameters) -->
+  <node if="$(eval algorithm == 'meta')" pkg="pgmorl_evolution" type="meta_node" name="meta_node" output="screen" required="true">
+    <param name="config_file" value="$(arg config)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="num_tasks" value="$(arg num_tasks)" if="$(eval num_tasks != '')"/>
     <param name="profile" value="$(arg profile)"/>

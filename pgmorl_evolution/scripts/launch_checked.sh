@@ -3,7 +3,7 @@
 # required evolution_node, so a script (run.sh, CI, a user's batch job) cannot tell a refused or
 # crashed run from a finished one. This wrapper runs `roslaunch "$@"`, shows its output as usual,
 # keeps a copy, and exits
-#   1  when evolution_node exited with a non-zero status or was killed by a signal (bad parameters,
+#   1  when evolution_node (or meta_node, for algorithm:=meta) exited with a non-zero status or was killed by a signal (bad parameters,
 #      a bad checkpoint, a failed task, a crash),
 #   roslaunch's own status otherwise (e.g. 1 for an unknown launch file or bad launch args).
 # Ctrl-C stops the run as with plain roslaunch (roslaunch shuts the nodes down itself, which it does
@@ -24,10 +24,10 @@ rc=${PIPESTATUS[0]}
 # [evolution_node-N] has died!" (which it also prints when the node finished cleanly, exit code 0). So the
 # test is the description with evolution_node's binary; colour codes are removed first.
 died=$(sed 's/\x1b\[[0-9;]*m//g' "$log" |
-  grep -oE 'process has died \[pid [0-9]+, exit code -?[0-9]+, cmd [^ ]*/evolution_node' | head -n 1)
+  grep -oE 'process has died \[pid [0-9]+, exit code -?[0-9]+, cmd [^ ]*/(evolution|meta)_node' | head -n 1)
 if [[ -n "$died" ]]; then
   code=$(sed -E 's/.*exit code (-?[0-9]+).*/\1/' <<<"$died")
-  echo "launch_checked: evolution_node failed (exit code $code; a negative code is the signal that killed it);" \
+  echo "launch_checked: ${died##*/} failed (exit code $code; a negative code is the signal that killed it);" \
     "its error message is above ([FATAL] / [ERROR] lines)" >&2
   exit 1
 fi

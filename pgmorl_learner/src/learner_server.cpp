@@ -15,6 +15,7 @@
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl/weights.h>
 #include <pgmorl_learner/config_msg.h>
+#include <pgmorl_learner/meta_msg.h>
 #include <pgmorl_sim/conversions.h>
 #include <pgmorl_sim/rollout.h>
 
@@ -262,9 +263,45 @@ void SimClient::closeSessions(std::vector<uint32_t>& ids)
 
 // ---------------- goal validation ----------------
 
+std::string validateMetaGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info,
+                             const LearnerServerParams& limits)
+{
+  if (goal.problem != info.name)
+    return str("goal is for problem '", goal.problem, "' but this learner trains ", info.name,
+               " (META goals must name their problem)");
+  MetaTaskSpec spec;
+  try
+  {
+    spec = specFromGoal(goal);
+  }
+  catch (const std::exception& e)
+  {
+    return e.what();
+  }
+  const std::string why = spec.check(info);
+  if (!why.empty())
+    return "meta: " + why;
+  if (spec.fast_batch > limits.max_envs)
+    return str("meta.fast_batch is ", spec.fast_batch, ", more than ~max_envs ", limits.max_envs);
+  // the result of a train task: every batch's observations, actions (float) and advantages (double)
+  const uint64_t rows = static_cast<uint64_t>(spec.fast_batch) * static_cast<uint64_t>(spec.rollout_steps);
+  const uint64_t per_row = 4 * static_cast<uint64_t>(info.obs_dim + info.act_dim) + 8;
+  const uint64_t result_bytes = spec.kind == MetaTaskSpec::Kind::kTrain
+                                    ? static_cast<uint64_t>(spec.steps + 1) * rows * per_row
+                                    : ros::serialization::serializationLength(goal.policy);
+  if (result_bytes > (static_cast<uint64_t>(limits.max_result_mib) << 20))
+    return str("the META result's ", spec.steps + 1, " batches of ", rows, " samples need ", mib(result_bytes),
+               " MiB, more than ~max_result_mib ", limits.max_result_mib);
+  return "";
+}
+
 std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info,
                          const LearnerServerParams& limits)
 {
+  if (isMetaGoal(goal))
+    return validateMetaGoal(goal, info, limits);
+  if (goal.mode != pgmorl_msgs::TaskGoal::MODE_MOPG)
+    return str("mode is ", static_cast<int>(goal.mode), ", expected 0 (MOPG), 1 (META train) or 2 (META adapt)");
   // problems of equal sizes (HalfCheetah and Walker2d) are told apart only by the name
   if (!goal.problem.empty() && goal.problem != info.name)
     return str("goal is for problem ", goal.problem, " but this learner trains ", info.name);
@@ -469,9 +506,112 @@ void LearnerServer::workerLoop()
   }
 }
 
+namespace
+{
+struct Preempted : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+}  // namespace
+
+void LearnerServer::executeMeta(GoalHandle& gh)
+{
+  const pgmorl_msgs::TaskGoalConstPtr goal = gh.getGoal();
+  pgmorl_msgs::TaskResult result;
+  result.task_id = goal->task_id;
+  try
+  {
+    const MetaTaskSpec spec = specFromGoal(*goal);
+    uint64_t batches_done = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    // sign of life after every batch (the caller watches feedback for a hung learner)
+    const auto feedback = [&](uint64_t steps) {
+      pgmorl_msgs::TaskFeedback fb;
+      fb.task_id = goal->task_id;
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      fb.env_steps_per_sec = s > 0 ? static_cast<double>(steps) / s : 0.0;
+      gh.publishFeedback(fb);
+    };
+    MetaBatchFn batch;
+    pgmorl_sim::EvalFn eval;
+    if (params_.in_process)
+    {
+      const std::shared_ptr<const mjModel> model = model_;
+      const std::string name = info_.name;
+      const int threads = params_.num_threads;
+      batch = [&, model, name, threads](const pgmorl::PolicyState& p, int envs, int steps, uint64_t env_seed,
+                                        uint64_t noise_seed, pgmorl_sim::Trajectory& out) {
+        if (stopRequested())
+          throw Preempted(str("preempted after ", batches_done, " batches"));
+        pgmorl_sim::RolloutSession session(name, envs, env_seed, threads, model);
+        pgmorl::RunningMeanStd rms = p.obs_rms;
+        session.collect(p.shape, p.actor.data(), rms, steps, noise_seed, out);
+        out.obs_stats = rms;
+        ++batches_done;
+        feedback(batches_done * static_cast<uint64_t>(envs) * static_cast<uint64_t>(steps));
+      };
+      eval = [model, name](const pgmorl::PolicyState& p, int n, uint64_t seed) {
+        return pgmorl_sim::evaluate(p, name, n, seed, model);
+      };
+    }
+    else
+    {
+      // a fresh session per batch (its envs reset with the batch's env seed), closed after it
+      batch = [&](const pgmorl::PolicyState& p, int envs, int steps, uint64_t env_seed, uint64_t noise_seed,
+                  pgmorl_sim::Trajectory& out) {
+        if (stopRequested())
+          throw Preempted(str("preempted after ", batches_done, " batches"));
+        SimClient sim(params_, info_, envs, env_seed);
+        sim.closeSessions(orphaned_sessions_);
+        try
+        {
+          sim.rollout(p, steps, noise_seed, out);
+        }
+        catch (const std::exception&)
+        {
+          if (sim.timedOut() && sim.sessionId() != 0)
+            orphaned_sessions_.push_back(sim.sessionId());
+          throw;
+        }
+        ++batches_done;
+        feedback(batches_done * static_cast<uint64_t>(envs) * static_cast<uint64_t>(steps));
+      };
+      eval = [this](const pgmorl::PolicyState& p, int n, uint64_t seed) {
+        SimClient sim(params_, info_, 1, 0);
+        return sim.evaluate(p, n, seed);
+      };
+    }
+    const MetaTaskOutcome out = runMetaTask(spec, batch, eval);
+    toResult(out, result);
+    result.success = true;
+    result.message = str("META ", spec.kind == MetaTaskSpec::Kind::kTrain ? "train" : "adapt", " task ", spec.index,
+                         " (iteration ", spec.iteration, "): ", out.env_steps, " env steps");
+    ROS_INFO("learner: task %lu: %s", static_cast<unsigned long>(goal->task_id), result.message.c_str());
+    gh.setSucceeded(result, result.message);
+  }
+  catch (const Preempted& e)
+  {
+    result.success = false;
+    result.message = e.what();
+    gh.setCanceled(result, result.message);
+  }
+  catch (const std::exception& e)
+  {
+    result.success = false;
+    result.message = e.what();
+    ROS_WARN("learner: META task %lu aborted: %s", static_cast<unsigned long>(goal->task_id), e.what());
+    gh.setAborted(result, result.message);
+  }
+}
+
 void LearnerServer::execute(GoalHandle& gh)
 {
   const pgmorl_msgs::TaskGoalConstPtr goal = gh.getGoal();
+  if (isMetaGoal(*goal))
+  {
+    executeMeta(gh);
+    return;
+  }
   pgmorl_msgs::TaskResult result;
   result.task_id = goal->task_id;
   auto abort = [&](const std::string& why) {

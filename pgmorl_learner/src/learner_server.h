@@ -100,7 +100,8 @@ private:
 
 // Checks a goal against the problem and the limits in `limits` (max_*); "" if it can be trained,
 // otherwise a message naming the field and both numbers, or the limit (problem name, dimensions,
-// weight length, weight sign/sum, iterations, rollout sizes and memory, snapshots, result size).
+// weight length, weight sign/sum, iterations, rollout sizes and memory, snapshots, result size);
+// a META goal (mode MODE_META_*) by MetaTaskSpec::check, ~max_envs and ~max_result_mib.
 std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info,
                          const LearnerServerParams& limits = LearnerServerParams());
 
@@ -122,6 +123,7 @@ private:
   void onCancel(GoalHandle gh);
   void workerLoop();
   void execute(GoalHandle& gh);  // worker thread
+  void executeMeta(GoalHandle& gh);  // a META goal (pgmorl_learner::runMetaTask), worker thread
   bool stopRequested();          // the running goal was cancelled or preempted, or shutdown
   LearnerServerParams params_;
   pgmorl_sim::ProblemInfo info_;

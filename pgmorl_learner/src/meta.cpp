@@ -53,45 +53,71 @@ struct Batch {
   double mean_return = 0.0;  // scalarised reward summed over the batch, per trajectory
 };
 
-// What every batch collection needs.
-struct Collector {
-  const pgmorl_sim::ProblemInfo* info = nullptr;
-  std::shared_ptr<const mjModel> model;
-  pgmorl::NetShape shape;
-  int envs = 0, steps = 0, threads = 1;
-  double gamma = 0.99, lambda = 1.0;
-
-  // fast_batch trajectories of `steps` steps with the Gaussian policy theta (rounded to float, as
-  // the policy runs), the observation normaliser updated as in every project rollout; returns,
-  // the fitted linear baseline and GAE on w . r, normalised advantages.
-  Batch collect(const Vec& theta, pgmorl::RunningMeanStd& rms, const std::vector<double>& w, uint64_t noise_seed,
-                uint64_t env_seed, int session_threads) const {
-    pgmorl_sim::RolloutSession session(info->name, envs, env_seed, session_threads, model);
-    pgmorl_sim::Trajectory tr;
-    const std::vector<float> pf = meta::toFloat(theta);
-    session.collect(shape, pf.data(), rms, steps, noise_seed, tr);
-    const int n = envs * steps, od = shape.obs_dim, ad = shape.act_dim, md = shape.obj_dim;
-    Batch b;
-    b.s.obs = Eigen::Map<const Eigen::MatrixXf>(tr.observations.data(), od, n).cast<double>();
-    b.s.act = Eigen::Map<const Eigen::MatrixXf>(tr.actions.data(), ad, n).cast<double>();
-    Vec r(n);
-    std::vector<uint8_t> done(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) {
-      double x = 0.0;
-      for (int j = 0; j < md; ++j) x += w[static_cast<size_t>(j)] * tr.rewards[static_cast<size_t>(i) * md + j];
-      r[i] = x;
-      done[static_cast<size_t>(i)] = tr.terminated[static_cast<size_t>(i)] || tr.truncated[static_cast<size_t>(i)];
-    }
-    b.mean_return = r.sum() / envs;
-    const std::vector<int> ts = meta::episodeTimeSteps(done, envs, steps);
-    const Vec ret = meta::discountedReturns(r, done, envs, steps, gamma);
-    const Mat feat = meta::baselineFeatures(b.s.obs, ts);
-    meta::LinearBaseline bl;
-    bl.fit(feat, ret);
-    b.s.adv = meta::normalizeAdvantages(meta::gae(r, bl.predict(feat), done, envs, steps, gamma, lambda));
-    return b;
+// A collected batch of fast_batch trajectories of `steps` steps: returns, the fitted linear
+// baseline and GAE on w . r, normalised advantages.
+Batch toBatch(const pgmorl_sim::Trajectory& tr, const std::vector<double>& w, double gamma, double lambda) {
+  const int envs = tr.num_envs, steps = tr.steps_per_env;
+  const int n = envs * steps, od = tr.obs_dim, ad = tr.act_dim, md = tr.obj_dim;
+  Batch b;
+  b.s.obs = Eigen::Map<const Eigen::MatrixXf>(tr.observations.data(), od, n).cast<double>();
+  b.s.act = Eigen::Map<const Eigen::MatrixXf>(tr.actions.data(), ad, n).cast<double>();
+  Vec r(n);
+  std::vector<uint8_t> done(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    double x = 0.0;
+    for (int j = 0; j < md; ++j) x += w[static_cast<size_t>(j)] * tr.rewards[static_cast<size_t>(i) * md + j];
+    r[i] = x;
+    done[static_cast<size_t>(i)] = tr.terminated[static_cast<size_t>(i)] || tr.truncated[static_cast<size_t>(i)];
   }
-};
+  b.mean_return = r.sum() / envs;
+  const std::vector<int> ts = meta::episodeTimeSteps(done, envs, steps);
+  const Vec ret = meta::discountedReturns(r, done, envs, steps, gamma);
+  const Mat feat = meta::baselineFeatures(b.s.obs, ts);
+  meta::LinearBaseline bl;
+  bl.fit(feat, ret);
+  b.s.adv = meta::normalizeAdvantages(meta::gae(r, bl.predict(feat), done, envs, steps, gamma, lambda));
+  return b;
+}
+
+MetaBatchData toData(const Batch& b) {
+  MetaBatchData d;
+  const Eigen::MatrixXf obs = b.s.obs.cast<float>(), act = b.s.act.cast<float>();  // exact: they were floats
+  d.observations.assign(obs.data(), obs.data() + obs.size());
+  d.actions.assign(act.data(), act.data() + act.size());
+  d.advantages.assign(b.s.adv.data(), b.s.adv.data() + b.s.adv.size());
+  d.mean_return = b.mean_return;
+  return d;
+}
+
+Samples toSamples(const MetaBatchData& d, int obs_dim, int act_dim) {
+  const int n = static_cast<int>(d.advantages.size());
+  Samples s;
+  s.obs = Eigen::Map<const Eigen::MatrixXf>(d.observations.data(), obs_dim, n).cast<double>();
+  s.act = Eigen::Map<const Eigen::MatrixXf>(d.actions.data(), act_dim, n).cast<double>();
+  s.adv = Eigen::Map<const Vec>(d.advantages.data(), n);
+  return s;
+}
+
+// Merges into `acc` what a task's rollouts added to the normaliser: `end` is `start` updated with
+// the task's observations, so their count, mean and variance follow from the two (the inverse of
+// RunningMeanStd::update), and are merged as one batch (the same formula as update).
+void mergeDelta(pgmorl::RunningMeanStd& acc, const pgmorl::RunningMeanStd& start, const pgmorl::RunningMeanStd& end) {
+  const double n = end.count - start.count;
+  if (!(n > 0)) return;
+  const double tot = acc.count + n;
+  for (int j = 0; j < acc.dim(); ++j) {
+    const size_t i = static_cast<size_t>(j);
+    const double delta_s = (end.mean[i] - start.mean[i]) * end.count / n;  // batch mean - start mean
+    const double bm = start.mean[i] + delta_s;
+    const double m2b = end.var[i] * end.count - start.var[i] * start.count - delta_s * delta_s * start.count * n / end.count;
+    const double bv = std::max(0.0, m2b / n);
+    const double delta = bm - acc.mean[i];
+    const double m2 = acc.var[i] * acc.count + bv * n + delta * delta * acc.count * n / tot;
+    acc.mean[i] += delta * n / tot;
+    acc.var[i] = m2 / tot;
+  }
+  acc.count = tot;
+}
 
 // One task of a meta-batch: its preference, inner batches, adaptation path and outer batch.
 struct TaskData {
@@ -194,6 +220,157 @@ Checkpoint loadCheckpoint(const std::string& dir) {
 
 }  // namespace
 
+uint64_t MetaTaskSpec::envSteps() const {
+  const int batches = kind == Kind::kTrain ? steps + 1 : steps;
+  return static_cast<uint64_t>(batches) * static_cast<uint64_t>(fast_batch) * static_cast<uint64_t>(rollout_steps);
+}
+
+std::string MetaTaskSpec::check(const pgmorl_sim::ProblemInfo& info) const {
+  const auto n = [](auto v) { return std::to_string(v); };
+  if (kind != Kind::kTrain && kind != Kind::kAdapt) return "kind is " + n(static_cast<int>(kind)) + ", expected 1 (train) or 2 (adapt)";
+  if (problem != info.name) return "problem is '" + problem + "' but this simulator runs " + info.name;
+  if (weight.size() != static_cast<size_t>(info.obj_dim))
+    return "weight has " + n(weight.size()) + " entries but " + info.name + " has " + n(info.obj_dim) + " objectives";
+  double sum = 0.0;
+  for (double w : weight) {
+    if (!std::isfinite(w) || w < 0) return "weight has a negative or non-finite entry";
+    sum += w;
+  }
+  if (std::abs(sum - 1.0) > 1e-6) return "weight sums to " + n(sum) + ", expected 1";
+  if (!(policy.shape.obs_dim == info.obs_dim && policy.shape.act_dim == info.act_dim && policy.shape.obj_dim == info.obj_dim))
+    return "policy sizes (obs " + n(policy.shape.obs_dim) + ", act " + n(policy.shape.act_dim) + ", obj " +
+           n(policy.shape.obj_dim) + ") do not fit " + info.name;
+  try {
+    policy.validate();
+  } catch (const std::exception& e) {
+    return std::string("policy: ") + e.what();
+  }
+  if (fast_batch < 1 || fast_batch > 1024) return "fast_batch is " + n(fast_batch) + ", expected 1..1024";
+  if (rollout_steps < 1 || rollout_steps > 100000) return "rollout_steps is " + n(rollout_steps) + ", expected 1..100000";
+  if (steps < 1 || steps > 100) return "steps is " + n(steps) + ", expected 1..100";
+  if (static_cast<uint64_t>(fast_batch) * static_cast<uint64_t>(rollout_steps) > 4000000)
+    return "fast_batch x rollout_steps is " + n(static_cast<uint64_t>(fast_batch) * rollout_steps) +
+           " samples, more than 4000000";
+  if (!(fast_lr > 0) || !std::isfinite(fast_lr)) return "fast_lr must be finite and > 0";
+  if (!(gamma >= 0 && gamma <= 1)) return "gamma must be in [0, 1]";
+  if (!(gae_lambda >= 0 && gae_lambda <= 1)) return "gae_lambda must be in [0, 1]";
+  const size_t batches = static_cast<size_t>(kind == Kind::kTrain ? steps + 1 : steps);
+  if (noise_seeds.size() != batches || env_seeds.size() != batches)
+    return "noise_seeds and env_seeds have " + n(noise_seeds.size()) + " and " + n(env_seeds.size()) +
+           " entries, expected one per batch (" + n(batches) + ")";
+  if (kind == Kind::kAdapt && (eval_episodes < 1 || eval_episodes > 1000))
+    return "eval_episodes is " + n(eval_episodes) + ", expected 1..1000";
+  return "";
+}
+
+std::string MetaTaskOutcome::check(const MetaTaskSpec& spec) const {
+  const auto n = [](auto v) { return std::to_string(v); };
+  const pgmorl::NetShape& sh = spec.policy.shape;
+  if (obs_rms.dim() != sh.obs_dim) return "obs_rms has " + n(obs_rms.dim()) + " components, expected " + n(sh.obs_dim);
+  try {
+    obs_rms.validate();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  if (env_steps != spec.envSteps()) return "env_steps is " + n(env_steps) + ", expected " + n(spec.envSteps());
+  if (spec.kind == MetaTaskSpec::Kind::kTrain) {
+    if (batches.size() != static_cast<size_t>(spec.steps + 1))
+      return "it has " + n(batches.size()) + " batches, expected " + n(spec.steps + 1);
+    const size_t rows = static_cast<size_t>(spec.fast_batch) * static_cast<size_t>(spec.rollout_steps);
+    for (size_t k = 0; k < batches.size(); ++k) {
+      const MetaBatchData& b = batches[k];
+      if (b.observations.size() != rows * sh.obs_dim || b.actions.size() != rows * sh.act_dim ||
+          b.advantages.size() != rows)
+        return "batch " + n(k) + " has " + n(b.observations.size()) + " / " + n(b.actions.size()) + " / " +
+               n(b.advantages.size()) + " observation / action / advantage values, expected " + n(rows * sh.obs_dim) +
+               " / " + n(rows * sh.act_dim) + " / " + n(rows);
+      for (float v : b.observations)
+        if (!std::isfinite(v)) return "batch " + n(k) + " has a non-finite observation";
+      for (float v : b.actions)
+        if (!std::isfinite(v)) return "batch " + n(k) + " has a non-finite action";
+      for (double v : b.advantages)
+        if (!std::isfinite(v)) return "batch " + n(k) + " has a non-finite advantage";
+      if (!std::isfinite(b.mean_return)) return "batch " + n(k) + " has a non-finite mean return";
+    }
+  } else {
+    if (actor.size() != spec.policy.actor.size())
+      return "the adapted actor has " + n(actor.size()) + " parameters, expected " + n(spec.policy.actor.size());
+    for (float v : actor)
+      if (!std::isfinite(v)) return "the adapted actor has a non-finite parameter";
+    if (objectives.size() != static_cast<size_t>(sh.obj_dim))
+      return "objectives has " + n(objectives.size()) + " entries, expected " + n(sh.obj_dim);
+    for (double v : objectives)
+      if (!std::isfinite(v)) return "objectives has a non-finite entry";
+  }
+  return "";
+}
+
+MetaTaskOutcome runMetaTask(const MetaTaskSpec& spec, const MetaBatchFn& batch, const pgmorl_sim::EvalFn& eval) {
+  const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(spec.problem);
+  const std::string why = spec.check(info);
+  if (!why.empty()) throw std::invalid_argument("runMetaTask: " + why);
+  const bool train = spec.kind == MetaTaskSpec::Kind::kTrain;
+  const pgmorl::NetShape& shape = spec.policy.shape;
+  pgmorl::PolicyState p = spec.policy;  // its normaliser follows the task's rollouts
+  Vec th = meta::fromFloat(p.actor);
+  MetaTaskOutcome out;
+  const int batches = train ? spec.steps + 1 : spec.steps;
+  pgmorl_sim::Trajectory tr;
+  for (int k = 0; k < batches; ++k) {
+    p.actor = meta::toFloat(th);
+    const size_t kk = static_cast<size_t>(k);
+    batch(p, spec.fast_batch, spec.rollout_steps, spec.env_seeds[kk], spec.noise_seeds[kk], tr);
+    p.obs_rms = tr.obs_stats;
+    const Batch b = toBatch(tr, spec.weight, spec.gamma, spec.gae_lambda);
+    out.env_steps += static_cast<uint64_t>(spec.fast_batch) * static_cast<uint64_t>(spec.rollout_steps);
+    if (train) out.batches.push_back(toData(b));
+    // the step by the function the outer update re-derives the path with, so that both agree to the bit
+    if (k < spec.steps) th = meta::adaptPath(shape, th, {b.s}, spec.fast_lr).back();
+  }
+  out.obs_rms = p.obs_rms;
+  if (!train) {
+    p.actor = meta::toFloat(th);
+    out.actor = p.actor;
+    out.objectives = eval(p, spec.eval_episodes, spec.eval_seed).mean_objectives;
+  }
+  return out;
+}
+
+MetaBatchFn inProcessMetaBatch(const std::string& problem, int threads) {
+  const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(problem);
+  std::shared_ptr<const mjModel> model = pgmorl_sim::loadModel(info);
+  const std::string name = info.name;
+  return [name, model, threads](const pgmorl::PolicyState& policy, int envs, int steps, uint64_t env_seed,
+                                uint64_t noise_seed, pgmorl_sim::Trajectory& out) {
+    pgmorl_sim::RolloutSession session(name, envs, env_seed, threads, model);
+    pgmorl::RunningMeanStd rms = policy.obs_rms;
+    session.collect(policy.shape, policy.actor.data(), rms, steps, noise_seed, out);
+    out.obs_stats = rms;
+  };
+}
+
+pgmorl_sim::EvalFn inProcessMetaEval(const std::string& problem) {
+  const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(problem);
+  std::shared_ptr<const mjModel> model = pgmorl_sim::loadModel(info);
+  const std::string name = info.name;
+  return [name, model](const pgmorl::PolicyState& p, int episodes, uint64_t seed) {
+    return pgmorl_sim::evaluate(p, name, episodes, seed, model);
+  };
+}
+
+MetaDispatchFn inProcessDispatch(const std::string& problem, int threads) {
+  auto pool = std::make_shared<pgmorl_sim::ThreadPool>(threads);
+  const MetaBatchFn batch = inProcessMetaBatch(problem, 1);
+  const pgmorl_sim::EvalFn eval = inProcessMetaEval(problem);
+  return [pool, batch, eval](const std::vector<MetaTaskSpec>& specs) {
+    std::vector<MetaTaskOutcome> out(specs.size());
+    pool->parallelFor(static_cast<int>(specs.size()), [&](int i) {
+      out[static_cast<size_t>(i)] = runMetaTask(specs[static_cast<size_t>(i)], batch, eval);
+    });
+    return out;
+  };
+}
+
 void MetaConfig::validate() const {
   if (problem.empty()) bad("problem is empty");
   if (env_steps == 0) bad("env_steps must be > 0");
@@ -263,25 +440,44 @@ MetaPlan planMeta(const MetaConfig& cfg) {
 }
 
 MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resume,
-                   const std::function<void(const std::string&)>& progress) {
+                   const std::function<void(const std::string&)>& progress, const MetaDispatchFn& dispatch) {
   const MetaPlan plan = planMeta(cfg);
   const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(cfg.problem);
   const auto say = [&](const std::string& s) {
     if (progress) progress(s);
   };
-  Collector col;
-  col.info = &info;
-  col.model = pgmorl_sim::loadModel(info);
-  col.shape.obs_dim = info.obs_dim;
-  col.shape.act_dim = info.act_dim;
-  col.shape.obj_dim = info.obj_dim;
-  col.shape.hidden = cfg.hidden;
-  col.envs = cfg.fast_batch;
-  col.steps = plan.rollout_steps;
-  col.threads = cfg.num_threads;
-  col.gamma = cfg.gamma;
-  col.lambda = cfg.gae_lambda;
-  const pgmorl::NetShape& shape = col.shape;
+  pgmorl::NetShape shape;
+  shape.obs_dim = info.obs_dim;
+  shape.act_dim = info.act_dim;
+  shape.obj_dim = info.obj_dim;
+  shape.hidden = cfg.hidden;
+  const MetaDispatchFn run_specs = dispatch ? dispatch : inProcessDispatch(cfg.problem, cfg.num_threads);
+  // a spec with the run's settings; the caller fills kind, indices, weight, policy and seeds
+  const auto baseSpec = [&](MetaTaskSpec::Kind kind, int steps) {
+    MetaTaskSpec sp;
+    sp.kind = kind;
+    sp.problem = info.name;
+    sp.fast_batch = cfg.fast_batch;
+    sp.rollout_steps = plan.rollout_steps;
+    sp.steps = steps;
+    sp.fast_lr = cfg.fast_lr;
+    sp.gamma = cfg.gamma;
+    sp.gae_lambda = cfg.gae_lambda;
+    sp.eval_episodes = plan.eval_episodes;
+    sp.eval_seed = cfg.seed;
+    return sp;
+  };
+  const auto checked = [&](const std::vector<MetaTaskSpec>& specs) {
+    std::vector<MetaTaskOutcome> out = run_specs(specs);
+    if (out.size() != specs.size())
+      throw std::runtime_error("runMeta: " + std::to_string(out.size()) + " outcomes for " +
+                               std::to_string(specs.size()) + " tasks");
+    for (size_t i = 0; i < specs.size(); ++i) {
+      const std::string why = out[i].check(specs[i]);
+      if (!why.empty()) throw std::runtime_error("runMeta: outcome of task " + std::to_string(i) + ": " + why);
+    }
+    return out;
+  };
   const int m = info.obj_dim;
 
   MetaResult res;
@@ -326,31 +522,44 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
     pgmorl::Rng wrng(streamSeed(cfg.seed, kTaskWeights, static_cast<uint64_t>(it)));
     std::vector<TaskData> tasks(static_cast<size_t>(cfg.meta_batch));
     MetaIterationLog lg;
-    // Rollouts task by task: they share (and update) the meta-policy's observation normaliser.
+    // The tasks run in parallel, each from the meta-policy's normaliser; what each one's rollouts
+    // add to it is merged into the meta-policy's normaliser afterwards, in task order.
+    std::vector<MetaTaskSpec> specs;
     for (int t = 0; t < cfg.meta_batch; ++t) {
       TaskData& td = tasks[static_cast<size_t>(t)];
       td.w = meta::uniformSimplex(m, [&] { return wrng.uniform(); });
-      td.path.push_back(theta);
+      MetaTaskSpec sp = baseSpec(MetaTaskSpec::Kind::kTrain, cfg.inner_steps);
+      sp.iteration = it + 1;
+      sp.index = t;
+      sp.weight = td.w;
+      sp.policy = res.meta_policy;
       for (int k = 0; k <= cfg.inner_steps; ++k) {
-        Batch b = col.collect(td.path.back(), res.meta_policy.obs_rms, td.w,
-                              streamSeed(cfg.seed, kTrainNoise, static_cast<uint64_t>(it), static_cast<uint64_t>(t),
-                                         static_cast<uint64_t>(k)),
-                              streamSeed(cfg.seed, kEnv, static_cast<uint64_t>(it), static_cast<uint64_t>(t), k),
-                              cfg.num_threads);
-        res.env_steps += plan.batch_steps;
-        if (k == 0) td.pre_return = b.mean_return;
-        if (k < cfg.inner_steps) {
-          Vec g;
-          meta::reinforceLoss(shape, td.path.back(), b.s, &g);
-          td.path.push_back(td.path.back() - cfg.fast_lr * g);
-          td.inner.push_back(std::move(b.s));
-        } else {
-          td.post_return = b.mean_return;
-          td.outer = std::move(b.s);
-        }
+        sp.noise_seeds.push_back(streamSeed(cfg.seed, kTrainNoise, static_cast<uint64_t>(it), static_cast<uint64_t>(t),
+                                            static_cast<uint64_t>(k)));
+        sp.env_seeds.push_back(streamSeed(cfg.seed, kEnv, static_cast<uint64_t>(it), static_cast<uint64_t>(t),
+                                          static_cast<uint64_t>(k)));
       }
-      td.old = meta::snapshot(shape, td.path.back(), td.outer);
+      specs.push_back(std::move(sp));
     }
+    const std::vector<MetaTaskOutcome> outs = checked(specs);
+    const pgmorl::RunningMeanStd rms_start = res.meta_policy.obs_rms;
+    for (int t = 0; t < cfg.meta_batch; ++t) {
+      TaskData& td = tasks[static_cast<size_t>(t)];
+      const MetaTaskOutcome& o = outs[static_cast<size_t>(t)];
+      res.env_steps += o.env_steps;
+      mergeDelta(res.meta_policy.obs_rms, rms_start, o.obs_rms);
+      for (int k = 0; k < cfg.inner_steps; ++k)
+        td.inner.push_back(toSamples(o.batches[static_cast<size_t>(k)], shape.obs_dim, shape.act_dim));
+      td.outer = toSamples(o.batches.back(), shape.obs_dim, shape.act_dim);
+      td.pre_return = o.batches.front().mean_return;
+      td.post_return = o.batches.back().mean_return;
+    }
+    // the adaptation paths again, from the returned inner batches (the same arithmetic as the task's)
+    pool.parallelFor(cfg.meta_batch, [&](int t) {
+      TaskData& td = tasks[static_cast<size_t>(t)];
+      td.path = meta::adaptPath(shape, theta, td.inner, cfg.fast_lr);
+      td.old = meta::snapshot(shape, td.path.back(), td.outer);
+    });
     lg.rollout_seconds = secondsSince(t0);
     const double inv_t = 1.0 / cfg.meta_batch;
     const auto meanOverTasks = [&](const std::function<Vec(const TaskData&)>& f) {
@@ -424,7 +633,6 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
 
   // ---------------- adaptation ----------------
   const auto ta = std::chrono::steady_clock::now();
-  const Vec theta = meta::fromFloat(res.meta_policy.actor);
   pgmorl::Rng arng(streamSeed(cfg.seed, kAdaptWeights));
   res.adapted.resize(static_cast<size_t>(plan.adapt_weights));
   for (int i = 0; i < plan.adapt_weights; ++i) {
@@ -432,25 +640,28 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
     a.id = i;
     a.weight = meta::uniformSimplex(m, [&] { return arng.uniform(); });
   }
-  // Each preference is independent (its own copy of the normaliser, its own streams), so they run
-  // in parallel with identical results for any thread count.
-  pool.parallelFor(plan.adapt_weights, [&](int i) {
-    AdaptedPolicy& a = res.adapted[static_cast<size_t>(i)];
-    pgmorl::RunningMeanStd rms = res.meta_policy.obs_rms;
-    Vec th = theta;
+  // Each preference is independent (its own copy of the normaliser, its own streams).
+  std::vector<MetaTaskSpec> aspecs;
+  for (int i = 0; i < plan.adapt_weights; ++i) {
+    MetaTaskSpec sp = baseSpec(MetaTaskSpec::Kind::kAdapt, cfg.adapt_steps);
+    sp.index = i;
+    sp.weight = res.adapted[static_cast<size_t>(i)].weight;
+    sp.policy = res.meta_policy;
     for (int k = 0; k < cfg.adapt_steps; ++k) {
-      const Batch b = col.collect(th, rms, a.weight,
-                                  streamSeed(cfg.seed, kAdaptNoise, static_cast<uint64_t>(i), static_cast<uint64_t>(k)),
-                                  streamSeed(cfg.seed, kEnv, 0xADA, static_cast<uint64_t>(i), k), 1);
-      Vec g;
-      meta::reinforceLoss(shape, th, b.s, &g);
-      th -= cfg.fast_lr * g;
+      sp.noise_seeds.push_back(streamSeed(cfg.seed, kAdaptNoise, static_cast<uint64_t>(i), static_cast<uint64_t>(k)));
+      sp.env_seeds.push_back(streamSeed(cfg.seed, kEnv, 0xADA, static_cast<uint64_t>(i), static_cast<uint64_t>(k)));
     }
+    aspecs.push_back(std::move(sp));
+  }
+  const std::vector<MetaTaskOutcome> aouts = checked(aspecs);
+  for (int i = 0; i < plan.adapt_weights; ++i) {
+    AdaptedPolicy& a = res.adapted[static_cast<size_t>(i)];
+    const MetaTaskOutcome& o = aouts[static_cast<size_t>(i)];
     a.state = res.meta_policy;
-    a.state.actor = meta::toFloat(th);
-    a.state.obs_rms = rms;
-    a.objectives = pgmorl_sim::evaluate(a.state, cfg.problem, plan.eval_episodes, cfg.seed, col.model).mean_objectives;
-  });
+    a.state.actor = o.actor;
+    a.state.obs_rms = o.obs_rms;
+    a.objectives = o.objectives;
+  }
   res.env_steps += plan.adapt_steps;
   pgmorl::ParetoArchive front(m);
   for (const AdaptedPolicy& a : res.adapted) front.update({a.objectives}, {a.id});

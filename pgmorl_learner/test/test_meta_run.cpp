@@ -1,7 +1,9 @@
 // META end to end on the real MO-Swimmer-v2 at a tiny budget: the budget plan, the output layout
 // (manifest readable by the policy picker, PolicyState files that re-evaluate to the manifest's
 // objectives), the front against a brute-force non-dominated filter, determinism across thread
-// counts, a resumed run equal to an uninterrupted one, and the pgmorl_meta command line.
+// counts, a resumed run equal to an uninterrupted one, the tasks dispatched through serialised
+// pgmorl_msgs/Task goals and results (out of order) equal to the in-process run, and the
+// pgmorl_meta command line.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -17,6 +19,7 @@
 #include "pgmorl/policy_pick.h"
 #include "pgmorl/policy_state.h"
 #include "pgmorl_learner/meta.h"
+#include "pgmorl_learner/meta_msg.h"
 #include "pgmorl_sim/rollout.h"
 
 namespace fs = std::filesystem;
@@ -228,6 +231,100 @@ TEST(MetaRun, ResumedRunEqualsAnUninterruptedOne) {
   MetaConfig other = cfg;
   other.seed = 5;
   EXPECT_THROW(pgmorl_learner::runMeta(other, cut.str(), true), std::invalid_argument);
+}
+
+// A message through roscpp's own serialisation, as it crosses the wire.
+template <typename M>
+M overTheWire(const M& m) {
+  const uint32_t n = ros::serialization::serializationLength(m);
+  std::vector<uint8_t> buf(n);
+  ros::serialization::OStream os(buf.data(), n);
+  ros::serialization::serialize(os, m);
+  M back;
+  ros::serialization::IStream is(buf.data(), n);
+  ros::serialization::deserialize(is, back);
+  return back;
+}
+
+TEST(MetaRun, TasksDispatchedThroughTaskMessagesGiveTheInProcessRun) {
+  const MetaConfig cfg = tinyConfig();
+  TempDir local("local"), remote("remote");
+  pgmorl_learner::runMeta(cfg, local.str(), false);
+  // a learner's path: goal -> spec -> runMetaTask on its own simulator -> result, last task first
+  const pgmorl_learner::MetaBatchFn batch = pgmorl_learner::inProcessMetaBatch(kProblem, 2);
+  const pgmorl_sim::EvalFn eval = pgmorl_learner::inProcessMetaEval(kProblem);
+  const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(kProblem);
+  int dispatched = 0;
+  const pgmorl_learner::MetaDispatchFn dispatch = [&](const std::vector<pgmorl_learner::MetaTaskSpec>& specs) {
+    std::vector<pgmorl_learner::MetaTaskOutcome> out(specs.size());
+    for (size_t i = specs.size(); i-- > 0;) {
+      pgmorl_msgs::TaskGoal g;
+      pgmorl_learner::toGoal(specs[i], g);
+      const pgmorl_learner::MetaTaskSpec got = pgmorl_learner::specFromGoal(overTheWire(g));
+      EXPECT_EQ(got.check(info), "");
+      pgmorl_msgs::TaskResult r;
+      pgmorl_learner::toResult(pgmorl_learner::runMetaTask(got, batch, eval), r);
+      out[i] = pgmorl_learner::outcomeFromResult(overTheWire(r), info.obs_dim);
+      ++dispatched;
+    }
+    return out;
+  };
+  const pgmorl_learner::MetaResult rr = pgmorl_learner::runMeta(cfg, remote.str(), false, nullptr, dispatch);
+  EXPECT_EQ(dispatched, 3 * cfg.meta_batch + cfg.adapt_weights);
+  EXPECT_EQ(rr.env_steps, 3u * 800u + 2000u);
+  for (const char* f : {"policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy"})
+    EXPECT_EQ(readFile(local.str() + "/" + f), readFile(remote.str() + "/" + f)) << f;
+}
+
+TEST(MetaRun, BadTasksAndOutcomesAreNamed) {
+  const MetaConfig cfg = tinyConfig();
+  std::vector<pgmorl_learner::MetaTaskSpec> seen;
+  const pgmorl_learner::MetaDispatchFn keep = [&](const std::vector<pgmorl_learner::MetaTaskSpec>& specs) {
+    seen = specs;
+    throw std::runtime_error("stop");
+    return std::vector<pgmorl_learner::MetaTaskOutcome>();
+  };
+  EXPECT_THROW(pgmorl_learner::runMeta(cfg, "", false, nullptr, keep), std::runtime_error);
+  ASSERT_EQ(seen.size(), 2u);
+  const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(kProblem);
+  pgmorl_learner::MetaTaskSpec s = seen[0];
+  EXPECT_EQ(s.check(info), "");
+  EXPECT_EQ(s.envSteps(), 400u);  // 2 batches of 2 envs x 100 steps
+  s.weight = {1.0};
+  EXPECT_NE(s.check(info).find("weight has 1 entries"), std::string::npos) << s.check(info);
+  s = seen[0];
+  s.noise_seeds.pop_back();
+  EXPECT_NE(s.check(info).find("one per batch (2)"), std::string::npos) << s.check(info);
+  s = seen[0];
+  s.problem = "MO-Hopper-v2";
+  EXPECT_NE(s.check(info).find("this simulator runs MO-Swimmer-v2"), std::string::npos) << s.check(info);
+  EXPECT_THROW(pgmorl_learner::runMetaTask(s, pgmorl_learner::inProcessMetaBatch(kProblem),
+                                           pgmorl_learner::inProcessMetaEval(kProblem)),
+               std::invalid_argument);
+  // an outcome with a batch missing, a short batch, or the wrong step count
+  pgmorl_learner::MetaTaskOutcome o = pgmorl_learner::runMetaTask(
+      seen[0], pgmorl_learner::inProcessMetaBatch(kProblem), pgmorl_learner::inProcessMetaEval(kProblem));
+  EXPECT_EQ(o.check(seen[0]), "");
+  pgmorl_learner::MetaTaskOutcome bad = o;
+  bad.batches.pop_back();
+  EXPECT_NE(bad.check(seen[0]).find("1 batches, expected 2"), std::string::npos) << bad.check(seen[0]);
+  bad = o;
+  bad.batches[1].advantages.pop_back();
+  EXPECT_NE(bad.check(seen[0]).find("batch 1 has"), std::string::npos) << bad.check(seen[0]);
+  bad = o;
+  bad.env_steps = 1;
+  EXPECT_NE(bad.check(seen[0]).find("env_steps is 1, expected 400"), std::string::npos) << bad.check(seen[0]);
+  // a dispatcher returning a bad outcome stops the run with the reason
+  const pgmorl_learner::MetaDispatchFn broken = [&](const std::vector<pgmorl_learner::MetaTaskSpec>& specs) {
+    std::vector<pgmorl_learner::MetaTaskOutcome> out(specs.size(), bad);
+    return out;
+  };
+  try {
+    pgmorl_learner::runMeta(cfg, "", false, nullptr, broken);
+    FAIL() << "accepted a bad outcome";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("outcome of task 0: env_steps is 1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MetaRun, CommandLine) {

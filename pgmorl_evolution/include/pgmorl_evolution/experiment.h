@@ -25,7 +25,7 @@ std::string registryName(const std::string& launch_or_registry_name);
 
 struct PlannedRun {
   std::string problem;    // launch-file name, e.g. "swimmer_v2"
-  std::string algorithm;  // pgmorl | ra | pfa | moead | random
+  std::string algorithm;  // pgmorl | ra | pfa | moead | random | meta
   uint64_t seed = 0;
   std::string profile;    // quick | paper
   std::string dir;        // run folder: <output_root>/<problem>_<profile>/<algorithm>/<seed>

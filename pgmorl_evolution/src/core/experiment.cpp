@@ -186,21 +186,23 @@ Plan parsePlan(const std::string& text, const std::string& file) {
         }
         const int m = pgmorl_sim::problemInfo(reg).obj_dim;
         for (const auto& a : algorithms) {
-          Algorithm alg;
+          // meta: the META baseline (meta_node), not one of Evolution's algorithms
+          const bool meta = a == "meta";
+          Algorithm alg = Algorithm::kPgmorl;
           try {
-            alg = parseAlgorithm(a);
+            if (!meta) alg = parseAlgorithm(a);
           } catch (const std::exception&) {
             throw PlanError(where(file, e["algorithms"]) + ": unknown algorithm '" + a +
-                            "' (pgmorl | ra | pfa | moead | random)");
+                            "' (pgmorl | ra | pfa | moead | random | meta)");
           }
-          if (alg == Algorithm::kPfa && m != 2) {
+          if (!meta && alg == Algorithm::kPfa && m != 2) {
             throw PlanError(where(file, e["algorithms"]) + ": pfa needs 2 objectives, " + launchName(reg) + " has " +
                             std::to_string(m));
           }
           for (uint64_t s : seeds) {
             PlannedRun r;
             r.problem = launchName(reg);
-            r.algorithm = algorithmName(alg);
+            r.algorithm = meta ? "meta" : algorithmName(alg);
             r.seed = s;
             r.profile = prof;
             r.dir = plan.output_root + "/" + r.problem + "_" + prof + "/" + r.algorithm + "/" + std::to_string(s);
@@ -242,6 +244,7 @@ void checkWritable(const Plan& plan) {
 RunState runState(const std::string& dir) {
   if (fs::exists(dir + "/run_summary.txt")) return RunState::kFinished;
   if (fs::exists(dir + "/checkpoint.bin")) return RunState::kResumable;
+  if (fs::exists(dir + "/meta_checkpoint/state.txt")) return RunState::kResumable;  // a META run
   return RunState::kNew;
 }
 

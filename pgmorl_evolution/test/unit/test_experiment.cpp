@@ -81,6 +81,13 @@ runs:
   ASSERT_EQ(last.launch_args.size(), 1u);
   EXPECT_EQ(last.launch_args[0].first, "num_learners");
   EXPECT_EQ(last.launch_args[0].second, "3");
+  // meta (the META baseline, meta_node) is an algorithm of a plan too, also on 3 objectives
+  const Plan pm = parsePlan("output_root: /tmp/pgmorl_plan_root\nruns:\n  - problems: [swimmer_v2, hopper_v3]\n"
+                            "    algorithms: [meta, pgmorl]\n");
+  ASSERT_EQ(pm.runs.size(), 4u);
+  EXPECT_EQ(pm.runs[0].algorithm, "meta");
+  EXPECT_EQ(pm.runs[0].dir, "/tmp/pgmorl_plan_root/swimmer_v2_paper/meta/0");
+  EXPECT_EQ(pm.runs[3].tag(), "hopper_v3/pgmorl/seed 0 (paper)");
   // "prediction-guided" is pgmorl; the same run twice is a duplicate
   EXPECT_NE(errorOf("output_root: /tmp/x\nruns:\n  - problems: [swimmer_v2]\n    algorithms: [pgmorl, prediction-guided]\n")
                 .find("duplicate run swimmer_v2/pgmorl/seed 0"),
@@ -146,6 +153,13 @@ TEST(RunFolder, StatesSummaryManifestAndResultsTable) {
   writeFile(run.dir + "/checkpoint.bin", "x");
   EXPECT_EQ(runState(run.dir), RunState::kResumable);
   EXPECT_THROW(summarizeRun(run), std::runtime_error);  // not finished
+  {  // a META run's checkpoint is one to resume as well
+    PlannedRun m = run;
+    m.dir = d + "/meta_run";
+    EXPECT_EQ(runState(m.dir), RunState::kNew);
+    writeFile(m.dir + "/meta_checkpoint/state.txt", "x");
+    EXPECT_EQ(runState(m.dir), RunState::kResumable);
+  }
   writeFile(run.dir + "/policies/manifest.csv",
             "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n"
             "1,1,3,0.5,0.5,0,1.policy\n2,2,2,0.5,0.5,1,2.policy\n3,3,1,0.5,0.5,2,3.policy\n");

@@ -8,12 +8,21 @@
 // meta-policy adapted to N uniformly drawn preferences; META's front is the non-dominated subset
 // of the adapted policies' deterministic evaluations. Hyper-parameter defaults and the budget
 // split: docs/META.md.
+// The rollout work comes in MetaTaskSpecs (one meta-training task, or the adaptation to one
+// preference) that runMetaTask carries out on any simulator; runMeta hands every meta-batch and
+// the adaptation to a MetaDispatchFn (in process: a thread pool; in the ROS graph: the learners)
+// and does the outer TRPO update itself, so both ways give the same numbers.
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "pgmorl/policy_state.h"
+#include "pgmorl_sim/trajectory.h"
+
+namespace pgmorl_sim {
+struct ProblemInfo;  // pgmorl_sim/env.h
+}
 
 namespace pgmorl_learner {
 
@@ -90,12 +99,75 @@ struct MetaResult {
   int resumed_iterations = 0;           // iterations restored from a checkpoint
 };
 
+// One unit of rollout work. kTrain: from the meta-policy, `steps` inner steps, each on a batch
+// collected with the current parameters, then one more batch (the outer one) with the adapted
+// parameters; all steps + 1 batches come back. kAdapt: `steps` inner steps on fresh batches, then
+// the deterministic evaluation of the adapted policy; the adapted actor and its objectives come
+// back. Each batch is a fresh vector session of fast_batch envs x rollout_steps steps.
+struct MetaTaskSpec {
+  enum class Kind : uint8_t { kTrain = 1, kAdapt = 2 };
+  Kind kind = Kind::kTrain;
+  std::string problem;               // registry name
+  int iteration = 0;                 // meta-iteration (1-based) of a train task; 0 for adaptation [-]
+  int index = 0;                     // task in the meta-batch, or the adapted preference's id [-]
+  std::vector<double> weight;        // the task's preference (reward w . r) [-]
+  pgmorl::PolicyState policy;        // the meta-policy: actor and observation normaliser are used
+  int fast_batch = 20;               // envs per batch [-]
+  int rollout_steps = 0;             // steps per env per batch [steps]
+  int steps = 1;                     // inner steps [-]
+  double fast_lr = 0.1, gamma = 0.99, gae_lambda = 1.0;
+  std::vector<uint64_t> noise_seeds; // one per batch: steps + 1 (train) or steps (adapt)
+  std::vector<uint64_t> env_seeds;   // one per batch, likewise
+  int eval_episodes = 1;             // adapt only [-]
+  uint64_t eval_seed = 0;            // adapt only
+  // "" when it can be run on `info`'s problem, else why not (names the field and the numbers).
+  std::string check(const pgmorl_sim::ProblemInfo& info) const;
+  uint64_t envSteps() const;         // env steps it consumes [steps]
+};
+
+// One batch as the outer update needs it (time-major, index t * fast_batch + e).
+struct MetaBatchData {
+  std::vector<float> observations;   // normalised observations the policy saw, n x obs_dim [-]
+  std::vector<float> actions;        // sampled actions, n x act_dim [action units]
+  std::vector<double> advantages;    // normalised GAE advantages of w . r, n [-]
+  double mean_return = 0.0;          // scalarised reward of the batch per trajectory
+};
+
+struct MetaTaskOutcome {
+  std::vector<MetaBatchData> batches;  // kTrain: the steps inner batches, then the outer one
+  pgmorl::RunningMeanStd obs_rms;      // the normaliser after the task's rollouts
+  std::vector<float> actor;            // kAdapt: the adapted actor
+  std::vector<double> objectives;      // kAdapt: its deterministic evaluation
+  uint64_t env_steps = 0;              // [steps]
+  // "" when it is a complete outcome of `spec` (sizes, finite values), else why not.
+  std::string check(const MetaTaskSpec& spec) const;
+};
+
+// One batch: a fresh session of num_envs envs (env e reset with env_seed + e), `steps` steps with
+// the Gaussian policy (its actor and, as the start, its normaliser), noise from noise_seed;
+// out.obs_stats is the normaliser after the batch.
+using MetaBatchFn = std::function<void(const pgmorl::PolicyState& policy, int num_envs, int steps, uint64_t env_seed,
+                                       uint64_t noise_seed, pgmorl_sim::Trajectory& out)>;
+// Carries out one spec (checked first: std::invalid_argument naming the problem).
+MetaTaskOutcome runMetaTask(const MetaTaskSpec& spec, const MetaBatchFn& batch, const pgmorl_sim::EvalFn& eval);
+// The in-process simulator as MetaBatchFn / EvalFn (model loaded from the registry when null).
+MetaBatchFn inProcessMetaBatch(const std::string& problem, int threads = 1);
+pgmorl_sim::EvalFn inProcessMetaEval(const std::string& problem);
+
+// Runs a list of specs, anywhere and in any order; returns their outcomes in list order, or
+// throws std::runtime_error when one cannot be had.
+using MetaDispatchFn = std::function<std::vector<MetaTaskOutcome>(const std::vector<MetaTaskSpec>&)>;
+// In process: the specs in parallel on `threads` threads (one session thread each).
+MetaDispatchFn inProcessDispatch(const std::string& problem, int threads);
+
 // Runs META. out_dir (may be empty: no files) receives meta_checkpoint/ after every iteration
 // (resumed from when `resume` and it exists with the same identity, else std::invalid_argument;
 // without `resume` a folder that already holds a checkpoint or manifest is refused the same way),
 // meta_log.csv, adapted.csv (all N adapted policies), policies/<id>.policy + policies/manifest.csv
 // (the front), front.txt. `progress` (may be null) gets one line per iteration and phase.
+// The rollout work goes to `dispatch` (null: inProcessDispatch(cfg.problem, cfg.num_threads)).
 MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resume,
-                   const std::function<void(const std::string&)>& progress = nullptr);
+                   const std::function<void(const std::string&)>& progress = nullptr,
+                   const MetaDispatchFn& dispatch = nullptr);
 
 }  // namespace pgmorl_learner

@@ -1,0 +1,133 @@
+// rostest client of meta_node.test: a real tiny META run through the graph (run.launch with
+// algorithm:=meta: sim_nodes, learners doing the tasks, meta_node doing the outer update). Checks
+// the latched front (problem, algorithm, mutually non-dominated non-negative points in objective-1
+// order, hypervolume and sparsity equal to a recomputation), that it is the front of the output
+// folder (manifest, front.txt, run_summary.txt, loadable policies) and that the in-process run of
+// the same settings and seed writes the same adapted policies, front and meta-policy.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <pgmorl/hypervolume.h>
+#include <pgmorl/pareto.h>
+#include <pgmorl/policy_pick.h>
+#include <pgmorl/policy_state.h>
+#include <pgmorl_learner/meta.h>
+#include <pgmorl_msgs/ParetoFront.h>
+
+#include "pgmorl/test_support/wait_for.h"
+
+namespace
+{
+namespace fs = std::filesystem;
+
+std::string readFile(const std::string& p)
+{
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+bool dominates(const std::vector<double>& a, const std::vector<double>& b)
+{
+  bool strict = false;
+  for (size_t i = 0; i < a.size(); ++i)
+  {
+    if (a[i] < b[i])
+      return false;
+    if (a[i] > b[i])
+      strict = true;
+  }
+  return strict;
+}
+}  // namespace
+
+TEST(MetaNode, TinyRunThroughTheGraphPublishesAndEqualsTheInProcessRun)
+{
+  ros::NodeHandle nh, pnh("~");
+  std::string out_dir, compare_dir;
+  ASSERT_TRUE(pnh.getParam("output_dir", out_dir));
+  ASSERT_TRUE(pnh.getParam("compare_dir", compare_dir));
+  std::vector<pgmorl_msgs::ParetoFront> fronts;
+  auto sub = nh.subscribe<pgmorl_msgs::ParetoFront>(
+      "/pgmorl/pareto_front", 10, [&](const pgmorl_msgs::ParetoFront::ConstPtr& m) { fronts.push_back(*m); });
+  ASSERT_TRUE(pgmorl::test_support::waitFor([&] { return !fronts.empty(); }, 150.0, true, 20))
+      << "no front on /pgmorl/pareto_front";
+  ASSERT_TRUE(pgmorl::test_support::waitFor([&] { return fs::exists(out_dir + "/run_summary.txt"); }, 10.0));
+  const pgmorl_msgs::ParetoFront& m = fronts.back();
+  EXPECT_EQ(m.problem, "MO-Swimmer-v2");
+  EXPECT_EQ(m.algorithm, "meta");
+  EXPECT_EQ(m.objective_names.size(), 2u);
+  // 2 iterations x 3 tasks x 2 batches x 100 steps + 4 preferences x 1 batch x 100 steps
+  EXPECT_EQ(m.total_env_steps, 1600u);
+  EXPECT_EQ(m.budget_env_steps, 1600u);
+  EXPECT_EQ(m.generation, 2u);
+  ASSERT_FALSE(m.points.empty());
+  EXPECT_LE(m.points.size(), 4u);
+  pgmorl::Front pts;
+  for (const auto& p : m.points)
+  {
+    ASSERT_EQ(p.objectives.size(), 2u);
+    ASSERT_EQ(p.weight.size(), 2u);
+    EXPECT_NEAR(p.weight[0] + p.weight[1], 1.0, 1e-12);
+    for (double v : p.objectives)
+      EXPECT_GE(v, 0.0);
+    EXPECT_LT(p.policy_id, 4u);
+    pts.push_back(p.objectives);
+  }
+  for (size_t i = 0; i < pts.size(); ++i)
+  {
+    if (i > 0)
+      EXPECT_LE(pts[i - 1][0], pts[i][0]) << "not in objective-1 order";
+    for (size_t j = 0; j < pts.size(); ++j)
+      EXPECT_FALSE(dominates(pts[i], pts[j])) << i << " dominates " << j;
+  }
+  EXPECT_DOUBLE_EQ(m.hypervolume, pgmorl::hypervolumeBruteForce(pts));
+  EXPECT_DOUBLE_EQ(m.sparsity, pgmorl::sparsity(pts));
+
+  // the output folder holds the same front
+  const pgmorl::Manifest man = pgmorl::readManifest(out_dir + "/policies/manifest.csv");
+  ASSERT_EQ(man.entries.size(), m.points.size());
+  for (size_t i = 0; i < man.entries.size(); ++i)
+  {
+    EXPECT_EQ(static_cast<uint64_t>(man.entries[i].policy_id), m.points[i].policy_id);
+    EXPECT_EQ(man.entries[i].objectives, m.points[i].objectives);
+    const pgmorl::PolicyState st = pgmorl::PolicyState::load(man.entries[i].file);
+    EXPECT_EQ(st.shape.obs_dim, 8);
+  }
+  const std::string summary = readFile(out_dir + "/run_summary.txt");
+  EXPECT_NE(summary.find("algorithm meta\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("env_steps 1600\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("archive_size " + std::to_string(m.points.size()) + "\n"), std::string::npos) << summary;
+  EXPECT_TRUE(fs::exists(out_dir + "/meta_checkpoint/state.txt"));
+
+  // the in-process run of the same settings (the node's config: eval_episodes 1 of swimmer_v2.yaml)
+  pgmorl_learner::MetaConfig cfg;
+  cfg.problem = "MO-Swimmer-v2";
+  cfg.seed = 3;
+  cfg.env_steps = 1600;
+  cfg.meta_batch = 3;
+  cfg.fast_batch = 2;
+  cfg.rollout_steps = 50;
+  cfg.adapt_weights = 4;
+  cfg.adapt_steps = 1;
+  cfg.eval_episodes = 1;
+  fs::remove_all(compare_dir);
+  pgmorl_learner::runMeta(cfg, compare_dir, false);
+  for (const char* f : { "policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy" })
+    EXPECT_EQ(readFile(out_dir + "/" + f), readFile(compare_dir + "/" + f)) << f;
+  fs::remove_all(compare_dir);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_meta_node");
+  return RUN_ALL_TESTS();
+}
