@@ -2,7 +2,9 @@
 // sim_node-backed learner checked against hand-computed facts (iterations, learning rates, Adam
 // steps, env steps), the same task on the in-process learner giving bit-identical snapshots,
 // invalid goals REJECTED with messages naming both numbers (or the limit), goals for another
-// problem rejected, the goal limits at their boundaries, and cancellation.
+// problem rejected, the goal limits at their boundaries, and cancellation; META goals (a train and
+// an adapt task) on both learners equal to pgmorl_learner::runMetaTask in this process, and bad
+// META goals rejected with their reason.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +18,7 @@
 #include <pgmorl/policy_state.h>
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_learner/config_msg.h>
+#include <pgmorl_learner/meta_msg.h>
 #include <pgmorl_msgs/TaskAction.h>
 #include <pgmorl_sim/rollout.h>
 
@@ -367,6 +370,115 @@ TEST(LearnerNode, InProcessGivesTheSameResult)
     EXPECT_EQ(run.feedback[i].value_loss, g_service_run.feedback[i].value_loss);
     EXPECT_EQ(run.feedback[i].approx_kl, g_service_run.feedback[i].approx_kl);
   }
+}
+
+pgmorl_learner::MetaTaskSpec metaSpec(pgmorl_learner::MetaTaskSpec::Kind kind)
+{
+  pgmorl_learner::MetaTaskSpec s;
+  s.kind = kind;
+  s.problem = "MO-Hopper-v2";
+  s.iteration = kind == pgmorl_learner::MetaTaskSpec::Kind::kTrain ? 1 : 0;
+  s.index = 2;
+  s.weight = { 0.3, 0.7 };
+  s.policy = pgmorl::PolicyState::fresh(hopperShape(), 5);
+  s.fast_batch = 2;
+  s.rollout_steps = 30;
+  s.steps = 1;
+  const size_t batches = kind == pgmorl_learner::MetaTaskSpec::Kind::kTrain ? 2 : 1;
+  for (size_t k = 0; k < batches; ++k)
+  {
+    s.noise_seeds.push_back(100 + k);
+    s.env_seeds.push_back(200 + k);
+  }
+  s.eval_episodes = 1;
+  s.eval_seed = 9;
+  return s;
+}
+
+pgmorl_msgs::TaskGoal metaGoal(const pgmorl_learner::MetaTaskSpec& s)
+{
+  pgmorl_msgs::TaskGoal g;
+  g.task_id = 11;
+  pgmorl_learner::toGoal(s, g);
+  return g;
+}
+
+void expectSameOutcome(const pgmorl_learner::MetaTaskOutcome& a, const pgmorl_learner::MetaTaskOutcome& b,
+                       const std::string& what)
+{
+  ASSERT_EQ(a.batches.size(), b.batches.size()) << what;
+  for (size_t k = 0; k < a.batches.size(); ++k)
+  {
+    EXPECT_TRUE(sameBits(a.batches[k].observations, b.batches[k].observations)) << what << " batch " << k;
+    EXPECT_TRUE(sameBits(a.batches[k].actions, b.batches[k].actions)) << what << " batch " << k;
+    EXPECT_TRUE(sameBits(a.batches[k].advantages, b.batches[k].advantages)) << what << " batch " << k;
+    EXPECT_EQ(a.batches[k].mean_return, b.batches[k].mean_return) << what << " batch " << k;
+  }
+  EXPECT_TRUE(a.obs_rms == b.obs_rms) << what;
+  EXPECT_TRUE(sameBits(a.actor, b.actor)) << what;
+  EXPECT_TRUE(sameBits(a.objectives, b.objectives)) << what;
+  EXPECT_EQ(a.env_steps, b.env_steps) << what;
+}
+
+TEST(LearnerNode, MetaTasksOnBothLearnersEqualTheInProcessTask)
+{
+  using Kind = pgmorl_learner::MetaTaskSpec::Kind;
+  for (Kind kind : { Kind::kTrain, Kind::kAdapt })
+  {
+    const pgmorl_learner::MetaTaskSpec spec = metaSpec(kind);
+    const pgmorl_learner::MetaTaskOutcome local = pgmorl_learner::runMetaTask(
+        spec, pgmorl_learner::inProcessMetaBatch(spec.problem), pgmorl_learner::inProcessMetaEval(spec.problem));
+    ASSERT_EQ(local.check(spec), "");
+    const uint64_t batches = kind == Kind::kTrain ? 2 : 1;
+    EXPECT_EQ(local.env_steps, batches * 2 * 30);
+    for (Client* c : { &serviceLearner(), &inProcessLearner() })
+    {
+      const TaskRun run = runGoal(*c, metaGoal(spec));
+      ASSERT_EQ(run.state, State::SUCCEEDED) << run.text;
+      EXPECT_EQ(run.result.task_id, 11u);
+      EXPECT_EQ(run.feedback.size(), batches) << "one feedback per batch";
+      const pgmorl_learner::MetaTaskOutcome got = pgmorl_learner::outcomeFromResult(run.result, 11);
+      EXPECT_EQ(got.check(spec), "");
+      expectSameOutcome(got, local, kind == Kind::kTrain ? "train" : "adapt");
+    }
+  }
+}
+
+TEST(LearnerNode, BadMetaGoalsAreRejected)
+{
+  using Kind = pgmorl_learner::MetaTaskSpec::Kind;
+  const auto rejected = [](const pgmorl_msgs::TaskGoal& g, const std::string& part) {
+    const TaskRun run = runGoal(serviceLearner(), g, 30.0);
+    EXPECT_EQ(run.state, State::REJECTED) << part;
+    EXPECT_FALSE(run.result.success);
+    EXPECT_NE(run.result.message.find(part), std::string::npos) << run.result.message;
+  };
+  pgmorl_learner::MetaTaskSpec s = metaSpec(Kind::kTrain);
+  pgmorl_msgs::TaskGoal g = metaGoal(s);
+  g.problem = "";
+  rejected(g, "META goals must name their problem");
+  s.env_seeds.pop_back();
+  rejected(metaGoal(s), "expected one per batch (2)");
+  s = metaSpec(Kind::kTrain);
+  s.fast_batch = 65;
+  rejected(metaGoal(s), "meta.fast_batch is 65, more than ~max_envs 64");
+  s = metaSpec(Kind::kAdapt);
+  s.weight = { 0.5, 0.6 };
+  rejected(metaGoal(s), "weight sums to 1.1");
+  s = metaSpec(Kind::kAdapt);
+  s.eval_episodes = 0;
+  rejected(metaGoal(s), "eval_episodes is 0");
+  g = metaGoal(metaSpec(Kind::kTrain));
+  g.mode = 7;
+  rejected(g, "mode is 7, expected 0 (MOPG), 1 (META train) or 2 (META adapt)");
+  // the result-size limit
+  pgmorl_learner::LearnerServerParams limits;
+  limits.max_result_mib = 1;
+  s = metaSpec(Kind::kTrain);
+  s.fast_batch = 64;
+  s.rollout_steps = 1000;  // 2 x 64000 samples x (4 x 14 + 8) bytes = 7.8 MiB
+  const std::string big = pgmorl_learner::validateGoal(metaGoal(s), pgmorl_sim::problemInfo("MO-Hopper-v2"), limits);
+  EXPECT_NE(big.find("need 8 MiB, more than ~max_result_mib 1"), std::string::npos) << big;
 }
 
 TEST(LearnerNode, CancellationStopsCleanly)
