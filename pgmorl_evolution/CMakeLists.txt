@@ -141,6 +141,8 @@ if(CATKIN_ENABLE_TESTING)
   # to the in-process run of the same settings and seed
   add_rostest_gtest(test_meta_node test/meta_node.test test/test_meta_node.cpp)
   target_link_libraries(test_meta_node pgmorl_evolution_core ${catkin_LIBRARIES})
+  target_compile_definitions(test_meta_node PRIVATE META_NODE_BIN="$<TARGET_FILE:meta_node>"
+                                                    PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
   add_dependencies(test_meta_node meta_node)
   pgmorl_depend_on(test_meta_node learner_node sim_node)
   # a sim_node killed and restarted mid-run: the learner reconnects and the run completes

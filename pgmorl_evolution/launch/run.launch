@@ -21,6 +21,7 @@
   <arg name="resume" default="false"/>             <!-- true: continue from <output_dir>/checkpoint.bin (same seed/config) -->
   <arg name="overwrite" default="false"/>          <!-- true: start afresh over an earlier run in output_dir -->
   <arg name="markers" default="true"/>             <!-- publish /pgmorl/pareto_front_markers for RViz (front_markers) -->
+  <arg name="meta_settings" default="{}"/>         <!-- algorithm:=meta: META's settings as YAML, e.g. "{meta_batch: 10, fast_batch: 10}" (docs/META.md) -->
   <arg name="wait_subscribers" default="$(eval (1 if record else 0) + (1 if markers else 0))"/>  <!-- front subscribers awaited before training -->
 
   <!-- Every node of the run talks on the loopback unless the user chose an address (ROS 1 has no
@@ -63,6 +64,7 @@
     <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
     <param name="resume" value="$(arg resume)"/>
     <param name="overwrite" value="$(arg overwrite)"/>
+    <rosparam subst_value="true">$(arg meta_settings)</rosparam>
   </node>
 
   <!-- live RViz view of the front: rviz -d $(find pgmorl)/config/pgmorl_front.rviz -->

@@ -375,6 +375,9 @@ int run(ros::NodeHandle& nh, const NodeParams& p)
   if (p.resume && !fs::exists(p.output_dir + "/meta_checkpoint/state.txt"))
     throw std::runtime_error("meta_node: resume:=true but there is no checkpoint " + p.output_dir +
                              "/meta_checkpoint/state.txt");
+  ros::Publisher front_pub = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/pareto_front", 1, true);
+  LearnerDispatch learners(p);
+  learners.connect();  // nothing is written before a learner is there
   if (p.overwrite && has_run)
   {
     ROS_WARN("meta_node: overwrite:=true: the earlier run in %s is replaced", p.output_dir.c_str());
@@ -384,10 +387,6 @@ int run(ros::NodeHandle& nh, const NodeParams& p)
   }
   fs::create_directories(p.output_dir);
   fs::remove(summary);
-
-  ros::Publisher front_pub = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/pareto_front", 1, true);
-  LearnerDispatch learners(p);
-  learners.connect();
   const auto tw = Clock::now();
   while (ros::ok() && static_cast<int>(front_pub.getNumSubscribers()) < p.wait_subscribers && secondsSince(tw) < 30.0)
     ros::WallDuration(0.05).sleep();

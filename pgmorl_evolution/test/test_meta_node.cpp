@@ -3,7 +3,9 @@
 // the latched front (problem, algorithm, mutually non-dominated non-negative points in objective-1
 // order, hypervolume and sparsity equal to a recomputation), that it is the front of the output
 // folder (manifest, front.txt, run_summary.txt, loadable policies) and that the in-process run of
-// the same settings and seed writes the same adapted policies, front and meta-policy.
+// the same settings and seed writes the same adapted policies, front and meta-policy. Then the
+// meta_node binary, run as a child process against this test's master, refuses bad parameters
+// (exit 1, a message naming the key or file, nothing written).
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,6 +22,7 @@
 #include <pgmorl_learner/meta.h>
 #include <pgmorl_msgs/ParetoFront.h>
 
+#include "pgmorl/test_support/run_command.h"
 #include "pgmorl/test_support/wait_for.h"
 
 namespace
@@ -123,6 +126,100 @@ TEST(MetaNode, TinyRunThroughTheGraphPublishesAndEqualsTheInProcessRun)
   for (const char* f : { "policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy" })
     EXPECT_EQ(readFile(out_dir + "/" + f), readFile(compare_dir + "/" + f)) << f;
   fs::remove_all(compare_dir);
+}
+
+namespace
+{
+std::string argsDir(const std::string& ns)
+{
+  return "/tmp/pgmorl_meta_args_" + std::to_string(getpid()) + "/" + ns;
+}
+
+// valid settings of a case under /<ns>; the case then spoils one
+void setValid(const std::string& ns)
+{
+  ros::param::set("/" + ns + "/config_file", std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml");
+  ros::param::set("/" + ns + "/output_dir", argsDir(ns));
+  ros::param::set("/" + ns + "/learners", std::vector<std::string>{ "/no_learner/task" });
+  ros::param::set("/" + ns + "/server_timeout", 1.0);
+  // a budget that holds one meta-iteration (the quick profile's does not at the default settings)
+  ros::param::set("/" + ns + "/meta_batch", 2);
+  ros::param::set("/" + ns + "/fast_batch", 2);
+  ros::param::set("/" + ns + "/rollout_steps", 10);
+  ros::param::set("/" + ns + "/adapt_weights", 1);
+  ros::param::set("/" + ns + "/env_steps", 200);
+}
+
+void expectRefused(const std::string& ns, const std::vector<std::string>& must_contain, bool dir_may_exist = false)
+{
+  const pgmorl::test_support::CommandResult o =
+      pgmorl::test_support::runCommand(std::string(META_NODE_BIN) + " __name:=" + ns);
+  EXPECT_EQ(o.status, 1) << o.output;
+  for (const std::string& s : must_contain)
+    EXPECT_NE(o.output.find(s), std::string::npos) << "message lacks '" << s << "': " << o.output;
+  if (!dir_may_exist)
+    EXPECT_FALSE(fs::exists(argsDir(ns))) << "refused run created " << argsDir(ns);
+}
+}  // namespace
+
+TEST(MetaNode, BadParametersAreRefused)
+{
+  setValid("meta_no_config");
+  ros::param::del("/meta_no_config/config_file");
+  expectRefused("meta_no_config", { "/meta_no_config/config_file", "missing" });
+
+  setValid("meta_bad_config");
+  ros::param::set("/meta_bad_config/config_file", std::string("/nonexistent/swimmer.yaml"));
+  expectRefused("meta_bad_config", { "/nonexistent/swimmer.yaml" });
+
+  setValid("meta_bad_profile");
+  ros::param::set("/meta_bad_profile/profile", std::string("huge"));
+  expectRefused("meta_bad_profile", { "profile_huge" });
+
+  setValid("meta_small_budget");
+  ros::param::set("/meta_small_budget/env_steps", 99);  // one iteration 80, adaptation 2 x 20
+  expectRefused("meta_small_budget", { "env_steps 99 is below one meta-iteration (80 steps) plus the adaptation (40 steps)" });
+  // the quick profile's budget (737280) holds no meta-iteration of the default settings (800000 + 180000)
+  setValid("meta_quick_default");
+  for (const char* k : { "meta_batch", "fast_batch", "rollout_steps", "adapt_weights", "env_steps" })
+    ros::param::del(std::string("/meta_quick_default/") + k);
+  expectRefused("meta_quick_default", { "env_steps 737280 is below one meta-iteration (800000 steps)", "980000" });
+
+  setValid("meta_bad_batch");
+  ros::param::set("/meta_bad_batch/meta_batch", 0);
+  expectRefused("meta_bad_batch", { "meta_batch must be >= 1, got 0" });
+
+  setValid("meta_float_batch");
+  ros::param::set("/meta_float_batch/fast_batch", 2.5);
+  expectRefused("meta_float_batch", { "/meta_float_batch/fast_batch" });
+
+  setValid("meta_no_learners");
+  ros::param::set("/meta_no_learners/learners", std::vector<std::string>{});
+  expectRefused("meta_no_learners", { "/meta_no_learners/learners", "empty" });
+
+  setValid("meta_both");
+  ros::param::set("/meta_both/resume", true);
+  ros::param::set("/meta_both/overwrite", true);
+  expectRefused("meta_both", { "/meta_both/overwrite", "resume" });
+
+  setValid("meta_resume_nothing");
+  ros::param::set("/meta_resume_nothing/resume", true);
+  expectRefused("meta_resume_nothing", { "resume:=true but there is no checkpoint" });
+
+  // a folder that holds a finished run is not replaced without overwrite:=true (nor touched)
+  setValid("meta_existing");
+  fs::create_directories(argsDir("meta_existing"));
+  {
+    std::ofstream f(argsDir("meta_existing") + "/run_summary.txt");
+    f << "algorithm meta\n";
+  }
+  expectRefused("meta_existing", { "already holds a run", "overwrite:=true" }, true);
+  EXPECT_EQ(readFile(argsDir("meta_existing") + "/run_summary.txt"), "algorithm meta\n");
+
+  // no learner comes up: the run ends after ~server_timeout with the reason
+  setValid("meta_no_server");
+  expectRefused("meta_no_server", { "no learner action server came up within ~server_timeout" });
+  fs::remove_all(argsDir(""));
 }
 
 int main(int argc, char** argv)
