@@ -112,7 +112,7 @@ if(CATKIN_ENABLE_TESTING)
   # launch_checked.sh (run.sh's wrapper): exit status 1 when evolution_node fails, where roslaunch says 0
   add_rostest_gtest(test_launch_checked test/evolution_launch_checked.test test/test_launch_checked.cpp)
   target_link_libraries(test_launch_checked ${catkin_LIBRARIES})
-  add_dependencies(test_launch_checked evolution_node)
+  add_dependencies(test_launch_checked evolution_node meta_node)
   pgmorl_depend_on(test_launch_checked learner_node)
   # checkpoint + SIGKILL + resume of a real run equals the uninterrupted run; bad checkpoints refused
   add_rostest_gtest(test_evolution_resume test/evolution_resume.test test/test_evolution_resume.cpp)

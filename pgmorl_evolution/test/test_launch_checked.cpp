@@ -71,6 +71,28 @@ TEST(LaunchChecked, FinishedRunSucceeds)
   EXPECT_EQ(o.output.find("launch_checked:"), std::string::npos) << o.output;
 }
 
+TEST(LaunchChecked, MetaRunsRefusedAndFinished)
+{
+  // the quick profile's Swimmer budget holds no meta-iteration at META's default settings: meta_node refuses
+  const std::string refused = g_tmp + "/meta_refused";
+  const Outcome r = run(g_script + " " + swimmerArgs(refused, "algorithm:=meta"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("is below one meta-iteration"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("launch_checked: meta_node failed"), std::string::npos) << r.output;
+  EXPECT_FALSE(exists(refused));
+  // a tiny META run with its settings through meta_settings (in-process learner)
+  const std::string out = g_tmp + "/meta_finished";
+  const Outcome o = run(g_script + " " +
+                        swimmerArgs(out, "algorithm:=meta meta_settings:='{env_steps: 1600, meta_batch: 3, "
+                                         "fast_batch: 2, rollout_steps: 50, adapt_weights: 4, adapt_steps: 1}'"));
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("meta_node: meta-iteration 2/2"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("meta_node: finished in"), std::string::npos) << o.output;
+  EXPECT_TRUE(exists(out + "/policies/manifest.csv")) << o.output;
+  EXPECT_TRUE(exists(out + "/run_summary.txt")) << o.output;
+  EXPECT_EQ(o.output.find("launch_checked:"), std::string::npos) << o.output;
+}
+
 TEST(LaunchChecked, UnknownLaunchFileAndMissingArguments)
 {
   const Outcome unknown = run(g_script + " pgmorl_evolution no_such_problem.launch");
