@@ -6,9 +6,11 @@
 // learner reports a failure (or whose result does not pass the check) goes to the back of the queue
 // and is dropped after task_attempts failures (an empty result, as Run::finishStage expects).
 // Results are stored per task index, so they do not depend on which learner ran a task or on the
-// order in which tasks finish. evolution_node implements LearnerClient with actionlib; the gtest
-// with in-process learners. Single-threaded: runStage polls every client from the calling thread
-// (a client may do its work on other threads).
+// order in which tasks finish. Learners may join and leave while a run goes on (add/remove, e.g.
+// from a membership callback that runStage calls between its rounds): a new learner is used from
+// the next dispatch on, a removed one's task goes back to the front of the queue. evolution_node
+// implements LearnerClient with actionlib; the gtest with in-process learners. Single-threaded:
+// runStage polls every client from the calling thread (a client may do its work on other threads).
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -69,6 +71,8 @@ struct PoolEvent {
     kLost,     // `learner` lost (`message` says why); `task` goes back to the queue
     kRetry,    // `task` failed on `learner` (attempt `attempt` of task_attempts); queued again
     kDropped,  // `task` failed task_attempts times; its result stays empty
+    kJoined,   // `learner` was added (add)
+    kLeft,     // `learner` was removed (remove); `task` (-1: none) goes back to the queue
   };
   Kind kind = Kind::kLost;
   uint32_t stage = 0;
@@ -92,11 +96,28 @@ class LearnerPool {
   // false stops the stage (runStage throws std::runtime_error).
   using KeepGoing = std::function<bool()>;
   using EventSink = std::function<void(const PoolEvent&)>;
+  // Brings the pool's membership up to date (calls add() and remove()); see onMembership.
+  using Membership = std::function<void(LearnerPool&)>;
 
-  // Throws std::invalid_argument on bad settings, no client or a null client.
+  // Throws std::invalid_argument on bad settings, a null client or two clients of one name. The
+  // list may be empty when learners are to join later (a stage then waits for them as for a
+  // learner that is not connected: server_timeout).
   LearnerPool(std::vector<std::unique_ptr<LearnerClient>> clients, PoolSettings settings);
 
   void onEvent(EventSink sink) { sink_ = std::move(sink); }
+  // runStage calls `fn` when a stage starts and then every `interval` s between two rounds over the
+  // learners (never from within a client's call); interval must be finite and >= 0.
+  void onMembership(Membership fn, double interval);
+
+  // A learner that joins: it gets tasks from the next dispatch on (event kJoined). Throws
+  // std::invalid_argument for a null client or a name already in the pool. Not to be called from a
+  // LearnerClient's own methods.
+  void add(std::unique_ptr<LearnerClient> client);
+  // A learner that leaves: reset() (its running task is abandoned), then destroyed; the task goes back
+  // to the front of the queue, as a lost learner's does (event kLeft). false if no learner has that
+  // name. Not to be called from a LearnerClient's own methods.
+  bool remove(const std::string& name);
+  bool contains(const std::string& name) const;
 
   // Runs the stage's tasks (task t = tasks[t]) to the end; returns one entry per task: its result,
   // or empty if it failed task_attempts times. Throws std::runtime_error when keep_going returns
@@ -109,6 +130,8 @@ class LearnerPool {
   std::size_t size() const { return slots_.size(); }
   LearnerClient& client(std::size_t i) { return *slots_.at(i).client; }
   int lostLearners() const { return lost_; }  // losses over every stage
+  int joinedLearners() const { return joined_; }  // add() calls over the pool's life
+  int leftLearners() const { return left_; }      // remove() calls that removed a learner
   const std::vector<TaskRecord>& lastStage() const { return records_; }
 
  private:
@@ -122,6 +145,7 @@ class LearnerPool {
     Clock::time_point gone_since;
   };
   void lose(Slot& s, std::deque<int>& queue, uint32_t stage, const std::string& why);
+  void refreshMembership(bool force);
   void emit(PoolEvent e) const {
     if (sink_) sink_(e);
   }
@@ -130,7 +154,15 @@ class LearnerPool {
   PoolSettings s_;
   EventSink sink_;
   int lost_ = 0;
+  int joined_ = 0, left_ = 0;
   std::vector<TaskRecord> records_;
+  Membership membership_;
+  double membership_interval_ = 0.0;
+  Clock::time_point membership_at_{};
+  // the running stage's queue and number (remove() gives a busy learner's task back to it)
+  bool in_stage_ = false;
+  std::deque<int> queue_;
+  uint32_t stage_ = 0;
 };
 
 }  // namespace pgmorl_evolution

@@ -1,6 +1,7 @@
 // Task dispatch and failover over a set of learners (learner_pool.h).
 #include "pgmorl_evolution/learner_pool.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -39,13 +40,70 @@ void PoolSettings::validate() const {
 
 LearnerPool::LearnerPool(std::vector<std::unique_ptr<LearnerClient>> clients, PoolSettings settings) : s_(settings) {
   s_.validate();
-  if (clients.empty()) throw std::invalid_argument("LearnerPool: no learner");
   for (auto& c : clients) {
     if (!c) throw std::invalid_argument("LearnerPool: a learner client is null");
+    if (contains(c->name())) throw std::invalid_argument("LearnerPool: two learners are named " + c->name());
     Slot slot;
     slot.client = std::move(c);
     slots_.push_back(std::move(slot));
   }
+}
+
+void LearnerPool::onMembership(Membership fn, double interval) {
+  if (!(interval >= 0.0) || !std::isfinite(interval)) {
+    throw std::invalid_argument("LearnerPool: the membership interval must be a finite time >= 0 s, got " +
+                                seconds(interval));
+  }
+  membership_ = std::move(fn);
+  membership_interval_ = interval;
+}
+
+bool LearnerPool::contains(const std::string& name) const {
+  return std::any_of(slots_.begin(), slots_.end(), [&](const Slot& s) { return s.client->name() == name; });
+}
+
+void LearnerPool::add(std::unique_ptr<LearnerClient> client) {
+  if (!client) throw std::invalid_argument("LearnerPool: a learner client is null");
+  if (contains(client->name())) {
+    throw std::invalid_argument("LearnerPool: a learner named " + client->name() + " is already in the pool");
+  }
+  PoolEvent e;
+  e.kind = PoolEvent::Kind::kJoined;
+  e.stage = stage_;
+  e.learner = client->name();
+  Slot slot;
+  slot.client = std::move(client);
+  slots_.push_back(std::move(slot));
+  ++joined_;
+  emit(e);
+}
+
+bool LearnerPool::remove(const std::string& name) {
+  auto it = std::find_if(slots_.begin(), slots_.end(), [&](const Slot& s) { return s.client->name() == name; });
+  if (it == slots_.end()) return false;
+  PoolEvent e;
+  e.kind = PoolEvent::Kind::kLeft;
+  e.stage = stage_;
+  e.learner = name;
+  e.task = in_stage_ ? it->task : -1;
+  it->client->reset();
+  if (e.task >= 0) {
+    // like a lost learner's task: it was handed out before every queued one
+    queue_.push_front(e.task);
+    ++records_[static_cast<std::size_t>(e.task)].losses;
+  }
+  slots_.erase(it);
+  ++left_;
+  emit(e);
+  return true;
+}
+
+void LearnerPool::refreshMembership(bool force) {
+  if (!membership_) return;
+  const auto now = Clock::now();
+  if (!force && std::chrono::duration<double>(now - membership_at_).count() < membership_interval_) return;
+  membership_at_ = now;
+  membership_(*this);
 }
 
 void LearnerPool::lose(Slot& s, std::deque<int>& queue, uint32_t stage, const std::string& why) {
@@ -70,9 +128,17 @@ std::vector<std::optional<TaskResult>> LearnerPool::runStage(const std::vector<T
   const std::size_t n = tasks.size();
   std::vector<std::optional<TaskResult>> out(n);
   records_.assign(n, TaskRecord{});
-  std::deque<int> queue;
+  std::deque<int>& queue = queue_;
+  queue.clear();
   for (std::size_t t = 0; t < n; ++t) queue.push_back(static_cast<int>(t));
   for (auto& s : slots_) s.task = -1;
+  stage_ = stage;
+  in_stage_ = true;
+  struct StageEnd {
+    bool& flag;
+    ~StageEnd() { flag = false; }
+  } stage_end{in_stage_};
+  if (n > 0) refreshMembership(true);
   std::size_t finished = 0;
   auto none_since = Clock::now();
   auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -81,6 +147,7 @@ std::vector<std::optional<TaskResult>> LearnerPool::runStage(const std::vector<T
       throw std::runtime_error("LearnerPool: stopped during stage " + std::to_string(stage) + " (" +
                                std::to_string(n - finished) + " tasks left)");
     }
+    refreshMembership(false);
     bool any_connected = false;
     for (auto& s : slots_) {
       LearnerClient& c = *s.client;

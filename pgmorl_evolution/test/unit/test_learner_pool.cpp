@@ -5,7 +5,8 @@
 // learner refuses (a weight of the wrong length) and a learner of another problem. Checked against
 // the same tasks trained one after another: results are bit-identical per task whichever learner ran
 // them and in whatever order they finished; failed tasks are retried and dropped after
-// task_attempts; a lost learner's task goes back to the front of the queue.
+// task_attempts; a lost learner's task goes back to the front of the queue; learners join an empty
+// pool mid-stage and take queued tasks, and one that leaves mid-task gives its task back.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -465,14 +466,120 @@ TEST(LearnerPool, BadSettingsAndClientsAreRefused) {
   s = PoolSettings{};
   s.heartbeat_timeout = std::nan("");
   EXPECT_THROW(LearnerPool(one(), s), std::invalid_argument);
-  EXPECT_THROW(LearnerPool({}, PoolSettings{}), std::invalid_argument);
   std::vector<std::unique_ptr<LearnerClient>> with_null = one();
   with_null.push_back(nullptr);
   EXPECT_THROW(LearnerPool(std::move(with_null), PoolSettings{}), std::invalid_argument);
+  std::vector<std::unique_ptr<LearnerClient>> twice = one();
+  twice.push_back(std::make_unique<InProcessLearner>("l", stage().parents, log, InProcessLearner::Behaviour{}));
+  try {
+    LearnerPool bad(std::move(twice), PoolSettings{});
+    FAIL() << "two learners of one name accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("two learners are named l"), std::string::npos) << e.what();
+  }
   // an empty stage needs no learner
   LearnerPool pool(one(), PoolSettings{});
   EXPECT_TRUE(pool.runStage({}, 0).empty());
   EXPECT_EQ(pool.size(), 1u);
+  // joining and leaving: a null client, a name already there, an unknown name, a bad interval
+  EXPECT_THROW(pool.add(nullptr), std::invalid_argument);
+  EXPECT_THROW(pool.add(std::make_unique<InProcessLearner>("l", stage().parents, log, InProcessLearner::Behaviour{})),
+               std::invalid_argument);
+  EXPECT_FALSE(pool.remove("m"));
+  EXPECT_THROW(pool.onMembership([](LearnerPool&) {}, -1.0), std::invalid_argument);
+  EXPECT_THROW(pool.onMembership([](LearnerPool&) {}, std::nan("")), std::invalid_argument);
+  EXPECT_EQ(pool.size(), 1u);
+  EXPECT_EQ(pool.joinedLearners(), 0);
+  EXPECT_TRUE(pool.remove("l"));
+  EXPECT_EQ(pool.size(), 0u);
+  EXPECT_FALSE(pool.contains("l"));
+  EXPECT_EQ(pool.leftLearners(), 1);
+  // no learner at all (none given, none joined): the stage waits server_timeout for one
+  PoolSettings s2 = fast();
+  s2.server_timeout = 0.3;
+  LearnerPool empty({}, s2);
+  EXPECT_EQ(empty.size(), 0u);
+  try {
+    empty.runStage(stage().tasks, 2);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no learner has been connected for 0.3 s during stage 2"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(LearnerPool, LearnersThatJoinAnEmptyPoolMidStageTakeTheQueuedTasks) {
+  // the pool starts without learners (an evolution node waiting for learners of other hosts); the
+  // membership callback brings learner_a at the stage's start and learner_b once learner_a is at work
+  Log log;
+  std::vector<PoolEvent> events;
+  InProcessLearner::Behaviour slow;
+  slow.delay = 0.1;  // tasks are still queued when learner_b joins
+  LearnerPool pool({}, fast());
+  pool.onEvent([&](const PoolEvent& e) { events.push_back(e); });
+  int calls = 0;
+  pool.onMembership(
+      [&](LearnerPool& p) {
+        ++calls;
+        if (!p.contains("learner_a")) p.add(std::make_unique<InProcessLearner>("learner_a", stage().parents, log, slow));
+        if (!log.sends.empty() && !p.contains("learner_b")) {
+          p.add(std::make_unique<InProcessLearner>("learner_b", stage().parents, log, slow));
+        }
+      },
+      0.01);
+  const pgmorl_evolution::Run& r = stage().run;
+  const auto out = pool.runStage(stage().tasks, 1, [&r](const Task& t, const TaskResult& res) {
+    return r.checkResult(t, res);
+  });
+  expectReference(out);
+  EXPECT_GT(calls, 2);
+  EXPECT_EQ(pool.size(), 2u);
+  EXPECT_EQ(pool.joinedLearners(), 2);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].kind, PoolEvent::Kind::kJoined);
+  EXPECT_EQ(events[0].learner, "learner_a");
+  EXPECT_EQ(events[1].learner, "learner_b");
+  EXPECT_EQ(events[1].stage, 1u);
+  // every task sent once, task 0 to learner_a; learner_b, joined mid-stage, ran some of the others
+  ASSERT_EQ(log.sends.size(), 6u);
+  EXPECT_EQ(log.sends[0], std::make_pair(std::string("learner_a"), 0));
+  int on_b = 0;
+  for (const auto& rec : pool.lastStage()) on_b += rec.finished_by == "learner_b";
+  EXPECT_GE(on_b, 1);
+  EXPECT_EQ(pool.lastStage()[0].finished_by, "learner_a");
+}
+
+TEST(LearnerPool, LearnerThatLeavesMidTaskGivesItsTaskBackToTheFront) {
+  // learner_1 leaves (its launch file stopped) while it runs its first task: the task goes to the
+  // front of the queue and learner_0 finishes the stage; results as if nothing had happened
+  InProcessLearner::Behaviour slow;
+  slow.delay = 0.1;
+  Pool p({slow, slow}, fast());
+  std::size_t removed_after = 0;
+  p.pool->onMembership(
+      [&](LearnerPool& pool) {
+        if (pool.contains("learner_1") && p.log.sends.size() >= 2) {
+          removed_after = p.log.sends.size();
+          EXPECT_TRUE(pool.remove("learner_1"));
+        }
+      },
+      0.0);
+  const auto out = p.run(stage().tasks);
+  expectReference(out);
+  EXPECT_EQ(p.pool->size(), 1u);
+  EXPECT_EQ(p.pool->leftLearners(), 1);
+  EXPECT_EQ(p.pool->lostLearners(), 0);
+  ASSERT_EQ(p.count(PoolEvent::Kind::kLeft), 1);
+  const PoolEvent& e = p.events.front();
+  EXPECT_EQ(e.learner, "learner_1");
+  EXPECT_EQ(e.task, 1);
+  EXPECT_EQ(p.pool->lastStage()[1].losses, 1);
+  EXPECT_EQ(p.pool->lastStage()[1].finished_by, "learner_0");
+  // task 1 is the next one sent after the removal, to learner_0; every task is finished by it but 0
+  ASSERT_GT(p.log.sends.size(), removed_after);
+  EXPECT_EQ(p.log.sends[removed_after], std::make_pair(std::string("learner_0"), 1));
+  EXPECT_EQ(p.log.sends.size(), 7u);
+  for (const auto& rec : p.pool->lastStage()) EXPECT_EQ(rec.finished_by, "learner_0");
 }
 
 int main(int argc, char** argv) {
