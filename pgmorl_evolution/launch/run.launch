@@ -2,10 +2,12 @@
   <!-- One PGMORL run of any problem: roslaunch pgmorl_evolution run.launch problem:=hopper_v3
        [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random] [seed:=0] [num_tasks:=N] [num_learners:=2]
        [in_process:=false] [output_dir:=...] [record:=true] [markers:=true] [resume:=false] [overwrite:=false]
-       [config:=FILE]. The per-problem launch files (<problem>.launch) include this one.
-       Starts a sim_node per learner (unless in_process), num_learners learner_nodes (1..8),
+       [config:=FILE] [discover:=true]. The per-problem launch files (<problem>.launch) include this one.
+       Starts a sim_node per learner (unless in_process), num_learners learner_nodes (0..8),
        evolution_node, front_markers (RViz) and a rosbag record of the /pgmorl topics into
        <output_dir>/front.bag (front_resumed.bag with resume:=true, so the first part's bag is kept).
+       With discover (default), learners started later with learners.launch, on this host or another,
+       join the run (README, "More machines"); num_learners:=0 leaves all learning to them.
        Everything about the run is in the config file; the nodes get the problem's name from it
        (evolution_node) or from `problem` (its file name, which the simulator's registry resolves). -->
   <arg name="problem"/>                            <!-- config/<problem>.yaml, e.g. hopper_v3 -->
@@ -15,7 +17,8 @@
   <arg name="num_tasks" default=""/>               <!-- empty: the config's evolution/num_tasks -->
   <arg name="profile" default="quick"/>            <!-- quick | paper (Table 2) -->
   <arg name="output_dir" default="$(env HOME)/pgmorl_runs/$(arg problem)_$(arg profile)/$(arg algorithm)/$(arg seed)"/>
-  <arg name="num_learners" default="2"/>           <!-- 1..8; default = the 2 cores of this machine -->
+  <arg name="num_learners" default="2"/>           <!-- 0..8; default = the 2 cores of this machine -->
+  <arg name="discover" default="true"/>            <!-- learners that the master lists later join the run -->
   <arg name="in_process" default="false"/>         <!-- true: learners simulate in process, no sim_nodes -->
   <arg name="record" default="true"/>
   <arg name="resume" default="false"/>             <!-- true: continue from <output_dir>/checkpoint.bin (same seed/config) -->
@@ -47,6 +50,7 @@
     <param name="output_dir" value="$(arg output_dir)"/>
     <rosparam param="learners" subst_value="true">$(eval str(['/learner_%d/task' % i for i in range(int(num_learners))]))</rosparam>
     <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
+    <param name="discover" value="$(arg discover)"/>
     <param name="resume" value="$(arg resume)"/>
     <param name="overwrite" value="$(arg overwrite)"/>
   </node>

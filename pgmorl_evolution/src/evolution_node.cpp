@@ -45,6 +45,7 @@
 #include <pgmorl_evolution/config.h>
 #include <pgmorl_evolution/evolution.h>
 #include <pgmorl_evolution/front_report.h>
+#include <pgmorl_evolution/learner_discovery.h>
 #include <pgmorl_evolution/learner_pool.h>
 #include <pgmorl_evolution/output.h>
 #include <pgmorl_evolution/ros/conversions.h>
@@ -86,6 +87,9 @@ struct NodeParams
   double heartbeat_timeout = 600.0;    // a running task with no feedback for this long is lost [s]
   double lost_timeout = 5.0;           // a learner whose action server is gone this long is lost [s]
   int task_attempts = 3;               // tries of a task whose learner reports failure before it is dropped [-]
+  bool discover = false;               // learners found in the master's registry join and leave the run
+  std::string discover_namespace = "/";  // only Task servers under this namespace are discovered
+  double discover_interval = 1.0;      // how often the master is asked [s]
   pgmorl_evolution::EvolutionConfig evo;
 };
 
@@ -151,7 +155,7 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   static const std::set<std::string> kNodeKeys = {
     "algorithm", "seed",   "num_tasks",         "profile",      "output_dir",    "learners",    "server_timeout",
     "linger",    "resume", "overwrite",         "wait_subscribers", "heartbeat_timeout", "lost_timeout",
-    "task_attempts", "config_file"
+    "task_attempts", "config_file", "discover", "discover_namespace", "discover_interval"
   };
   std::string config_file;
   readParam(pnh, "config_file", config_file, false);
@@ -195,9 +199,14 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   readParam(pnh, "output_dir", p.output_dir, true);
   if (p.output_dir.empty())
     badValue(pnh, "output_dir", "must not be empty");
-  readParam(pnh, "learners", p.learners, true);
-  if (p.learners.empty())
-    badValue(pnh, "learners", "must name at least one learner action");
+  readParam(pnh, "discover", p.discover, false);
+  readParam(pnh, "discover_namespace", p.discover_namespace, false);
+  readParam(pnh, "discover_interval", p.discover_interval, false);
+  if (!(p.discover_interval > 0.0 && p.discover_interval <= 3600.0))
+    badValue(pnh, "discover_interval", "must be in (0, 3600] s");
+  readParam(pnh, "learners", p.learners, !p.discover);
+  if (p.learners.empty() && !p.discover)
+    badValue(pnh, "learners", "must name at least one learner action (or set discover: true)");
   for (const auto& l : p.learners)
     if (l.empty())
       badValue(pnh, "learners", "contains an empty action name");
@@ -500,15 +509,21 @@ private:
     (void)!::pwrite(lock_fd_, pid.data(), pid.size(), 0);
   }
 
-  // Waits for every learner's action server, then hands them to the pool.
+  std::unique_ptr<ActionLearner> makeLearner(const std::string& name)
+  {
+    return std::make_unique<ActionLearner>(
+        name, [this](const pgmorl_evolution::Task& t) { return makeGoal(t, goal_stage_, goal_offset_); },
+        [](const pgmorl_msgs::TaskResult& r) { return pgmorl_evolution::fromMsg(r); });
+  }
+
+  // Waits for every learner's action server, then hands them to the pool; with ~discover the pool
+  // also takes the learners that the master lists later (pgmorl_evolution::LearnerDiscovery).
   void connectLearners()
   {
     std::vector<std::unique_ptr<pgmorl_evolution::LearnerClient>> clients;
     for (const auto& name : p_.learners)
     {
-      auto c = std::make_unique<ActionLearner>(
-          name, [this](const pgmorl_evolution::Task& t) { return makeGoal(t, goal_stage_, goal_offset_); },
-          [](const pgmorl_msgs::TaskResult& r) { return pgmorl_evolution::fromMsg(r); });
+      auto c = makeLearner(name);
       if (!c->waitForServer(p_.server_timeout))
         throw std::runtime_error("evolution_node: learner action server " + name + " did not appear within " +
                                  std::to_string(p_.server_timeout) + " s");
@@ -521,6 +536,40 @@ private:
     ps.server_timeout = p_.server_timeout;
     pool_ = std::make_unique<pgmorl_evolution::LearnerPool>(std::move(clients), ps);
     pool_->onEvent([this](const pgmorl_evolution::PoolEvent& e) { logPoolEvent(e); });
+    if (!p_.discover)
+      return;
+    discovery_ = std::make_unique<pgmorl_evolution::LearnerDiscovery>(
+        p_.learners, p_.discover_namespace, [this](const std::string& action_ns) -> std::string {
+          const std::string key = pgmorl_evolution::learnerNodeOf(action_ns) + "/problem";
+          std::string problem;
+          if (!ros::param::get(key, problem))
+            return "no string parameter " + key + " (not a learner_node?)";
+          return pgmorl_evolution::learnerProblemMismatch(problem, p_.problem);
+        });
+    pool_->onMembership([this](pgmorl_evolution::LearnerPool& pool) { discoverLearners(pool); },
+                        p_.discover_interval);
+  }
+
+  // Asks the master which Task servers exist and brings the pool up to date.
+  void discoverLearners(pgmorl_evolution::LearnerPool& pool)
+  {
+    ros::master::V_TopicInfo info;
+    if (!ros::master::getTopics(info))
+    {
+      ROS_WARN_THROTTLE(30.0, "evolution_node: the master did not list its topics; learners are not discovered now");
+      return;
+    }
+    std::vector<pgmorl_evolution::PublishedTopic> topics;
+    topics.reserve(info.size());
+    for (const auto& t : info)
+      topics.push_back({ t.name, t.datatype });
+    const auto change = discovery_->update(pgmorl_evolution::taskServers(topics));
+    for (const auto& r : change.refused)
+      ROS_WARN("evolution_node: learner %s is not used: %s", r.first.c_str(), r.second.c_str());
+    for (const auto& name : change.left)
+      pool.remove(name);
+    for (const auto& name : change.joined)
+      pool.add(makeLearner(name));
   }
 
   void logPoolEvent(const pgmorl_evolution::PoolEvent& e) const
@@ -539,6 +588,16 @@ private:
       case Kind::kDropped:
         ROS_ERROR("evolution_node: task %d of stage %u failed %d times, the run goes on without it: %s", e.task,
                   e.stage, e.attempt, e.message.c_str());
+        break;
+      case Kind::kJoined:
+        ROS_INFO("evolution_node: learner %s joined (%zu learners)", e.learner.c_str(), pool_->size());
+        break;
+      case Kind::kLeft:
+        if (e.task >= 0)
+          ROS_WARN("evolution_node: learner %s left (%zu learners); task %d of stage %u goes to another learner",
+                   e.learner.c_str(), pool_->size(), e.task, e.stage);
+        else
+          ROS_INFO("evolution_node: learner %s left (%zu learners)", e.learner.c_str(), pool_->size());
         break;
     }
   }
@@ -751,6 +810,7 @@ private:
   pgmorl_sim::ProblemInfo info_;
   pgmorl_evolution::Run run_;  // the run itself: evolution, policies, counters, checkpoint, outputs
   std::unique_ptr<pgmorl_evolution::LearnerPool> pool_;  // the learners: dispatch and failover
+  std::unique_ptr<pgmorl_evolution::LearnerDiscovery> discovery_;  // with ~discover: learners joining and leaving
   uint32_t goal_stage_ = 0;  // stage and global iteration offset of the goals being sent
   int goal_offset_ = 0;
   std::string checkpoint_path_;
