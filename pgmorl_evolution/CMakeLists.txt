@@ -94,6 +94,11 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET test_evolution_conversions)
     target_compile_definitions(test_evolution_conversions PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
   endif()
+  # bytes that cross between hosts per task: the Task action's messages for Hopper-v3 and Humanoid-v2
+  pgmorl_add_gtest(test_task_traffic test/test_task_traffic.cpp LIBS pgmorl_evolution_ros)
+  if(TARGET test_task_traffic)
+    target_compile_definitions(test_task_traffic PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
+  endif()
   # tiny real run: sim_node + 2 learners + evolution_node + rosbag record; front and bag checked
   add_rostest_gtest(test_evolution_node test/evolution_node.test test/test_evolution_node.cpp)
   target_link_libraries(test_evolution_node pgmorl_evolution_core ${catkin_LIBRARIES})
@@ -137,5 +142,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_evolution_sim_restart ${catkin_LIBRARIES})
   add_dependencies(test_evolution_sim_restart evolution_node)
   pgmorl_depend_on(test_evolution_sim_restart learner_node sim_node)
+  # learners on another "host" (a network namespace joined by a veth pair) join a running evolution,
+  # one joins mid-run, all of them are killed; the archive equals the one-host run's. Needs root
+  # (ctest reports it skipped, exit 77, where namespaces cannot be made).
+  add_test(NAME evolution_hosts
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/hosts.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
+  set_tests_properties(evolution_hosts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
 # ==== end of evolution_node ====
