@@ -9,6 +9,11 @@
 // the greedy step by the reference path and by the fast path on copies of the same state, with
 // the chosen tasks compared (exit status 1 if they differ).
 // Usage: bench_selection [--iters N (RL iterations timed, default 2)] [--generations G (default 3)]
+//        [--tasks N (tasks per generation, i.e. learners at work; a warm-up grid size: 15, 21, ..., 66,
+//        ..., 253; default the config's 15, delta 1/4)]
+//        [--no-reference (skip the reference greedy path, which grows fast with N)]
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,6 +37,12 @@
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// CPU time of the calling thread [s]: on a shared machine the one-thread selection's own cost
+double threadCpu() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 // Synthetic learner: one iteration moves F a fraction towards 1000 w/|w| plus noise.
 struct FakeLearner {
@@ -63,10 +74,21 @@ struct FakeLearner {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int rl_iters = 2, gens = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--iters")) rl_iters = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--generations")) gens = std::atoi(argv[i + 1]);
+  int rl_iters = 2, gens = 3, num_tasks = 0;
+  bool with_reference = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--no-reference")) {
+      with_reference = false;
+      continue;
+    }
+    if (i + 1 >= argc) break;
+    if (!std::strcmp(argv[i], "--iters")) rl_iters = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--generations")) gens = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--tasks")) num_tasks = std::atoi(argv[++i]);
+  }
+  if (rl_iters < 1 || gens < 1 || num_tasks < 0 || num_tasks > 1024) {
+    std::fprintf(stderr, "bench_selection: --iters and --generations must be >= 1, --tasks in 1..1024\n");
+    return 2;
   }
   const std::string problem = "MO-Hopper-v3";
   // the paper's budget of config/hopper_v3.yaml
@@ -90,6 +112,18 @@ int main(int argc, char** argv) {
   auto cfg = run.evolution;
   cfg.algorithm = pgmorl_evolution::Algorithm::kPgmorl;
   cfg.seed = 0;
+  if (num_tasks > 0) {
+    // 3 objectives: the warm-up grid with step 1/k has (k + 1)(k + 2) / 2 weights, one task each
+    int k = 1;
+    while ((k + 1) * (k + 2) / 2 < num_tasks) ++k;
+    if ((k + 1) * (k + 2) / 2 != num_tasks) {
+      std::fprintf(stderr, "bench_selection: --tasks %d is no warm-up grid size of 3 objectives (%d or %d)\n",
+                   num_tasks, k * (k + 1) / 2, (k + 1) * (k + 2) / 2);
+      return 2;
+    }
+    cfg.num_tasks = num_tasks;
+    cfg.delta_weight = 1.0 / k;
+  }
   pgmorl_evolution::Evolution evo(cfg);
   FakeLearner fake;
   std::vector<int64_t> roots;
@@ -109,9 +143,9 @@ int main(int argc, char** argv) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   std::printf("select: finishStage on copies of the same state: reference greedy (1 thread), fast greedy "
               "(1 thread), fast greedy (%u threads); same tasks checked\n", hw);
-  std::printf("%5s %7s %5s %6s %5s %9s %9s %9s %8s %9s %9s %7s %6s %9s %9s\n", "stage", "archive", "pop",
-              "scored", "tasks", "fits [s]", "ref g [s]", "fast g[s]", "speedup", "sel 1t[s]", "sel Nt[s]",
-              "contrib", "exact", "RL 15 [s]", "sel/RL15");
+  std::printf("%5s %7s %5s %6s %5s %9s %9s %9s %8s %9s %9s %9s %7s %6s %9s %9s\n", "stage", "archive", "pop",
+              "scored", "tasks", "fits [s]", "ref g [s]", "fast g[s]", "speedup", "sel 1t[s]", "cpu 1t[s]", "sel Nt[s]",
+              "contrib", "exact", "RL n [s]", "sel/RL n");
   double worst_ratio = 0.0, worst_ref_ratio = 0.0;
   bool all_same = true;
   for (int stage = 0; !tasks.empty() && stage < 1 + gens + 2; ++stage) {
@@ -125,13 +159,16 @@ int main(int argc, char** argv) {
     reference.setSelectionThreads(1);
     reference.setSelector(pgmorl_evolution::makeReferencePgmorlSelector());
     auto s0 = Clock::now();
-    const auto tasks_ref = reference.finishStage(res);
-    const double sel_ref = since(s0);
+    std::vector<pgmorl_evolution::Task> tasks_ref;
+    if (with_reference) tasks_ref = reference.finishStage(res);
+    const double sel_ref = with_reference ? since(s0) : 0.0;
     pgmorl_evolution::Evolution single = evo;  // same state, fast path on one thread
     single.setSelectionThreads(1);
     s0 = Clock::now();
+    const double c0 = threadCpu();
     const auto tasks1 = single.finishStage(res);
-    const double sel1 = since(s0);
+    const double sel1 = since(s0), cpu1 = threadCpu() - c0;
+    if (!with_reference) tasks_ref = tasks1;
     evo.setSelectionThreads(0);
     s0 = Clock::now();
     tasks = evo.finishStage(res);
@@ -148,19 +185,22 @@ int main(int argc, char** argv) {
       std::printf("  (stage %d: the fast path chose different tasks than the reference!)\n", stage);
       all_same = false;
     }
-    const double g_ref = reference.lastGreedySeconds(), g_fast = single.lastGreedySeconds();
+    const double g_ref = with_reference ? reference.lastGreedySeconds() : 0.0, g_fast = single.lastGreedySeconds();
     const auto& st = single.lastGreedyStats();
-    const double rl15 = schedule.update_iter * t_iter;  // 15 learners, one task each
+    const double rl15 = schedule.update_iter * t_iter;  // n learners, one task each
     worst_ratio = std::max(worst_ratio, sel1 / rl15);
     worst_ref_ratio = std::max(worst_ref_ratio, sel_ref / rl15);
-    std::printf("%5d %7zu %5zu %6ld %5zu %9.3f %9.3f %9.4f %7.0fx %9.3f %9.3f %7ld %6ld %9.1f %8.2f%%\n", stage,
+    std::printf("%5d %7zu %5zu %6ld %5zu %9.3f %9.3f %9.4f %7.0fx %9.3f %9.3f %9.3f %7ld %6ld %9.1f %8.2f%%\n", stage,
                 evo.archive().size(), evo.population().size(), st.scored, tasks.size(), sel1 - g_fast, g_ref,
-                g_fast, g_ref / std::max(g_fast, 1e-9), sel1, sel, st.contributions, st.exact, rl15,
+                g_fast, g_ref / std::max(g_fast, 1e-9), sel1, cpu1, sel, st.contributions, st.exact, rl15,
                 100.0 * sel1 / rl15);
   }
-  std::printf("same tasks as the reference path in every stage: %s\n", all_same ? "yes" : "NO");
-  std::printf("worst selection (fast, 1 thread) / RL per generation with 15 learners = %.2f%% (reference path "
-              "%.2f%%); with 2 learners divide by %g\n",
-              100.0 * worst_ratio, 100.0 * worst_ref_ratio, std::ceil(cfg.num_tasks / 2.0));
+  std::printf("same tasks as the reference path in every stage: %s\n",
+              !with_reference ? "not checked (--no-reference)" : all_same ? "yes" : "NO");
+  char ref_ratio[32] = "not run";
+  if (with_reference) std::snprintf(ref_ratio, sizeof ref_ratio, "%.2f%%", 100.0 * worst_ref_ratio);
+  std::printf("worst selection (fast, 1 thread) / RL per generation with %d learners = %.2f%% (reference path "
+              "%s); with 2 learners divide by %g\n",
+              cfg.num_tasks, 100.0 * worst_ratio, ref_ratio, std::ceil(cfg.num_tasks / 2.0));
   return all_same ? 0 : 1;
 }
