@@ -137,6 +137,21 @@ TEST(EvolutionNodeArgs, LearnerNotRunning)
   expectRefused("evo_no_learner", { "/nobody/task", "did not appear" });
 }
 
+TEST(EvolutionNodeArgs, NoLearnersWithoutDiscoveryAndABadDiscoveryInterval)
+{
+  setValid("evo_no_learner");
+  ros::param::set("/evo_no_learner/learners", std::vector<std::string>{});
+  expectRefused("evo_no_learner", { "/evo_no_learner/learners", "or set discover: true" });
+  ros::param::set("/evo_no_learner/discover", true);
+  ros::param::set("/evo_no_learner/discover_interval", 0.0);
+  expectRefused("evo_no_learner", { "/evo_no_learner/discover_interval", "must be in (0, 3600] s" });
+  ros::param::set("/evo_no_learner/discover_interval", 1.0);
+  ros::param::set("/evo_no_learner/discover", std::string("yes"));
+  expectRefused("evo_no_learner", { "/evo_no_learner/discover" });
+  ros::param::del("/evo_no_learner/discover");
+  ros::param::del("/evo_no_learner/discover_interval");
+}
+
 TEST(EvolutionNodeArgs, ResumeWithoutCheckpoint)
 {
   // resume:=true into a folder without a checkpoint: refused before the learners are contacted
