@@ -151,7 +151,12 @@ std::vector<std::vector<double>> candidateWeights3d(const std::vector<double>& w
     const double angle = std::acos(std::clamp(dot / (std::sqrt(wn) * cn), -1.0, 1.0));
     if (angle >= kPi / 4.0) continue;
     if (nearAny(w, tried_sum, 1e-3)) continue;
-    out.push_back(w);
+    // A grid's last entry is 1 minus the others and can land a round-off below zero (-2.2e-16 for
+    // steps of 1/20); the filters above see the weight as the reference does, the task gets a true
+    // preference weight.
+    std::vector<double> clamped(m);
+    for (std::size_t k = 0; k < m; ++k) clamped[k] = std::max(0.0, w[k]);
+    out.push_back(sumNormalized(clamped));
   }
   return out;
 }

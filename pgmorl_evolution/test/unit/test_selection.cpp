@@ -2,6 +2,7 @@
 // task rules (§9) on constructed cases with hand-computed answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -145,6 +146,26 @@ TEST(Candidates3d, CentreFirstThenShuffledGridWithinQuarterPi) {
     if (angleBetween(g, {1, 0, 0}) < M_PI / 4 && std::fabs(g[0] - 1.0) > 1e-9) ++corner_eligible;
   }
   EXPECT_EQ(static_cast<int>(corner.size()), std::min(7, 1 + corner_eligible));
+}
+
+// Grid steps that are not powers of two leave the last entry a round-off below zero; every
+// candidate must still be a weight the learner accepts (the rule it applies is preferenceWeightError).
+TEST(Candidates3d, RoundOffBelowZeroInTheGridGivesTrueWeights) {
+  for (const double delta : {1.0 / 20.0, 1.0 / 42.0, 1.0 / 10.0}) {
+    const auto grid = pgmorl::simplexWeightGrid(3, delta);
+    int negative = 0;
+    for (const auto& g : grid) negative += (g[2] < 0.0);
+    if (delta == 1.0 / 20.0) ASSERT_GT(negative, 0) << "the case this test is about must occur";
+    for (std::vector<double> wc : grid) {
+      for (double& v : wc) v = std::max(0.0, v);  // a centre is a task's weight: already true
+      std::mt19937_64 rng(3);
+      const auto c = candidateWeights3d(wc, {}, 7, grid, rng);
+      for (const auto& w : c) {
+        EXPECT_EQ(pgmorl::preferenceWeightError(w, 3), "") << "delta " << delta;
+        for (int k = 0; k < 3; ++k) EXPECT_GE(w[k], 0.0);
+      }
+    }
+  }
 }
 
 TEST(FrontQuality, HandComputed) {
