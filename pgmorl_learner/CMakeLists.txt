@@ -77,6 +77,11 @@ install(TARGETS pgmorl_learner_server learner_node bench_learner_node
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # the Task action's converters: round trips, no roscore
+  pgmorl_add_gtest(test_learner_conversions test/test_learner_conversions.cpp LIBS pgmorl_mopg ${catkin_LIBRARIES})
+  if(TARGET test_learner_conversions)
+    add_dependencies(test_learner_conversions ${catkin_EXPORTED_TARGETS})
+  endif()
   add_rostest_gtest(test_learner_node test/learner_node.test test/test_learner_node.cpp)
   target_link_libraries(test_learner_node pgmorl_learner_server ${catkin_LIBRARIES})
   add_dependencies(test_learner_node learner_node)

@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(pgmorl_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs actionlib_msgs)
-add_message_files(FILES RunningStats.msg PolicyState.msg ObjectiveVector.msg ParetoFront.msg
+add_message_files(FILES RunningStats.msg PolicyState.msg ActorPolicy.msg ObjectiveVector.msg ParetoFront.msg
   GenerationStats.msg Snapshot.msg TrajectoryBatch.msg LearnerConfig.msg)
 add_service_files(FILES SimInfo.srv SimReset.srv SimStep.srv Rollout.srv Evaluate.srv PickPolicy.srv
   SimClose.srv)

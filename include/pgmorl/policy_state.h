@@ -4,6 +4,7 @@
 // pgmorl_msgs/PolicyState. Layouts of actor/critic: see network.h; adam_m / adam_v hold the
 // actor's moments followed by the critic's.
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -29,19 +30,32 @@ struct PolicyState {
   // Throws std::invalid_argument("PolicyState::validate: ...") naming the offending field and
   // both sizes when any array does not fit `shape`, or a value is not finite.
   void validate() const;
-  // Binary, versioned, bit-exact file round trip. Throw std::runtime_error naming the path on
-  // I/O failure and std::invalid_argument("PolicyState::load: <path>: <field> ...") on a
-  // malformed or wrong-version file. load() checks every stored dimension (1..kMaxFileDim) and
-  // array length (the shape's exact length, and no more bytes than the file still holds) before
-  // allocating, so a corrupt or truncated file costs no more memory than its own size; bytes
-  // after the last field are refused too.
+  // Binary, versioned, bit-exact file round trip: "PGMOPST\0", version 1 (uint32), then one
+  // record of writePolicyState(). Throw std::runtime_error naming the path on I/O failure and
+  // std::invalid_argument("PolicyState::load: <path>: <field> ...") on a malformed or
+  // wrong-version file (readPolicyState() has the checks); bytes after the record are refused too.
   void save(const std::string& path) const;
   static PolicyState load(const std::string& path);
-  // Largest obs_dim / act_dim / obj_dim / hidden load() accepts (the largest problem has 376
+  // Largest obs_dim / act_dim / obj_dim / hidden readPolicyState() accepts (the largest problem has 376
   // observations; the bound keeps the length arithmetic far from overflow) [-].
   static constexpr int32_t kMaxFileDim = 1 << 16;
   // Bit-exact equality of every field.
   bool operator==(const PolicyState& o) const;
 };
+
+// The one binary record of a policy state, shared by the policy file and the evolution checkpoint
+// (host byte order): obs_dim, act_dim, obj_dim, hidden (int32 each); actor, critic, adam_m, adam_v
+// (each a uint64 count and its floats); adam_step (uint64); learning_rate (double); obs_rms and
+// obj_rms (mean and var as a uint64 count and doubles, then count as a double). Sets out's failbit
+// when a write fails; the caller checks the stream.
+void writePolicyState(std::ostream& out, const PolicyState& s);
+// Reads one record from the stream's current position and validates it (PolicyState::validate),
+// so what it returns is a well-formed state. Every dimension (1..PolicyState::kMaxFileDim) and
+// array length (exactly the shape's) is checked, and every read against the bytes the stream still
+// holds (for a seekable stream), before anything is allocated: a corrupt or truncated record costs
+// no more memory than its own size. Throws std::invalid_argument("<where>: <field> ...") on a
+// malformed record and std::runtime_error("<where>: ...") when the stream fails. Offsets in the
+// messages count from the stream's start.
+PolicyState readPolicyState(std::istream& in, const std::string& where);
 
 }  // namespace pgmorl

@@ -53,7 +53,7 @@
 #include <pgmorl_msgs/ParetoFront.h>
 #include <pgmorl_msgs/PickPolicy.h>
 #include <pgmorl_msgs/TaskAction.h>
-#include <pgmorl_learner/config_msg.h>
+#include <pgmorl_learner/conversions.h>
 #include <pgmorl_sim/env.h>
 #include <pgmorl_sim/rollout.h>
 
@@ -585,21 +585,23 @@ private:
 
   pgmorl_msgs::TaskGoal makeGoal(const pgmorl_evolution::Task& t, uint32_t stage, int offset)
   {
-    pgmorl_msgs::TaskGoal g;
-    g.task_id = (static_cast<uint64_t>(stage) << 32) | static_cast<uint32_t>(t.index);
-    pgmorl::toMsg(run_.policy(t.parent_policy).state, g.policy);
-    g.weight = t.weight;
-    g.iterations = static_cast<uint32_t>(t.iterations);
-    g.global_iteration_offset = static_cast<uint32_t>(offset);
-    g.total_iterations = static_cast<uint32_t>(p_.evo.schedule.total_iters);
-    g.seed = p_.seed;
+    pgmorl_learner::LearnerTask task;
+    task.task_id = (static_cast<uint64_t>(stage) << 32) | static_cast<uint32_t>(t.index);
+    task.policy = run_.policy(t.parent_policy).state;
+    task.weight = t.weight;
+    task.iterations = static_cast<uint32_t>(t.iterations);
+    task.global_iteration_offset = static_cast<uint32_t>(offset);
+    task.seed = p_.seed;
     // every iteration's state comes back (any snapshot may enter the archive); prune() keeps
     // only the ones still needed
     for (int i = 1; i <= t.iterations; ++i)
-      g.snapshot_iterations.push_back(static_cast<uint32_t>(i));
-    g.feedback_policy = false;
-    pgmorl_learner::toMsg(p_.learner, g.config);
-    g.problem = p_.problem;  // a learner of another problem with the same sizes refuses the goal
+      task.snapshot_iterations.push_back(static_cast<uint32_t>(i));
+    task.feedback_policy = false;
+    task.config = p_.learner;
+    task.config.total_iterations = p_.evo.schedule.total_iters;
+    task.problem = p_.problem;  // a learner of another problem with the same sizes refuses the goal
+    pgmorl_msgs::TaskGoal g;
+    pgmorl_learner::toMsg(task, g);
     return g;
   }
 

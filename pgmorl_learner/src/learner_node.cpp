@@ -1,20 +1,23 @@
 // learner_node: trains one pgmorl_msgs/Task goal at a time (action ~task); rollouts through a
 // sim_node (~sim_node, default /sim_node) or in process (~in_process:=true). Logic: LearnerServer.
 #include <cstdio>
-#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <pgmorl/ros/params.h>
 #include <ros/ros.h>
 
 #include "learner_server.h"
 
 namespace
 {
-// Fills the parameters from the private namespace; throws naming the missing or invalid key.
+// Fills the parameters from the private namespace (pgmorl::readParam: integers must be integers);
+// throws naming the missing or invalid key.
 pgmorl_learner::LearnerServerParams readParameters(const ros::NodeHandle& pnh)
 {
+  const std::string who = "learner_node";
   pgmorl_learner::LearnerServerParams p;
-  if (!pnh.getParam("problem", p.problem))
-    throw std::invalid_argument("learner_node: required parameter " + pnh.resolveName("problem") +
-                                (pnh.hasParam("problem") ? " has the wrong type (expected a string)" : " is missing"));
+  pgmorl::readParam(pnh, "problem", p.problem, true, who);
   try
   {
     pgmorl_sim::problemInfo(p.problem);
@@ -23,35 +26,16 @@ pgmorl_learner::LearnerServerParams readParameters(const ros::NodeHandle& pnh)
   {
     throw std::invalid_argument("learner_node: parameter " + pnh.resolveName("problem") + ": " + e.what());
   }
-  auto check = [&](const char* key, bool ok) {
-    if (pnh.hasParam(key) && !ok)
-      throw std::invalid_argument(std::string("learner_node: parameter ") + pnh.resolveName(key) +
-                                  " has the wrong type");
-  };
-  // roscpp rounds a double read as int (2.5 -> 3): counts and sizes must be written as integers
-  auto readInt = [&](const char* key, int& out) {
-    XmlRpc::XmlRpcValue v;
-    if (!pnh.getParam(key, v))
-      return;
-    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
-    {
-      std::ostringstream got;
-      v.write(got);
-      throw std::invalid_argument(std::string("learner_node: parameter ") + pnh.resolveName(key) +
-                                  " has the wrong type (expected an integer, got " + got.str() + ")");
-    }
-    out = static_cast<int>(v);
-  };
-  check("in_process", pnh.getParam("in_process", p.in_process));
-  check("sim_node", pnh.getParam("sim_node", p.sim_node));
-  readInt("num_threads", p.num_threads);
-  check("service_timeout", pnh.getParam("service_timeout", p.service_timeout));
-  readInt("max_retries", p.max_retries);
-  check("sim_call_timeout", pnh.getParam("sim_call_timeout", p.sim_call_timeout));
-  readInt("max_envs", p.max_envs);
-  readInt("max_iterations", p.max_iterations);
-  readInt("max_batch_mib", p.max_batch_mib);
-  readInt("max_result_mib", p.max_result_mib);
+  pgmorl::readParam(pnh, "in_process", p.in_process, false, who);
+  pgmorl::readParam(pnh, "sim_node", p.sim_node, false, who);
+  pgmorl::readParam(pnh, "num_threads", p.num_threads, false, who);
+  pgmorl::readParam(pnh, "service_timeout", p.service_timeout, false, who);
+  pgmorl::readParam(pnh, "max_retries", p.max_retries, false, who);
+  pgmorl::readParam(pnh, "sim_call_timeout", p.sim_call_timeout, false, who);
+  pgmorl::readParam(pnh, "max_envs", p.max_envs, false, who);
+  pgmorl::readParam(pnh, "max_iterations", p.max_iterations, false, who);
+  pgmorl::readParam(pnh, "max_batch_mib", p.max_batch_mib, false, who);
+  pgmorl::readParam(pnh, "max_result_mib", p.max_result_mib, false, who);
   const std::string why = p.validate();
   if (!why.empty())  // the message starts with the field name: name the full key
     throw std::invalid_argument("learner_node: invalid parameter " + pnh.resolveName(why.substr(0, why.find(' '))) +

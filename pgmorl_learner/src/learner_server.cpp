@@ -14,7 +14,7 @@
 
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl/weights.h>
-#include <pgmorl_learner/config_msg.h>
+#include <pgmorl_learner/conversions.h>
 #include <pgmorl_sim/conversions.h>
 #include <pgmorl_sim/rollout.h>
 
@@ -193,7 +193,7 @@ void SimClient::call(ros::ServiceClient& client, const std::string& name, Srv& s
   }
 }
 
-void SimClient::rollout(const pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed,
+void SimClient::rollout(const pgmorl::ActorPolicy& policy, int steps_per_env, uint64_t noise_seed,
                         pgmorl_sim::Trajectory& out)
 {
   pgmorl_msgs::Rollout srv;
@@ -203,7 +203,7 @@ void SimClient::rollout(const pgmorl::PolicyState& policy, int steps_per_env, ui
   srv.request.steps_per_env = static_cast<uint32_t>(steps_per_env);
   srv.request.seed = noise_seed;
   srv.request.env_seed = env_seed_;
-  pgmorl::actorToMsg(policy, srv.request.policy);
+  pgmorl::toMsg(policy, srv.request.policy);
   const int reconnects_before = reconnects_;
   call(rollout_client_, "rollout", srv);
   if (!srv.response.success && session_id_ != 0 && reconnects_ > reconnects_before)
@@ -223,11 +223,11 @@ void SimClient::rollout(const pgmorl::PolicyState& policy, int steps_per_env, ui
   pgmorl_sim::fromMsg(std::move(srv.response.batch), out);
 }
 
-pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::PolicyState& policy, int episodes, uint64_t seed)
+pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::ActorPolicy& policy, int episodes, uint64_t seed)
 {
   pgmorl_msgs::Evaluate srv;
   srv.request.problem = problem_;
-  pgmorl::actorToMsg(policy, srv.request.policy);
+  pgmorl::toMsg(policy, srv.request.policy);
   srv.request.num_episodes = static_cast<uint32_t>(episodes);
   srv.request.seed = seed;
   call(eval_client_, "evaluate", srv);
@@ -263,7 +263,7 @@ void SimClient::closeSessions(std::vector<uint32_t>& ids)
 // ---------------- goal validation ----------------
 
 std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info,
-                         const LearnerServerParams& limits)
+                         const LearnerServerParams& limits, LearnerTask* task)
 {
   // problems of equal sizes (HalfCheetah and Walker2d) are told apart only by the name
   if (!goal.problem.empty() && goal.problem != info.name)
@@ -325,17 +325,16 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
   for (uint32_t s : goal.snapshot_iterations)
     if (s < 1 || s > goal.iterations)
       return str("snapshot iteration ", s, " is outside 1..", goal.iterations);
-  pgmorl::NetShape shape;
+  LearnerTask converted;
   try  // the policy state itself: parameter and statistics lengths, finite values
   {
-    const pgmorl::PolicyState state = pgmorl::fromMsg(p);
-    state.validate();
-    shape = state.shape;
+    converted = fromMsg(goal);
   }
   catch (const std::exception& e)
   {
     return e.what();
   }
+  const pgmorl::NetShape& shape = converted.policy.shape;
   // memory of one iteration; the hidden width is the goal's and bounded by its arrays now
   const uint64_t per_step = batchBytesPerStep(shape, cfg.minibatches);
   const uint64_t batch_bytes = batch * per_step;
@@ -358,6 +357,8 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
   if (result_bytes > (static_cast<uint64_t>(limits.max_result_mib) << 20))
     return str("the result's ", snapshots, " snapshots of ", snapshot_bytes, " bytes need ", mib(result_bytes),
                " MiB, more than ~max_result_mib ", limits.max_result_mib);
+  if (task != nullptr)
+    *task = std::move(converted);
   return "";
 }
 
@@ -394,7 +395,8 @@ void LearnerServer::onGoal(GoalHandle gh)
   const pgmorl_msgs::TaskGoalConstPtr goal = gh.getGoal();
   pgmorl_msgs::TaskResult result;
   result.task_id = goal->task_id;
-  const std::string why = validateGoal(*goal, info_, params_);
+  LearnerTask task;
+  const std::string why = validateGoal(*goal, info_, params_, &task);
   if (!why.empty())
   {
     result.success = false;
@@ -412,6 +414,7 @@ void LearnerServer::onGoal(GoalHandle gh)
     pending_->setCanceled(old, old.message);
   }
   pending_ = gh;
+  pending_task_ = std::move(task);
   if (!running_id_.empty())
     stop_running_ = true;  // a newer goal preempts the running one (SimpleActionServer semantics)
   cv_.notify_all();
@@ -428,6 +431,7 @@ void LearnerServer::onCancel(GoalHandle gh)
     r.message = "cancelled before it started";
     pending_->setCanceled(r, r.message);
     pending_.reset();
+    pending_task_ = LearnerTask();
   }
   else if (!running_id_.empty() && running_id_ == id)
   {
@@ -446,6 +450,7 @@ void LearnerServer::workerLoop()
   for (;;)
   {
     GoalHandle gh;
+    LearnerTask task;
     {
       std::unique_lock<std::mutex> lk(mu_);
       cv_.wait_for(lk, std::chrono::milliseconds(200), [this] { return shutdown_ || pending_.has_value(); });
@@ -458,100 +463,93 @@ void LearnerServer::workerLoop()
         continue;
       }
       gh = *pending_;
+      task = std::move(pending_task_);
       pending_.reset();
+      pending_task_ = LearnerTask();
       running_id_ = gh.getGoalID().id;
       stop_running_ = false;
     }
     gh.setAccepted("training");
-    execute(gh);
+    execute(gh, task);
     std::lock_guard<std::mutex> lk(mu_);
     running_id_.clear();
   }
 }
 
-void LearnerServer::execute(GoalHandle& gh)
+void LearnerServer::execute(GoalHandle& gh, LearnerTask& task)
 {
-  const pgmorl_msgs::TaskGoalConstPtr goal = gh.getGoal();
   pgmorl_msgs::TaskResult result;
-  result.task_id = goal->task_id;
+  result.task_id = task.task_id;
   auto abort = [&](const std::string& why) {
     result.success = false;
     result.message = why;
-    ROS_WARN("learner: task %lu aborted: %s", static_cast<unsigned long>(goal->task_id), why.c_str());
+    ROS_WARN("learner: task %lu aborted: %s", static_cast<unsigned long>(task.task_id), why.c_str());
     gh.setAborted(result, why);
   };
   std::unique_ptr<SimClient> sim;  // outlives the try block: a timed-out client leaves a session to close later
   try
   {
-    pgmorl::PolicyState state = pgmorl::fromMsg(goal->policy);
-    const MopgConfig cfg = fromMsg(goal->config, goal->total_iterations);
-    cfg.validate();
-
+    const MopgConfig& cfg = task.config;
     RolloutFn rollout;
     EvalFn eval;
     if (params_.in_process)
     {
       pgmorl_sim::InProcessSim local =
-          pgmorl_sim::inProcessSim(info_.name, cfg.num_envs, goal->seed, params_.num_threads, model_);
+          pgmorl_sim::inProcessSim(info_.name, cfg.num_envs, task.seed, params_.num_threads, model_);
       rollout = std::move(local.rollout);
       eval = std::move(local.evaluate);
     }
     else
     {
-      sim = std::make_unique<SimClient>(params_, info_, cfg.num_envs, goal->seed);
+      sim = std::make_unique<SimClient>(params_, info_, cfg.num_envs, task.seed);
       sim->closeSessions(orphaned_sessions_);
       SimClient* s = sim.get();
-      rollout = [s](const pgmorl::PolicyState& p, int T, uint64_t seed, pgmorl_sim::Trajectory& out) {
+      rollout = [s](const pgmorl::ActorPolicy& p, int T, uint64_t seed, pgmorl_sim::Trajectory& out) {
         s->rollout(p, T, seed, out);
       };
-      eval = [s](const pgmorl::PolicyState& p, int n, uint64_t seed) { return s->evaluate(p, n, seed); };
+      eval = [s](const pgmorl::ActorPolicy& p, int n, uint64_t seed) { return s->evaluate(p, n, seed); };
     }
-    MopgLearner learner(cfg, std::move(state), goal->weight, goal->seed, std::move(rollout), std::move(eval));
+    MopgLearner learner(cfg, std::move(task.policy), task.weight, task.seed, std::move(rollout), std::move(eval));
 
-    std::set<uint32_t> wanted(goal->snapshot_iterations.begin(), goal->snapshot_iterations.end());
-    wanted.insert(goal->iterations);
-    for (uint32_t i = 1; i <= goal->iterations; ++i)
+    std::set<uint32_t> wanted(task.snapshot_iterations.begin(), task.snapshot_iterations.end());
+    wanted.insert(task.iterations);
+    for (uint32_t i = 1; i <= task.iterations; ++i)
     {
       if (stopRequested())
       {
         result.success = false;
-        result.message = str("preempted after ", i - 1, " of ", goal->iterations, " iterations");
+        result.message = str("preempted after ", i - 1, " of ", task.iterations, " iterations");
         gh.setCanceled(result, result.message);  // an ACTIVE goal cancelled ends PREEMPTED
         return;
       }
-      const uint32_t j = goal->global_iteration_offset + i - 1;
+      const uint32_t j = task.global_iteration_offset + i - 1;
       const IterationReport rep = learner.iterate(j);
       result.env_steps += rep.env_steps;
       ROS_INFO("learner: task %lu iteration %u/%u (j %u): rollout %.3f s, update %.3f s, evaluation %.3f s, "
                "%.0f env-steps/s, objectives %s",
-               static_cast<unsigned long>(goal->task_id), i, goal->iterations, j, rep.rollout_seconds,
+               static_cast<unsigned long>(task.task_id), i, task.iterations, j, rep.rollout_seconds,
                rep.update_seconds, rep.eval_seconds, rep.env_steps_per_sec, formatVector(rep.objectives).c_str());
 
-      pgmorl_msgs::Snapshot snap;
-      snap.iteration = i;
-      snap.global_iteration = j;
-      snap.objectives = rep.objectives;
-      snap.episode_lengths.assign(rep.eval_lengths.begin(), rep.eval_lengths.end());
-      if (wanted.count(i) || goal->feedback_policy)
-        pgmorl::toMsg(learner.state(), snap.policy);
-
       pgmorl_msgs::TaskFeedback fb;
-      fb.task_id = goal->task_id;
-      fb.snapshot = snap;
-      if (!goal->feedback_policy)
-        fb.snapshot.policy = pgmorl_msgs::PolicyState();
-      fb.policy_loss = rep.policy_loss;
-      fb.value_loss = rep.value_loss;
-      fb.approx_kl = rep.approx_kl;
-      fb.clip_fraction = rep.clip_fraction;
-      fb.env_steps_per_sec = rep.env_steps_per_sec;
-      fb.learning_rate = rep.learning_rate;
+      toMsg(rep, task.task_id, i, fb);
+      if (task.feedback_policy)
+        pgmorl::toMsg(learner.state(), fb.snapshot.policy);
       gh.publishFeedback(fb);
       if (wanted.count(i))
+      {
+        pgmorl_msgs::Snapshot snap;
+        if (task.feedback_policy)
+          snap = std::move(fb.snapshot);
+        else
+        {
+          toMsg(rep, i, snap);
+          pgmorl::toMsg(learner.state(), snap.policy);
+        }
         result.snapshots.push_back(std::move(snap));
+      }
     }
     result.success = true;
-    result.message = str("trained ", goal->iterations, " iterations, ", result.env_steps, " env steps");
+    result.message = str("trained ", task.iterations, " iterations, ", result.env_steps, " env steps");
     if (sim && sim->reconnects() > 0)
       result.message += str(" (", sim->reconnects(), " sim_node reconnects)");
     gh.setSucceeded(result, result.message);

@@ -22,6 +22,7 @@
 #include <ros/ros.h>
 
 #include <pgmorl_learner/mopg.h>
+#include <pgmorl_learner/task.h>
 #include <pgmorl_sim/env.h>
 #include <pgmorl_msgs/Evaluate.h>
 #include <pgmorl_msgs/Rollout.h>
@@ -66,8 +67,8 @@ public:
   // Closes the session on the sim_node (best effort, bounded by sim_call_timeout; skipped after a
   // timeout).
   ~SimClient();
-  void rollout(const pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed, pgmorl_sim::Trajectory& out);
-  pgmorl_sim::EvalResult evaluate(const pgmorl::PolicyState& policy, int episodes, uint64_t seed);
+  void rollout(const pgmorl::ActorPolicy& policy, int steps_per_env, uint64_t noise_seed, pgmorl_sim::Trajectory& out);
+  pgmorl_sim::EvalResult evaluate(const pgmorl::ActorPolicy& policy, int episodes, uint64_t seed);
   // Service calls that failed at the transport level and were retried after a reconnect [-].
   int reconnects() const { return reconnects_; }
   // Sessions the sim_node forgot (it restarted) and that were replaced by new ones [-].
@@ -98,11 +99,13 @@ private:
   bool timed_out_ = false;
 };
 
-// Checks a goal against the problem and the limits in `limits` (max_*); "" if it can be trained,
-// otherwise a message naming the field and both numbers, or the limit (problem name, dimensions,
-// weight length, weight sign/sum, iterations, rollout sizes and memory, snapshots, result size).
+// The one check of a goal at the learner's boundary: against the problem and the limits in
+// `limits` (max_*); "" if it can be trained, otherwise a message naming the field and both
+// numbers, or the limit (problem name, dimensions, weight length, weight sign/sum, iterations,
+// rollout sizes and memory, snapshots, the policy's arrays and values, result size). With `task`
+// set, a goal that passes is converted into *task (once: the policy is converted by the check).
 std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::ProblemInfo& info,
-                         const LearnerServerParams& limits = LearnerServerParams());
+                         const LearnerServerParams& limits = LearnerServerParams(), LearnerTask* task = nullptr);
 
 class LearnerServer
 {
@@ -121,7 +124,7 @@ private:
   void onGoal(GoalHandle gh);    // action callbacks (spinner thread, the server's lock held)
   void onCancel(GoalHandle gh);
   void workerLoop();
-  void execute(GoalHandle& gh);  // worker thread
+  void execute(GoalHandle& gh, LearnerTask& task);  // worker thread; `task`: the goal, converted
   bool stopRequested();          // the running goal was cancelled or preempted, or shutdown
   LearnerServerParams params_;
   pgmorl_sim::ProblemInfo info_;
@@ -132,6 +135,7 @@ private:
                                           // from the worker: the server's lock is taken before mu_)
   std::condition_variable cv_;
   std::optional<GoalHandle> pending_;     // the newest valid goal not yet started
+  LearnerTask pending_task_;              // ... converted by validateGoal
   std::string running_id_;                // goal id of the goal being trained ("" when idle)
   bool stop_running_ = false;
   bool shutdown_ = false;

@@ -79,8 +79,8 @@ TEST(LearnerNodeArgs, BadGoalLimits)
   expectRefused("learner_bad_limits", "max_batch_mib", 0, { "max_batch_mib is 0", ">= 1" });
   expectRefused("learner_bad_limits", "max_result_mib", 1000, { "max_result_mib is 1000", "1..900" });
   expectRefused("learner_bad_limits", "max_result_mib", 0, { "max_result_mib is 0" });
-  expectRefused("learner_bad_limits", "max_batch_mib", 2.5, { "wrong type", "expected an integer" });
-  expectRefused("learner_bad_limits", "max_retries", std::string("3"), { "wrong type", "expected an integer" });
+  expectRefused("learner_bad_limits", "max_batch_mib", 2.5, { "wrong type", "not an integer" });
+  expectRefused("learner_bad_limits", "max_retries", std::string("3"), { "wrong type", "not an integer" });
 }
 
 TEST(LearnerNodeArgs, BatchLimitAboveThisMachinesMemory)

@@ -97,13 +97,13 @@ TEST(MopgLearner, DeterministicAndSameWithInjectedRollout) {
   // injected rollout / evaluation functions (what learner_node does through sim_node's services)
   auto sess = std::make_shared<pgmorl_sim::RolloutSession>(kProblem, cfg.num_envs, 5, 2);
   int rollout_calls = 0, eval_calls = 0;
-  RolloutFn roll = [sess, &rollout_calls](const pgmorl::PolicyState& p, int T, uint64_t seed,
+  RolloutFn roll = [sess, &rollout_calls](const pgmorl::ActorPolicy& p, int T, uint64_t seed,
                                           pgmorl_sim::Trajectory& out) {
     ++rollout_calls;
     pgmorl::RunningMeanStd rms = p.obs_rms;
     sess->collect(p.shape, p.actor.data(), rms, T, seed, out);
   };
-  EvalFn ev = [&eval_calls](const pgmorl::PolicyState& p, int episodes, uint64_t seed) {
+  EvalFn ev = [&eval_calls](const pgmorl::ActorPolicy& p, int episodes, uint64_t seed) {
     ++eval_calls;
     return pgmorl_sim::evaluate(p, kProblem, episodes, seed);
   };

@@ -89,7 +89,7 @@ int64_t learnerPeak(const pgmorl_sim::ProblemInfo& info, int steps_per_env) {
   cfg.num_envs = 2;
   const pgmorl::NetShape shape{info.obs_dim, info.act_dim, info.obj_dim, 64};
   pgmorl::PolicyState state = pgmorl::PolicyState::fresh(shape, 1);
-  const pgmorl_learner::EvalFn eval = [&info](const pgmorl::PolicyState&, int episodes, uint64_t) {
+  const pgmorl_learner::EvalFn eval = [&info](const pgmorl::ActorPolicy&, int episodes, uint64_t) {
     pgmorl_sim::EvalResult r;
     r.mean_objectives.assign(info.obj_dim, 0.0);
     r.episode_objectives.assign(static_cast<size_t>(episodes) * info.obj_dim, 0.0);

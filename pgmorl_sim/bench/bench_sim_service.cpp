@@ -122,7 +122,7 @@ int main(int argc, char** argv)
     srv.request.steps_per_env = static_cast<uint32_t>(steps);
     srv.request.seed = noise_seed;
     srv.request.env_seed = 0;
-    pgmorl::actorToMsg(remote, srv.request.policy);
+    pgmorl::toMsg(remote, srv.request.policy);
     if (!client.call(srv) || !srv.response.success)
     {
       std::fprintf(stderr, "bench_sim_service: rollout call failed: %s\n", srv.response.message.c_str());

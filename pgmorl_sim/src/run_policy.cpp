@@ -71,7 +71,7 @@ int run(ros::NodeHandle& pnh) {
       throw SimFailed("service " + srv + " not available after " + std::to_string(timeout) + " s (is sim_node running?)");
     pgmorl_msgs::Evaluate call;
     call.request.problem = problem;
-    pgmorl::actorToMsg(policy, call.request.policy);
+    pgmorl::toMsg(policy, call.request.policy);
     call.request.num_episodes = static_cast<uint32_t>(episodes);
     call.request.seed = static_cast<uint64_t>(seed);
     if (!ros::service::call(srv, call)) throw SimFailed("call of " + srv + " failed");

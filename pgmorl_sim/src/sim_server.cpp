@@ -119,13 +119,24 @@ std::string SimServer::makeRoom(SessionClock::time_point now, std::string* note)
   return "";
 }
 
-pgmorl::NetShape SimServer::policyShape() const
+std::string SimServer::takePolicy(const pgmorl_msgs::ActorPolicy& msg, pgmorl::ActorPolicy& out) const
 {
-  pgmorl::NetShape s;
-  s.obs_dim = info_.obs_dim;
-  s.act_dim = info_.act_dim;
-  s.obj_dim = info_.obj_dim;
-  return s;
+  if (msg.hidden_dim < 1 || msg.hidden_dim > kMaxHidden)
+    return str("policy hidden_dim is ", msg.hidden_dim, ", expected 1..", kMaxHidden);
+  pgmorl::NetShape expected;
+  expected.obs_dim = info_.obs_dim;
+  expected.act_dim = info_.act_dim;
+  expected.obj_dim = info_.obj_dim;
+  expected.hidden = static_cast<int>(msg.hidden_dim);
+  try
+  {
+    out = pgmorl::fromMsg(msg, expected);
+  }
+  catch (const std::exception& e)
+  {
+    return e.what();
+  }
+  return "";
 }
 
 bool SimServer::info(pgmorl_msgs::SimInfo::Request&, pgmorl_msgs::SimInfo::Response& res)
@@ -261,11 +272,8 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
   if (total > static_cast<uint64_t>(params_.max_steps))
     return answer(res, str("num_envs * steps_per_env is ", req.num_envs, " * ", req.steps_per_env, " = ", total,
                            " steps, the limit is ", params_.max_steps));
-  pgmorl::NetShape shape = policyShape();
-  if (req.policy.hidden_dim < 1 || req.policy.hidden_dim > kMaxHidden)
-    return answer(res, str("policy hidden_dim is ", req.policy.hidden_dim, ", expected 1..", kMaxHidden));
-  shape.hidden = static_cast<int>(req.policy.hidden_dim);
-  why = pgmorl::checkActorMsg(req.policy, shape);
+  pgmorl::ActorPolicy policy;
+  why = takePolicy(req.policy, policy);
   if (!why.empty())
     return answer(res, why);
 
@@ -301,10 +309,9 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
       id = sessions_.insert(std::move(created), now);
     }
     res.session_id = id;
-    pgmorl::RunningMeanStd obs_rms = pgmorl::fromMsg(req.policy.obs_stats, shape.obs_dim);
     Trajectory traj;
-    session->collect(shape, req.policy.actor_params.data(), obs_rms, static_cast<int>(req.steps_per_env), req.seed,
-                     traj);
+    session->collect(policy.shape, policy.actor.data(), policy.obs_rms, static_cast<int>(req.steps_per_env),
+                     req.seed, traj);
     toMsg(std::move(traj), res.batch);
   }
   catch (const std::exception& e)
@@ -344,25 +351,12 @@ bool SimServer::evaluate(pgmorl_msgs::Evaluate::Request& req, pgmorl_msgs::Evalu
     return answer(res, why);
   if (req.num_episodes < 1 || req.num_episodes > static_cast<uint32_t>(params_.max_episodes))
     return answer(res, str("num_episodes is ", req.num_episodes, ", expected 1..", params_.max_episodes));
-  pgmorl::NetShape shape = policyShape();
-  if (req.policy.hidden_dim < 1 || req.policy.hidden_dim > kMaxHidden)
-    return answer(res, str("policy hidden_dim is ", req.policy.hidden_dim, ", expected 1..", kMaxHidden));
-  shape.hidden = static_cast<int>(req.policy.hidden_dim);
-  why = pgmorl::checkActorMsg(req.policy, shape);
+  pgmorl::ActorPolicy policy;
+  why = takePolicy(req.policy, policy);
   if (!why.empty())
     return answer(res, why);
   try
   {
-    // Evaluation needs the actor and the frozen observation statistics only; the rest is sized
-    // so the state is well-formed.
-    pgmorl::PolicyState policy;
-    policy.shape = shape;
-    policy.actor = req.policy.actor_params;
-    policy.critic.assign(pgmorl::VectorCritic::numParams(shape), 0.0f);
-    policy.adam_m.assign(policy.actor.size() + policy.critic.size(), 0.0f);
-    policy.adam_v = policy.adam_m;
-    policy.obs_rms = pgmorl::fromMsg(req.policy.obs_stats, shape.obs_dim);
-    policy.obj_rms = pgmorl::RunningMeanStd(shape.obj_dim);
     EvalResult r = pgmorl_sim::evaluate(policy, info_.name, static_cast<int>(req.num_episodes), req.seed + params_.seed, model_);
     toMsg(std::move(r), res);
     return answer(res, "");

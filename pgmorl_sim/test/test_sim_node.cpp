@@ -63,7 +63,7 @@ pgmorl_msgs::Rollout rolloutRequest(const pgmorl::PolicyState& p, uint32_t sessi
   srv.request.steps_per_env = steps;
   srv.request.seed = seed;
   srv.request.env_seed = 5;
-  pgmorl::actorToMsg(p, srv.request.policy);
+  pgmorl::toMsg(p, srv.request.policy);
   return srv;
 }
 }  // namespace
@@ -310,7 +310,7 @@ TEST(SimNode, EvaluateMatchesTheLibrary)
   }
   pgmorl_msgs::Evaluate srv;
   srv.request.problem = kProblem;
-  pgmorl::actorToMsg(p, srv.request.policy);
+  pgmorl::toMsg(p, srv.request.policy);
   srv.request.num_episodes = 2;
   srv.request.seed = 40;
   srv = callOk("evaluate", srv);

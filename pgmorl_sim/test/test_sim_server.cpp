@@ -108,7 +108,7 @@ TEST(SimServer, SingleSessionsAndTheirLimit)
   rr.problem = "MO-Hopper-v2";
   rr.num_envs = 1;
   rr.steps_per_env = 5;
-  pgmorl::actorToMsg(pgmorl::PolicyState::fresh(hopperShape(), 1), rr.policy);
+  pgmorl::toMsg(pgmorl::PolicyState::fresh(hopperShape(), 1), rr.policy);
   ASSERT_TRUE(server.rollout(rr, rs));
   EXPECT_FALSE(rs.success);
   EXPECT_TRUE(has(rs.message, "too many sessions")) << rs.message;
@@ -140,7 +140,7 @@ TEST(SimServer, RolloutAndEvaluateAnswers)
   rq.steps_per_env = 100;
   rq.seed = 4;
   rq.env_seed = 2;
-  pgmorl::actorToMsg(p, rq.policy);
+  pgmorl::toMsg(p, rq.policy);
   ASSERT_TRUE(server.rollout(rq, rs));
   ASSERT_TRUE(rs.success) << rs.message;
   pgmorl_sim::Trajectory got, expected;
@@ -162,7 +162,7 @@ TEST(SimServer, RolloutAndEvaluateAnswers)
   pgmorl_msgs::Evaluate::Request eq;
   pgmorl_msgs::Evaluate::Response es;
   eq.problem = "MO-Hopper-v2";
-  pgmorl::actorToMsg(p, eq.policy);
+  pgmorl::toMsg(p, eq.policy);
   eq.num_episodes = 3;
   eq.seed = 0;
   ASSERT_TRUE(server.evaluate(eq, es));
@@ -190,7 +190,7 @@ pgmorl_msgs::Rollout::Request hopperRollout(uint32_t session, uint32_t envs, uin
   rq.session_id = session;
   rq.num_envs = envs;
   rq.steps_per_env = steps;
-  pgmorl::actorToMsg(pgmorl::PolicyState::fresh(hopperShape(), 3), rq.policy);
+  pgmorl::toMsg(pgmorl::PolicyState::fresh(hopperShape(), 3), rq.policy);
   return rq;
 }
 

@@ -82,7 +82,7 @@ pgmorl_msgs::Rollout::Response rollout(uint32_t id)
   srv.request.session_id = id;
   srv.request.num_envs = 2;
   srv.request.steps_per_env = 5;
-  pgmorl::actorToMsg(pgmorl::PolicyState::fresh(pgmorl::NetShape{11, 3, 2, 64}, 1), srv.request.policy);
+  pgmorl::toMsg(pgmorl::PolicyState::fresh(pgmorl::NetShape{11, 3, 2, 64}, 1), srv.request.policy);
   return call("rollout", srv).response;
 }
 

@@ -1,9 +1,13 @@
 #include "pgmorl/policy_state.h"
 
+#include "pgmorl/actor_policy.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <istream>
+#include <ostream>
 #include <stdexcept>
 
 #include "pgmorl/rng.h"
@@ -54,38 +58,54 @@ void initMlp(float* p, int in, int hidden, int out, double out_gain, Rng& rng) {
 }
 
 template <class T>
-void writeVec(std::ofstream& f, const std::vector<T>& v) {
+void writeVec(std::ostream& f, const std::vector<T>& v) {
   const uint64_t n = v.size();
   f.write(reinterpret_cast<const char*>(&n), sizeof n);
   if (n) f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
 }
 template <class T>
-void writePod(std::ofstream& f, const T& x) {
+void writePod(std::ostream& f, const T& x) {
   f.write(reinterpret_cast<const char*>(&x), sizeof x);
 }
-// Reads a policy-state file field by field. Every read is checked against the bytes left in
-// the file first, and every array length against the length the file's shape gives, so a corrupt
-// or truncated file is refused before anything is allocated for it; messages name file and field.
-class FileReader {
+void writeStats(std::ostream& f, const RunningMeanStd& s) {
+  writeVec(f, s.mean);
+  writeVec(f, s.var);
+  writePod(f, s.count);
+}
+
+// Reads a policy-state record field by field. Every read is checked against the bytes left in
+// the stream first, and every array length against the length the record's shape gives, so a
+// corrupt or truncated record is refused before anything is allocated for it; messages name the
+// source (`where`) and the field.
+class StreamReader {
  public:
-  explicit FileReader(const std::string& path) : path_(path), f_(path, std::ios::binary | std::ios::ate) {
-    if (!f_) throw std::runtime_error("PolicyState::load: cannot open " + path);
-    const std::streamoff end = f_.tellg();
-    if (end < 0) throw std::runtime_error("PolicyState::load: cannot determine the size of " + path);
-    size_ = static_cast<uint64_t>(end);
-    f_.seekg(0);
+  StreamReader(std::istream& in, const std::string& where) : where_(where), in_(in) {
+    const std::streampos here = in_.tellg();
+    if (here != std::streampos(-1) && in_.seekg(0, std::ios::end)) {
+      const std::streampos end = in_.tellg();
+      in_.seekg(here);
+      if (end != std::streampos(-1) && end >= here) {
+        pos_ = static_cast<uint64_t>(std::streamoff(here));
+        size_ = static_cast<uint64_t>(std::streamoff(end));
+        sized_ = true;
+      }
+    }
+    in_.clear(in_.rdstate() & ~std::ios::eofbit);
+    if (!in_) throw std::runtime_error(where_ + ": the stream is not readable");
   }
   uint64_t size() const { return size_; }
   uint64_t offset() const { return pos_; }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument("PolicyState::load: " + path_ + ": " + what);
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw std::invalid_argument(where_ + ": " + what); }
   void bytes(const char* field, void* out, uint64_t n) {
-    if (n > size_ - pos_)
+    if (sized_ && n > size_ - pos_)
       fail(std::string("truncated at ") + field + ": it needs " + std::to_string(n) + " bytes at offset " +
            std::to_string(pos_) + " but the file has " + std::to_string(size_) + " bytes");
-    if (n && !f_.read(static_cast<char*>(out), static_cast<std::streamsize>(n)))
-      throw std::runtime_error("PolicyState::load: read failed for " + path_ + " at " + field);
+    if (n && !in_.read(static_cast<char*>(out), static_cast<std::streamsize>(n))) {
+      if (!sized_ && in_.eof())
+        fail(std::string("truncated at ") + field + ": it needs " + std::to_string(n) + " bytes at offset " +
+             std::to_string(pos_) + " but the stream ends first");
+      throw std::runtime_error(where_ + ": read failed at " + field);
+    }
     pos_ += n;
   }
   template <class T>
@@ -100,26 +120,67 @@ class FileReader {
     if (n != want)
       fail(std::string(field) + " has length " + std::to_string(n) + " but the file's shape needs " +
            std::to_string(want));
-    if (n > (size_ - pos_) / sizeof(T))
+    if (sized_ && n > (size_ - pos_) / sizeof(T))
       fail(std::string("truncated in ") + field + ": " + std::to_string(n) + " entries need " +
            std::to_string(n * sizeof(T)) + " bytes at offset " + std::to_string(pos_) + " but the file has " +
            std::to_string(size_) + " bytes");
-    v.resize(n);
-    bytes(field, v.data(), n * sizeof(T));
+    if (sized_) {
+      v.resize(n);
+      bytes(field, v.data(), n * sizeof(T));
+      return;
+    }
+    // a stream of unknown length: grow with what actually arrives
+    constexpr uint64_t kChunk = (uint64_t(1) << 20) / sizeof(T);
+    v.clear();
+    for (uint64_t done = 0; done < n;) {
+      const uint64_t k = std::min(kChunk, n - done);
+      v.resize(done + k);
+      bytes(field, v.data() + done, k * sizeof(T));
+      done += k;
+    }
   }
 
  private:
-  std::string path_;
-  std::ifstream f_;
+  std::string where_;
+  std::istream& in_;
   uint64_t size_ = 0;
   uint64_t pos_ = 0;
+  bool sized_ = false;
 };
 
-void writeStats(std::ofstream& f, const RunningMeanStd& s) {
-  writeVec(f, s.mean);
-  writeVec(f, s.var);
-  writePod(f, s.count);
+PolicyState readRecord(StreamReader& r) {
+  int32_t dims[4];
+  const char* const dim_names[4] = {"obs_dim", "act_dim", "obj_dim", "hidden"};
+  for (int i = 0; i < 4; ++i) {
+    r.pod(dim_names[i], dims[i]);
+    if (dims[i] < 1 || dims[i] > PolicyState::kMaxFileDim)
+      r.fail(std::string(dim_names[i]) + " is " + std::to_string(dims[i]) + ", expected 1.." +
+             std::to_string(PolicyState::kMaxFileDim));
+  }
+  PolicyState s;
+  s.shape = NetShape{dims[0], dims[1], dims[2], dims[3]};
+  const uint64_t na = GaussianActor::numParams(s.shape), nc = VectorCritic::numParams(s.shape);
+  const uint64_t od = static_cast<uint64_t>(dims[0]), md = static_cast<uint64_t>(dims[2]);
+  r.vec("actor", s.actor, na);
+  r.vec("critic", s.critic, nc);
+  r.vec("adam_m", s.adam_m, na + nc);
+  r.vec("adam_v", s.adam_v, na + nc);
+  r.pod("adam_step", s.adam_step);
+  r.pod("learning_rate", s.learning_rate);
+  r.vec("obs_rms.mean", s.obs_rms.mean, od);
+  r.vec("obs_rms.var", s.obs_rms.var, od);
+  r.pod("obs_rms.count", s.obs_rms.count);
+  r.vec("obj_rms.mean", s.obj_rms.mean, md);
+  r.vec("obj_rms.var", s.obj_rms.var, md);
+  r.pod("obj_rms.count", s.obj_rms.count);
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
+  return s;
 }
+
 void checkSize(const char* field, size_t got, size_t want) {
   if (got != want)
     throw std::invalid_argument(std::string("PolicyState::validate: ") + field + " has " + std::to_string(got) +
@@ -176,26 +237,37 @@ void PolicyState::validate() const {
   obj_rms.validate();
 }
 
+void writePolicyState(std::ostream& f, const PolicyState& s) {
+  const int32_t dims[4] = {s.shape.obs_dim, s.shape.act_dim, s.shape.obj_dim, s.shape.hidden};
+  f.write(reinterpret_cast<const char*>(dims), sizeof dims);
+  writeVec(f, s.actor);
+  writeVec(f, s.critic);
+  writeVec(f, s.adam_m);
+  writeVec(f, s.adam_v);
+  writePod(f, s.adam_step);
+  writePod(f, s.learning_rate);
+  writeStats(f, s.obs_rms);
+  writeStats(f, s.obj_rms);
+}
+
+PolicyState readPolicyState(std::istream& in, const std::string& where) {
+  StreamReader r(in, where);
+  return readRecord(r);
+}
+
 void PolicyState::save(const std::string& path) const {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
   if (!f) throw std::runtime_error("PolicyState::save: cannot open " + path);
   f.write(kMagic, sizeof kMagic);
   writePod(f, kVersion);
-  const int32_t dims[4] = {shape.obs_dim, shape.act_dim, shape.obj_dim, shape.hidden};
-  f.write(reinterpret_cast<const char*>(dims), sizeof dims);
-  writeVec(f, actor);
-  writeVec(f, critic);
-  writeVec(f, adam_m);
-  writeVec(f, adam_v);
-  writePod(f, adam_step);
-  writePod(f, learning_rate);
-  writeStats(f, obs_rms);
-  writeStats(f, obj_rms);
+  writePolicyState(f, *this);
   if (!f) throw std::runtime_error("PolicyState::save: write failed for " + path);
 }
 
 PolicyState PolicyState::load(const std::string& path) {
-  FileReader r(path);
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("PolicyState::load: cannot open " + path);
+  StreamReader r(f, "PolicyState::load: " + path);
   if (r.size() == 0) r.fail("the file is empty (0 bytes), not a policy-state file");
   if (r.size() < sizeof kMagic)
     r.fail("only " + std::to_string(r.size()) + " bytes, too short for a policy-state file");
@@ -205,38 +277,10 @@ PolicyState PolicyState::load(const std::string& path) {
   uint32_t version = 0;
   r.pod("version", version);
   if (version != kVersion) r.fail("version is " + std::to_string(version) + ", expected " + std::to_string(kVersion));
-  int32_t dims[4];
-  const char* const dim_names[4] = {"obs_dim", "act_dim", "obj_dim", "hidden"};
-  for (int i = 0; i < 4; ++i) {
-    r.pod(dim_names[i], dims[i]);
-    if (dims[i] < 1 || dims[i] > kMaxFileDim)
-      r.fail(std::string(dim_names[i]) + " is " + std::to_string(dims[i]) + ", expected 1.." +
-             std::to_string(kMaxFileDim));
-  }
-  PolicyState s;
-  s.shape = NetShape{dims[0], dims[1], dims[2], dims[3]};
-  const uint64_t na = GaussianActor::numParams(s.shape), nc = VectorCritic::numParams(s.shape);
-  const uint64_t od = static_cast<uint64_t>(dims[0]), md = static_cast<uint64_t>(dims[2]);
-  r.vec("actor", s.actor, na);
-  r.vec("critic", s.critic, nc);
-  r.vec("adam_m", s.adam_m, na + nc);
-  r.vec("adam_v", s.adam_v, na + nc);
-  r.pod("adam_step", s.adam_step);
-  r.pod("learning_rate", s.learning_rate);
-  r.vec("obs_rms.mean", s.obs_rms.mean, od);
-  r.vec("obs_rms.var", s.obs_rms.var, od);
-  r.pod("obs_rms.count", s.obs_rms.count);
-  r.vec("obj_rms.mean", s.obj_rms.mean, md);
-  r.vec("obj_rms.var", s.obj_rms.var, md);
-  r.pod("obj_rms.count", s.obj_rms.count);
+  PolicyState s = readRecord(r);
   if (r.offset() != r.size())
     r.fail(std::to_string(r.size() - r.offset()) + " bytes after the end of the policy state (offset " +
            std::to_string(r.offset()) + ")");
-  try {
-    s.validate();
-  } catch (const std::invalid_argument& e) {
-    r.fail(e.what());
-  }
   return s;
 }
 
@@ -245,6 +289,12 @@ bool PolicyState::operator==(const PolicyState& o) const {
          sameBits(adam_v, o.adam_v) && adam_step == o.adam_step &&
          std::memcmp(&learning_rate, &o.learning_rate, sizeof(double)) == 0 && sameBits(obs_rms, o.obs_rms) &&
          sameBits(obj_rms, o.obj_rms);
+}
+
+ActorPolicy::ActorPolicy(const PolicyState& s) : shape(s.shape), actor(s.actor), obs_rms(s.obs_rms) {}
+
+bool ActorPolicy::operator==(const ActorPolicy& o) const {
+  return shape == o.shape && sameBits(actor, o.actor) && sameBits(obs_rms, o.obs_rms);
 }
 
 }  // namespace pgmorl

@@ -92,28 +92,19 @@ NetShape shapeOf(const pgmorl_msgs::PolicyState& in)
   return s;
 }
 
-void actorToMsg(const PolicyState& in, pgmorl_msgs::PolicyState& out)
+void toMsg(const PolicyState& in, pgmorl_msgs::PolicyState& out)
 {
   out.obs_dim = static_cast<uint32_t>(in.shape.obs_dim);
   out.act_dim = static_cast<uint32_t>(in.shape.act_dim);
   out.obj_dim = static_cast<uint32_t>(in.shape.obj_dim);
   out.hidden_dim = static_cast<uint32_t>(in.shape.hidden);
   out.actor_params = in.actor;
-  out.critic_params.clear();
-  out.adam_m.clear();
-  out.adam_v.clear();
-  out.adam_step = in.adam_step;
-  out.learning_rate = in.learning_rate;
-  toMsg(in.obs_rms, out.obs_stats);
-  out.obj_stats = pgmorl_msgs::RunningStats();
-}
-
-void toMsg(const PolicyState& in, pgmorl_msgs::PolicyState& out)
-{
-  actorToMsg(in, out);
   out.critic_params = in.critic;
   out.adam_m = in.adam_m;
   out.adam_v = in.adam_v;
+  out.adam_step = in.adam_step;
+  out.learning_rate = in.learning_rate;
+  toMsg(in.obs_rms, out.obs_stats);
   toMsg(in.obj_rms, out.obj_stats);
 }
 
@@ -150,33 +141,63 @@ PolicyState fromMsg(const pgmorl_msgs::PolicyState& in)
   return out;
 }
 
-std::string checkActorMsg(const pgmorl_msgs::PolicyState& in, const NetShape& expected)
+namespace
+{
+ActorPolicy actorFromMsg(const pgmorl_msgs::ActorPolicy& in, const NetShape* expected)
 {
   std::ostringstream os;
-  if (in.obs_dim != static_cast<uint32_t>(expected.obs_dim))
-    os << "policy obs_dim is " << in.obs_dim << " but the problem has " << expected.obs_dim;
-  else if (in.act_dim != static_cast<uint32_t>(expected.act_dim))
-    os << "policy act_dim is " << in.act_dim << " but the problem has " << expected.act_dim;
-  else if (in.obj_dim != static_cast<uint32_t>(expected.obj_dim))
-    os << "policy obj_dim is " << in.obj_dim << " but the problem has " << expected.obj_dim;
-  else if (in.hidden_dim != static_cast<uint32_t>(expected.hidden))
-    os << "policy hidden_dim is " << in.hidden_dim << ", expected " << expected.hidden;
-  if (!os.str().empty())
-    return os.str();
-  std::string why = checkArray(in.actor_params, GaussianActor::numParams(expected), "actor_params");
+  if (expected != nullptr)
+  {
+    if (in.obs_dim != static_cast<uint32_t>(expected->obs_dim))
+      os << "policy obs_dim is " << in.obs_dim << " but the problem has " << expected->obs_dim;
+    else if (in.act_dim != static_cast<uint32_t>(expected->act_dim))
+      os << "policy act_dim is " << in.act_dim << " but the problem has " << expected->act_dim;
+    else if (in.obj_dim != static_cast<uint32_t>(expected->obj_dim))
+      os << "policy obj_dim is " << in.obj_dim << " but the problem has " << expected->obj_dim;
+    else if (in.hidden_dim != static_cast<uint32_t>(expected->hidden))
+      os << "policy hidden_dim is " << in.hidden_dim << ", expected " << expected->hidden;
+    if (!os.str().empty())
+      fail(os.str());
+  }
+  if (in.obs_dim == 0 || in.act_dim == 0 || in.obj_dim == 0 || in.hidden_dim == 0)
+  {
+    os << "ActorPolicy has a zero dimension (obs_dim " << in.obs_dim << ", act_dim " << in.act_dim << ", obj_dim "
+       << in.obj_dim << ", hidden_dim " << in.hidden_dim << ")";
+    fail(os.str());
+  }
+  ActorPolicy out;
+  out.shape.obs_dim = static_cast<int>(in.obs_dim);
+  out.shape.act_dim = static_cast<int>(in.act_dim);
+  out.shape.obj_dim = static_cast<int>(in.obj_dim);
+  out.shape.hidden = static_cast<int>(in.hidden_dim);
+  std::string why = checkArray(in.actor_params, GaussianActor::numParams(out.shape), "actor_params");
   if (why.empty())
-    why = checkStats(in.obs_stats, expected.obs_dim, "obs_stats");
-  return why;
-}
-
-GaussianActor actorFromMsg(const pgmorl_msgs::PolicyState& in)
-{
-  const NetShape shape = shapeOf(in);
-  const std::string why = checkActorMsg(in, shape);
+    why = checkStats(in.obs_stats, out.shape.obs_dim, "obs_stats");
   if (!why.empty())
     fail(why);
-  GaussianActor actor(shape);
-  std::copy(in.actor_params.begin(), in.actor_params.end(), actor.params());
-  return actor;
+  out.actor = in.actor_params;
+  out.obs_rms = fromMsg(in.obs_stats, out.shape.obs_dim);
+  return out;
+}
+}  // namespace
+
+void toMsg(const ActorPolicy& in, pgmorl_msgs::ActorPolicy& out)
+{
+  out.obs_dim = static_cast<uint32_t>(in.shape.obs_dim);
+  out.act_dim = static_cast<uint32_t>(in.shape.act_dim);
+  out.obj_dim = static_cast<uint32_t>(in.shape.obj_dim);
+  out.hidden_dim = static_cast<uint32_t>(in.shape.hidden);
+  out.actor_params = in.actor;
+  toMsg(in.obs_rms, out.obs_stats);
+}
+
+ActorPolicy fromMsg(const pgmorl_msgs::ActorPolicy& in)
+{
+  return actorFromMsg(in, nullptr);
+}
+
+ActorPolicy fromMsg(const pgmorl_msgs::ActorPolicy& in, const NetShape& expected)
+{
+  return actorFromMsg(in, &expected);
 }
 }  // namespace pgmorl

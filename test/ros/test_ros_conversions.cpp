@@ -205,18 +205,28 @@ TEST(RosConversions, PolicyStateRejectsBadMessages)
   expectThrowMentioning([&] { pgmorl::fromMsg(bad); }, {"obs_stats", "10", "11"});
 }
 
-TEST(RosConversions, ActorPartOnly)
+TEST(RosConversions, ActorPolicyRoundTripsBitExactly)
 {
   const PolicyState p = scrambledState(hopperShape(), 9);
-  pgmorl_msgs::PolicyState msg;
-  pgmorl::actorToMsg(p, msg);
-  EXPECT_TRUE(msg.critic_params.empty());
-  EXPECT_TRUE(msg.adam_m.empty());
-  EXPECT_EQ(pgmorl::checkActorMsg(msg, p.shape), "");
+  const pgmorl::ActorPolicy view(p);
+  pgmorl_msgs::ActorPolicy msg;
+  pgmorl::toMsg(view, msg);
+  EXPECT_EQ(msg.obs_dim, 11u);
+  EXPECT_EQ(msg.act_dim, 3u);
+  EXPECT_EQ(msg.obj_dim, 2u);
+  EXPECT_EQ(msg.hidden_dim, 64u);
+  EXPECT_TRUE(sameBits(msg.actor_params, p.actor));
+  EXPECT_TRUE(sameBits(msg.obs_stats.mean, p.obs_rms.mean));
+  const pgmorl::ActorPolicy back = pgmorl::fromMsg(msg);
+  EXPECT_TRUE(back == view);
+  EXPECT_TRUE(sameBits(back.actor, p.actor));
+  EXPECT_TRUE(sameBits(back.obs_rms.var, p.obs_rms.var));
+  EXPECT_EQ(std::memcmp(&back.obs_rms.count, &p.obs_rms.count, sizeof(double)), 0);
+  EXPECT_TRUE(pgmorl::fromMsg(msg, p.shape) == view);
   // the rebuilt actor computes exactly what the original computes
-  pgmorl::GaussianActor original(p.shape);
+  pgmorl::GaussianActor original(p.shape), rebuilt(back.shape);
   std::copy(p.actor.begin(), p.actor.end(), original.params());
-  const pgmorl::GaussianActor rebuilt = pgmorl::actorFromMsg(msg);
+  std::copy(back.actor.begin(), back.actor.end(), rebuilt.params());
   std::vector<float> obs(4 * 11);
   for (size_t i = 0; i < obs.size(); ++i)
     obs[i] = std::sin(0.37f * static_cast<float>(i));
@@ -224,18 +234,43 @@ TEST(RosConversions, ActorPartOnly)
   original.forwardMean(obs.data(), 4, m1.data());
   rebuilt.forwardMean(obs.data(), 4, m2.data());
   EXPECT_TRUE(sameBits(m1, m2));
-  EXPECT_EQ(std::memcmp(original.logStd(), rebuilt.logStd(), 3 * sizeof(float)), 0);
-  // a full conversion of an actor-only message fails, naming the missing critic
-  expectThrowMentioning([&] { pgmorl::fromMsg(msg); }, {"critic_params", "0"});
+}
 
+TEST(RosConversions, ActorPolicyRejectsBadMessages)
+{
+  const PolicyState p = scrambledState(hopperShape(), 11);
+  pgmorl_msgs::ActorPolicy msg;
+  pgmorl::toMsg(pgmorl::ActorPolicy(p), msg);
+  const size_t na = msg.actor_params.size();
+  ASSERT_EQ(na, pgmorl::GaussianActor::numParams(p.shape));
+
+  auto bad = msg;
+  bad.actor_params.pop_back();
+  expectThrowMentioning([&] { pgmorl::fromMsg(bad); },
+                        {"actor_params", std::to_string(na - 1).c_str(), std::to_string(na).c_str()});
+  bad = msg;
+  bad.actor_params[7] = std::numeric_limits<float>::quiet_NaN();
+  expectThrowMentioning([&] { pgmorl::fromMsg(bad); }, {"actor_params", "non-finite"});
+  bad = msg;
+  bad.obs_stats.var.pop_back();
+  expectThrowMentioning([&] { pgmorl::fromMsg(bad); }, {"obs_stats", "var"});
+  bad = msg;
+  bad.obs_stats.count = 0.0;
+  expectThrowMentioning([&] { pgmorl::fromMsg(bad); }, {"obs_stats", "count"});
+  bad = msg;
+  bad.act_dim = 0;
+  expectThrowMentioning([&] { pgmorl::fromMsg(bad); }, {"zero dimension"});
+
+  // against a simulator's problem: the first differing dimension is named with both numbers
   NetShape other = p.shape;
   other.obs_dim = 17;
-  const std::string why = pgmorl::checkActorMsg(msg, other);
-  EXPECT_NE(why.find("11"), std::string::npos) << why;
-  EXPECT_NE(why.find("17"), std::string::npos) << why;
+  expectThrowMentioning([&] { pgmorl::fromMsg(msg, other); }, {"obs_dim", "11", "17"});
   other = p.shape;
   other.act_dim = 6;
-  EXPECT_NE(pgmorl::checkActorMsg(msg, other).find("act_dim"), std::string::npos);
+  expectThrowMentioning([&] { pgmorl::fromMsg(msg, other); }, {"act_dim", "3", "6"});
+  other = p.shape;
+  other.hidden = 32;
+  expectThrowMentioning([&] { pgmorl::fromMsg(msg, other); }, {"hidden_dim", "64", "32"});
 }
 
 int main(int argc, char** argv)

@@ -1,6 +1,8 @@
-// PolicyState: orthogonal init properties, bit-exact save/load, validation messages, and
-// hand-made corrupt files (empty, wrong magic, truncated, huge lengths and dimensions) refused
-// with the file and the field named, without allocating more than the file's size.
+// PolicyState: orthogonal init properties, bit-exact save/load, the stream record shared with the
+// checkpoint, a committed file of the format still loading (and rewritten byte for byte),
+// validation messages, and hand-made corrupt files (empty, wrong magic, truncated, huge lengths
+// and dimensions) refused with the file and the field named, without allocating more than the
+// file's size.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -13,8 +15,10 @@
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
+#include <sstream>
 #include <string>
 
+#include "pgmorl/actor_policy.h"
 #include "pgmorl/policy_state.h"
 #include "pgmorl/rng.h"
 
@@ -243,6 +247,90 @@ TEST(PolicyState, LoadChecksLengthsAndDimensionsBeforeAllocating) {
   writeAll(path, bytes);
   expectRefused(path, {"truncated in actor", "the file has 40 bytes"});
   std::remove(path.c_str());
+}
+
+// A policy file written before the record was shared with the checkpoint: a MO-Swimmer-v2 policy
+// (obs 8, act 2, obj 2, hidden 64) with Adam moments, 400 Adam steps, lr 2.5e-4, obs_rms updated
+// with the 5 rows x[r][j] = 0.1 (8 r + j) - 1 and obj_rms with the rows (3, -1), (2.5, 0.5).
+TEST(PolicyState, CommittedFileStillLoadsAndIsRewrittenByteForByte) {
+  const std::string path = "test/data/swimmer_policy_v1.bin";
+  const std::string bytes = readAll(path);
+  ASSERT_FALSE(bytes.empty()) << "cannot read " << path << " (tests run from the package folder)";
+  const PolicyState s = PolicyState::load(path);
+  EXPECT_EQ(s.shape, (NetShape{8, 2, 2, 64}));
+  // sizes by hand: actor 8*64+64 + 64*64+64 + 2*64+2 + 2 (log_std), critic the same without log_std
+  const size_t na = 512 + 64 + 4096 + 64 + 128 + 2 + 2, nc = 512 + 64 + 4096 + 64 + 128 + 2;
+  EXPECT_EQ(s.actor.size(), na);
+  EXPECT_EQ(s.critic.size(), nc);
+  EXPECT_EQ(s.adam_m.size(), na + nc);
+  EXPECT_EQ(s.adam_v.size(), na + nc);
+  EXPECT_EQ(bytes.size(), 8u + 4 + 16 + (8 + 4 * na) + (8 + 4 * nc) + 2 * (8 + 4 * (na + nc)) + 8 + 8 +
+                              (2 * (8 + 8 * 8) + 8) + (2 * (8 + 8 * 2) + 8));
+  EXPECT_EQ(s.adam_step, 400u);
+  EXPECT_EQ(s.learning_rate, 2.5e-4);
+  EXPECT_FLOAT_EQ(s.adam_m[1], 1e-3f - 0.05f);
+  for (int j = 0; j < 8; ++j) EXPECT_NEAR(s.obs_rms.mean[j], 0.6 + 0.1 * j, 1e-4) << j;
+  EXPECT_NEAR(s.obj_rms.mean[0], 2.75, 1e-3);
+  EXPECT_NEAR(s.obj_rms.mean[1], -0.25, 1e-3);
+  const std::string again = ::testing::TempDir() + "/ps_committed_again.bin";
+  s.save(again);
+  EXPECT_TRUE(readAll(again) == bytes) << "save() no longer writes the committed format";
+  std::remove(again.c_str());
+}
+
+TEST(PolicyState, StreamRecordIsTheFileWithoutItsHeader) {
+  PolicyState a = PolicyState::fresh(NetShape{5, 2, 3, 8}, 4);
+  a.adam_step = 9;
+  a.learning_rate = 1e-4;
+  const PolicyState b = PolicyState::fresh(NetShape{3, 1, 2, 4}, 5);
+  const std::string path = ::testing::TempDir() + "/ps_record.bin";
+  a.save(path);
+  std::ostringstream one;
+  writePolicyState(one, a);
+  EXPECT_TRUE(one.str() == readAll(path).substr(12));  // magic 8 + version 4
+  std::remove(path.c_str());
+  // two records back to back, then other data (as in a checkpoint): each read stops at its end
+  std::stringstream both;
+  both << "head";
+  writePolicyState(both, a);
+  writePolicyState(both, b);
+  both << "tail";
+  char head[4];
+  both.read(head, 4);
+  EXPECT_TRUE(readPolicyState(both, "test") == a);
+  EXPECT_TRUE(readPolicyState(both, "test") == b);
+  std::string rest;
+  both >> rest;
+  EXPECT_EQ(rest, "tail");
+  // a record cut short names the source, the field and the offset counted from the stream's start
+  std::istringstream cut(one.str().substr(0, 30));  // the dims, the actor length, 6 bytes of it
+  try {
+    readPolicyState(cut, "source X");
+    ADD_FAILURE() << "read a truncated record";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("source X: truncated"), std::string::npos) << m;
+    EXPECT_NE(m.find("actor"), std::string::npos) << m;
+    EXPECT_NE(m.find("offset 24"), std::string::npos) << m;
+  }
+  // a record whose values are not finite is refused by the same read
+  PolicyState nan = a;
+  nan.critic[3] = NAN;
+  std::stringstream bad;
+  writePolicyState(bad, nan);
+  EXPECT_THROW(readPolicyState(bad, "nan"), std::invalid_argument);
+}
+
+TEST(ActorPolicy, IsTheActingPartOfAState) {
+  const PolicyState s = PolicyState::fresh(NetShape{5, 2, 3, 8}, 6);
+  const ActorPolicy v(s);
+  EXPECT_EQ(v.shape, s.shape);
+  EXPECT_EQ(v.actor, s.actor);
+  EXPECT_EQ(v.obs_rms, s.obs_rms);
+  ActorPolicy w = v;
+  EXPECT_TRUE(w == v);
+  w.actor[0] += 1.0f;
+  EXPECT_FALSE(w == v);
 }
 
 TEST(PolicyState, ValidateNamesFieldAndSizes) {

@@ -5,9 +5,11 @@
 
 #include <string>
 
+#include <pgmorl/actor_policy.h>
 #include <pgmorl/network.h>
 #include <pgmorl/policy_state.h>
 #include <pgmorl/running_stats.h>
+#include <pgmorl_msgs/ActorPolicy.h>
 #include <pgmorl_msgs/PolicyState.h>
 #include <pgmorl_msgs/RunningStats.h>
 
@@ -28,13 +30,13 @@ PolicyState fromMsg(const pgmorl_msgs::PolicyState& in);
 // Shape declared by a message (obs_dim, act_dim, obj_dim, hidden_dim); throws if any is 0.
 NetShape shapeOf(const pgmorl_msgs::PolicyState& in);
 
-// Checks only what a simulator needs to run the policy: shape equals `expected` (dims and hidden),
-// actor_params has GaussianActor::numParams(expected) finite values, obs_stats has obs_dim finite
-// entries. Returns "" if usable, otherwise a message naming the field and both numbers.
-std::string checkActorMsg(const pgmorl_msgs::PolicyState& in, const NetShape& expected);
-// Builds the actor (parameters copied bit-exactly) after checkActorMsg(); throws on a bad message.
-GaussianActor actorFromMsg(const pgmorl_msgs::PolicyState& in);
-// Fills the actor part only: shape, actor_params and obs_stats (critic and Adam arrays left empty),
-// which is what a rollout or evaluate request needs to carry.
-void actorToMsg(const PolicyState& in, pgmorl_msgs::PolicyState& out);
+// Copies the actor view (shape, actor parameters, observation statistics; bit-exact).
+void toMsg(const ActorPolicy& in, pgmorl_msgs::ActorPolicy& out);
+// Rebuilds an actor view; throws std::invalid_argument naming the field and both numbers when a
+// dimension is 0, actor_params does not have GaussianActor::numParams(shape) finite values, or
+// obs_stats does not fit obs_dim.
+ActorPolicy fromMsg(const pgmorl_msgs::ActorPolicy& in);
+// Same, for a simulator: the message's dimensions (hidden included) must also equal `expected`'s,
+// checked first so that the message names the dimension that differs.
+ActorPolicy fromMsg(const pgmorl_msgs::ActorPolicy& in, const NetShape& expected);
 }  // namespace pgmorl

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <istream>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
@@ -28,6 +29,32 @@ uint64_t fnv1a(const char* data, std::size_t n) {
   return h;
 }
 
+// The bytes [begin, end) of a file held in memory as a seekable input stream buffer whose reading
+// starts at `from`, positions counted from `begin` (nothing is copied).
+class InputBytes : public std::streambuf {
+ public:
+  InputBytes(const char* begin, const char* from, const char* end) : from_(from) {
+    setg(const_cast<char*>(begin), const_cast<char*>(from), const_cast<char*>(end));
+  }
+  std::size_t consumed() const { return static_cast<std::size_t>(gptr() - from_); }
+
+ protected:
+  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override {
+    if (!(which & std::ios_base::in)) return pos_type(off_type(-1));
+    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? gptr() - eback() : egptr() - eback();
+    const off_type to = base + off;
+    if (to < 0 || to > egptr() - eback()) return pos_type(off_type(-1));
+    setg(eback(), eback() + to, egptr());
+    return pos_type(to);
+  }
+  pos_type seekpos(pos_type pos, std::ios_base::openmode which) override {
+    return seekoff(off_type(pos), std::ios_base::beg, which);
+  }
+
+ private:
+  const char* from_;
+};
+
 class Writer {
  public:
   template <typename T>
@@ -44,24 +71,10 @@ class Writer {
     pod<uint64_t>(v.size());
     if (!v.empty()) buf_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
-  void rms(const pgmorl::RunningMeanStd& r) {
-    vec(r.mean);
-    vec(r.var);
-    pod(r.count);
-  }
   void policy(const pgmorl::PolicyState& p) {
-    pod<int32_t>(p.shape.obs_dim);
-    pod<int32_t>(p.shape.act_dim);
-    pod<int32_t>(p.shape.obj_dim);
-    pod<int32_t>(p.shape.hidden);
-    vec(p.actor);
-    vec(p.critic);
-    vec(p.adam_m);
-    vec(p.adam_v);
-    pod(p.adam_step);
-    pod(p.learning_rate);
-    rms(p.obs_rms);
-    rms(p.obj_rms);
+    std::ostringstream out;
+    pgmorl::writePolicyState(out, p);
+    buf_.append(out.str());
   }
   std::string& buf() { return buf_; }
 
@@ -71,7 +84,9 @@ class Writer {
 
 class Reader {
  public:
-  Reader(const std::string& path, const char* data, std::size_t n) : path_(path), p_(data), end_(data + n) {}
+  // Reads data[0, n) of the file that starts at `base`.
+  Reader(const std::string& path, const char* base, const char* data, std::size_t n)
+      : path_(path), base_(base), p_(data), end_(data + n) {}
   [[noreturn]] void fail(const std::string& why) const {
     throw std::invalid_argument("loadCheckpoint: " + path_ + ": " + why);
   }
@@ -104,26 +119,14 @@ class Reader {
     if (n > max_items) fail("implausible count " + std::to_string(n) + " (corrupt)");
     return n;
   }
-  void rms(pgmorl::RunningMeanStd& r) {
-    r.mean = vec<double>();
-    r.var = vec<double>();
-    r.count = pod<double>();
-  }
-  pgmorl::PolicyState policy() {
-    pgmorl::PolicyState p;
-    p.shape.obs_dim = pod<int32_t>();
-    p.shape.act_dim = pod<int32_t>();
-    p.shape.obj_dim = pod<int32_t>();
-    p.shape.hidden = pod<int32_t>();
-    p.actor = vec<float>();
-    p.critic = vec<float>();
-    p.adam_m = vec<float>();
-    p.adam_v = vec<float>();
-    p.adam_step = pod<uint64_t>();
-    p.learning_rate = pod<double>();
-    rms(p.obs_rms);
-    rms(p.obj_rms);
-    return p;
+  // One policy record (pgmorl::readPolicyState: read and validated; offsets in its messages
+  // count from the file's start).
+  pgmorl::PolicyState policy(const std::string& what) {
+    InputBytes bytes(base_, p_, end_);
+    std::istream in(&bytes);
+    pgmorl::PolicyState s = pgmorl::readPolicyState(in, "loadCheckpoint: " + path_ + ": " + what);
+    p_ += bytes.consumed();
+    return s;
   }
   bool atEnd() const { return p_ == end_; }
   std::size_t left() const { return static_cast<std::size_t>(end_ - p_); }
@@ -133,6 +136,7 @@ class Reader {
     if (n > static_cast<uint64_t>(end_ - p_)) fail("truncated");
   }
   std::string path_;
+  const char* base_;
   const char* p_;
   const char* end_;
 };
@@ -306,7 +310,7 @@ Checkpoint loadCheckpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("loadCheckpoint: cannot open " + path);
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  Reader head(path, data.data(), data.size());
+  Reader head(path, data.data(), data.data(), data.size());
   if (data.size() < sizeof(kMagic) + sizeof(uint32_t) + sizeof(uint64_t) ||
       std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
     head.fail("not an evolution checkpoint (bad magic or too short)");
@@ -319,7 +323,7 @@ Checkpoint loadCheckpoint(const std::string& path) {
   std::memcpy(&stored, data.data() + body, sizeof(stored));
   if (stored != fnv1a(data.data(), body)) head.fail("checksum mismatch (corrupt or truncated file)");
 
-  Reader r(path, data.data() + sizeof(kMagic) + sizeof(uint32_t), body - sizeof(kMagic) - sizeof(uint32_t));
+  Reader r(path, data.data(), data.data() + sizeof(kMagic) + sizeof(uint32_t), body - sizeof(kMagic) - sizeof(uint32_t));
   Checkpoint c;
   RunIdentity& id = c.identity;
   id.problem = r.str();
@@ -347,14 +351,9 @@ Checkpoint loadCheckpoint(const std::string& path) {
   c.policies.resize(r.count(max_items));
   for (auto& p : c.policies) {
     p.id = r.pod<int64_t>();
-    p.state = r.policy();
+    p.state = r.policy("policy " + std::to_string(p.id));
     p.weight = r.vec<double>();
     p.generation = r.pod<uint32_t>();
-    try {
-      p.state.validate();
-    } catch (const std::exception& e) {
-      r.fail("policy " + std::to_string(p.id) + ": " + e.what());
-    }
   }
   c.next_id = r.pod<int64_t>();
   c.env_steps = r.pod<uint64_t>();

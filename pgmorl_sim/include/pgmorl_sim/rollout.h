@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "pgmorl/actor_policy.h"
 #include "pgmorl/network.h"
 #include "pgmorl/policy_state.h"
 #include "pgmorl/rng.h"
@@ -104,8 +105,9 @@ class RolloutSession {
 
 // Deterministic evaluation: for k = 0..episodes-1 a fresh env reset with seed + k,
 // Gaussian mean action, frozen policy.obs_rms (clip 10), raw undiscounted objective sums up to
-// the time limit. Throws std::invalid_argument on episodes < 1 or a shape mismatch.
-EvalResult evaluate(const pgmorl::PolicyState& policy, const std::string& problem, int episodes, uint64_t seed,
+// the time limit. Throws std::invalid_argument on episodes < 1 or a shape mismatch. (A
+// PolicyState converts to its ActorPolicy.)
+EvalResult evaluate(const pgmorl::ActorPolicy& policy, const std::string& problem, int episodes, uint64_t seed,
                     std::shared_ptr<const mjModel> model = nullptr);
 
 // The MuJoCo-backed rollout and evaluation functions of one learner task: a RolloutSession of

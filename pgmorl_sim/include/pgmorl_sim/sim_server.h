@@ -12,6 +12,8 @@
 #include <mutex>
 #include <string>
 
+#include <pgmorl/actor_policy.h>
+#include <pgmorl_msgs/ActorPolicy.h>
 #include <pgmorl_msgs/Evaluate.h>
 #include <pgmorl_msgs/Rollout.h>
 #include <pgmorl_msgs/SimClose.h>
@@ -81,8 +83,9 @@ private:
   // "" if a new session may be opened (possibly after reclaiming one, whose id goes to *note as a
   // sentence for the response), otherwise why not.
   std::string makeRoom(SessionClock::time_point now, std::string* note);
-  // Network shape of the problem's policies (hidden 64).
-  pgmorl::NetShape policyShape() const;
+  // The one check of a rollout or evaluate request's policy: "" and `out` set when it is
+  // well-formed and fits the problem served (any hidden width up to a limit), otherwise why not.
+  std::string takePolicy(const pgmorl_msgs::ActorPolicy& msg, pgmorl::ActorPolicy& out) const;
 
   SimServerParams params_;
   ProblemInfo info_;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "pgmorl/policy_state.h"
+#include "pgmorl/actor_policy.h"
 #include "pgmorl/running_stats.h"
 
 namespace pgmorl_sim {
@@ -84,11 +84,12 @@ inline void Trajectory::validate() const {
                                 " entries, expected " + std::to_string(obs_dim));
 }
 
-// Collects steps_per_env steps per env with policy (actor + obs_rms); must fill out completely,
-// including out.obs_stats (the updated observation statistics). Episodes continue across calls.
-using RolloutFn = std::function<void(const pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed,
+// Collects steps_per_env steps per env with the policy's actor, normalising observations with its
+// obs_rms (updated with every batch, in a copy); must fill out completely, including out.obs_stats
+// (the updated observation statistics). Episodes continue across calls.
+using RolloutFn = std::function<void(const pgmorl::ActorPolicy& policy, int steps_per_env, uint64_t noise_seed,
                                      Trajectory& out)>;
 // Deterministic evaluation of policy over `episodes` episodes, episode k reset with seed + k.
-using EvalFn = std::function<EvalResult(const pgmorl::PolicyState& policy, int episodes, uint64_t seed)>;
+using EvalFn = std::function<EvalResult(const pgmorl::ActorPolicy& policy, int episodes, uint64_t seed)>;
 
 }  // namespace pgmorl_sim

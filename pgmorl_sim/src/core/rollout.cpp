@@ -248,7 +248,7 @@ void RolloutSession::collect(const pgmorl::NetShape& shape, const float* actor, 
 }
 
 // ---------------- evaluate ----------------
-EvalResult evaluate(const pgmorl::PolicyState& policy, const std::string& problem, int episodes, uint64_t seed,
+EvalResult evaluate(const pgmorl::ActorPolicy& policy, const std::string& problem, int episodes, uint64_t seed,
                     std::shared_ptr<const mjModel> model) {
   const ProblemInfo& info = problemInfo(problem);
   if (episodes < 1) throw std::invalid_argument("evaluate: episodes must be >= 1, got " + std::to_string(episodes));
@@ -297,12 +297,12 @@ InProcessSim inProcessSim(const std::string& problem, int num_envs, uint64_t env
   InProcessSim sim;
   sim.session = std::make_shared<RolloutSession>(problem, num_envs, env_seed, num_threads, model);
   std::shared_ptr<RolloutSession> sess = sim.session;
-  sim.rollout = [sess](const pgmorl::PolicyState& p, int T, uint64_t seed, Trajectory& out) {
+  sim.rollout = [sess](const pgmorl::ActorPolicy& p, int T, uint64_t seed, Trajectory& out) {
     pgmorl::RunningMeanStd rms = p.obs_rms;
     sess->collect(p.shape, p.actor.data(), rms, T, seed, out);
   };
   const std::string name = info.name;
-  sim.evaluate = [name, model](const pgmorl::PolicyState& p, int episodes, uint64_t seed) {
+  sim.evaluate = [name, model](const pgmorl::ActorPolicy& p, int episodes, uint64_t seed) {
     return evaluate(p, name, episodes, seed, model);
   };
   return sim;

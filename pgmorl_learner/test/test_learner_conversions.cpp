@@ -1,0 +1,161 @@
+// Round trips of the Task action's converters (pgmorl_learner/conversions.h): LearnerTask <->
+// TaskGoal with every field bit-exact, and one iteration's report -> feedback -> report; plus what
+// the conversions refuse.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <pgmorl_learner/conversions.h>
+
+namespace
+{
+pgmorl_learner::LearnerTask sampleTask()
+{
+  pgmorl_learner::LearnerTask t;
+  t.task_id = (uint64_t(3) << 32) | 7u;
+  t.problem = "MO-Hopper-v3";
+  t.policy = pgmorl::PolicyState::fresh(pgmorl::NetShape{11, 3, 3, 64}, 42);
+  t.policy.adam_step = 12345;
+  t.policy.learning_rate = 1.7e-4;
+  t.policy.adam_m[5] = -0.25f;
+  t.policy.obj_rms.var[2] = 9.5;
+  t.weight = {0.2, 0.3, 0.5};
+  t.iterations = 40;
+  t.global_iteration_offset = 80;
+  t.seed = 99;
+  t.snapshot_iterations = {1, 20, 40};
+  t.feedback_policy = true;
+  t.config.lr = 2e-4;
+  t.config.lr_decay_ratio = 0.5;
+  t.config.total_iterations = 976;
+  t.config.adam_beta1 = 0.8;
+  t.config.adam_beta2 = 0.99;
+  t.config.adam_eps = 1e-6;
+  t.config.gamma = 0.99;
+  t.config.gae_lambda = 0.9;
+  t.config.clip_coef = 0.1;
+  t.config.value_loss_coef = 0.25;
+  t.config.entropy_coef = 0.01;
+  t.config.max_grad_norm = 1.5;
+  t.config.reward_clip = 5.0;
+  t.config.steps_per_env = 512;
+  t.config.num_envs = 8;
+  t.config.epochs = 4;
+  t.config.minibatches = 16;
+  t.config.eval_episodes = 3;
+  return t;
+}
+
+bool sameConfig(const pgmorl_learner::MopgConfig& a, const pgmorl_learner::MopgConfig& b)
+{
+  return a.lr == b.lr && a.lr_decay_ratio == b.lr_decay_ratio && a.total_iterations == b.total_iterations &&
+         a.adam_beta1 == b.adam_beta1 && a.adam_beta2 == b.adam_beta2 && a.adam_eps == b.adam_eps &&
+         a.gamma == b.gamma && a.gae_lambda == b.gae_lambda && a.clip_coef == b.clip_coef &&
+         a.value_loss_coef == b.value_loss_coef && a.entropy_coef == b.entropy_coef &&
+         a.max_grad_norm == b.max_grad_norm && a.reward_clip == b.reward_clip && a.steps_per_env == b.steps_per_env &&
+         a.num_envs == b.num_envs && a.epochs == b.epochs && a.minibatches == b.minibatches &&
+         a.eval_episodes == b.eval_episodes;
+}
+}  // namespace
+
+TEST(LearnerConversions, TaskRoundTripsThroughItsGoal)
+{
+  const pgmorl_learner::LearnerTask t = sampleTask();
+  pgmorl_msgs::TaskGoal g;
+  pgmorl_learner::toMsg(t, g);
+  EXPECT_EQ(g.task_id, t.task_id);
+  EXPECT_EQ(g.total_iterations, 976u);  // the lr schedule's T_total travels in the goal itself
+  EXPECT_EQ(g.config.num_envs, 8u);
+  EXPECT_EQ(g.policy.adam_step, 12345u);
+  EXPECT_EQ(g.problem, "MO-Hopper-v3");
+  const pgmorl_learner::LearnerTask back = pgmorl_learner::fromMsg(g);
+  EXPECT_EQ(back.task_id, t.task_id);
+  EXPECT_EQ(back.problem, t.problem);
+  EXPECT_TRUE(back.policy == t.policy);
+  EXPECT_EQ(back.weight, t.weight);
+  EXPECT_EQ(back.iterations, t.iterations);
+  EXPECT_EQ(back.global_iteration_offset, t.global_iteration_offset);
+  EXPECT_EQ(back.seed, t.seed);
+  EXPECT_EQ(back.snapshot_iterations, t.snapshot_iterations);
+  EXPECT_EQ(back.feedback_policy, t.feedback_policy);
+  EXPECT_TRUE(sameConfig(back.config, t.config));
+}
+
+TEST(LearnerConversions, GoalWithABadPolicyIsRefusedNamingTheField)
+{
+  pgmorl_msgs::TaskGoal g;
+  pgmorl_learner::toMsg(sampleTask(), g);
+  g.policy.adam_v.pop_back();
+  try
+  {
+    pgmorl_learner::fromMsg(g);
+    ADD_FAILURE() << "converted a goal whose adam_v is one value short";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("adam_v"), std::string::npos) << e.what();
+  }
+  pgmorl_learner::toMsg(sampleTask(), g);
+  g.policy.critic_params[0] = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(pgmorl_learner::fromMsg(g), std::invalid_argument);
+}
+
+TEST(LearnerConversions, IterationReportRoundTripsThroughItsFeedback)
+{
+  pgmorl_learner::IterationReport r;
+  r.global_iteration = 117;
+  r.learning_rate = 2.9e-4;
+  r.policy_loss = -0.0123;
+  r.value_loss = 0.456;
+  r.approx_kl = 0.0078;
+  r.clip_fraction = 0.125;
+  r.env_steps_per_sec = 12345.5;
+  r.objectives = {1234.5, -3.25};
+  r.eval_lengths = {1000, 37};
+  pgmorl_msgs::TaskFeedback fb;
+  pgmorl_learner::toMsg(r, 77, 5, fb);
+  EXPECT_EQ(fb.task_id, 77u);
+  EXPECT_EQ(fb.snapshot.iteration, 5u);
+  EXPECT_EQ(fb.snapshot.global_iteration, 117u);
+  EXPECT_TRUE(fb.snapshot.policy.actor_params.empty());
+  ASSERT_EQ(fb.snapshot.episode_lengths.size(), 2u);
+  EXPECT_EQ(fb.snapshot.episode_lengths[0], 1000.0);
+  const pgmorl_learner::IterationReport back = pgmorl_learner::fromMsg(fb);
+  EXPECT_EQ(back.global_iteration, r.global_iteration);
+  EXPECT_EQ(back.learning_rate, r.learning_rate);
+  EXPECT_EQ(back.policy_loss, r.policy_loss);
+  EXPECT_EQ(back.value_loss, r.value_loss);
+  EXPECT_EQ(back.approx_kl, r.approx_kl);
+  EXPECT_EQ(back.clip_fraction, r.clip_fraction);
+  EXPECT_EQ(back.env_steps_per_sec, r.env_steps_per_sec);
+  EXPECT_EQ(back.objectives, r.objectives);
+  EXPECT_EQ(back.eval_lengths, r.eval_lengths);
+  // the result's snapshot is the feedback's
+  pgmorl_msgs::Snapshot snap;
+  pgmorl_learner::toMsg(r, 5, snap);
+  EXPECT_EQ(snap.iteration, fb.snapshot.iteration);
+  EXPECT_EQ(snap.objectives, fb.snapshot.objectives);
+  EXPECT_EQ(snap.episode_lengths, fb.snapshot.episode_lengths);
+
+  fb.snapshot.episode_lengths[1] = 2.5;
+  try
+  {
+    pgmorl_learner::fromMsg(fb);
+    ADD_FAILURE() << "took an episode length of 2.5 steps";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("episode_lengths[1]"), std::string::npos) << e.what();
+  }
+  fb.snapshot.episode_lengths[1] = -1.0;
+  EXPECT_THROW(pgmorl_learner::fromMsg(fb), std::invalid_argument);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
