@@ -41,7 +41,9 @@ class InputBytes : public std::streambuf {
  protected:
   pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override {
     if (!(which & std::ios_base::in)) return pos_type(off_type(-1));
-    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? gptr() - eback() : egptr() - eback();
+    const off_type base = dir == std::ios_base::beg   ? 0
+                          : dir == std::ios_base::cur ? gptr() - eback()
+                                                      : egptr() - eback();
     const off_type to = base + off;
     if (to < 0 || to > egptr() - eback()) return pos_type(off_type(-1));
     setg(eback(), eback() + to, egptr());
@@ -323,7 +325,8 @@ Checkpoint loadCheckpoint(const std::string& path) {
   std::memcpy(&stored, data.data() + body, sizeof(stored));
   if (stored != fnv1a(data.data(), body)) head.fail("checksum mismatch (corrupt or truncated file)");
 
-  Reader r(path, data.data(), data.data() + sizeof(kMagic) + sizeof(uint32_t), body - sizeof(kMagic) - sizeof(uint32_t));
+  Reader r(path, data.data(), data.data() + sizeof(kMagic) + sizeof(uint32_t),
+           body - sizeof(kMagic) - sizeof(uint32_t));
   Checkpoint c;
   RunIdentity& id = c.identity;
   id.problem = r.str();
