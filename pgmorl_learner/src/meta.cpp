@@ -353,7 +353,7 @@ pgmorl_sim::EvalFn inProcessMetaEval(const std::string& problem) {
   const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(problem);
   std::shared_ptr<const mjModel> model = pgmorl_sim::loadModel(info);
   const std::string name = info.name;
-  return [name, model](const pgmorl::PolicyState& p, int episodes, uint64_t seed) {
+  return [name, model](const pgmorl::ActorPolicy& p, int episodes, uint64_t seed) {
     return pgmorl_sim::evaluate(p, name, episodes, seed, model);
   };
 }
