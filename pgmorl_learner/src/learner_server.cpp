@@ -281,8 +281,7 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
   if (!weight_error.empty())
     return weight_error;
   const uint64_t max_iterations = static_cast<uint64_t>(limits.max_iterations);
-  if (goal.iterations == 0)
-    return "iterations is 0, expected > 0";
+  // iterations 0: evaluate the goal's policy only (one snapshot of iteration 0, its state unchanged)
   if (goal.iterations > max_iterations)
     return str("iterations is ", goal.iterations, ", more than ~max_iterations ", max_iterations);
   if (goal.total_iterations == 0)
@@ -507,6 +506,24 @@ void LearnerServer::execute(GoalHandle& gh)
       eval = [s](const pgmorl::PolicyState& p, int n, uint64_t seed) { return s->evaluate(p, n, seed); };
     }
     MopgLearner learner(cfg, std::move(state), goal->weight, goal->seed, std::move(rollout), std::move(eval));
+    if (goal->iterations == 0)
+    {
+      // the evaluation every iteration ends with, of the policy as sent (the evolution's roots)
+      const pgmorl_sim::EvalResult ev = learner.evaluate();
+      pgmorl_msgs::Snapshot snap;
+      snap.iteration = 0;
+      snap.global_iteration = goal->global_iteration_offset;
+      snap.objectives = ev.mean_objectives;
+      snap.episode_lengths.assign(ev.episode_lengths.begin(), ev.episode_lengths.end());
+      pgmorl::toMsg(learner.state(), snap.policy);
+      ROS_INFO("learner: task %lu: evaluated the policy (%d episodes), objectives %s",
+               static_cast<unsigned long>(goal->task_id), cfg.eval_episodes, formatVector(ev.mean_objectives).c_str());
+      result.snapshots.push_back(std::move(snap));
+      result.success = true;
+      result.message = str("evaluated ", cfg.eval_episodes, " episodes");
+      gh.setSucceeded(result, result.message);
+      return;
+    }
 
     std::set<uint32_t> wanted(goal->snapshot_iterations.begin(), goal->snapshot_iterations.end());
     wanted.insert(goal->iterations);

@@ -317,7 +317,7 @@ IterationReport MopgLearner::iterate(uint32_t j) {
   rep.update_seconds = secondsSince(t0);
 
   t0 = Clock::now();
-  pgmorl_sim::EvalResult ev = eval_(state_, cfg_.eval_episodes, env_seed_);
+  pgmorl_sim::EvalResult ev = evaluate();
   rep.objectives = ev.mean_objectives;
   rep.eval_lengths = ev.episode_lengths;
   rep.eval_seconds = secondsSince(t0);
@@ -325,6 +325,8 @@ IterationReport MopgLearner::iterate(uint32_t j) {
   rep.env_steps_per_sec = total > 0 ? rep.env_steps / total : 0.0;
   return rep;
 }
+
+pgmorl_sim::EvalResult MopgLearner::evaluate() { return eval_(state_, cfg_.eval_episodes, env_seed_); }
 
 void MopgLearner::update(IterationReport& rep, uint32_t j) {
   const pgmorl::NetShape& s = state_.shape;

@@ -2,7 +2,8 @@
 // sim_node-backed learner checked against hand-computed facts (iterations, learning rates, Adam
 // steps, env steps), the same task on the in-process learner giving bit-identical snapshots,
 // invalid goals REJECTED with messages naming both numbers (or the limit), goals for another
-// problem rejected, the goal limits at their boundaries, and cancellation.
+// problem rejected, the goal limits at their boundaries, a goal of 0 iterations that only evaluates,
+// and cancellation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -155,7 +156,7 @@ TEST(LearnerNode, OtherInvalidGoalsAreRejected)
   g.weight = {0.5, 0.6};
   expectRejected(g, {"sums to 1.1"});
   g = smallGoal(0, 10);
-  expectRejected(g, {"iterations is 0"});
+  expectRejected(g, {"snapshot iteration 1 is outside 1..0"});
   g = smallGoal(2, 10);
   g.global_iteration_offset = 9;
   expectRejected(g, {"9 + 2 = 11", "total_iterations 10"});
@@ -366,6 +367,33 @@ TEST(LearnerNode, InProcessGivesTheSameResult)
     EXPECT_EQ(run.feedback[i].policy_loss, g_service_run.feedback[i].policy_loss);
     EXPECT_EQ(run.feedback[i].value_loss, g_service_run.feedback[i].value_loss);
     EXPECT_EQ(run.feedback[i].approx_kl, g_service_run.feedback[i].approx_kl);
+  }
+}
+
+// A goal of 0 iterations only evaluates the policy it carries, as every iteration ends (the
+// evolution's warm-up roots): the objectives are bit-identical to the simulator library's
+// evaluation with the goal's seed, on both learners, and the state comes back unchanged.
+TEST(LearnerNode, AGoalOfZeroIterationsOnlyEvaluates)
+{
+  pgmorl_msgs::TaskGoal goal = smallGoal(0, 10);
+  goal.snapshot_iterations.clear();
+  goal.config.eval_episodes = 2;
+  const pgmorl::PolicyState sent = pgmorl::fromMsg(goal.policy);
+  const pgmorl_sim::EvalResult truth = pgmorl_sim::evaluate(sent, "MO-Hopper-v2", 2, goal.seed);
+  for (Client* c : {&serviceLearner(), &inProcessLearner()})
+  {
+    const TaskRun run = runGoal(*c, goal);
+    ASSERT_EQ(run.state, State::SUCCEEDED) << run.result.message;
+    EXPECT_EQ(run.result.env_steps, 0u);
+    EXPECT_TRUE(run.feedback.empty());
+    ASSERT_EQ(run.result.snapshots.size(), 1u);
+    const pgmorl_msgs::Snapshot& s = run.result.snapshots[0];
+    EXPECT_EQ(s.iteration, 0u);
+    EXPECT_TRUE(sameBits(s.objectives, truth.mean_objectives));
+    ASSERT_EQ(s.episode_lengths.size(), 2u);
+    EXPECT_EQ(s.episode_lengths[0], truth.episode_lengths[0]);
+    EXPECT_EQ(s.episode_lengths[1], truth.episode_lengths[1]);
+    EXPECT_TRUE(pgmorl::fromMsg(s.policy) == sent);
   }
 }
 

@@ -138,6 +138,9 @@ class MopgLearner {
   // One PPO iteration with global iteration index j (lr schedule; noise and minibatch streams
   // seeded with j, as the reference reseeds torch with j), then the evaluation. Learner thread only.
   IterationReport iterate(uint32_t global_iteration);
+  // The evaluation that ends every iteration, of the state as it is (no training): what a task of
+  // 0 iterations returns, e.g. for the warm-up roots. Learner thread only.
+  pgmorl_sim::EvalResult evaluate();
   const pgmorl::PolicyState& state() const { return state_; }
   const std::vector<double>& weight() const { return weight_; }
   const MopgConfig& config() const { return cfg_; }
