@@ -1,9 +1,14 @@
 #pragma once
-// The reference's per-stage text output (implementation_facts §11.1), so its plotting scripts
-// read our runs: <root>/<I>/ with I = cumulative PPO iterations at the end of the stage.
+// A run's output folder: the reference's per-stage text output (implementation_facts §11.1), so its
+// plotting scripts read our runs (<root>/<I>/ with I = cumulative PPO iterations at the end of the
+// stage); the folder's lock, the check that a fresh run does not replace another, and the run
+// summary that marks a finished run.
+#include <optional>
 #include <string>
 
+#include "pgmorl_evolution/checkpoint.h"
 #include "pgmorl_evolution/evolution.h"
+#include "pgmorl_evolution/run.h"
 
 namespace pgmorl_evolution {
 
@@ -18,5 +23,46 @@ namespace pgmorl_evolution {
 //   elites/offsprings.txt   objectives of every snapshot of the stage just finished, task by task
 // Returns the stage folder. Throws std::runtime_error naming the path on an I/O failure.
 std::string writeStageFiles(const std::string& root, const Evolution& evo);
+
+// Creates a folder and its parents. Throws std::runtime_error naming it.
+void makeDirs(const std::string& path);
+
+// Holds <dir>/.lock (flock, the holder's pid inside) while it lives, so two runs never share a
+// folder (their checkpoints, manifests and temporary files would overwrite each other). The kernel
+// drops the lock when the process ends, however it ends. Throws std::runtime_error naming the
+// folder and the holder's pid when another open lock holds it (another process, or another
+// OutputDirLock of this one).
+class OutputDirLock {
+ public:
+  explicit OutputDirLock(const std::string& dir);
+  ~OutputDirLock();
+  OutputDirLock(const OutputDirLock&) = delete;
+  OutputDirLock& operator=(const OutputDirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// <dir>/checkpoint.bin and <dir>/run_summary.txt.
+std::string checkpointPath(const std::string& dir);
+std::string runSummaryPath(const std::string& dir);
+
+// What a run in `dir` starts from. resume: the checkpoint (std::runtime_error when there is none;
+// loadCheckpoint's errors otherwise). Otherwise nothing: std::invalid_argument when dir already
+// holds a checkpoint or a finished run and overwrite is false (nothing is changed).
+std::optional<Checkpoint> openRunDir(const std::string& dir, bool resume, bool overwrite);
+
+// What the summary says beyond the Run itself.
+struct RunSummaryInfo {
+  std::string profile;
+  double wall_seconds = 0.0;
+  int lost_learners = 0;
+};
+// <path> (run_summary.txt), written under a temporary name and renamed, so that its presence marks
+// a finished run (the experiment runner skips such runs); one "key value" pair per line: problem,
+// algorithm, seed, profile, num_tasks, env_steps, budget_env_steps, selected_env_steps,
+// env_steps_per_iteration, wall_seconds, stages, archive_size, hypervolume, sparsity, failed_tasks,
+// lost_learners. Throws std::runtime_error naming the file.
+void writeRunSummary(const std::string& path, const Run& run, const RunSummaryInfo& info);
 
 }  // namespace pgmorl_evolution

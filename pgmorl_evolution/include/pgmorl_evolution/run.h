@@ -1,7 +1,7 @@
 #pragma once
 // One evolution run as a ROS-free object: the Evolution state machine plus everything the run owns
 // around it — the policy store and its ids, the warm-up roots, the stage log, the counters, pruning,
-// the checkpoint and the output files (manifest, policies, run summary). evolution_node is a thin
+// the checkpoint and the archive's files (manifest, policies). evolution_node is a thin
 // adapter: it reads parameters, sends each task to a learner and hands the results back here.
 // Not thread-safe.
 #include <cstdint>
@@ -55,8 +55,16 @@ class Run {
   const RunSettings& settings() const { return s_; }
   const RunIdentity& identity() const { return identity_; }
 
-  // A fresh run: one fresh policy per warm-up grid weight (seed * 1000003 + k), evaluated with
-  // `evaluate`; returns the warm-up tasks.
+  // A fresh run in two steps, so that the roots are evaluated where every snapshot is (by the
+  // learners). rootTasks stores one fresh policy per warm-up grid weight (seed * 1000003 + k) and
+  // returns one evaluation task per root: iterations 0 (evaluate only), parent_policy its id,
+  // weight its grid weight, parent_node -1. startFromRoots takes their results (one objective
+  // vector each, as checkResult says) and returns the warm-up tasks; it throws
+  // std::invalid_argument naming the root whose result is missing or does not fit.
+  std::vector<Task> rootTasks(uint64_t seed);
+  std::vector<Task> startFromRoots(const std::vector<Task>& roots,
+                                   const std::vector<std::optional<TaskResult>>& results);
+  // Both steps with the roots evaluated by `evaluate` in this process.
   std::vector<Task> start(const RootEvaluator& evaluate, uint64_t seed);
   // Continues from a checkpoint of this run: identity checked, stages replayed into the evolution
   // and verified, policies and counters restored. Returns the next stage's tasks. Throws
@@ -67,7 +75,7 @@ class Run {
   // base[t], base[t] + 1, ... (so ids do not depend on which learner finishes first).
   std::vector<int64_t> reserveIds(const std::vector<Task>& tasks);
   // "" if `r` fits task `t` (one objective vector of obj_dim finite values and one state of the
-  // run's shape per iteration), else why not.
+  // run's shape per iteration; one of each for an evaluation task of 0 iterations), else why not.
   std::string checkResult(const Task& t, const TaskResult& r) const;
   // Ends the stage: results[t] is task t's result, or empty for a task that failed. Stores the
   // snapshots' policies, runs the evolution's stage end, prunes the policies no longer needed

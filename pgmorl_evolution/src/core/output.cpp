@@ -1,12 +1,19 @@
 // Reference-compatible per-stage text output (implementation_facts §11.1).
 #include "pgmorl_evolution/output.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include "pgmorl/front_io.h"
+#include "pgmorl/hypervolume.h"
 
 namespace pgmorl_evolution {
 
@@ -72,6 +79,84 @@ std::string writeStageFiles(const std::string& root, const Evolution& evo) {
   if (evo.config().algorithm == Algorithm::kPgmorl) writeFrontFile(dir / "elites" / "predictions.txt", predictions);
   writeFrontFile(dir / "elites" / "offsprings.txt", evo.lastSnapshots());
   return dir.string();
+}
+
+void makeDirs(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec || !std::filesystem::is_directory(path, ec))
+    throw std::runtime_error("cannot create folder " + path + (ec ? ": " + ec.message() : ""));
+}
+
+OutputDirLock::OutputDirLock(const std::string& dir) {
+  const std::string path = dir + "/.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char holder[32] = {0};
+    (void)!::pread(fd_, holder, sizeof holder - 1, 0);
+    std::string pid(holder);
+    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error(dir + " is in use by another run (pid " + pid + "); choose another output_dir");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  (void)!::ftruncate(fd_, 0);
+  (void)!::pwrite(fd_, pid.data(), pid.size(), 0);
+}
+
+OutputDirLock::~OutputDirLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::string checkpointPath(const std::string& dir) { return dir + "/checkpoint.bin"; }
+std::string runSummaryPath(const std::string& dir) { return dir + "/run_summary.txt"; }
+
+std::optional<Checkpoint> openRunDir(const std::string& dir, bool resume, bool overwrite) {
+  std::error_code ec;
+  const std::string checkpoint = checkpointPath(dir);
+  const bool has_checkpoint = std::filesystem::exists(checkpoint, ec);
+  if (!resume) {
+    const bool finished = std::filesystem::exists(runSummaryPath(dir), ec);
+    if ((has_checkpoint || finished) && !overwrite)
+      throw std::invalid_argument(dir + " already holds " + (finished ? "a finished run" : "the checkpoint of a run") +
+                                  ": pass resume:=true to continue it or overwrite:=true to start over (or choose "
+                                  "another output_dir); nothing was changed");
+    return std::nullopt;
+  }
+  if (!has_checkpoint) throw std::runtime_error("resume:=true but there is no checkpoint " + checkpoint);
+  return loadCheckpoint(checkpoint);
+}
+
+void writeRunSummary(const std::string& path, const Run& run, const RunSummaryInfo& info) {
+  const std::string tmp = path + ".tmp";
+  const RunSettings& s = run.settings();
+  {
+    std::ofstream f(tmp);
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+    const pgmorl::Front af = run.evolution().archive().objectives();
+    f.precision(17);
+    f << "problem " << s.problem << "\n"
+      << "algorithm " << algorithmName(s.evo.algorithm) << "\n"
+      << "seed " << s.evo.seed << "\n"
+      << "profile " << info.profile << "\n"
+      << "num_tasks " << s.evo.num_tasks << "\n"
+      << "env_steps " << run.envSteps() << "\n"
+      << "budget_env_steps " << run.budgetEnvSteps() << "\n"
+      << "selected_env_steps " << run.selectedEnvSteps() << "\n"
+      << "env_steps_per_iteration " << run.envStepsPerIteration() << "\n"
+      << "wall_seconds " << info.wall_seconds << "\n"
+      << "stages " << run.stagesDone() << "\n"
+      << "archive_size " << af.size() << "\n"
+      << "hypervolume " << pgmorl::hypervolume(af) << "\n"
+      << "sparsity " << pgmorl::sparsity(af) << "\n"
+      << "failed_tasks " << run.failedTasks() << "\n"
+      << "lost_learners " << info.lost_learners << "\n";
+    if (!f) throw std::runtime_error("write error on " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
 }  // namespace pgmorl_evolution

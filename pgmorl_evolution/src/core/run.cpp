@@ -1,6 +1,7 @@
 // One evolution run with its policy store, checkpoint and output files (run.h).
 #include "pgmorl_evolution/run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -37,19 +38,49 @@ uint64_t Run::stageIterations(std::size_t stage) const {
   return static_cast<uint64_t>(stage == 0 ? sc.warmup_iters : sc.generation_lengths.at(stage - 1));
 }
 
-std::vector<Task> Run::start(const RootEvaluator& evaluate, uint64_t seed) {
+std::vector<Task> Run::rootTasks(uint64_t seed) {
+  if (!root_ids_.empty() || !policies_.empty()) throw std::logic_error("Run::rootTasks: the run has started already");
   const auto grid = pgmorl::simplexWeightGrid(s_.evo.obj_dim, s_.evo.delta_weight, s_.evo.min_weight,
                                               s_.evo.max_weight);
+  std::vector<Task> roots;
   for (std::size_t k = 0; k < grid.size(); ++k) {
     StoredPolicy rec;
     rec.state = pgmorl::PolicyState::fresh(s_.shape, seed * 1000003ULL + k);
     rec.weight = grid[k];
-    const pgmorl::Objectives f = evaluate(rec.state);
     const int64_t id = next_id_++;
+    Task t;
+    t.index = static_cast<int>(k);
+    t.parent_policy = id;
+    t.weight = grid[k];
+    t.iterations = 0;
+    roots.push_back(std::move(t));
     policies_[id] = std::move(rec);
     root_ids_.push_back(id);
-    root_f_.push_back(f);
   }
+  return roots;
+}
+
+std::vector<Task> Run::startFromRoots(const std::vector<Task>& roots,
+                                      const std::vector<std::optional<TaskResult>>& results) {
+  if (roots.size() != root_ids_.size() || results.size() != roots.size() || !root_f_.empty()) {
+    throw std::invalid_argument("Run::startFromRoots: " + std::to_string(results.size()) + " results for " +
+                                std::to_string(roots.size()) + " evaluation tasks of " +
+                                std::to_string(root_ids_.size()) + " roots");
+  }
+  pgmorl::Front f;
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    if (roots[k].parent_policy != root_ids_[k] || roots[k].iterations != 0)
+      throw std::invalid_argument("Run::startFromRoots: task " + std::to_string(k) + " is not root " +
+                                  std::to_string(root_ids_[k]) + "'s evaluation");
+    if (!results[k])
+      throw std::invalid_argument("Run::startFromRoots: root " + std::to_string(root_ids_[k]) +
+                                  " could not be evaluated");
+    const std::string why = checkResult(roots[k], *results[k]);
+    if (!why.empty())
+      throw std::invalid_argument("Run::startFromRoots: root " + std::to_string(root_ids_[k]) + ": " + why);
+    f.push_back(results[k]->objectives.front());
+  }
+  root_f_ = f;
   std::vector<Task> tasks = evo_.start(root_ids_, root_f_);
   selected_steps_ = 0;
   if (!tasks.empty()) {
@@ -57,6 +88,18 @@ std::vector<Task> Run::start(const RootEvaluator& evaluate, uint64_t seed) {
                        static_cast<uint64_t>(s_.steps_per_env) * static_cast<uint64_t>(s_.num_envs);
   }
   return tasks;
+}
+
+std::vector<Task> Run::start(const RootEvaluator& evaluate, uint64_t seed) {
+  const std::vector<Task> roots = rootTasks(seed);
+  std::vector<std::optional<TaskResult>> results;
+  for (const Task& t : roots) {
+    TaskResult r;
+    r.objectives.push_back(evaluate(policy(t.parent_policy).state));
+    r.states.push_back(policy(t.parent_policy).state);
+    results.push_back(std::move(r));
+  }
+  return startFromRoots(roots, results);
 }
 
 std::vector<Task> Run::resume(const Checkpoint& c) {
@@ -102,7 +145,9 @@ std::vector<int64_t> Run::reserveIds(const std::vector<Task>& tasks) {
 }
 
 std::string Run::checkResult(const Task& t, const TaskResult& r) const {
-  if (r.objectives.size() != static_cast<std::size_t>(t.iterations) || r.states.size() != r.objectives.size()) {
+  // an evaluation task (0 iterations) returns its one evaluation and the state it evaluated
+  const std::size_t expected = static_cast<std::size_t>(std::max(1, t.iterations));
+  if (r.objectives.size() != expected || r.states.size() != r.objectives.size()) {
     return "the learner returned " + std::to_string(r.objectives.size()) + " snapshots (" +
            std::to_string(r.states.size()) + " states) for a task of " + std::to_string(t.iterations) + " iterations";
   }

@@ -1,10 +1,13 @@
 // The reference's per-stage text layout (§11.1) written from a real Evolution state and read
-// back with the front parser.
+// back with the front parser; the output folder's creation, its lock (held against a second
+// holder, released with its owner) and the fresh-or-resume check.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "pgmorl/front_io.h"
 #include "pgmorl_evolution/output.h"
@@ -96,6 +99,71 @@ TEST(Output, UnwritableFolderIsAClearError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/proc/pgmorl_cannot_write_here"), std::string::npos) << e.what();
   }
+}
+
+TEST(Output, FolderLockAndRunDirCheck) {
+  const std::string root = testing::TempDir() + "pgmorl_outdir_" + std::to_string(getpid());
+  std::filesystem::remove_all(root);
+  const std::string dir = root + "/a/b/c";
+  makeDirs(dir);
+  EXPECT_TRUE(std::filesystem::is_directory(dir));
+  makeDirs(dir);  // existing: fine
+  EXPECT_THROW(makeDirs("/proc/pgmorl_no/such"), std::runtime_error);
+  {
+    std::ofstream(root + "/file") << "x";
+    try {
+      makeDirs(root + "/file/sub");
+      FAIL();
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(root + "/file/sub"), std::string::npos) << e.what();
+    }
+  }
+  {
+    OutputDirLock lock(dir);
+    std::ifstream in(dir + "/.lock");
+    long pid = 0;
+    in >> pid;
+    EXPECT_EQ(pid, static_cast<long>(getpid()));
+    // a second holder (another open file description: as another process would be) is refused
+    try {
+      OutputDirLock again(dir);
+      FAIL();
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(dir + " is in use by another run (pid " + std::to_string(getpid()) + ")"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_NO_THROW(OutputDirLock{dir});  // released with its owner
+
+  // fresh start: an empty folder is fine; a checkpoint or a finished run needs overwrite
+  EXPECT_FALSE(openRunDir(dir, false, false).has_value());
+  try {
+    openRunDir(dir, true, false);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("resume:=true but there is no checkpoint " + dir + "/checkpoint.bin"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ofstream(runSummaryPath(dir)) << "problem x\n";
+  try {
+    openRunDir(dir, false, false);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("already holds a finished run"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(openRunDir(dir, false, true).has_value());
+  std::filesystem::remove(runSummaryPath(dir));
+  std::ofstream(checkpointPath(dir)) << "not a checkpoint";
+  try {
+    openRunDir(dir, false, false);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("already holds the checkpoint of a run"), std::string::npos) << e.what();
+  }
+  EXPECT_ANY_THROW(openRunDir(dir, true, false));  // a corrupt checkpoint is loadCheckpoint's error
+  std::filesystem::remove_all(root);
 }
 
 int main(int argc, char** argv) {

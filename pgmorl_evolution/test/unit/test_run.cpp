@@ -1,19 +1,26 @@
 // Run without a roscore: a tiny MO-Swimmer-v2 run whose tasks are trained by the real in-process
 // MOPG learner (real MuJoCo). Checked against brute force: ids fixed per task in task order, the
 // policy store after pruning is exactly archive + population + next parents, env-step counters,
-// checkpoint -> resume continues identically, the manifest and policy files, the pick archive, and
-// refusals of results that do not fit their task.
+// checkpoint -> resume continues identically, the manifest and policy files, the pick archive, the
+// run summary, refusals of results that do not fit their task, and the warm-up roots evaluated as
+// tasks of 0 iterations by the learner giving bit-identically the in-process start.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
 
+#include "pgmorl/hypervolume.h"
+#include "pgmorl/weights.h"
 #include "pgmorl_evolution/config.h"
+#include "pgmorl_evolution/output.h"
 #include "pgmorl_evolution/run.h"
 #include "pgmorl_evolution/schedule.h"
 #include "pgmorl_learner/mopg.h"
@@ -167,6 +174,45 @@ TEST(Run, StagesIdsPruningCheckpointResumeAndOutputs) {
   }
   EXPECT_EQ(rows, run.evolution().archive().size());
   for (const auto& f : fs::directory_iterator(dir)) EXPECT_NE(f.path().extension(), ".tmp") << f.path();
+  // the run summary: every counter as the Run says, HV and sparsity by second methods
+  const std::string summary = tempDir("summary") + "_run_summary.txt";
+  writeRunSummary(summary, run, {"tiny", 12.5, 2});
+  std::map<std::string, std::string> kv;
+  {
+    std::ifstream in(summary);
+    std::string k, v;
+    while (in >> k >> v) kv[k] = v;
+  }
+  EXPECT_FALSE(fs::exists(summary + ".tmp"));
+  EXPECT_EQ(kv.size(), 16u);
+  EXPECT_EQ(kv["problem"], kProblem);
+  EXPECT_EQ(kv["algorithm"], "pgmorl");
+  EXPECT_EQ(kv["seed"], "3");
+  EXPECT_EQ(kv["profile"], "tiny");
+  EXPECT_EQ(kv["num_tasks"], "6");
+  EXPECT_EQ(kv["env_steps"], std::to_string(steps));
+  EXPECT_EQ(kv["budget_env_steps"], std::to_string(6u * 6u * kSteps * kEnvs));
+  EXPECT_EQ(kv["selected_env_steps"], std::to_string(selected));
+  EXPECT_EQ(kv["env_steps_per_iteration"], std::to_string(6 * kSteps * kEnvs));
+  EXPECT_EQ(std::stod(kv["wall_seconds"]), 12.5);
+  EXPECT_EQ(kv["stages"], "3");
+  EXPECT_EQ(kv["archive_size"], std::to_string(run.evolution().archive().size()));
+  EXPECT_EQ(kv["failed_tasks"], "0");
+  EXPECT_EQ(kv["lost_learners"], "2");
+  const pgmorl::Front af = run.evolution().archive().objectives();
+  const double hv = pgmorl::hypervolumeBruteForce(af);
+  EXPECT_NEAR(std::stod(kv["hypervolume"]), hv, 1e-9 * (1.0 + hv));
+  double sp = 0.0;  // sorted per objective, squared gaps over N - 1
+  for (int k = 0; k < 2 && af.size() > 1; ++k) {
+    std::vector<double> col;
+    for (const auto& f : af) col.push_back(f[k]);
+    std::sort(col.begin(), col.end());
+    for (std::size_t i = 1; i < col.size(); ++i) sp += (col[i] - col[i - 1]) * (col[i] - col[i - 1]);
+  }
+  if (af.size() > 1) sp /= static_cast<double>(af.size() - 1);
+  EXPECT_NEAR(std::stod(kv["sparsity"]), sp, 1e-9 * (1.0 + sp));
+  EXPECT_THROW(writeRunSummary("/proc/pgmorl_no/run_summary.txt", run, {}), std::runtime_error);
+
   // the pick archive lists the archive in order with the stored weights and states
   std::vector<pgmorl::PolicyState> states;
   const pgmorl::Manifest pm = run.pickArchive(&states);
@@ -224,6 +270,76 @@ TEST(Run, FailedTasksAndResultsThatDoNotFit) {
   pgmorl_evolution::Run again(tinySettings());
   again.resume(run.checkpoint(0));
   EXPECT_EQ(again.failedTasks(), 1);
+}
+
+// The roots as evaluation tasks (0 iterations) evaluated by the real learner's evaluate(), as a
+// learner_node does for such a goal: the same policies, ids and objectives bit for bit as the
+// in-process start, hence the same warm-up tasks.
+TEST(Run, RootsEvaluatedAsTasksEqualTheInProcessStart) {
+  pgmorl_evolution::Run direct(tinySettings());
+  const std::vector<Task> expected = direct.start(evaluateRoot, 3);
+
+  pgmorl_evolution::Run run(tinySettings());
+  const std::vector<Task> roots = run.rootTasks(3);
+  const auto grid = pgmorl::simplexWeightGrid(2, run.settings().evo.delta_weight, run.settings().evo.min_weight,
+                                              run.settings().evo.max_weight);
+  ASSERT_EQ(roots.size(), grid.size());
+  std::vector<std::optional<TaskResult>> results;
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    EXPECT_EQ(roots[k].index, static_cast<int>(k));
+    EXPECT_EQ(roots[k].parent_policy, static_cast<int64_t>(k));
+    EXPECT_EQ(roots[k].iterations, 0);
+    EXPECT_EQ(roots[k].weight, grid[k]);
+    EXPECT_TRUE(run.policy(roots[k].parent_policy).state == pgmorl::PolicyState::fresh(run.settings().shape, 3 * 1000003ULL + k));
+    pgmorl_learner::MopgConfig cfg;
+    cfg.total_iterations = run.settings().evo.schedule.total_iters;
+    cfg.steps_per_env = kSteps;
+    cfg.num_envs = kEnvs;
+    cfg.eval_episodes = 1;
+    pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(kProblem, kEnvs, 3);
+    pgmorl_learner::MopgLearner learner(cfg, run.policy(roots[k].parent_policy).state, roots[k].weight, 3,
+                                        sim.rollout, sim.evaluate);
+    TaskResult r;
+    r.objectives.push_back(learner.evaluate().mean_objectives);
+    r.states.push_back(learner.state());
+    EXPECT_EQ(run.checkResult(roots[k], r), "");
+    results.push_back(std::move(r));
+  }
+  // a missing evaluation or one that does not fit is refused, naming the root
+  {
+    pgmorl_evolution::Run other(tinySettings());
+    const auto other_roots = other.rootTasks(3);
+    auto missing = results;
+    missing[2].reset();
+    try {
+      other.startFromRoots(other_roots, missing);
+      FAIL();
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("root 2 could not be evaluated"), std::string::npos) << e.what();
+    }
+    auto two = results;
+    two[1]->objectives.push_back(two[1]->objectives[0]);
+    two[1]->states.push_back(two[1]->states[0]);
+    EXPECT_NE(other.checkResult(other_roots[1], *two[1]).find("returned 2 snapshots"), std::string::npos);
+    EXPECT_THROW(other.startFromRoots(other_roots, two), std::invalid_argument);
+    EXPECT_THROW(other.rootTasks(3), std::logic_error);  // roots exist already
+  }
+  const std::vector<Task> tasks = run.startFromRoots(roots, results);
+  ASSERT_EQ(tasks.size(), expected.size());
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    EXPECT_EQ(tasks[t].parent_policy, expected[t].parent_policy);
+    EXPECT_EQ(tasks[t].weight, expected[t].weight);
+    EXPECT_EQ(tasks[t].iterations, expected[t].iterations);
+  }
+  const Checkpoint a = run.checkpoint(0), b = direct.checkpoint(0);
+  EXPECT_EQ(a.root_ids, b.root_ids);
+  ASSERT_EQ(a.root_objectives.size(), b.root_objectives.size());
+  for (std::size_t k = 0; k < a.root_objectives.size(); ++k) {
+    ASSERT_EQ(a.root_objectives[k].size(), 2u);
+    for (int i = 0; i < 2; ++i)  // bit-identical, not merely close
+      EXPECT_EQ(std::memcmp(&a.root_objectives[k][i], &b.root_objectives[k][i], sizeof(double)), 0) << k;
+  }
+  EXPECT_EQ(run.selectedEnvSteps(), direct.selectedEnvSteps());
 }
 
 int main(int argc, char** argv) {

@@ -1,0 +1,94 @@
+// evolution_node's settings and their checks (node_params.h).
+#include "pgmorl_evolution/node_params.h"
+
+#include <cmath>
+
+#include "pgmorl_sim/env.h"
+
+namespace pgmorl_evolution {
+
+namespace {
+[[noreturn]] void bad(const std::string& key, const std::string& why) { throw BadNodeParam(key, why); }
+
+bool inRange(double x, double lo, double hi) { return x >= lo && x <= hi; }
+bool positiveUpTo(double x, double hi) { return x > 0.0 && x <= hi; }
+}  // namespace
+
+const std::set<std::string>& nodeParamKeys() {
+  static const std::set<std::string> keys = {
+      "algorithm", "seed",      "num_tasks",         "profile",      "output_dir",    "learners",   "server_timeout",
+      "linger",    "resume",    "overwrite",         "wait_subscribers", "heartbeat_timeout", "lost_timeout",
+      "task_attempts", "config_file"};
+  return keys;
+}
+
+NodeParams makeNodeParams(const ProblemConfig& config, const NodeSettings& s) {
+  NodeParams p;
+  p.problem = config.problem;
+  p.algorithm_name = s.algorithm;
+  Algorithm alg;
+  try {
+    alg = parseAlgorithm(s.algorithm);
+  } catch (const std::exception&) {
+    bad("algorithm", "= '" + s.algorithm + "' is unknown (pgmorl|ra|pfa|moead|random)");
+  }
+  if (s.seed < 0) bad("seed", "must be >= 0, got " + std::to_string(s.seed));
+  p.seed = static_cast<uint64_t>(s.seed);
+
+  // budget profile: the config's evolution and learner settings with the profile's sizes
+  p.profile = s.profile;
+  const RunConfig run = config.run(p.profile);
+  p.evo = run.evolution;
+  p.evo.algorithm = alg;
+  p.evo.seed = p.seed;
+  p.learner = run.learner;
+  p.env_steps_per_task = run.budget.env_steps_per_task;
+  if (s.num_tasks) {
+    if (*s.num_tasks < 1 || *s.num_tasks > kMaxTasks)
+      bad("num_tasks", "must be in 1.." + std::to_string(kMaxTasks) + ", got " + std::to_string(*s.num_tasks));
+    p.evo.num_tasks = *s.num_tasks;
+  }
+
+  if (s.output_dir.empty()) bad("output_dir", "must not be empty");
+  p.output_dir = s.output_dir;
+  if (s.learners.empty()) bad("learners", "must name at least one learner action");
+  for (const auto& l : s.learners)
+    if (l.empty()) bad("learners", "contains an empty action name");
+  if (!positiveUpTo(s.server_timeout, 1e6)) bad("server_timeout", "must be in (0, 1e6] s");
+  if (s.learners.size() > 4096)
+    bad("learners", "names " + std::to_string(s.learners.size()) + " learners, at most 4096");
+  p.learners = s.learners;
+  p.server_timeout = s.server_timeout;
+  if (s.wait_subscribers < 0 || s.wait_subscribers > 1000)
+    bad("wait_subscribers", "must be in 0..1000, got " + std::to_string(s.wait_subscribers));
+  p.wait_subscribers = s.wait_subscribers;
+  if (!inRange(s.linger, 0.0, 3600.0)) bad("linger", "must be in [0, 3600] s");
+  p.linger = s.linger;
+  if (s.resume && s.overwrite)
+    bad("overwrite", "and resume are both true: continue the run (resume) or start over (overwrite)");
+  p.resume = s.resume;
+  p.overwrite = s.overwrite;
+  if (!positiveUpTo(s.heartbeat_timeout, 1e6)) bad("heartbeat_timeout", "must be in (0, 1e6] s");
+  p.heartbeat_timeout = s.heartbeat_timeout;
+  if (!positiveUpTo(s.lost_timeout, 1e6)) bad("lost_timeout", "must be in (0, 1e6] s");
+  p.lost_timeout = s.lost_timeout;
+  if (s.task_attempts < 1 || s.task_attempts > 100)
+    bad("task_attempts", "must be in 1..100, got " + std::to_string(s.task_attempts));
+  p.task_attempts = s.task_attempts;
+  return p;
+}
+
+RunSettings runSettings(const NodeParams& p) {
+  const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(p.problem);
+  RunSettings s;
+  s.evo = p.evo;
+  s.problem = p.problem;
+  s.shape = pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64};
+  s.steps_per_env = p.learner.steps_per_env;
+  s.num_envs = p.learner.num_envs;
+  s.eval_episodes = p.learner.eval_episodes;
+  s.objective_names = info.objective_names;
+  return s;
+}
+
+}  // namespace pgmorl_evolution
