@@ -13,7 +13,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pgmorl_core pgmorl_ros
+  LIBRARIES pgmorl_core pgmorl_ros pgmorl_analysis
   CATKIN_DEPENDS roscpp pgmorl_msgs visualization_msgs
   DEPENDS EIGEN3
   CFG_EXTRAS pgmorl-extras.cmake)
@@ -27,7 +27,8 @@ add_library(pgmorl_core ${PGMORL_CORE_SOURCES})
 target_link_libraries(pgmorl_core Eigen3::Eigen)
 
 # ---- Pareto analysis library (ROS-free: families by embedding + k-means, continuous front with
-# qhull's Delaunay triangulation, policy blending); linked by target name by the tools and pgmorl_sim ----
+# qhull's Delaunay triangulation, policy blending); exported with the package (the evolution's ~pick
+# interpolates with it) ----
 find_package(Qhull CONFIG REQUIRED)
 file(GLOB PGMORL_ANALYSIS_SOURCES CONFIGURE_DEPENDS src/analysis/*.cpp)
 add_library(pgmorl_analysis ${PGMORL_ANALYSIS_SOURCES})
