@@ -1,33 +1,27 @@
 // evolution_node: one PGMORL run (or a baseline) over any number of learner_nodes; a thin adapter
 // over ROS-free libraries. Reads the problem config (loaded into the private namespace by the
-// launch file) and the launch overrides; pgmorl_evolution::Run owns the run (policies, stages,
-// checkpoint, outputs) and pgmorl_evolution::LearnerPool hands each stage's tasks to the learners
-// as they become free (a learner that dies or stops sending feedback loses its task to another;
-// a failed task is retried). The node sends goals and converts results through the Task action,
-// publishes the archive, the population and statistics (latched) per stage, writes the reference's
-// text layout per stage, checkpoints every stage (<output_dir>/checkpoint.bin, atomic) and resumes
-// from it (~resume), and at the end writes the archive's policy states with a manifest. ~pick
-// serves the archived policy nearest an objective vector or best for a preference.
+// launch file) and the launch overrides into pgmorl_evolution::NodeSettings, which
+// makeNodeParams checks; pgmorl_evolution::Run owns the run (policies, roots, stages, checkpoint,
+// outputs) and pgmorl_evolution::LearnerPool hands each stage's tasks, the roots' evaluations
+// first, to the learners as they become free (a learner that dies or stops sending feedback loses
+// its task to another; a failed task is retried). The node sends goals and converts results
+// through the Task action, publishes the archive, the population and statistics (latched) per
+// stage, writes the reference's text layout per stage, checkpoints every stage
+// (<output_dir>/checkpoint.bin, atomic) and resumes from it (~resume), and at the end writes the
+// archive's policy states with a manifest and the run summary. ~pick answers from a
+// pgmorl_evolution::PickArchive: the archived policy nearest an objective vector or best for a
+// preference, or an interpolated one on the continuous front.
 // Single-threaded main loop; actionlib clients spin their own thread; the pick service runs on a
-// one-thread spinner and only reads a mutex-guarded copy of the archive.
+// one-thread spinner and only reads the PickArchive (mutex-guarded).
 // Exit code 0 on a finished run, 1 on bad parameters, a bad checkpoint or a failed task.
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,10 +29,7 @@
 #include <actionlib/client/simple_action_client.h>
 #include <ros/ros.h>
 
-#include <pgmorl/hypervolume.h>
-#include <pgmorl/policy_pick.h>
 #include <pgmorl/policy_state.h>
-#include <pgmorl/weights.h>
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl/ros/params.h>
 #include <pgmorl_evolution/checkpoint.h>
@@ -46,7 +37,9 @@
 #include <pgmorl_evolution/evolution.h>
 #include <pgmorl_evolution/front_report.h>
 #include <pgmorl_evolution/learner_pool.h>
+#include <pgmorl_evolution/node_params.h>
 #include <pgmorl_evolution/output.h>
+#include <pgmorl_evolution/pick.h>
 #include <pgmorl_evolution/ros/conversions.h>
 #include <pgmorl_evolution/run.h>
 #include <pgmorl_msgs/GenerationStats.h>
@@ -54,8 +47,6 @@
 #include <pgmorl_msgs/PickPolicy.h>
 #include <pgmorl_msgs/TaskAction.h>
 #include <pgmorl_learner/config_msg.h>
-#include <pgmorl_sim/env.h>
-#include <pgmorl_sim/rollout.h>
 
 namespace
 {
@@ -67,27 +58,7 @@ double secondsSince(Clock::time_point t0)
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Everything the node reads at start, validated before anything is written.
-struct NodeParams
-{
-  std::string problem;                 // registry name
-  std::string algorithm_name = "pgmorl";
-  uint64_t seed = 0;                   // run seed (network inits, selection RNG, env seeds)
-  std::string profile = "paper";       // budget profile section profile_<name>
-  std::string output_dir;              // run folder (created at the first stage end)
-  std::vector<std::string> learners;   // action namespaces of the learner_nodes
-  double env_steps_per_task = 0;       // per-task budget [env steps]
-  pgmorl_learner::MopgConfig learner;  // the learner section with the profile's sizes, sent with every task
-  double server_timeout = 60.0;        // wait for each learner's action server [s]
-  int wait_subscribers = 0;            // front subscribers to wait for before starting [-]
-  double linger = 2.0;                 // stay up after the last publication [s]
-  bool resume = false;                 // continue from <output_dir>/checkpoint.bin
-  bool overwrite = false;              // start afresh over an existing run in output_dir
-  double heartbeat_timeout = 600.0;    // a running task with no feedback for this long is lost [s]
-  double lost_timeout = 5.0;           // a learner whose action server is gone this long is lost [s]
-  int task_attempts = 3;               // tries of a task whose learner reports failure before it is dropped [-]
-  pgmorl_evolution::EvolutionConfig evo;
-};
+using pgmorl_evolution::NodeParams;
 
 // Reads one parameter of the private namespace (pgmorl::readParam: missing required key or wrong
 // type -> std::invalid_argument naming the full key).
@@ -95,11 +66,6 @@ template <typename T>
 bool readParam(const ros::NodeHandle& pnh, const std::string& key, T& out, bool required)
 {
   return pgmorl::readParam(pnh, key, out, required, "evolution_node", " (is the problem config loaded?)");
-}
-
-[[noreturn]] void badValue(const ros::NodeHandle& pnh, const std::string& key, const std::string& why)
-{
-  throw std::invalid_argument("evolution_node: parameter " + pnh.resolveName(key) + " " + why);
 }
 
 // The private parameter tree in the config loader's types.
@@ -147,12 +113,6 @@ pgmorl_evolution::ConfigValue fromXmlRpc(XmlRpc::XmlRpcValue& v)
 // same strict loader as the files themselves; the node's own keys are the others allowed there.
 NodeParams readParameters(const ros::NodeHandle& pnh)
 {
-  NodeParams p;
-  static const std::set<std::string> kNodeKeys = {
-    "algorithm", "seed",   "num_tasks",         "profile",      "output_dir",    "learners",    "server_timeout",
-    "linger",    "resume", "overwrite",         "wait_subscribers", "heartbeat_timeout", "lost_timeout",
-    "task_attempts", "config_file"
-  };
   std::string config_file;
   readParam(pnh, "config_file", config_file, false);
   XmlRpc::XmlRpcValue tree;
@@ -162,86 +122,32 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   const pgmorl_evolution::ConfigSource source{ "evolution_node: parameters of " + pnh.getNamespace() +
                                                    (config_file.empty() ? "" : " (config " + config_file + ")"),
                                                pnh.getNamespace() + "/" };
-  const pgmorl_evolution::ProblemConfig config = pgmorl_evolution::parseProblemConfig(fromXmlRpc(tree), source, kNodeKeys);
-  p.problem = config.problem;
-  readParam(pnh, "algorithm", p.algorithm_name, false);
-  pgmorl_evolution::Algorithm alg;
+  const pgmorl_evolution::ProblemConfig config =
+      pgmorl_evolution::parseProblemConfig(fromXmlRpc(tree), source, pgmorl_evolution::nodeParamKeys());
+  pgmorl_evolution::NodeSettings s;
+  readParam(pnh, "algorithm", s.algorithm, false);
+  readParam(pnh, "seed", s.seed, false);
+  readParam(pnh, "profile", s.profile, false);
+  int num_tasks = 0;
+  if (readParam(pnh, "num_tasks", num_tasks, false))
+    s.num_tasks = num_tasks;
+  readParam(pnh, "output_dir", s.output_dir, true);
+  readParam(pnh, "learners", s.learners, true);
+  readParam(pnh, "server_timeout", s.server_timeout, false);
+  readParam(pnh, "wait_subscribers", s.wait_subscribers, false);
+  readParam(pnh, "linger", s.linger, false);
+  readParam(pnh, "resume", s.resume, false);
+  readParam(pnh, "overwrite", s.overwrite, false);
+  readParam(pnh, "heartbeat_timeout", s.heartbeat_timeout, false);
+  readParam(pnh, "lost_timeout", s.lost_timeout, false);
+  readParam(pnh, "task_attempts", s.task_attempts, false);
   try
   {
-    alg = pgmorl_evolution::parseAlgorithm(p.algorithm_name);
+    return pgmorl_evolution::makeNodeParams(config, s);
   }
-  catch (const std::exception& e)
+  catch (const pgmorl_evolution::BadNodeParam& e)
   {
-    badValue(pnh, "algorithm", "= '" + p.algorithm_name + "' is unknown (pgmorl|ra|pfa|moead|random)");
-  }
-  int seed = 0;
-  if (readParam(pnh, "seed", seed, false) && seed < 0)
-    badValue(pnh, "seed", "must be >= 0, got " + std::to_string(seed));
-  p.seed = static_cast<uint64_t>(seed);
-
-  // budget profile: the config's evolution and learner settings with the profile's sizes
-  readParam(pnh, "profile", p.profile, false);
-  const pgmorl_evolution::RunConfig run = config.run(p.profile);
-  p.evo = run.evolution;
-  p.evo.algorithm = alg;
-  p.evo.seed = p.seed;
-  p.learner = run.learner;
-  p.env_steps_per_task = run.budget.env_steps_per_task;
-  if (readParam(pnh, "num_tasks", p.evo.num_tasks, false) &&
-      (p.evo.num_tasks < 1 || p.evo.num_tasks > pgmorl_evolution::kMaxTasks))
-    badValue(pnh, "num_tasks", "must be in 1.." + std::to_string(pgmorl_evolution::kMaxTasks) + ", got " +
-                                   std::to_string(p.evo.num_tasks));
-
-  readParam(pnh, "output_dir", p.output_dir, true);
-  if (p.output_dir.empty())
-    badValue(pnh, "output_dir", "must not be empty");
-  readParam(pnh, "learners", p.learners, true);
-  if (p.learners.empty())
-    badValue(pnh, "learners", "must name at least one learner action");
-  for (const auto& l : p.learners)
-    if (l.empty())
-      badValue(pnh, "learners", "contains an empty action name");
-  readParam(pnh, "server_timeout", p.server_timeout, false);
-  if (!(p.server_timeout > 0.0 && p.server_timeout <= 1e6))
-    badValue(pnh, "server_timeout", "must be in (0, 1e6] s");
-  if (p.learners.size() > 4096)
-    badValue(pnh, "learners", "names " + std::to_string(p.learners.size()) + " learners, at most 4096");
-  readParam(pnh, "wait_subscribers", p.wait_subscribers, false);
-  if (p.wait_subscribers < 0 || p.wait_subscribers > 1000)
-    badValue(pnh, "wait_subscribers", "must be in 0..1000, got " + std::to_string(p.wait_subscribers));
-  readParam(pnh, "linger", p.linger, false);
-  if (!(p.linger >= 0.0 && p.linger <= 3600.0))
-    badValue(pnh, "linger", "must be in [0, 3600] s");
-  readParam(pnh, "resume", p.resume, false);
-  readParam(pnh, "overwrite", p.overwrite, false);
-  if (p.resume && p.overwrite)
-    badValue(pnh, "overwrite", "and resume are both true: continue the run (resume) or start over (overwrite)");
-  readParam(pnh, "heartbeat_timeout", p.heartbeat_timeout, false);
-  if (!(p.heartbeat_timeout > 0.0 && p.heartbeat_timeout <= 1e6))
-    badValue(pnh, "heartbeat_timeout", "must be in (0, 1e6] s");
-  readParam(pnh, "lost_timeout", p.lost_timeout, false);
-  if (!(p.lost_timeout > 0.0 && p.lost_timeout <= 1e6))
-    badValue(pnh, "lost_timeout", "must be in (0, 1e6] s");
-  if (readParam(pnh, "task_attempts", p.task_attempts, false) && (p.task_attempts < 1 || p.task_attempts > 100))
-    badValue(pnh, "task_attempts", "must be in 1..100, got " + std::to_string(p.task_attempts));
-  return p;
-}
-
-// Creates a folder and its parents; throws std::runtime_error naming it.
-void makeDirs(const std::string& path)
-{
-  std::string cur;
-  std::stringstream ss(path);
-  std::string part;
-  if (!path.empty() && path[0] == '/')
-    cur = "/";
-  while (std::getline(ss, part, '/'))
-  {
-    if (part.empty())
-      continue;
-    cur += part + "/";
-    if (mkdir(cur.c_str(), 0775) != 0 && errno != EEXIST)
-      throw std::runtime_error("evolution_node: cannot create folder " + cur);
+    throw std::invalid_argument("evolution_node: parameter " + pnh.resolveName(e.key) + " " + e.why());
   }
 }
 
@@ -343,51 +249,38 @@ class EvolutionNode
 {
 public:
   EvolutionNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeParams params)
-    : p_(std::move(params)), info_(pgmorl_sim::problemInfo(p_.problem)), run_(runSettings(p_, info_))
+    : p_(std::move(params)), run_(pgmorl_evolution::runSettings(p_)), pick_(p_.problem, p_.evo.obj_dim)
   {
     front_pub_ = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/pareto_front", 1, true);
     pop_pub_ = nh.advertise<pgmorl_msgs::ParetoFront>("/pgmorl/population", 1, true);
     stats_pub_ = nh.advertise<pgmorl_msgs::GenerationStats>("/pgmorl/generation_stats", 1, true);
     pick_srv_ = pnh.advertiseService("pick", &EvolutionNode::pick, this);
-    checkpoint_path_ = p_.output_dir + "/checkpoint.bin";
+    checkpoint_path_ = pgmorl_evolution::checkpointPath(p_.output_dir);
   }
 
-  static pgmorl_evolution::RunSettings runSettings(const NodeParams& p, const pgmorl_sim::ProblemInfo& info)
-  {
-    pgmorl_evolution::RunSettings s;
-    s.evo = p.evo;
-    s.problem = p.problem;
-    s.shape = pgmorl::NetShape{ info.obs_dim, info.act_dim, info.obj_dim, 64 };
-    s.steps_per_env = p.learner.steps_per_env;
-    s.num_envs = p.learner.num_envs;
-    s.eval_episodes = p.learner.eval_episodes;
-    s.objective_names = info.objective_names;
-    return s;
-  }
-
-  // With ~resume: loads and checks the checkpoint before anything else happens (throws
-  // std::invalid_argument / std::runtime_error naming the file and the problem; nothing written).
+  // With ~resume: loads and checks the checkpoint before anything else happens; without, refuses
+  // to replace an earlier run unless ~overwrite (throws std::invalid_argument / std::runtime_error
+  // naming the file and the problem; nothing written).
   void loadResume()
   {
-    struct stat st;
-    if (!p_.resume)
-    {
-      const std::string summary = p_.output_dir + "/run_summary.txt";
-      const bool has_checkpoint = stat(checkpoint_path_.c_str(), &st) == 0;
-      const bool finished = stat(summary.c_str(), &st) == 0;
-      if ((has_checkpoint || finished) && !p_.overwrite)
-        throw std::invalid_argument("evolution_node: " + p_.output_dir + " already holds " +
-                                    (finished ? "a finished run" : "the checkpoint of a run") +
-                                    ": pass resume:=true to continue it or overwrite:=true to start over (or choose "
-                                    "another output_dir); nothing was changed");
-      return;
-    }
-    if (stat(checkpoint_path_.c_str(), &st) != 0)
-      throw std::runtime_error("evolution_node: resume:=true but there is no checkpoint " + checkpoint_path_);
-    const pgmorl_evolution::Checkpoint c = pgmorl_evolution::loadCheckpoint(checkpoint_path_);
+    std::optional<pgmorl_evolution::Checkpoint> c;
     try
     {
-      resume_tasks_ = run_.resume(c);  // checks the identity, then replays and verifies
+      c = pgmorl_evolution::openRunDir(p_.output_dir, p_.resume, p_.overwrite);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::invalid_argument(std::string("evolution_node: ") + e.what());
+    }
+    catch (const std::runtime_error& e)
+    {
+      throw std::runtime_error(std::string("evolution_node: ") + e.what());
+    }
+    if (!c)
+      return;
+    try
+    {
+      resume_tasks_ = run_.resume(*c);  // checks the identity, then replays and verifies
     }
     catch (const std::exception& e)
     {
@@ -395,25 +288,32 @@ public:
                                   "; nothing was changed");
     }
     resumed_ = true;
-    resumed_elapsed_ = c.elapsed_seconds;
+    resumed_elapsed_ = c->elapsed_seconds;
   }
 
   // Runs to the end; throws std::runtime_error on a failed task or I/O error.
   void run()
   {
     connectLearners();
-    makeDirs(p_.output_dir);  // parameters and learners are fine: the recorder may start now
-    lockOutputDir();
+    // parameters and learners are fine: the recorder may start now
+    try
+    {
+      pgmorl_evolution::makeDirs(p_.output_dir);
+      lock_.emplace(p_.output_dir);
+    }
+    catch (const std::runtime_error& e)
+    {
+      throw std::runtime_error(std::string("evolution_node: ") + e.what());
+    }
     waitForSubscribers();
     t_start_ = Clock::now();
     const auto& sched = p_.evo.schedule;
-    budget_steps_ = run_.budgetEnvSteps();
     ROS_INFO("evolution_node: %s, %s, seed %lu, profile %s: %d tasks, T_total %d iterations (warm-up %d, %d "
              "generations of %d), %d x %d env steps per iteration, budget %lu env steps, %zu learner(s), output %s",
              p_.problem.c_str(), p_.algorithm_name.c_str(), static_cast<unsigned long>(p_.seed), p_.profile.c_str(),
              p_.evo.num_tasks, sched.total_iters, sched.warmup_iters, sched.numGenerations(), sched.update_iter,
-             p_.learner.steps_per_env, p_.learner.num_envs, static_cast<unsigned long>(budget_steps_), pool_->size(),
-             p_.output_dir.c_str());
+             p_.learner.steps_per_env, p_.learner.num_envs, static_cast<unsigned long>(run_.budgetEnvSteps()),
+             pool_->size(), p_.output_dir.c_str());
 
     std::vector<pgmorl_evolution::Task> tasks;
     uint32_t stage = 0;
@@ -432,20 +332,23 @@ public:
     }
     else
     {
-      struct stat st;
-      if (stat(checkpoint_path_.c_str(), &st) == 0)
+      if (p_.overwrite && std::ifstream(checkpoint_path_).good())
         ROS_WARN("evolution_node: overwrite:=true: the earlier run's checkpoint %s will be replaced",
                  checkpoint_path_.c_str());
-      std::remove((p_.output_dir + "/run_summary.txt").c_str());  // this run is not finished
-      // warm-up roots: one fresh policy per grid weight (graph roots only), evaluated as snapshots are
-      const std::string problem = p_.problem;
-      const int episodes = p_.learner.eval_episodes;
-      const uint64_t seed = p_.seed;
-      tasks = run_.start(
-          [&](const pgmorl::PolicyState& st) {
-            return pgmorl_sim::evaluate(st, problem, episodes, seed).mean_objectives;
-          },
-          p_.seed);
+      std::remove(pgmorl_evolution::runSummaryPath(p_.output_dir).c_str());  // this run is not finished
+      // warm-up roots: one fresh policy per grid weight (graph roots only), evaluated by the
+      // learners as every snapshot is (tasks of 0 iterations)
+      const std::vector<pgmorl_evolution::Task> roots = run_.rootTasks(p_.seed);
+      auto evaluations = runStage(roots, 0, 0);
+      try
+      {
+        tasks = run_.startFromRoots(roots, evaluations);
+      }
+      catch (const std::invalid_argument& e)
+      {
+        throw std::runtime_error(std::string("evolution_node: ") + e.what());
+      }
+      ROS_INFO("evolution_node: %zu warm-up roots evaluated by the learners", roots.size());
     }
     while (!tasks.empty() && ros::ok())
     {
@@ -470,7 +373,15 @@ public:
     if (!ros::ok())
       throw std::runtime_error("evolution_node: shut down before the run finished (stage " + std::to_string(stage) + ")");
     run_.savePolicies(p_.output_dir + "/policies");
-    writeRunSummary();
+    try
+    {
+      pgmorl_evolution::writeRunSummary(pgmorl_evolution::runSummaryPath(p_.output_dir), run_,
+                                        { p_.profile, secondsSince(t_start_), pool_->lostLearners() });
+    }
+    catch (const std::runtime_error& e)
+    {
+      throw std::runtime_error(std::string("evolution_node: ") + e.what());
+    }
     ROS_INFO("evolution_node: finished in %.1f s: %zu archive points, HV %.6g, %lu env steps, %d failed task(s); "
              "output in %s",
              secondsSince(t_start_), run_.evolution().archive().size(), last_hv_,
@@ -479,27 +390,6 @@ public:
   }
 
 private:
-  // Holds <output_dir>/.lock (flock) for the node's lifetime, so two runs never share a folder
-  // (their checkpoints, manifests and temporary files would overwrite each other). The kernel
-  // drops the lock when the process ends, however it ends.
-  void lockOutputDir()
-  {
-    const std::string path = p_.output_dir + "/.lock";
-    lock_fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (lock_fd_ < 0)
-      throw std::runtime_error("evolution_node: cannot open " + path + ": " + std::strerror(errno));
-    if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
-    {
-      char holder[32] = { 0 };
-      (void)!::pread(lock_fd_, holder, sizeof holder - 1, 0);
-      throw std::runtime_error("evolution_node: " + p_.output_dir + " is in use by another run (pid " +
-                               std::string(holder) + "); choose another output_dir");
-    }
-    const std::string pid = std::to_string(::getpid()) + "\n";
-    (void)!::ftruncate(lock_fd_, 0);
-    (void)!::pwrite(lock_fd_, pid.data(), pid.size(), 0);
-  }
-
   // Waits for every learner's action server, then hands them to the pool.
   void connectLearners()
   {
@@ -617,7 +507,7 @@ private:
     const double hv = archive.hypervolume;
     const double sp = archive.sparsity;
     last_hv_ = hv;
-    updatePickArchive();
+    pick_.update(run_);
     front_pub_.publish(frontMsg(archive));
     pop_pub_.publish(frontMsg(pgmorl_evolution::populationReport(run_, stage)));
 
@@ -629,7 +519,7 @@ private:
     s.generation = stage;
     s.num_generations = static_cast<uint32_t>(p_.evo.schedule.numGenerations());
     s.total_env_steps = run_.envSteps();
-    s.budget_env_steps = budget_steps_;
+    s.budget_env_steps = run_.budgetEnvSteps();
     s.population_size = static_cast<uint32_t>(run_.evolution().population().size());
     s.archive_size = static_cast<uint32_t>(run_.evolution().archive().size());
     s.num_tasks = num_tasks;
@@ -643,112 +533,46 @@ private:
     ROS_INFO("evolution_node: generation %u/%d%s | env steps %lu/%lu | archive %zu | HV %.6g | sparsity %.6g | "
              "elapsed %.0f s | ETA %.0f s (RL %.1f s, selection %.2f s)",
              stage, p_.evo.schedule.numGenerations(), stage == 0 ? " (warm-up)" : "",
-             static_cast<unsigned long>(run_.envSteps()), static_cast<unsigned long>(budget_steps_), run_.evolution().archive().size(),
+             static_cast<unsigned long>(run_.envSteps()), static_cast<unsigned long>(run_.budgetEnvSteps()), run_.evolution().archive().size(),
              hv, sp, elapsed, eta, rl_s, sel_s);
   }
 
-  // Copies the archive (objectives, weights, states) for the pick service.
-  void updatePickArchive()
-  {
-    std::vector<pgmorl::PolicyState> core_states;
-    pgmorl::Manifest m = run_.pickArchive(&core_states);
-    std::vector<pgmorl_msgs::PolicyState> states(core_states.size());
-    for (std::size_t i = 0; i < core_states.size(); ++i)
-      pgmorl::toMsg(core_states[i], states[i]);
-    std::lock_guard<std::mutex> lock(pick_mutex_);
-    pick_archive_ = std::move(m);
-    pick_states_ = std::move(states);
-  }
-
-  // ~pick: nearest archived policy to req.objectives (Euclidean, raw or range-normalised), or the
-  // best one for req.weight (weighted sum of min-max normalised objectives), as pgmorl_pick does.
+  // ~pick: the request and the answer converted; PickArchive checks and picks.
   bool pick(pgmorl_msgs::PickPolicy::Request& req, pgmorl_msgs::PickPolicy::Response& res)
   {
-    std::lock_guard<std::mutex> lock(pick_mutex_);
-    const std::size_t m = static_cast<std::size_t>(p_.evo.obj_dim);
-    auto fail = [&](const std::string& why) {
-      res.success = false;
-      res.message = "evolution_node ~pick: " + why;
+    pgmorl_evolution::PickRequest q;
+    q.objectives = req.objectives;
+    q.weight = req.weight;
+    q.normalized = req.normalized;
+    q.interpolate = req.interpolate;
+    q.blend_across = req.blend_across;
+    if (req.tolerance != 0.0)
+      q.tolerance = req.tolerance;
+    const pgmorl_evolution::PickResult r = pick_.pick(q);
+    res.success = r.success;
+    if (!r.success)
+    {
+      res.message = "evolution_node ~pick: " + r.message;
       ROS_WARN("%s", res.message.c_str());
       return true;
-    };
-    const bool by_obj = !req.objectives.empty(), by_weight = !req.weight.empty();
-    if (by_obj == by_weight)
-      return fail(by_obj ? "give either objectives or weight, not both" : "give objectives or weight (both are empty)");
-    const auto& v = by_obj ? req.objectives : req.weight;
-    const char* what = by_obj ? "objectives" : "weight";
-    if (v.size() != m)
-      return fail(std::string(what) + " has " + std::to_string(v.size()) + " entries but " + p_.problem + " has " +
-                  std::to_string(m) + " objectives");
-    for (std::size_t i = 0; i < m; ++i)
-      if (!std::isfinite(v[i]))
-        return fail(std::string(what) + "[" + std::to_string(i) + "] is not finite");
-    if (pick_archive_.entries.empty())
-      return fail("the archive is empty (no generation has finished yet)");
-    std::size_t k = 0;
-    double score = 0.0;
-    try
-    {
-      k = by_obj ? pgmorl::pickNearestObjectives(pick_archive_, v, req.normalized, &score)
-                 : pgmorl::pickForPreference(pick_archive_, v, &score);
     }
-    catch (const std::exception& e)
-    {
-      return fail(e.what());
-    }
-    const auto& e = pick_archive_.entries[k];
-    res.success = true;
-    res.policy_id = static_cast<uint64_t>(e.policy_id);
-    res.objectives = e.objectives;
-    res.weight = e.weight;
-    res.generation = static_cast<uint32_t>(e.generation);
-    res.score = score;
-    res.policy = pick_states_[k];
-    std::ostringstream msg;
-    msg << "policy " << e.policy_id << " of " << pick_archive_.entries.size() << " archived, "
-        << (by_obj ? (req.normalized ? "normalised distance " : "distance ") : "utility ") << score;
-    res.message = msg.str();
+    res.message = r.message;
+    res.policy_id = static_cast<uint64_t>(r.policy_id);
+    res.objectives = r.objectives;
+    res.weight = r.weight;
+    res.generation = r.generation;
+    res.score = r.score;
+    pgmorl::toMsg(r.policy, res.policy);
+    res.interpolated = r.interpolated;
+    res.between_families = r.between_families;
+    res.corner_ids.assign(r.corner_ids.begin(), r.corner_ids.end());
+    res.coefficients = r.coefficients;
+    res.corner_families.assign(r.corner_families.begin(), r.corner_families.end());
+    res.num_families = static_cast<uint32_t>(r.num_families);
     return true;
   }
 
-  // <output_dir>/policies/<id>.policy for every archive member + policies/manifest.csv.
-  // <output_dir>/run_summary.txt, written last and atomically: its presence marks a finished run
-  // (the experiment runner skips such runs); one "key value" pair per line.
-  void writeRunSummary()
-  {
-    const std::string path = p_.output_dir + "/run_summary.txt", tmp = path + ".tmp";
-    {
-      std::ofstream f(tmp);
-      if (!f)
-        throw std::runtime_error("evolution_node: cannot write " + tmp);
-      const pgmorl::Front af = run_.evolution().archive().objectives();
-      f.precision(17);
-      f << "problem " << p_.problem << "\n"
-        << "algorithm " << pgmorl_evolution::algorithmName(p_.evo.algorithm) << "\n"
-        << "seed " << p_.seed << "\n"
-        << "profile " << p_.profile << "\n"
-        << "num_tasks " << p_.evo.num_tasks << "\n"
-        << "env_steps " << run_.envSteps() << "\n"
-        << "budget_env_steps " << budget_steps_ << "\n"
-        << "selected_env_steps " << run_.selectedEnvSteps() << "\n"
-        << "env_steps_per_iteration "
-        << static_cast<uint64_t>(p_.evo.num_tasks) * static_cast<uint64_t>(p_.learner.steps_per_env) * p_.learner.num_envs << "\n"
-        << "wall_seconds " << secondsSince(t_start_) << "\n"
-        << "stages " << run_.stagesDone() << "\n"
-        << "archive_size " << af.size() << "\n"
-        << "hypervolume " << pgmorl::hypervolume(af) << "\n"
-        << "sparsity " << pgmorl::sparsity(af) << "\n"
-        << "failed_tasks " << run_.failedTasks() << "\n"
-        << "lost_learners " << pool_->lostLearners() << "\n";
-      if (!f)
-        throw std::runtime_error("evolution_node: write error on " + tmp);
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw std::runtime_error("evolution_node: cannot rename " + tmp + " to " + path);
-  }
-
   NodeParams p_;
-  pgmorl_sim::ProblemInfo info_;
   pgmorl_evolution::Run run_;  // the run itself: evolution, policies, counters, checkpoint, outputs
   std::unique_ptr<pgmorl_evolution::LearnerPool> pool_;  // the learners: dispatch and failover
   uint32_t goal_stage_ = 0;  // stage and global iteration offset of the goals being sent
@@ -757,13 +581,9 @@ private:
   bool resumed_ = false;             // loadResume() restored run_ from the checkpoint
   double resumed_elapsed_ = 0.0;     // wall time of the run before the resume [s]
   std::vector<pgmorl_evolution::Task> resume_tasks_;
-  int lock_fd_ = -1;  // flock on <output_dir>/.lock, held until the process ends
+  std::optional<pgmorl_evolution::OutputDirLock> lock_;  // held until the process ends
   ros::ServiceServer pick_srv_;
-  // the pick service's copy of the archive (updated after every stage; guarded by pick_mutex_)
-  std::mutex pick_mutex_;
-  pgmorl::Manifest pick_archive_;
-  std::vector<pgmorl_msgs::PolicyState> pick_states_;
-  uint64_t budget_steps_ = 0;
+  pgmorl_evolution::PickArchive pick_;  // the pick service's copy of the archive (updated after every stage)
   double last_hv_ = 0.0;
   Clock::time_point t_start_ = Clock::now();
   ros::Publisher front_pub_, pop_pub_, stats_pub_;
@@ -780,7 +600,6 @@ int main(int argc, char** argv)
   ros::NodeHandle pnh("~");
   try
   {
-    pgmorl_sim::installMujocoHandlers();
     NodeParams p = readParameters(pnh);
     EvolutionNode node(nh, pnh, std::move(p));  // Evolution's own checks (RA/PFA sizes, ...) throw here
     node.loadResume();                           // a bad checkpoint stops here, before anything is written

@@ -1,12 +1,14 @@
 // rostest client of evolution_failover.test: a learner_node killed (SIGKILL) in the middle of a
 // task loses that task to the other learner and the run completes with its full budget; and the
 // evolution_node ~pick service: empty archive, nearest objectives (raw and range-normalised) and
-// best-for-preference picks equal a brute-force search over the final published front, bad
+// best-for-preference picks equal a brute-force search over the final published front, interpolated
+// picks lie between two neighbours of the front with the coefficients that place them there, bad
 // requests (length mismatch, NaN, both or neither given) are refused with a message.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -33,12 +35,13 @@ namespace
 using pgmorl::test_support::waitFor;
 
 pgmorl_msgs::PickPolicy::Response callPick(const std::vector<double>& obj, const std::vector<double>& w,
-                                           bool normalized = false)
+                                           bool normalized = false, bool interpolate = false)
 {
   pgmorl_msgs::PickPolicy srv;
   srv.request.objectives = obj;
   srv.request.weight = w;
   srv.request.normalized = normalized;
+  srv.request.interpolate = interpolate;
   EXPECT_TRUE(ros::service::call("/evolution_node/pick", srv));
   return srv.response;
 }
@@ -183,6 +186,52 @@ TEST(EvolutionFailover, KilledLearnerLosesItsTaskAndRunCompletesAndPickWorks)
     ASSERT_TRUE(r.success) << r.message;
     EXPECT_EQ(r.policy_id, last.points[best].policy_id) << "weight " << w[0] << "," << w[1];
     EXPECT_NEAR(r.score, best_u, 1e-12);
+  }
+
+  // interpolated: the midpoint of two neighbours on the front (sorted by the first objective; the
+  // small archive is one family) comes back as their half-and-half blend, and the front point of a
+  // preference is the coefficient-weighted sum of its two corners, which are neighbours
+  {
+    std::vector<pgmorl_msgs::ObjectiveVector> sorted = last.points;
+    std::sort(sorted.begin(), sorted.end(),
+              [](const auto& a, const auto& b) { return a.objectives[0] < b.objectives[0]; });
+    const std::size_t k = sorted.size() / 2 - 1;  // sorted has >= 2 points
+    const auto& a = sorted[k];
+    const auto& b = sorted[k + 1];
+    const std::vector<double> mid = { 0.5 * (a.objectives[0] + b.objectives[0]),
+                                      0.5 * (a.objectives[1] + b.objectives[1]) };
+    const auto r = callPick(mid, {}, false, true);
+    ASSERT_TRUE(r.success) << r.message;
+    EXPECT_TRUE(r.interpolated);
+    EXPECT_FALSE(r.between_families);
+    ASSERT_EQ(r.corner_ids.size(), 2u);
+    EXPECT_TRUE((r.corner_ids[0] == a.policy_id && r.corner_ids[1] == b.policy_id) ||
+                (r.corner_ids[0] == b.policy_id && r.corner_ids[1] == a.policy_id));
+    EXPECT_NEAR(r.coefficients[0], 0.5, 1e-9);
+    EXPECT_NEAR(r.objectives[0], mid[0], 1e-9 * (1 + std::fabs(mid[0])));
+    EXPECT_NEAR(r.objectives[1], mid[1], 1e-9 * (1 + std::fabs(mid[1])));
+    EXPECT_NEAR(r.score, 0.0, 1e-9);
+    EXPECT_NO_THROW(pgmorl::fromMsg(r.policy).validate());
+    EXPECT_EQ(r.policy.obs_dim, 8u);
+
+    const auto p = callPick({}, { 0.5, 0.5 }, false, true);
+    ASSERT_TRUE(p.success) << p.message;
+    ASSERT_EQ(p.corner_ids.size(), 2u);
+    std::vector<double> sum(2, 0.0), f0;
+    for (std::size_t c = 0; c < 2; ++c)
+      for (const auto& q : sorted)
+        if (q.policy_id == p.corner_ids[c])
+        {
+          for (std::size_t i = 0; i < 2; ++i)
+            sum[i] += p.coefficients[c] * q.objectives[i];
+          f0.push_back(q.objectives[0]);
+        }
+    ASSERT_EQ(f0.size(), 2u);
+    EXPECT_NEAR(p.objectives[0], sum[0], 1e-9 * (1 + std::fabs(sum[0])));
+    EXPECT_NEAR(p.objectives[1], sum[1], 1e-9 * (1 + std::fabs(sum[1])));
+    EXPECT_NEAR(p.coefficients[0] + p.coefficients[1], 1.0, 1e-12);
+    for (const auto& q : sorted)  // no archived point lies between the two corners
+      EXPECT_FALSE(q.objectives[0] > std::min(f0[0], f0[1]) && q.objectives[0] < std::max(f0[0], f0[1]));
   }
 
   // bad requests: refused with a message, the service keeps working
