@@ -64,9 +64,10 @@ TEST(NodeParams, ValuesComeFromTheConfigTheProfileAndTheOverrides) {
   const RunSettings rs = runSettings(p);
   EXPECT_EQ(rs.shape.obs_dim, 11);
   EXPECT_EQ(rs.shape.act_dim, 3);
-  EXPECT_EQ(rs.shape.obj_dim, 2);
+  EXPECT_EQ(rs.shape.obj_dim, 3);  // MO-Hopper-v3: speed, jump height, energy
   EXPECT_EQ(rs.steps_per_env, 512);
-  EXPECT_EQ(rs.objective_names.size(), 2u);
+  EXPECT_EQ(rs.objective_names.size(), 3u);
+  EXPECT_EQ(p.evo.obj_dim, 3);
 }
 
 TEST(NodeParams, BadSettingsNameTheirKey) {
