@@ -6,8 +6,10 @@
 // (pgmorl/analysis: families by t-SNE + k-means over the actors' parameters, computed from the
 // current archive at the first such request after each stage; segments or triangles per family;
 // the corners' parameters blended), as `pgmorl_pick --interpolate` does from a run's folder.
-// Thread-safe: update() (the main thread) and pick() (the service thread) share a mutex.
+// Thread-safe: update() (the main thread) swaps in a new copy under a short lock; pick() (the
+// service thread) works on the copy it found, so a long family computation never holds up update().
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -68,19 +70,24 @@ class PickArchive {
   std::size_t size() const;
 
  private:
-  PickResult interpolated(const PickRequest& r, bool by_obj) const;  // mu_ held
-  void computeFamilies() const;                                      // mu_ held
+  struct Data {
+    pgmorl::Manifest archive;
+    std::vector<pgmorl::PolicyState> states;
+    // computed at the first interpolated request (guarded by mu)
+    mutable std::mutex mu;
+    mutable std::vector<int> family;
+    mutable int num_families = 0;
+    mutable std::optional<pgmorl::analysis::ContinuousFront> front;
+  };
+  std::shared_ptr<const Data> current() const;
+  PickResult interpolated(const Data& d, const PickRequest& r, bool by_obj) const;  // d.mu held
+  void computeFamilies(const Data& d) const;                                        // d.mu held
 
   std::string problem_;
   std::size_t obj_dim_;
   pgmorl::analysis::FamilyOptions family_options_;
-  mutable std::mutex mu_;
-  pgmorl::Manifest archive_;
-  std::vector<pgmorl::PolicyState> states_;
-  // computed from the current copy at the first interpolated request
-  mutable std::vector<int> family_;
-  mutable int num_families_ = 0;
-  mutable std::optional<pgmorl::analysis::ContinuousFront> front_;
+  mutable std::mutex mu_;             // guards data_ (the pointer only)
+  std::shared_ptr<const Data> data_;  // never null
 };
 
 }  // namespace pgmorl_evolution

@@ -12,19 +12,21 @@ namespace pgmorl_evolution {
 namespace an = pgmorl::analysis;
 
 PickArchive::PickArchive(std::string problem, int obj_dim, an::FamilyOptions families)
-    : problem_(std::move(problem)), obj_dim_(static_cast<std::size_t>(obj_dim)), family_options_(std::move(families)) {}
+    : problem_(std::move(problem)),
+      obj_dim_(static_cast<std::size_t>(obj_dim)),
+      family_options_(std::move(families)),
+      data_(std::make_shared<Data>()) {}
 
 void PickArchive::update(pgmorl::Manifest archive, std::vector<pgmorl::PolicyState> states) {
   if (archive.entries.size() != states.size()) {
     throw std::invalid_argument("PickArchive::update: " + std::to_string(archive.entries.size()) + " entries but " +
                                 std::to_string(states.size()) + " states");
   }
+  auto d = std::make_shared<Data>();
+  d->archive = std::move(archive);
+  d->states = std::move(states);
   std::lock_guard<std::mutex> lock(mu_);
-  archive_ = std::move(archive);
-  states_ = std::move(states);
-  family_.clear();
-  num_families_ = 0;
-  front_.reset();
+  data_ = std::move(d);
 }
 
 void PickArchive::update(const Run& run) {
@@ -33,13 +35,17 @@ void PickArchive::update(const Run& run) {
   update(std::move(m), std::move(states));
 }
 
-std::size_t PickArchive::size() const {
+std::shared_ptr<const PickArchive::Data> PickArchive::current() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return archive_.entries.size();
+  return data_;
 }
 
+std::size_t PickArchive::size() const { return current()->archive.entries.size(); }
+
 PickResult PickArchive::pick(const PickRequest& req) const {
-  std::lock_guard<std::mutex> lock(mu_);
+  const std::shared_ptr<const Data> data = current();
+  const Data& d = *data;
+  const pgmorl::Manifest& archive = d.archive;
   PickResult res;
   auto fail = [&](const std::string& why) {
     res = PickResult();
@@ -56,22 +62,25 @@ PickResult PickArchive::pick(const PickRequest& req) const {
                 std::to_string(obj_dim_) + " objectives");
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i])) return fail(std::string(what) + "[" + std::to_string(i) + "] is not finite");
-  if (archive_.entries.empty()) return fail("the archive is empty (no generation has finished yet)");
+  if (archive.entries.empty()) return fail("the archive is empty (no generation has finished yet)");
   try {
-    if (req.interpolate) return interpolated(req, by_obj);
+    if (req.interpolate) {
+      std::lock_guard<std::mutex> lock(d.mu);
+      return interpolated(d, req, by_obj);
+    }
     double score = 0.0;
-    const std::size_t k = by_obj ? pgmorl::pickNearestObjectives(archive_, v, req.normalized, &score)
-                                 : pgmorl::pickForPreference(archive_, v, &score);
-    const auto& e = archive_.entries[k];
+    const std::size_t k = by_obj ? pgmorl::pickNearestObjectives(archive, v, req.normalized, &score)
+                                 : pgmorl::pickForPreference(archive, v, &score);
+    const auto& e = archive.entries[k];
     res.success = true;
     res.policy_id = e.policy_id;
     res.objectives = e.objectives;
     res.weight = e.weight;
     res.generation = static_cast<uint32_t>(e.generation);
     res.score = score;
-    res.policy = states_[k];
+    res.policy = d.states[k];
     std::ostringstream msg;
-    msg << "policy " << e.policy_id << " of " << archive_.entries.size() << " archived, "
+    msg << "policy " << e.policy_id << " of " << archive.entries.size() << " archived, "
         << (by_obj ? (req.normalized ? "normalised distance " : "distance ") : "utility ") << score;
     res.message = msg.str();
     return res;
@@ -80,9 +89,9 @@ PickResult PickArchive::pick(const PickRequest& req) const {
   }
 }
 
-void PickArchive::computeFamilies() const {
-  if (front_) return;
-  const std::size_t n = archive_.entries.size();
+void PickArchive::computeFamilies(const Data& d) const {
+  if (d.front) return;
+  const std::size_t n = d.archive.entries.size();
   if (obj_dim_ != 2 && obj_dim_ != 3)
     throw std::invalid_argument("interpolation needs 2 or 3 objectives, " + problem_ + " has " +
                                 std::to_string(obj_dim_));
@@ -90,25 +99,25 @@ void PickArchive::computeFamilies() const {
     throw std::invalid_argument("interpolation needs at least 2 archived policies, the archive has " +
                                 std::to_string(n));
   std::vector<std::vector<double>> objectives;
-  for (const auto& e : archive_.entries) objectives.push_back(e.objectives);
+  for (const auto& e : d.archive.entries) objectives.push_back(e.objectives);
   const bool tsne = family_options_.method == "tsne";
   if (n < 3 || (tsne && !(static_cast<double>(n) - 1.0 > family_options_.tsne.perplexity))) {
     // too few policies to embed: one family
-    family_.assign(n, 0);
-    num_families_ = 1;
+    d.family.assign(n, 0);
+    d.num_families = 1;
   } else {
-    const an::FamilyResult r = an::findFamilies(an::actorParameters(states_), objectives, family_options_);
-    family_ = r.family;
-    num_families_ = r.k;
+    const an::FamilyResult r = an::findFamilies(an::actorParameters(d.states), objectives, family_options_);
+    d.family = r.family;
+    d.num_families = r.k;
   }
-  front_.emplace(objectives, family_);
+  d.front.emplace(objectives, d.family);
 }
 
-PickResult PickArchive::interpolated(const PickRequest& req, bool by_obj) const {
+PickResult PickArchive::interpolated(const Data& d, const PickRequest& req, bool by_obj) const {
   if (!(req.tolerance >= 0.0) || !std::isfinite(req.tolerance))
     throw std::invalid_argument("tolerance must be finite and >= 0, got " + std::to_string(req.tolerance));
-  computeFamilies();
-  const an::FrontLocation loc = by_obj ? front_->locate(req.objectives) : front_->locatePreference(req.weight);
+  computeFamilies(d);
+  const an::FrontLocation loc = by_obj ? d.front->locate(req.objectives) : d.front->locatePreference(req.weight);
   if (!loc.found)
     throw std::invalid_argument(by_obj ? "the target is off the continuous front (outside every family's "
                                          "segments/triangles and every boundary between families)"
@@ -124,7 +133,7 @@ PickResult PickArchive::interpolated(const PickRequest& req, bool by_obj) const 
   PickResult res;
   res.interpolated = true;
   res.between_families = el.family < 0;
-  res.num_families = num_families_;
+  res.num_families = d.num_families;
   res.coefficients = loc.coefficients;
   std::size_t top = 0;
   for (std::size_t k = 1; k < loc.coefficients.size(); ++k)
@@ -133,25 +142,25 @@ PickResult PickArchive::interpolated(const PickRequest& req, bool by_obj) const 
   res.weight.assign(obj_dim_, 0.0);
   for (std::size_t k = 0; k < el.vertices.size(); ++k) {
     const int v = el.vertices[k];
-    corners.push_back(&states_[v]);
-    res.corner_ids.push_back(archive_.entries[v].policy_id);
-    res.corner_families.push_back(family_[v]);
-    for (std::size_t i = 0; i < obj_dim_; ++i) res.weight[i] += loc.coefficients[k] * archive_.entries[v].weight[i];
+    corners.push_back(&d.states[v]);
+    res.corner_ids.push_back(d.archive.entries[v].policy_id);
+    res.corner_families.push_back(d.family[v]);
+    for (std::size_t i = 0; i < obj_dim_; ++i) res.weight[i] += loc.coefficients[k] * d.archive.entries[v].weight[i];
   }
-  const auto& top_entry = archive_.entries[el.vertices[top]];
+  const auto& top_entry = d.archive.entries[el.vertices[top]];
   res.policy_id = top_entry.policy_id;
   res.generation = static_cast<uint32_t>(top_entry.generation);
   res.objectives = loc.on_front;
   res.score = by_obj ? loc.offset : 0.0;
   const bool hard_switch = res.between_families && !req.blend_across;
-  res.policy = hard_switch ? states_[el.vertices[top]] : an::blendPolicies(corners, loc.coefficients);
+  res.policy = hard_switch ? d.states[el.vertices[top]] : an::blendPolicies(corners, loc.coefficients);
   std::ostringstream msg;
   if (res.between_families) {
     msg << "the target falls between families (a hard switch between families is needed there); "
         << (req.blend_across ? "blended across families anyway (blend_across): expect large errors"
                              : "returned the corner policy of largest coefficient (blend_across blends instead)");
   } else {
-    msg << "interpolated on the continuous front of family " << el.family << " of " << num_families_;
+    msg << "interpolated on the continuous front of family " << el.family << " of " << d.num_families;
   }
   msg << "; corners:";
   for (std::size_t k = 0; k < el.vertices.size(); ++k)
