@@ -86,6 +86,11 @@ add_executable(evolution_node src/evolution_node.cpp)
 target_link_libraries(evolution_node PRIVATE pgmorl_evolution_ros ${catkin_LIBRARIES})
 add_dependencies(evolution_node ${catkin_EXPORTED_TARGETS})
 install(TARGETS evolution_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# meta_node: the META baseline's driver (pgmorl_learner::runMeta) with the learners doing its tasks
+add_executable(meta_node src/meta_node.cpp)
+target_link_libraries(meta_node PRIVATE pgmorl_evolution_ros ${catkin_LIBRARIES})
+add_dependencies(meta_node ${catkin_EXPORTED_TARGETS})
+install(TARGETS meta_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -107,7 +112,7 @@ if(CATKIN_ENABLE_TESTING)
   # launch_checked.sh (run.sh's wrapper): exit status 1 when evolution_node fails, where roslaunch says 0
   add_rostest_gtest(test_launch_checked test/evolution_launch_checked.test test/test_launch_checked.cpp)
   target_link_libraries(test_launch_checked ${catkin_LIBRARIES})
-  add_dependencies(test_launch_checked evolution_node)
+  add_dependencies(test_launch_checked evolution_node meta_node)
   pgmorl_depend_on(test_launch_checked learner_node)
   # checkpoint + SIGKILL + resume of a real run equals the uninterrupted run; bad checkpoints refused
   add_rostest_gtest(test_evolution_resume test/evolution_resume.test test/test_evolution_resume.cpp)
@@ -132,6 +137,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_evolution_failover ${catkin_LIBRARIES})
   add_dependencies(test_evolution_failover evolution_node)
   pgmorl_depend_on(test_evolution_failover learner_node)
+  # META through the graph (sim_nodes, learners, meta_node): the front published and written, and equal
+  # to the in-process run of the same settings and seed
+  add_rostest_gtest(test_meta_node test/meta_node.test test/test_meta_node.cpp)
+  target_link_libraries(test_meta_node pgmorl_evolution_core ${catkin_LIBRARIES})
+  target_compile_definitions(test_meta_node PRIVATE META_NODE_BIN="$<TARGET_FILE:meta_node>"
+                                                    PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
+  add_dependencies(test_meta_node meta_node)
+  pgmorl_depend_on(test_meta_node learner_node sim_node)
   # a sim_node killed and restarted mid-run: the learner reconnects and the run completes
   add_rostest_gtest(test_evolution_sim_restart test/evolution_sim_restart.test test/test_evolution_sim_restart.cpp)
   target_link_libraries(test_evolution_sim_restart ${catkin_LIBRARIES})
