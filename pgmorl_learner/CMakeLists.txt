@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(pgmorl_learner)
-# pgmorl_mopg: the ROS-free MOPG learner library (vector-value PPO). learner_node (ROS shell) is
-# appended in the marked block at the end by the "ros" engineer.
+# pgmorl_mopg: the ROS-free MOPG learner library (vector-value PPO); the META core; learner_node
+# (the ROS shell) and its rostests at the end.
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 catkin_package(
   INCLUDE_DIRS include
@@ -60,7 +60,7 @@ if(CATKIN_ENABLE_TESTING)
   endif()
 endif()
 
-# ==== BEGIN learner_node block (owned by the "ros" engineer: node targets, rostests) ====
+# ---- learner_node: node targets and rostests ----
 # pgmorl_ros (root) and pgmorl_sim_ros (pgmorl_sim) come with ${catkin_LIBRARIES}.
 add_library(pgmorl_learner_server src/learner_server.cpp)
 target_include_directories(pgmorl_learner_server PUBLIC include src ${catkin_INCLUDE_DIRS})
@@ -100,4 +100,4 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_learner_args PRIVATE LEARNER_NODE_BIN="$<TARGET_FILE:learner_node>")
   add_dependencies(test_learner_args learner_node)
 endif()
-# ==== END learner_node block ====
+# ---- end of learner_node ----

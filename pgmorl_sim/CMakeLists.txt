@@ -63,7 +63,7 @@ if(CATKIN_ENABLE_TESTING)
       PGMORL_CONTACT_PAIRS_TOOL="$<TARGET_FILE:pgmorl_sim_contact_pairs>")
     add_dependencies(sim_test_contact_pairs pgmorl_sim_contact_pairs)
   endif()
-  # vectorised rollouts and evaluation (rollout.h, written by the "learner" engineer)
+  # vectorised rollouts and evaluation (rollout.h)
   pgmorl_add_gtest(test_rollout test/test_rollout.cpp LIBS pgmorl_envs)
 endif()
 
