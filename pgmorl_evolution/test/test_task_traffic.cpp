@@ -105,8 +105,11 @@ Traffic measure(const std::string& file, const std::string& profile)
   t.result = serializationLength(res);
   const uint64_t snap_bytes = 4 + 4 + (4 + 8 * uint64_t(info.obj_dim)) + (4 + 8 * uint64_t(rc.learner.eval_episodes)) +
                               t.policy;
-  // TaskResult: task_id, success, message, snapshots (length + each), env_steps
-  EXPECT_EQ(serializationLength(res.result), 8 + 1 + 4 + 4 + uint64_t(iters) * snap_bytes + 8) << file;
+  // TaskResult: task_id, success, message, snapshots (length + each), env_steps, then META's fields,
+  // empty for a training task: meta_batches (length), meta_obs_stats (two empty arrays and the
+  // count), meta_actor and meta_objectives (lengths)
+  const uint64_t empty_meta = 4 + (4 + 4 + 8) + 4 + 4;
+  EXPECT_EQ(serializationLength(res.result), 8 + 1 + 4 + 4 + uint64_t(iters) * snap_bytes + 8 + empty_meta) << file;
   // the server's status topic (actionlib publishes it at 5 Hz by default) with the one goal it holds
   actionlib_msgs::GoalStatusArray status;
   status.status_list.push_back(fb.status);

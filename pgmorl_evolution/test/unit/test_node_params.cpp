@@ -97,6 +97,10 @@ TEST(NodeParams, BadSettingsNameTheirKey) {
       {[](NodeSettings& s) { s.lost_timeout = 2e6; }, "lost_timeout", "(0, 1e6]"},
       {[](NodeSettings& s) { s.task_attempts = 0; }, "task_attempts", "1..100, got 0"},
       {[](NodeSettings& s) { s.task_attempts = 101; }, "task_attempts", "got 101"},
+      {[](NodeSettings& s) { s.discover_interval = 0.0; }, "discover_interval", "(0, 3600]"},
+      {[](NodeSettings& s) { s.discover_interval = 3600.5; }, "discover_interval", "(0, 3600]"},
+      {[nan](NodeSettings& s) { s.discover_interval = nan; }, "discover_interval", "(0, 3600]"},
+      {[](NodeSettings& s) { s.discover = true, s.learners = {"/a", ""}; }, "learners", "empty action name"},
   };
   for (const Case& k : cases) {
     NodeSettings s = good();
@@ -109,6 +113,19 @@ TEST(NodeParams, BadSettingsNameTheirKey) {
       EXPECT_NE(e.why().find(k.must), std::string::npos) << e.what();
       EXPECT_EQ(std::string(e.what()), e.key + " " + e.why());
     }
+  }
+  // with discovery, the run may start with no learner of its own
+  {
+    NodeSettings d = good();
+    d.discover = true;
+    d.learners.clear();
+    d.discover_namespace = "/hostb";
+    d.discover_interval = 3600.0;
+    const NodeParams p = makeNodeParams(c, d);
+    EXPECT_TRUE(p.discover);
+    EXPECT_TRUE(p.learners.empty());
+    EXPECT_EQ(p.discover_namespace, "/hostb");
+    EXPECT_EQ(p.discover_interval, 3600.0);
   }
   // the boundaries themselves are accepted
   NodeSettings s = good();
@@ -129,9 +146,9 @@ TEST(NodeParams, TheNodeKeysAreTheOnlyOthersAllowed) {
   const auto& k = nodeParamKeys();
   for (const char* key : {"algorithm", "seed", "num_tasks", "profile", "output_dir", "learners", "server_timeout",
                           "linger", "resume", "overwrite", "wait_subscribers", "heartbeat_timeout", "lost_timeout",
-                          "task_attempts", "config_file"})
+                          "task_attempts", "config_file", "discover", "discover_namespace", "discover_interval"})
     EXPECT_EQ(k.count(key), 1u) << key;
-  EXPECT_EQ(k.size(), 15u);
+  EXPECT_EQ(k.size(), 18u);
 }
 
 int main(int argc, char** argv) {
