@@ -134,7 +134,9 @@ def curves(root, rows, profile, outdir):
             for r in sel:
                 path = os.path.join(root, "%s_%s" % (p, profile), a, str(r["seed"]), "curve.csv")
                 if os.path.isfile(path):
-                    cs.append(read_curve(path))
+                    c = read_curve(path)
+                    if len(c):  # META writes its front once, at the end: no curve to draw
+                        cs.append(c)
             if not cs:
                 continue
             n = min(len(c) for c in cs)
