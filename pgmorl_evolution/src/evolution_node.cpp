@@ -43,6 +43,7 @@
 #include <pgmorl_evolution/pick.h>
 #include <pgmorl_evolution/ros/conversions.h>
 #include <pgmorl_evolution/run.h>
+#include <pgmorl_evolution/timing.h>
 #include <pgmorl_msgs/GenerationStats.h>
 #include <pgmorl_msgs/ParetoFront.h>
 #include <pgmorl_msgs/PickPolicy.h>
@@ -341,10 +342,14 @@ public:
         ROS_WARN("evolution_node: overwrite:=true: the earlier run's checkpoint %s will be replaced",
                  checkpoint_path_.c_str());
       std::remove(pgmorl_evolution::runSummaryPath(p_.output_dir).c_str());  // this run is not finished
+      std::remove((p_.output_dir + "/timing.csv").c_str());                   // nor timed
       // warm-up roots: one fresh policy per grid weight (graph roots only), evaluated by the
       // learners as every snapshot is (tasks of 0 iterations)
       const std::vector<pgmorl_evolution::Task> roots = run_.rootTasks(p_.seed);
+      const double t_roots = secondsSince(t_start_);
       auto evaluations = runStage(roots, 0, 0);
+      pgmorl_evolution::StageTiming timing = stageTiming(-1, t_roots, secondsSince(t_start_) - t_roots, evaluations);
+      const auto t_end = Clock::now();
       try
       {
         tasks = run_.startFromRoots(roots, evaluations);
@@ -353,26 +358,34 @@ public:
       {
         throw std::runtime_error(std::string("evolution_node: ") + e.what());
       }
+      timing.selection = timing.end = secondsSince(t_end);
+      writeTiming(timing);
       ROS_INFO("evolution_node: %zu warm-up roots evaluated by the learners", roots.size());
     }
     while (!tasks.empty() && ros::ok())
     {
       const int offset = run_.evolution().iterationsDone();
       const auto t_rl = Clock::now();
+      const double t_stage = secondsSince(t_start_);
       const std::vector<int64_t> base = run_.reserveIds(tasks);
       auto results = runStage(tasks, stage, offset);
       const double rl_s = secondsSince(t_rl);
+      pgmorl_evolution::StageTiming timing = stageTiming(static_cast<int>(stage), t_stage, rl_s, results);
       const auto t_sel = Clock::now();
       const std::size_t ran = tasks.size();
       tasks = run_.finishStage(tasks, base, std::move(results));
       const double sel_s = secondsSince(t_sel);
       for (const auto& n : run_.evolution().notes())
         ROS_DEBUG("evolution_node: %s", n.c_str());
-      pgmorl_evolution::writeStageFiles(p_.output_dir, run_.evolution());
       const auto t_ck = Clock::now();
+      pgmorl_evolution::writeStageFiles(p_.output_dir, run_.evolution());
       pgmorl_evolution::saveCheckpoint(run_.checkpoint(secondsSince(t_start_)), checkpoint_path_);
-      ROS_DEBUG("evolution_node: checkpoint of stage %u written in %.3f s", stage, secondsSince(t_ck));
+      timing.checkpoint = secondsSince(t_ck);
+      ROS_DEBUG("evolution_node: stage files and checkpoint of stage %u written in %.3f s", stage, timing.checkpoint);
       publish(stage, rl_s, sel_s, static_cast<uint32_t>(ran));
+      timing.selection = sel_s;
+      timing.end = secondsSince(t_sel);
+      writeTiming(timing);
       ++stage;
     }
     if (!ros::ok())
@@ -525,6 +538,45 @@ private:
       if (!ros::ok())
         throw std::runtime_error("evolution_node: shut down during stage " + std::to_string(stage));
       throw std::runtime_error(std::string("evolution_node: ") + e.what());
+    }
+  }
+
+  // The stage's rows for timing.csv, from the pool's record of who ran what when and the learners' own figures.
+  pgmorl_evolution::StageTiming stageTiming(int stage, double start, double seconds,
+                                            const std::vector<std::optional<pgmorl_evolution::TaskResult>>& results) const
+  {
+    pgmorl_evolution::StageTiming s;
+    s.stage = stage;
+    s.start = start;
+    s.seconds = seconds;
+    const std::vector<pgmorl_evolution::TaskRecord>& rec = pool_->lastStage();
+    for (std::size_t t = 0; t < results.size() && t < rec.size(); ++t)
+    {
+      pgmorl_evolution::StageTiming::TaskRow r;
+      r.task = static_cast<int>(t);
+      r.learner = rec[t].finished_by;
+      r.sent_at = rec[t].sent_at;
+      r.returned_at = rec[t].returned_at;
+      if (results[t])
+      {
+        r.env_steps = results[t]->env_steps;
+        r.t = results[t]->timing;
+      }
+      s.tasks.push_back(std::move(r));
+    }
+    return s;
+  }
+
+  // timing.csv is a record for the user, not part of the run: a failure to write it is reported, not fatal
+  void writeTiming(const pgmorl_evolution::StageTiming& s)
+  {
+    try
+    {
+      pgmorl_evolution::appendStageTiming(p_.output_dir + "/timing.csv", s);
+    }
+    catch (const std::exception& e)
+    {
+      ROS_WARN_THROTTLE(600, "evolution_node: %s", e.what());
     }
   }
 

@@ -223,6 +223,9 @@ void SimClient::rollout(const pgmorl::ActorPolicy& policy, int steps_per_env, ui
     throw std::runtime_error(str(params_.sim_node, "/rollout: ", srv.response.message));
   session_id_ = srv.response.session_id;
   pgmorl_sim::fromMsg(std::move(srv.response.batch), out);
+  out.sim_seconds = srv.response.server_seconds;
+  out.physics_seconds = srv.response.physics_seconds;
+  out.policy_seconds = srv.response.policy_seconds;
 }
 
 pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::ActorPolicy& policy, int episodes, uint64_t seed)
@@ -239,6 +242,7 @@ pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::ActorPolicy& policy, in
   r.mean_objectives = std::move(srv.response.mean_objectives);
   r.episode_objectives = std::move(srv.response.episode_objectives);
   r.episode_lengths = std::move(srv.response.episode_lengths);
+  r.sim_seconds = srv.response.server_seconds;
   return r;
 }
 
@@ -627,6 +631,11 @@ void LearnerServer::execute(GoalHandle& gh, LearnerTask& task)
     gh.setAborted(result, why);
   };
   std::unique_ptr<SimClient> sim;  // outlives the try block: a timed-out client leaves a session to close later
+  const auto t_task = std::chrono::steady_clock::now();
+  const auto since = [](std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  pgmorl_msgs::TaskTiming& tm = result.timing;
   try
   {
     const MopgConfig& cfg = task.config;
@@ -650,10 +659,16 @@ void LearnerServer::execute(GoalHandle& gh, LearnerTask& task)
       eval = [s](const pgmorl::ActorPolicy& p, int n, uint64_t seed) { return s->evaluate(p, n, seed); };
     }
     MopgLearner learner(cfg, std::move(task.policy), task.weight, task.seed, std::move(rollout), std::move(eval));
+    tm.setup_seconds = since(t_task);
     if (task.iterations == 0)
     {
       // the evaluation every iteration ends with, of the policy as sent (the evolution's roots)
+      const auto t_eval = std::chrono::steady_clock::now();
       const pgmorl_sim::EvalResult ev = learner.evaluate();
+      tm.eval_seconds = since(t_eval);
+      tm.sim_eval_seconds = ev.sim_seconds;
+      for (uint32_t len : ev.episode_lengths)
+        tm.eval_steps += len;
       pgmorl_msgs::Snapshot snap;
       snap.iteration = 0;
       snap.global_iteration = task.global_iteration_offset;
@@ -665,6 +680,7 @@ void LearnerServer::execute(GoalHandle& gh, LearnerTask& task)
       result.snapshots.push_back(std::move(snap));
       result.success = true;
       result.message = str("evaluated ", cfg.eval_episodes, " episodes");
+      tm.wall_seconds = since(t_task);
       gh.setSucceeded(result, result.message);
       return;
     }
@@ -683,6 +699,15 @@ void LearnerServer::execute(GoalHandle& gh, LearnerTask& task)
       const uint32_t j = task.global_iteration_offset + i - 1;
       const IterationReport rep = learner.iterate(j);
       result.env_steps += rep.env_steps;
+      tm.rollout_seconds += rep.rollout_seconds;
+      tm.sim_rollout_seconds += rep.sim_rollout_seconds;
+      tm.physics_seconds += rep.physics_seconds;
+      tm.policy_seconds += rep.policy_seconds;
+      tm.update_seconds += rep.update_seconds;
+      tm.eval_seconds += rep.eval_seconds;
+      tm.sim_eval_seconds += rep.sim_eval_seconds;
+      tm.eval_steps += rep.eval_steps;
+      const auto t_fb = std::chrono::steady_clock::now();
       ROS_INFO("learner: task %lu iteration %u/%u (j %u): rollout %.3f s, update %.3f s, evaluation %.3f s, "
                "%.0f env-steps/s, objectives %s",
                static_cast<unsigned long>(task.task_id), i, task.iterations, j, rep.rollout_seconds,
@@ -705,11 +730,13 @@ void LearnerServer::execute(GoalHandle& gh, LearnerTask& task)
         }
         result.snapshots.push_back(std::move(snap));
       }
+      tm.feedback_seconds += since(t_fb);
     }
     result.success = true;
     result.message = str("trained ", task.iterations, " iterations, ", result.env_steps, " env steps");
     if (sim && sim->reconnects() > 0)
       result.message += str(" (", sim->reconnects(), " sim_node reconnects)");
+    tm.wall_seconds = since(t_task);
     gh.setSucceeded(result, result.message);
   }
   catch (const std::exception& e)

@@ -309,6 +309,9 @@ IterationReport MopgLearner::iterate(uint32_t j) {
                                     std::to_string(cfg_.num_envs) + " x " + std::to_string(cfg_.steps_per_env));
   state_.obs_rms = traj_.obs_stats;
   rep.rollout_seconds = secondsSince(t0);
+  rep.sim_rollout_seconds = traj_.sim_seconds;
+  rep.physics_seconds = traj_.physics_seconds;
+  rep.policy_seconds = traj_.policy_seconds;
   rep.env_steps = static_cast<uint64_t>(traj_.num_envs) * traj_.steps_per_env;
   rep.train_episode_objectives = traj_.episode_objectives;
 
@@ -321,6 +324,8 @@ IterationReport MopgLearner::iterate(uint32_t j) {
   rep.objectives = ev.mean_objectives;
   rep.eval_lengths = ev.episode_lengths;
   rep.eval_seconds = secondsSince(t0);
+  rep.sim_eval_seconds = ev.sim_seconds;
+  for (uint32_t len : ev.episode_lengths) rep.eval_steps += len;
   const double total = rep.rollout_seconds + rep.update_seconds + rep.eval_seconds;
   rep.env_steps_per_sec = total > 0 ? rep.env_steps / total : 0.0;
   return rep;

@@ -137,22 +137,26 @@ void fromMsg(pgmorl_msgs::TrajectoryBatch&& in, Trajectory& out)
 void toMsg(const EvalResult& in, pgmorl_msgs::Evaluate::Response& out)
 {
   transferEvaluation<false>(in, out);
+  out.server_seconds = in.sim_seconds;
 }
 
 void toMsg(EvalResult&& in, pgmorl_msgs::Evaluate::Response& out)
 {
   transferEvaluation<true>(in, out);
+  out.server_seconds = in.sim_seconds;
 }
 
 void fromMsg(const pgmorl_msgs::Evaluate::Response& in, EvalResult& out)
 {
   checkEvaluation(in);
   transferEvaluation<false>(in, out);
+  out.sim_seconds = in.server_seconds;
 }
 
 void fromMsg(pgmorl_msgs::Evaluate::Response&& in, EvalResult& out)
 {
   checkEvaluation(in);
   transferEvaluation<true>(in, out);
+  out.sim_seconds = in.server_seconds;
 }
 }  // namespace pgmorl_sim

@@ -1,5 +1,6 @@
 #include <pgmorl_sim/sim_server.h>
 
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <sstream>
@@ -7,6 +8,19 @@
 
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_sim/conversions.h>
+
+namespace
+{
+// Writes the handler's time into the reply's server_seconds when the handler returns, on every path.
+// The lock is taken before it starts, so time spent waiting for another request is not counted.
+struct ServerTime
+{
+  ServerTime(pgmorl_sim::SessionClock::time_point t0, double& out) : t0_(t0), out_(out) {}
+  ~ServerTime() { out_ = std::chrono::duration<double>(pgmorl_sim::SessionClock::now() - t0_).count(); }
+  pgmorl_sim::SessionClock::time_point t0_;
+  double& out_;
+};
+}  // namespace
 
 namespace pgmorl_sim
 {
@@ -247,6 +261,7 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
 {
   std::lock_guard<std::mutex> lock(mu_);
   const SessionClock::time_point now = SessionClock::now();
+  const ServerTime served(now, res.server_seconds);
   sessions_.expire(now);
   res.session_id = req.session_id;
   std::string why = checkProblem(req.problem, info_.name);
@@ -312,6 +327,8 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
     Trajectory traj;
     session->collect(policy.shape, policy.actor.data(), policy.obs_rms, static_cast<int>(req.steps_per_env),
                      req.seed, traj);
+    res.physics_seconds = traj.physics_seconds;
+    res.policy_seconds = traj.policy_seconds;
     toMsg(std::move(traj), res.batch);
   }
   catch (const std::exception& e)
@@ -345,6 +362,7 @@ bool SimServer::close(pgmorl_msgs::SimClose::Request& req, pgmorl_msgs::SimClose
 bool SimServer::evaluate(pgmorl_msgs::Evaluate::Request& req, pgmorl_msgs::Evaluate::Response& res)
 {
   std::lock_guard<std::mutex> lock(mu_);
+  const ServerTime served(SessionClock::now(), res.server_seconds);
   sessions_.expire(SessionClock::now());
   std::string why = checkProblem(req.problem, info_.name);
   if (!why.empty())

@@ -87,6 +87,9 @@ struct TaskRecord {
   int failures = 0;
   int losses = 0;           // times its learner was lost while running it
   std::string finished_by;  // learner that returned its result ("" if dropped)
+  // when the attempt that returned the result was sent, and when its result was taken, since the
+  // stage started (-1 if dropped) [s]
+  double sent_at = -1.0, returned_at = -1.0;
 };
 
 class LearnerPool {
@@ -141,6 +144,7 @@ class LearnerPool {
     int task = -1;               // index of the task it runs, -1 idle
     uint64_t heard = 0;          // client's heard() when last seen changed
     Clock::time_point heard_at;  // when it last changed (or the task was sent)
+    Clock::time_point sent_at;   // when its task was sent
     bool gone = false;           // seen unreachable while busy
     Clock::time_point gone_since;
   };

@@ -140,7 +140,8 @@ std::vector<std::optional<TaskResult>> LearnerPool::runStage(const std::vector<T
   } stage_end{in_stage_};
   if (n > 0) refreshMembership(true);
   std::size_t finished = 0;
-  auto none_since = Clock::now();
+  const auto t_stage = Clock::now();
+  auto none_since = t_stage;
   auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   while (finished < n) {
     if (keep_going && !keep_going()) {
@@ -159,6 +160,7 @@ std::vector<std::optional<TaskResult>> LearnerPool::runStage(const std::vector<T
           queue.pop_front();
           s.heard = c.heard();
           s.heard_at = Clock::now();
+          s.sent_at = s.heard_at;
           s.gone = false;
           c.send(tasks[static_cast<std::size_t>(s.task)]);
         }
@@ -184,6 +186,8 @@ std::vector<std::optional<TaskResult>> LearnerPool::runStage(const std::vector<T
         if (failure.empty()) {
           out[ti] = std::move(p.result);
           records_[ti].finished_by = c.name();
+          records_[ti].sent_at = std::chrono::duration<double>(s.sent_at - t_stage).count();
+          records_[ti].returned_at = since(t_stage);
           ++finished;
           continue;
         }

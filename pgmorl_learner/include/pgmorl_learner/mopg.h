@@ -68,6 +68,10 @@ struct IterationReport {
   uint64_t env_steps = 0;               // rollout steps of this iteration [steps]
   double env_steps_per_sec = 0.0;       // env_steps / (rollout + update + eval wall time) [steps/s]
   double rollout_seconds = 0.0, update_seconds = 0.0, eval_seconds = 0.0;  // wall time [s]
+  // the simulator's own time, as its rollout and evaluation said (the rest of rollout_seconds and
+  // eval_seconds is transport) [s]
+  double sim_rollout_seconds = 0.0, physics_seconds = 0.0, policy_seconds = 0.0, sim_eval_seconds = 0.0;
+  uint64_t eval_steps = 0;              // env steps of the evaluation episodes [steps]
   std::vector<double> objectives;       // evaluated mean objective vector (raw, undiscounted) [objective units]
   std::vector<uint32_t> eval_lengths;   // evaluation episode lengths [steps]
   std::vector<double> train_episode_objectives;  // sums of training episodes completed in the rollout, K*obj_dim

@@ -28,6 +28,10 @@ struct Trajectory {
   std::vector<double> episode_objectives; // sums of episodes completed in this rollout, K*obj_dim
   std::vector<uint32_t> episode_lengths;  // lengths of those K episodes [steps]
   pgmorl::RunningMeanStd obs_stats;       // observation statistics after the rollout's updates
+  // The simulator's own time on this rollout, as it measured it (timing only: no result depends on it)
+  double sim_seconds = 0.0;               // all of it [s]
+  double physics_seconds = 0.0;           // env stepping (mj_step and env bookkeeping) [s]
+  double policy_seconds = 0.0;            // actor forward, sampling, observation normalisation [s]
   // Sizes all arrays for (E, T, dims) and clears the episode lists (no allocation when unchanged).
   void resize(int E, int T, int obs, int act, int obj);
   // Throws std::invalid_argument("Trajectory::validate: ...") naming the array and both sizes.
@@ -39,6 +43,7 @@ struct EvalResult {
   std::vector<double> mean_objectives;     // obj_dim [objective units]
   std::vector<double> episode_objectives;  // episodes*obj_dim [objective units]
   std::vector<uint32_t> episode_lengths;   // episodes [steps]
+  double sim_seconds = 0.0;                // the simulator's own time on it (timing only) [s]
 };
 
 inline void Trajectory::resize(int E, int T, int obs, int act, int obj) {

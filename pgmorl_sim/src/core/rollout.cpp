@@ -148,6 +148,8 @@ void RolloutSession::collect(pgmorl::PolicyState& policy, int steps_per_env, uin
 
 void RolloutSession::collect(const pgmorl::NetShape& shape, const float* actor, pgmorl::RunningMeanStd& obs_rms,
                              int T, uint64_t noise_seed, Trajectory& out) {
+  const auto t_call = Clock::now();
+  const RolloutTiming before = timing_;
   checkShape(shape, obs_rms);
   if (T < 1) throw std::invalid_argument("RolloutSession::collect: steps_per_env must be >= 1, got " + std::to_string(T));
   const int E = num_envs_, od = info_.obs_dim, ad = info_.act_dim, md = info_.obj_dim;
@@ -245,6 +247,9 @@ void RolloutSession::collect(const pgmorl::NetShape& shape, const float* actor, 
   std::copy(norm_obs_.begin(), norm_obs_.end(), out.final_observations.begin());
   out.obs_stats = obs_rms;
   timing_.env_steps += static_cast<int64_t>(T) * E;
+  out.physics_seconds = timing_.physics - before.physics;
+  out.policy_seconds = timing_.policy - before.policy;
+  out.sim_seconds = secondsSince(t_call);
 }
 
 // ---------------- evaluate ----------------
@@ -260,6 +265,7 @@ EvalResult evaluate(const pgmorl::ActorPolicy& policy, const std::string& proble
                                 std::to_string(info.act_dim) + ", obj " + std::to_string(info.obj_dim) + ")");
   if (policy.actor.size() != pgmorl::GaussianActor::numParams(s) || policy.obs_rms.dim() != info.obs_dim)
     throw std::invalid_argument("evaluate: actor parameters or obs statistics do not fit the policy shape");
+  const auto t_call = Clock::now();
   if (!model) model = loadModel(info);
   const int od = info.obs_dim, ad = info.act_dim, md = info.obj_dim;
   EvalResult res;
@@ -286,6 +292,7 @@ EvalResult evaluate(const pgmorl::ActorPolicy& policy, const std::string& proble
     for (int j = 0; j < md; ++j) res.mean_objectives[j] += sum[j];
   }
   for (int j = 0; j < md; ++j) res.mean_objectives[j] /= episodes;
+  res.sim_seconds = secondsSince(t_call);
   return res;
 }
 
