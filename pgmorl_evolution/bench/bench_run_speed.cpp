@@ -132,13 +132,25 @@ int main(int argc, char** argv) {
     const std::vector<pgmorl_evolution::StageTiming> stages = pgmorl_evolution::readStageTimings(a.dir + "/timing.csv");
     const pgmorl_evolution::TimingSummary m = pgmorl_evolution::summarizeTiming(stages);
 
-    const pgmorl::Manifest man = pgmorl::readManifest(a.dir);
+    // the archive's policies; a run whose archive stayed empty (every objective vector outside the
+    // origin's orthant, as early in a short Humanoid run) falls back to fresh policies, and says so
     std::vector<pgmorl::PolicyState> pols;
-    const int k = std::min<int>(a.policies, static_cast<int>(man.entries.size()));
-    for (int i = 0; i < k; ++i) {
-      const std::size_t idx = k == 1 ? 0 : static_cast<std::size_t>(i) * (man.entries.size() - 1) / (k - 1);
-      pols.push_back(pgmorl::PolicyState::load(man.entries[idx].file));
+    std::string source = "archive policies";
+    try {
+      const pgmorl::Manifest man = pgmorl::readManifest(a.dir);
+      const int k = std::min<int>(a.policies, static_cast<int>(man.entries.size()));
+      for (int i = 0; i < k; ++i) {
+        const std::size_t idx = k == 1 ? 0 : static_cast<std::size_t>(i) * (man.entries.size() - 1) / (k - 1);
+        pols.push_back(pgmorl::PolicyState::load(man.entries[idx].file));
+      }
+    } catch (const std::invalid_argument& e) {
+      if (std::string(e.what()).find("lists no policies") == std::string::npos) throw;
+      source = "FRESH policies (the archive is empty; not the run's own trajectories)";
+      for (int i = 0; i < a.policies; ++i)
+        pols.push_back(pgmorl::PolicyState::fresh(
+            pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64}, 1000 + i));
     }
+    const int k = static_cast<int>(pols.size());
     const std::shared_ptr<const mjModel> model = pgmorl_sim::loadModel(info);
 
     std::printf("bench_run_speed: %s (%s, profile %s), %d cores\n", a.dir.c_str(), problem.c_str(), profile.c_str(),
@@ -158,7 +170,7 @@ int main(int argc, char** argv) {
     const double limit = a.cores * rate1;
     const double run_rate = env_steps / wall;
 
-    std::printf("physics: %d archive policies x %d rollouts of %d x %d env steps\n", k, a.rollouts, envs, steps);
+    std::printf("physics: %d %s x %d rollouts of %d x %d env steps\n", k, source.c_str(), a.rollouts, envs, steps);
     std::printf("  1 thread:  %.0f env steps/s (%.2f us per env step)\n", rate1, 1e6 / rate1);
     std::printf("  %d threads at once: %.0f env steps/s together (%.2f of %d x 1 thread)\n", a.cores, rate_par,
                 rate_par / limit, a.cores);
@@ -200,6 +212,8 @@ int main(int argc, char** argv) {
     std::printf("  evaluation episodes: %llu env steps (%.1f %% of the training steps) at %.0f env steps/s\n",
                 static_cast<unsigned long long>(m.eval_steps), pct(static_cast<double>(m.eval_steps), env_steps),
                 m.sim_eval > 0 ? m.eval_steps / m.sim_eval : 0.0);
+    std::printf("  rollouts stepped on more than one thread (a core free at their start): %llu\n",
+                static_cast<unsigned long long>(m.wide_rollouts));
     std::printf("  in-run rollout physics: %.0f env steps/s per learner (%.2f of the 1-thread rate)\n",
                 m.physics > 0 ? m.env_steps / m.physics : 0.0, m.physics > 0 ? m.env_steps / m.physics / rate1 : 0.0);
     std::printf("CEILING with this learner (physics share of a busy learner): %.3f\n", busy > 0 ? m.physics / busy : 0.0);

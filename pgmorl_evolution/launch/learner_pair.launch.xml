@@ -10,6 +10,9 @@
   <node unless="$(arg in_process)" pkg="pgmorl_sim" type="sim_node" name="sim_$(arg k)" respawn="true" respawn_delay="1">
     <param name="problem" value="$(arg problem)"/>
     <param name="num_threads" value="1"/>
+    <!-- one stepping thread while every core is busy; more for a rollout that starts with a core
+         free (the last task of a stage, alone), which never changes its trajectory -->
+    <param name="adaptive_threads" value="true"/>
   </node>
   <node pkg="pgmorl_learner" type="learner_node" name="learner_$(arg k)" respawn="true" respawn_delay="1">
     <param name="problem" value="$(arg problem)"/>

@@ -226,6 +226,7 @@ void SimClient::rollout(const pgmorl::ActorPolicy& policy, int steps_per_env, ui
   out.sim_seconds = srv.response.server_seconds;
   out.physics_seconds = srv.response.physics_seconds;
   out.policy_seconds = srv.response.policy_seconds;
+  out.threads = static_cast<int>(std::max<uint32_t>(1, srv.response.num_threads));
 }
 
 pgmorl_sim::EvalResult SimClient::evaluate(const pgmorl::ActorPolicy& policy, int episodes, uint64_t seed)
@@ -707,6 +708,7 @@ void LearnerServer::execute(GoalHandle& gh, LearnerTask& task)
       tm.eval_seconds += rep.eval_seconds;
       tm.sim_eval_seconds += rep.sim_eval_seconds;
       tm.eval_steps += rep.eval_steps;
+      tm.wide_rollouts += rep.rollout_threads > 1 ? 1 : 0;
       const auto t_fb = std::chrono::steady_clock::now();
       ROS_INFO("learner: task %lu iteration %u/%u (j %u): rollout %.3f s, update %.3f s, evaluation %.3f s, "
                "%.0f env-steps/s, objectives %s",

@@ -312,6 +312,7 @@ IterationReport MopgLearner::iterate(uint32_t j) {
   rep.sim_rollout_seconds = traj_.sim_seconds;
   rep.physics_seconds = traj_.physics_seconds;
   rep.policy_seconds = traj_.policy_seconds;
+  rep.rollout_threads = traj_.threads;
   rep.env_steps = static_cast<uint64_t>(traj_.num_envs) * traj_.steps_per_env;
   rep.train_episode_objectives = traj_.episode_objectives;
 

@@ -12,3 +12,4 @@ float64 eval_seconds         # evaluation calls as the learner waited for them [
 float64 sim_eval_seconds     # the simulator's time on them [s]
 float64 feedback_seconds     # feedback and snapshots: policy states to messages, publishing [s]
 uint64 eval_steps            # env steps of the evaluation episodes [steps]
+uint32 wide_rollouts         # rollouts the simulator stepped on more than one thread [-]

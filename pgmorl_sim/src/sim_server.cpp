@@ -1,5 +1,6 @@
 #include <pgmorl_sim/sim_server.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -8,6 +9,7 @@
 
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_sim/conversions.h>
+#include <pgmorl_sim/free_cores.h>
 
 namespace
 {
@@ -59,6 +61,8 @@ std::string SimServerParams::validate() const
     return "problem is empty";
   if (num_threads < 1 || num_threads > 256)
     return str("num_threads is ", num_threads, ", expected 1..256");
+  if (max_threads < 0 || max_threads > 256)
+    return str("max_threads is ", max_threads, ", expected 0..256 (0: the machine's cores)");
   if (max_envs < 1)
     return str("max_envs is ", max_envs, ", expected >= 1");
   if (max_steps < 1)
@@ -324,6 +328,20 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
       id = sessions_.insert(std::move(created), now);
     }
     res.session_id = id;
+    int threads = params_.num_threads;
+    if (params_.adaptive_threads)
+    {
+      try
+      {
+        threads = std::max(threads, threadsForFreeCores(readCoreLoad(), params_.max_threads, session->numEnvs()));
+      }
+      catch (const std::exception&)
+      {
+        // no load figures (no /proc): the configured count
+      }
+    }
+    session->setThreads(threads);
+    res.num_threads = static_cast<uint32_t>(session->threads());
     Trajectory traj;
     session->collect(policy.shape, policy.actor.data(), policy.obs_rms, static_cast<int>(req.steps_per_env),
                      req.seed, traj);

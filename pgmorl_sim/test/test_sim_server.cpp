@@ -3,6 +3,8 @@
 // lifecycle (close, idle expiry, reclaiming at the limit) on the real clock with short timeouts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <chrono>
 #include <limits>
@@ -236,6 +238,59 @@ void sleepFor(double seconds)
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
 }
 }  // namespace
+
+// With adaptive_threads the rollout may step on more threads (cores free now); the trajectory is the
+// one-thread one to the bit, and the reply states the threads and the simulator's own time.
+TEST(SimServer, AdaptiveThreadsKeepTrajectoriesAndReportTiming)
+{
+  pgmorl_sim::SimServerParams params = hopperParams();
+  params.adaptive_threads = true;
+  params.max_threads = 0;
+  pgmorl_sim::SimServer server(params);
+  const pgmorl::PolicyState p = pgmorl::PolicyState::fresh(hopperShape(), 8);
+  pgmorl_msgs::Rollout::Request rq;
+  pgmorl_msgs::Rollout::Response rs;
+  rq.problem = "MO-Hopper-v2";
+  rq.num_envs = 4;
+  rq.steps_per_env = 200;
+  rq.seed = 4;
+  rq.env_seed = 2;
+  pgmorl::toMsg(p, rq.policy);
+  pgmorl_sim::RolloutSession session("MO-Hopper-v2", 4, 2, 1);
+  for (int call = 0; call < 3; ++call)
+  {
+    pgmorl::PolicyState local = p;  // every request sends p's statistics
+    rq.seed = 4 + call;
+    ASSERT_TRUE(server.rollout(rq, rs));
+    ASSERT_TRUE(rs.success) << rs.message;
+    rq.session_id = rs.session_id;
+    pgmorl_sim::Trajectory got, expected;
+    pgmorl_sim::fromMsg(rs.batch, got);
+    session.collect(local, 200, 4 + call, expected);
+    EXPECT_EQ(got.observations, expected.observations) << "call " << call;
+    EXPECT_EQ(got.actions, expected.actions) << "call " << call;
+    EXPECT_EQ(got.rewards, expected.rewards) << "call " << call;
+    EXPECT_TRUE(got.obs_stats == expected.obs_stats) << "call " << call;
+    ::testing::Test::RecordProperty("threads_call_" + std::to_string(call), static_cast<int>(rs.num_threads));
+    std::printf("adaptive rollout %d: %u thread(s), physics %.4f s\n", call, rs.num_threads, rs.physics_seconds);
+    EXPECT_GE(rs.num_threads, 1u);
+    EXPECT_LE(rs.num_threads, std::min(4u, std::thread::hardware_concurrency()));
+    EXPECT_GT(rs.physics_seconds, 0.0);
+    EXPECT_GE(rs.policy_seconds, 0.0);
+    EXPECT_GE(rs.server_seconds, rs.physics_seconds + rs.policy_seconds);
+    EXPECT_LT(rs.server_seconds, 60.0);
+  }
+  // a fixed count is kept without adaptive_threads
+  params.adaptive_threads = false;
+  params.num_threads = 1;
+  pgmorl_sim::SimServer fixed(params);
+  rq.session_id = 0;
+  ASSERT_TRUE(fixed.rollout(rq, rs));
+  ASSERT_TRUE(rs.success) << rs.message;
+  EXPECT_EQ(rs.num_threads, 1u);
+  params.max_threads = -1;
+  EXPECT_NE(params.validate().find("max_threads"), std::string::npos);
+}
 
 TEST(SimServer, CloseFreesSessionsOfBothKinds)
 {

@@ -53,6 +53,7 @@ struct TaskTiming {
   double sim_eval = 0.0;     // the simulator's time on them
   double feedback = 0.0;     // feedback and snapshots to messages, publishing
   uint64_t eval_steps = 0;   // env steps of the evaluation episodes [steps]
+  uint32_t wide_rollouts = 0;  // rollouts stepped on more than one thread [-]
 };
 
 struct TaskResult {

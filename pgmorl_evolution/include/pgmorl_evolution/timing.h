@@ -41,6 +41,7 @@ std::vector<StageTiming> readStageTimings(const std::string& path);
 struct TimingSummary {
   int stages = 0, tasks = 0, learners = 0;
   uint64_t env_steps = 0, eval_steps = 0;
+  uint64_t wide_rollouts = 0;     // rollouts stepped on more than one thread [-]
   double run_seconds = 0.0;       // first stage's start to last stage's end [s]
   double learner_seconds = 0.0;
   double physics = 0.0, policy = 0.0, sim_other = 0.0, rollout_transport = 0.0;

@@ -12,8 +12,9 @@ namespace pgmorl_evolution {
 namespace {
 const char* const kHeader =
     "stage,stage_start,stage_seconds,selection_seconds,checkpoint_seconds,end_seconds,task,learner,sent_at,"
-    "returned_at,env_steps,wall,setup,rollout,sim_rollout,physics,policy,update,eval,sim_eval,feedback,eval_steps";
-constexpr int kColumns = 22;
+    "returned_at,env_steps,wall,setup,rollout,sim_rollout,physics,policy,update,eval,sim_eval,feedback,eval_steps,"
+    "wide_rollouts";
+constexpr int kColumns = 23;
 
 std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> out;
@@ -42,7 +43,8 @@ void appendStageTiming(const std::string& path, const StageTiming& s) {
     out << s.stage << ',' << s.start << ',' << s.seconds << ',' << s.selection << ',' << s.checkpoint << ',' << s.end
         << ',' << r.task << ',' << r.learner << ',' << r.sent_at << ',' << r.returned_at << ',' << r.env_steps << ','
         << t.wall << ',' << t.setup << ',' << t.rollout << ',' << t.sim_rollout << ',' << t.physics << ',' << t.policy
-        << ',' << t.update << ',' << t.eval << ',' << t.sim_eval << ',' << t.feedback << ',' << t.eval_steps << '\n';
+        << ',' << t.update << ',' << t.eval << ',' << t.sim_eval << ',' << t.feedback << ',' << t.eval_steps << ','
+        << t.wide_rollouts << '\n';
   }
   out.flush();
   if (!out) throw std::runtime_error("appendStageTiming: write to " + path + " failed");
@@ -94,7 +96,7 @@ std::vector<StageTiming> readStageTimings(const std::string& path) {
     r.returned_at = num(9);
     r.env_steps = static_cast<uint64_t>(num(10));
     r.t = {num(11), num(12), num(13), num(14), num(15), num(16), num(17), num(18), num(19), num(20),
-           static_cast<uint64_t>(num(21))};
+           static_cast<uint64_t>(num(21)), static_cast<uint32_t>(num(22))};
     out.back().tasks.push_back(r);
   }
   return out;
@@ -120,6 +122,7 @@ TimingSummary summarizeTiming(const std::vector<StageTiming>& stages) {
       busy[r.learner] += span;
       m.env_steps += r.env_steps;
       m.eval_steps += t.eval_steps;
+      m.wide_rollouts += t.wide_rollouts;
       m.physics += t.physics;
       m.policy += t.policy;
       m.sim_other += t.sim_rollout - t.physics - t.policy;

@@ -44,6 +44,7 @@ void toMsg(const TaskResult& in, pgmorl_msgs::TaskResult& out, uint32_t first_gl
   m.sim_eval_seconds = t.sim_eval;
   m.feedback_seconds = t.feedback;
   m.eval_steps = t.eval_steps;
+  m.wide_rollouts = t.wide_rollouts;
 }
 
 TaskResult fromMsg(const pgmorl_msgs::TaskResult& in)
@@ -53,7 +54,7 @@ TaskResult fromMsg(const pgmorl_msgs::TaskResult& in)
   const pgmorl_msgs::TaskTiming& t = in.timing;
   r.timing = { t.wall_seconds,    t.setup_seconds,  t.rollout_seconds,  t.sim_rollout_seconds,
                t.physics_seconds, t.policy_seconds, t.update_seconds,   t.eval_seconds,
-               t.sim_eval_seconds, t.feedback_seconds, t.eval_steps };
+               t.sim_eval_seconds, t.feedback_seconds, t.eval_steps, t.wide_rollouts };
   for (const auto& sn : in.snapshots)
   {
     if (sn.policy.actor_params.empty())

@@ -29,8 +29,8 @@ pe::StageTiming::TaskRow row(int task, const std::string& learner, double sent, 
 }
 
 // wall, setup, rollout, sim_rollout, physics, policy, update, eval, sim_eval, feedback, eval_steps
-const pe::TaskTiming kA{9.0, 0.5, 6.0, 5.5, 5.0, 0.25, 1.5, 0.5, 0.4, 0.25, 100};
-const pe::TaskTiming kB{4.0, 0.0, 3.0, 3.0, 2.5, 0.5, 0.5, 0.25, 0.25, 0.25, 50};
+const pe::TaskTiming kA{9.0, 0.5, 6.0, 5.5, 5.0, 0.25, 1.5, 0.5, 0.4, 0.25, 100, 3};
+const pe::TaskTiming kB{4.0, 0.0, 3.0, 3.0, 2.5, 0.5, 0.5, 0.25, 0.25, 0.25, 50, 1};
 
 std::vector<pe::StageTiming> twoStages() {
   pe::StageTiming s0;
@@ -81,6 +81,7 @@ TEST(Timing, RoundTripKeepsEveryField) {
       EXPECT_DOUBLE_EQ(a.t.sim_eval, b.t.sim_eval);
       EXPECT_DOUBLE_EQ(a.t.feedback, b.t.feedback);
       EXPECT_EQ(a.t.eval_steps, b.t.eval_steps);
+      EXPECT_EQ(a.t.wide_rollouts, b.t.wide_rollouts);
     }
   }
   // the header is written once: a third append to the same file adds rows only
@@ -95,6 +96,7 @@ TEST(Timing, SummaryMatchesHandSums) {
   EXPECT_EQ(m.learners, 2);
   EXPECT_EQ(m.env_steps, 3000u);
   EXPECT_EQ(m.eval_steps, 200u);
+  EXPECT_EQ(m.wide_rollouts, 5u);
   EXPECT_DOUBLE_EQ(m.run_seconds, 12.0 + 5.0 + 0.5 - 1.0);
   // task A once, task B twice
   EXPECT_DOUBLE_EQ(m.physics, 5.0 + 2 * 2.5);
@@ -141,7 +143,7 @@ TEST(Timing, BadFilesAreRefusedByLine) {
   pe::appendStageTiming(q, twoStages()[0]);
   {
     std::ofstream out(q, std::ios::app);
-    out << "1,x,3,0,0,0,0,/l0,0,1,5,1,0,0,0,0,0,0,0,0,0,0\n";
+    out << "1,x,3,0,0,0,0,/l0,0,1,5,1,0,0,0,0,0,0,0,0,0,0,0\n";
   }
   try {
     pe::readStageTimings(q);

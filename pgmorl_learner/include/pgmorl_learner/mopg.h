@@ -72,6 +72,7 @@ struct IterationReport {
   // eval_seconds is transport) [s]
   double sim_rollout_seconds = 0.0, physics_seconds = 0.0, policy_seconds = 0.0, sim_eval_seconds = 0.0;
   uint64_t eval_steps = 0;              // env steps of the evaluation episodes [steps]
+  int rollout_threads = 1;              // threads that stepped the rollout [-]
   std::vector<double> objectives;       // evaluated mean objective vector (raw, undiscounted) [objective units]
   std::vector<uint32_t> eval_lengths;   // evaluation episode lengths [steps]
   std::vector<double> train_episode_objectives;  // sums of training episodes completed in the rollout, K*obj_dim

@@ -74,6 +74,10 @@ class RolloutSession {
   // Convenience: uses policy.actor and updates policy.obs_rms.
   void collect(pgmorl::PolicyState& policy, int steps_per_env, uint64_t noise_seed, Trajectory& out);
   int numEnvs() const { return num_envs_; }
+  // Steps the envs on n threads from the next collect on (at most numEnvs(); n >= 1, else
+  // std::invalid_argument). The thread count never changes a trajectory.
+  void setThreads(int n);
+  int threads() const;
   const ProblemInfo& info() const { return info_; }
   bool started() const { return started_; }
   const RolloutTiming& timing() const { return timing_; }

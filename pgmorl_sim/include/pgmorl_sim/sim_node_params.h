@@ -1,4 +1,5 @@
-// Reads SimServerParams from a node's private namespace (~problem, ~num_threads, ~seed,
+// Reads SimServerParams from a node's private namespace (~problem, ~num_threads, ~adaptive_threads,
+// ~max_threads, ~seed,
 // ~max_envs, ~max_steps, ~max_sessions, ~max_episodes, ~session_idle_timeout,
 // ~session_reclaim_idle) and advertises SimServer's services; shared by sim_node and the tests.
 #pragma once
@@ -23,6 +24,8 @@ inline SimServerParams readSimParameters(const ros::NodeHandle& pnh)
   auto readDouble = [&](const char* key, double& value) { pgmorl::readParam(pnh, key, value, false, "sim_node"); };
   int seed = 0;
   readInt("num_threads", p.num_threads);
+  pgmorl::readParam(pnh, "adaptive_threads", p.adaptive_threads, false, "sim_node");
+  readInt("max_threads", p.max_threads);
   readInt("seed", seed);
   readInt("max_envs", p.max_envs);
   readInt("max_steps", p.max_steps);

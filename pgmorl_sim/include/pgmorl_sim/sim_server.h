@@ -31,6 +31,10 @@ struct SimServerParams
 {
   std::string problem;         // registry name served, e.g. "MO-Hopper-v2" (required)
   int num_threads = 2;         // threads stepping each vector session, incl. the calling one [-]
+  // With adaptive_threads, a rollout steps on more threads when cores are free at its start (the
+  // machine's runnable threads, /proc/loadavg), up to max_threads (0: the machine's cores) [-]
+  bool adaptive_threads = false;
+  int max_threads = 0;
   uint64_t seed = 0;           // offset added to every env seed (new sessions, reset, evaluate) [-]
   int max_envs = 64;           // largest num_envs of a rollout [-]
   int max_steps = 32768;       // largest num_envs * steps_per_env of one rollout call [steps]

@@ -32,6 +32,7 @@ struct Trajectory {
   double sim_seconds = 0.0;               // all of it [s]
   double physics_seconds = 0.0;           // env stepping (mj_step and env bookkeeping) [s]
   double policy_seconds = 0.0;            // actor forward, sampling, observation normalisation [s]
+  int threads = 1;                        // threads that stepped it [-]
   // Sizes all arrays for (E, T, dims) and clears the episode lists (no allocation when unchanged).
   void resize(int E, int T, int obs, int act, int obj);
   // Throws std::invalid_argument("Trajectory::validate: ...") naming the array and both sizes.

@@ -1,5 +1,6 @@
 #include "pgmorl_sim/rollout.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -121,6 +122,14 @@ RolloutSession::RolloutSession(const std::string& problem, int num_envs, uint64_
 }
 
 RolloutSession::~RolloutSession() = default;
+
+void RolloutSession::setThreads(int n) {
+  if (n < 1) throw std::invalid_argument("RolloutSession::setThreads: n must be >= 1, got " + std::to_string(n));
+  n = std::min(n, num_envs_);
+  if (n != pool_->numThreads()) pool_ = std::make_unique<ThreadPool>(n);
+}
+
+int RolloutSession::threads() const { return pool_->numThreads(); }
 
 void RolloutSession::checkShape(const pgmorl::NetShape& s, const pgmorl::RunningMeanStd& rms) const {
   s.validate();
@@ -250,6 +259,7 @@ void RolloutSession::collect(const pgmorl::NetShape& shape, const float* actor, 
   out.physics_seconds = timing_.physics - before.physics;
   out.policy_seconds = timing_.policy - before.policy;
   out.sim_seconds = secondsSince(t_call);
+  out.threads = pool_->numThreads();
 }
 
 // ---------------- evaluate ----------------
