@@ -18,9 +18,11 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <actionlib/client/simple_action_client.h>
@@ -31,6 +33,7 @@
 #include <pgmorl/ros/params.h>
 #include <pgmorl_evolution/config.h>
 #include <pgmorl_evolution/front_report.h>
+#include <pgmorl_evolution/output.h>
 #include <pgmorl_evolution/ros/conversions.h>
 #include <pgmorl_learner/meta.h>
 #include <pgmorl_learner/meta_msg.h>
@@ -75,9 +78,38 @@ struct NodeParams
   pgmorl_learner::MetaConfig meta;  // problem, budget and eval_episodes from the config
 };
 
+// Every private parameter meta_node reads; any other one is refused (a misspelt setting would
+// otherwise be ignored and the run made with the default).
+const std::set<std::string>& knownParams()
+{
+  static const std::set<std::string> k = {
+    "config_file", "output_dir", "profile", "seed", "num_tasks", "learners", "resume", "overwrite",
+    "wait_subscribers", "linger", "task_attempts", "heartbeat_timeout", "lost_timeout", "server_timeout",
+    "env_steps", "meta_batch", "fast_batch", "inner_steps", "fast_lr", "first_order", "max_kl", "adapt_fraction",
+    "adapt_weights", "adapt_steps", "rollout_steps", "num_threads"
+  };
+  return k;
+}
+
 NodeParams readParameters(const ros::NodeHandle& pnh)
 {
   NodeParams p;
+  std::vector<std::string> names;
+  ros::param::getParamNames(names);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const std::string& n : names)
+  {
+    if (n.compare(0, prefix.size(), prefix) != 0)
+      continue;
+    const std::string key = n.substr(prefix.size(), n.find('/', prefix.size()) - prefix.size());
+    if (!knownParams().count(key))
+    {
+      std::string known;
+      for (const std::string& k : knownParams())
+        known += (known.empty() ? "" : ", ") + k;
+      throw std::invalid_argument("meta_node: unknown parameter " + pnh.resolveName(key) + " (known: " + known + ")");
+    }
+  }
   readParam(pnh, "config_file", p.config_file, true);
   readParam(pnh, "output_dir", p.output_dir, true);
   readParam(pnh, "profile", p.profile, false);
@@ -142,7 +174,10 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   readParam(pnh, "adapt_weights", m.adapt_weights, false);
   readParam(pnh, "adapt_steps", m.adapt_steps, false);
   readParam(pnh, "rollout_steps", m.rollout_steps, false);
-  readParam(pnh, "num_threads", m.num_threads, false);  // the outer update's threads
+  // the outer update's threads: every core by default (the learners idle meanwhile; the count never
+  // changes a result)
+  m.num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  readParam(pnh, "num_threads", m.num_threads, false);
   try
   {
     pgmorl_learner::planMeta(m);  // validates too
@@ -366,6 +401,11 @@ int run(ros::NodeHandle& nh, const NodeParams& p)
 {
   const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(p.meta.problem);
   const std::string summary = p.output_dir + "/run_summary.txt";
+  // one run per folder: a second node on an existing output_dir stops here, before it reads or changes
+  // anything; a new folder is locked when it is made (below)
+  std::optional<pgmorl_evolution::OutputDirLock> lock;
+  if (fs::exists(p.output_dir))
+    lock.emplace(p.output_dir);
   const bool has_run = fs::exists(p.output_dir + "/meta_checkpoint/state.txt") ||
                        fs::exists(p.output_dir + "/policies/manifest.csv") || fs::exists(summary);
   if (has_run && !p.resume && !p.overwrite)
@@ -386,6 +426,8 @@ int run(ros::NodeHandle& nh, const NodeParams& p)
       fs::remove_all(p.output_dir + "/" + f);
   }
   fs::create_directories(p.output_dir);
+  if (!lock)
+    lock.emplace(p.output_dir);
   fs::remove(summary);
   const auto tw = Clock::now();
   while (ros::ok() && static_cast<int>(front_pub.getNumSubscribers()) < p.wait_subscribers && secondsSince(tw) < 30.0)

@@ -19,6 +19,7 @@
 #include <pgmorl/pareto.h>
 #include <pgmorl/policy_pick.h>
 #include <pgmorl/policy_state.h>
+#include <pgmorl_evolution/output.h>
 #include <pgmorl_learner/meta.h>
 #include <pgmorl_msgs/ParetoFront.h>
 
@@ -215,6 +216,19 @@ TEST(MetaNode, BadParametersAreRefused)
   }
   expectRefused("meta_existing", { "already holds a run", "overwrite:=true" }, true);
   EXPECT_EQ(readFile(argsDir("meta_existing") + "/run_summary.txt"), "algorithm meta\n");
+
+  // a misspelt setting is refused, not ignored
+  setValid("meta_typo");
+  ros::param::set("/meta_typo/meta_bach", 4);
+  expectRefused("meta_typo", { "unknown parameter /meta_typo/meta_bach", "meta_batch" });
+
+  // a folder another run holds is refused, and that run's files are left alone
+  setValid("meta_locked");
+  fs::create_directories(argsDir("meta_locked"));
+  {
+    const pgmorl_evolution::OutputDirLock held(argsDir("meta_locked"));
+    expectRefused("meta_locked", { argsDir("meta_locked") }, true);
+  }
 
   // no learner comes up: the run ends after ~server_timeout with the reason
   setValid("meta_no_server");

@@ -109,7 +109,10 @@ Traffic measure(const std::string& file, const std::string& profile)
   // empty for a training task: meta_batches (length), meta_obs_stats (two empty arrays and the
   // count), meta_actor and meta_objectives (lengths)
   const uint64_t empty_meta = 4 + (4 + 4 + 8) + 4 + 4;
-  EXPECT_EQ(serializationLength(res.result), 8 + 1 + 4 + 4 + uint64_t(iters) * snap_bytes + 8 + empty_meta) << file;
+  // then the learner's timing: ten float64 durations, eval_steps (uint64) and wide_rollouts (uint32)
+  const uint64_t timing = 10 * 8 + 8 + 4;
+  EXPECT_EQ(serializationLength(res.result),
+            8 + 1 + 4 + 4 + uint64_t(iters) * snap_bytes + 8 + empty_meta + timing) << file;
   // the server's status topic (actionlib publishes it at 5 Hz by default) with the one goal it holds
   actionlib_msgs::GoalStatusArray status;
   status.status_list.push_back(fb.status);
