@@ -9,6 +9,10 @@ curve.csv and policies/manifest.csv). Writes to DIR (default ROOT/report):
   table1.md           mean +- std over seeds of HV and sparsity per problem and algorithm, the
                       paper's Table 1 figure beside ours and the ratio; also expected utility,
                       cardinality, env steps and wall time
+  density.md          per problem and algorithm: the range of sparsity over seeds, whether the
+                      paper's figure lies inside it, and how much of each archive's sparsity its
+                      few largest gaps make (sparsity is a sum of squared gaps, so a handful of
+                      wide ones at the front's ends can outweigh hundreds of narrow ones)
   curves_<p>.png      HV and sparsity per generation, mean with a +-1 std band over seeds
   fronts_<p>.png      final fronts of all algorithms for one seed (3 objectives: 3-D scatter and a
                       barycentric view of the min-max normalised objectives)
@@ -107,6 +111,44 @@ def table(rows, profile):
             out.append("| %s | %s | %d | %s ± %s | %s | %s | %s ± %s | %s | %s | %s | %.0f | %s | %.0f |" % (
                 p, a, len(sel), fmt(hv), fmt(hv_s), phv, rhv, fmt(sp), fmt(sp_s), psp, rsp, fmt(eu), card,
                 fmt(steps), wall))
+    return "\n".join(out) + "\n"
+
+
+def largest_gaps_share(pts, k=3):
+    """Share of the sparsity sum (squared gaps between neighbours along each objective, sorted
+    independently) made by the k largest gaps of each objective; nan for fewer than 2 points."""
+    if len(pts) < 2:
+        return float("nan")
+    total = top = 0.0
+    for j in range(pts.shape[1]):
+        g2 = np.sort(np.diff(np.sort(pts[:, j])) ** 2)
+        total += g2.sum()
+        top += g2[-k:].sum()
+    return top / total if total > 0 else float("nan")
+
+
+def density(root, rows, profile, k=3):
+    out = ["| problem | algorithm | seeds | sparsity min | median | max | paper | paper inside [min, max] "
+           "| share of the %d largest gaps per objective (mean over seeds) |" % k,
+           "|---|---|---|---|---|---|---|---|---|"]
+    for p in PROBLEMS:
+        for a in ALGORITHMS:
+            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
+            if not sel:
+                continue
+            sp = np.array([r["sparsity"] for r in sel])
+            shares = []
+            for r in sel:
+                path = os.path.join(root, "%s_%s" % (p, profile), a, str(r["seed"]), "policies", "manifest.csv")
+                if os.path.isfile(path):
+                    shares.append(largest_gaps_share(read_front(path)[1], k))
+            shares = [x for x in shares if not math.isnan(x)]
+            paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
+            inside = "-" if not paper else ("yes" if sp.min() <= paper[1] <= sp.max() else "no")
+            out.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
+                p, a, len(sel), fmt(sp.min()), fmt(float(np.median(sp))), fmt(sp.max()),
+                fmt(paper[1]) if paper else "-", inside,
+                ("%.2f (%d)" % (float(np.mean(shares)), len(shares))) if shares else "-"))
     return "\n".join(out) + "\n"
 
 
@@ -239,8 +281,12 @@ def main():
         f.write("Our Table 1 (%s profile): mean ± sample std over seeds; the paper's Table 1 means beside ours. "
                 "HV with the origin as reference point.\n\n" % args.profile)
         f.write(table(rows, args.profile))
+    with open(os.path.join(out, "density.md"), "w") as f:
+        f.write("Density (%s profile): sparsity over seeds (lower is denser) and the share of each final archive's "
+                "sparsity that its 3 largest gaps per objective make, from policies/manifest.csv.\n\n" % args.profile)
+        f.write(density(args.root, rows, args.profile))
     made = curves(args.root, rows, args.profile, out) + fronts(args.root, args.profile, args.seed, out)
-    print("pgmorl_report: %s/table1.md and %d figures: %s" % (out, len(made), " ".join(os.path.basename(m) for m in made)))
+    print("pgmorl_report: %s/table1.md, density.md and %d figures: %s" % (out, len(made), " ".join(os.path.basename(m) for m in made)))
 
 
 if __name__ == "__main__":

@@ -247,7 +247,10 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   for (int s : {0, 1}) {
     const std::string d = root + "/swimmer_v2_paper/pgmorl/" + std::to_string(s);
     writeFile(d + "/curve.csv", "stage,iterations,env_steps,points,hypervolume,sparsity\n0,40,10,1,100,5\n1,50,20,2,200,4\n");
-    writeFile(d + "/policies/manifest.csv", "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n1,1,3,1,0,0,a\n2,3,1,0,1,1,b\n");
+    writeFile(d + "/policies/manifest.csv",
+              s == 0 ? "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n1,1,3,1,0,0,a\n2,3,1,0,1,1,b\n"
+                     : "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n1,0,14,1,0,0,a\n2,1,4,1,0,0,b\n"
+                       "3,2,3,1,0,0,c\n4,3,2,1,0,0,d\n5,4,1,1,0,0,e\n6,14,0,0,1,0,f\n");
   }
   const auto r = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " + root);
   ASSERT_EQ(r.status, 0) << r.output;
@@ -258,6 +261,14 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   EXPECT_NE(t.find("| swimmer_v2 | pgmorl | 2 | 2.5e+04 ± 7.07e+03 | 2.57e+04 | 0.973 | 15 ± 7.07 | 9.9 | 1.52 |"),
             std::string::npos)
       << t;
+  // density.md: sparsity 10 and 20 over the two seeds, the paper's 9.9 outside that range; the 3
+  // largest gaps per objective make all of seed 0's sparsity (two points, one gap of 2 per
+  // objective) and 102 of seed 1's 104 per objective (gaps 1, 1, 1, 1, 10): mean (1 + 0.981) / 2
+  std::ifstream fd(root + "/report/density.md");
+  std::stringstream sd;
+  sd << fd.rdbuf();
+  EXPECT_NE(sd.str().find("| swimmer_v2 | pgmorl | 2 | 10 | 15 | 20 | 9.9 | no | 0.99 (2) |"), std::string::npos)
+      << sd.str();
   EXPECT_TRUE(fs::file_size(root + "/report/curves_swimmer_v2.png") > 1000);
   EXPECT_TRUE(fs::file_size(root + "/report/fronts_swimmer_v2.png") > 1000);
   // no results table: a message and exit status 2
