@@ -5,8 +5,9 @@
 //   OUT_DIR/<stage>/population.csv  policy_id,node,f_1..f_m
 //   OUT_DIR/<stage>/archive.csv     policy_id,f_1..f_m            (external Pareto archive)
 //   OUT_DIR/<stage>/tasks.csv       index,parent_policy,parent_node,iterations,w_1..w_m,p_1..p_m
-//   OUT_DIR/<stage>/candidates.csv  member,node,status,w_1,w_2,p_1,p_2  (2 objectives, PGMORL: every
-//                                   candidate task with its prediction, in the selection's order)
+//   OUT_DIR/<stage>/candidates.csv  member,node,status,w_1..w_m,p_1..p_m  (PGMORL: every candidate
+//                                   task with its prediction, each member's in its weight order;
+//                                   3 or more objectives: as the selection drew them)
 // plus OUT_DIR/run.txt with the run's identity. Used to inspect a run after the fact and to drive
 // a second implementation of the selection with exactly our inputs (docs/RESULTS.md, density).
 // Exit status 0 on success, 2 on bad input (unreadable or corrupt checkpoint, unwritable folder).
@@ -28,6 +29,7 @@
 #include "pgmorl_evolution/prediction.h"
 #include "pgmorl_evolution/schedule.h"
 #include "pgmorl_evolution/selection.h"
+#include "pgmorl_evolution/selector.h"
 
 namespace {
 
@@ -82,7 +84,32 @@ EvolutionConfig configOf(const pgmorl_evolution::RunIdentity& id) {
   return c;
 }
 
-void writeStage(const std::string& dir, const Evolution& evo, const std::vector<Task>& tasks) {
+// The run's own selector, keeping what its last call reported: with 3 or more objectives the
+// candidate weights come from the run's random stream at that moment, so only the selection itself
+// can say which it drew.
+class RecordingSelector : public pgmorl_evolution::Selector {
+ public:
+  explicit RecordingSelector(std::shared_ptr<const Selector> inner) : inner_(std::move(inner)) {}
+  pgmorl_evolution::Algorithm algorithm() const override { return inner_->algorithm(); }
+  std::vector<Task> select(const pgmorl_evolution::SelectionInput& in, std::mt19937_64& rng,
+                           pgmorl_evolution::SelectionReport& report) const override {
+    auto tasks = inner_->select(in, rng, report);
+    last_->candidates = report.candidates;
+    last_->fallback = report.fallback_candidates;
+    return tasks;
+  }
+  struct Last {
+    std::vector<pgmorl_evolution::Candidate> candidates, fallback;
+  };
+  std::shared_ptr<Last> last() const { return last_; }
+
+ private:
+  std::shared_ptr<const Selector> inner_;
+  std::shared_ptr<Last> last_ = std::make_shared<Last>();
+};
+
+void writeStage(const std::string& dir, const Evolution& evo, const std::vector<Task>& tasks,
+                const RecordingSelector::Last& drawn) {
   makeDir(dir);
   const int m = evo.config().obj_dim;
   {
@@ -127,10 +154,26 @@ void writeStage(const std::string& dir, const Evolution& evo, const std::vector<
       f << '\n';
     }
   }
-  // The 3-objective candidates depend on the selection RNG's state at that point, so they are
-  // written for 2 objectives only, where candidate weights and predictions are pure functions of
-  // the graph.
+  // With 2 objectives the candidates are pure functions of the graph and are recomputed here; with
+  // more they depend on the selection's random stream and come from the selection's own report.
   const auto& cfg = evo.config();
+  if (m >= 3 && cfg.algorithm == pgmorl_evolution::Algorithm::kPgmorl && !tasks.empty()) {
+    auto f = openOut(dir + "/candidates.csv");
+    f << "member,node,status" << header("w_", m) << header("p_", m) << '\n';
+    const auto& pop = evo.population();
+    std::vector<int> status(pop.size(), -1);  // fit status per member, computed once
+    for (const auto* list : {&drawn.candidates, &drawn.fallback}) {
+      for (const auto& c : *list) {
+        const auto i = static_cast<std::size_t>(c.member);
+        if (status[i] < 0)
+          status[i] = static_cast<int>(pgmorl_evolution::Predictor::build(evo.graph(), pop[i].node, cfg.prediction).status());
+        f << i << ',' << pop[i].node << ',' << status[i];
+        row(f, c.weight);
+        row(f, c.prediction);
+        f << '\n';
+      }
+    }
+  }
   if (m == 2 && cfg.algorithm == pgmorl_evolution::Algorithm::kPgmorl && !tasks.empty()) {
     auto f = openOut(dir + "/candidates.csv");
     f << "member,node,status,w_1,w_2,p_1,p_2\n";
@@ -177,12 +220,14 @@ int main(int argc, char** argv) {
     EvolutionConfig cfg = configOf(c.identity);
     cfg.prediction.fit = fit;
     Evolution evo(cfg);
+    auto recorder = std::make_shared<RecordingSelector>(pgmorl_evolution::makeSelector(cfg.algorithm));
+    evo.setSelector(recorder);
     makeDir(out);
     {
       auto f = openOut(out + "/run.txt");
       const auto& id = c.identity;
       f << "problem " << id.problem << "\nalgorithm " << id.algorithm << "\nseed " << id.seed << "\nobj_dim "
-        << id.obj_dim << "\nnum_tasks " << id.num_tasks << "\nsparsity_alpha " << id.sparsity_alpha
+        << id.obj_dim << "\nnum_tasks " << id.num_tasks << "\ndelta_weight " << id.delta_weight << "\nsparsity_alpha " << id.sparsity_alpha
         << "\nnum_weight_candidates " << id.num_weight_candidates << "\npbuffer_num " << id.pbuffer_num
         << "\npbuffer_size " << id.pbuffer_size << "\nstages " << c.stages.size() << '\n';
     }
@@ -190,7 +235,7 @@ int main(int argc, char** argv) {
     for (std::size_t s = 0; s < c.stages.size(); ++s) {
       if (tasks.empty()) throw std::invalid_argument("the checkpoint has more stages than its schedule");
       tasks = evo.finishStage(c.stages[s]);
-      writeStage(out + "/" + std::to_string(s), evo, tasks);
+      writeStage(out + "/" + std::to_string(s), evo, tasks, *recorder->last());
     }
     // The snapshots alone fix the archive; the chosen tasks fix the graph's weights. A run made with
     // other selection settings (e.g. the other prediction fit) gives its population members other

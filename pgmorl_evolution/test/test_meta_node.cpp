@@ -156,10 +156,12 @@ void expectRefused(const std::string& ns, const std::vector<std::string>& must_c
   const pgmorl::test_support::CommandResult o =
       pgmorl::test_support::runCommand(std::string(META_NODE_BIN) + " __name:=" + ns);
   EXPECT_EQ(o.status, 1) << o.output;
-  for (const std::string& s : must_contain)
+  for (const std::string& s : must_contain) {
     EXPECT_NE(o.output.find(s), std::string::npos) << "message lacks '" << s << "': " << o.output;
-  if (!dir_may_exist)
+  }
+  if (!dir_may_exist) {
     EXPECT_FALSE(fs::exists(argsDir(ns))) << "refused run created " << argsDir(ns);
+  }
 }
 }  // namespace
 

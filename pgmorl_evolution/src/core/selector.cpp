@@ -161,6 +161,8 @@ class PgmorlSelector : public Selector {
       t.prediction = c->prediction;
       out.push_back(std::move(t));
     }
+    report.candidates = std::move(cands);
+    report.fallback_candidates = std::move(fallback);
     return out;
   }
 

@@ -1,7 +1,10 @@
 // pgmorl_history: a short synthetic MO-Swimmer-v2-sized run (policies move a quarter of the way
 // towards 10 w/|w| per iteration) is checkpointed; the tool must rebuild every stage's archive,
 // population, graph size and chosen tasks exactly as the live Evolution had them, list one
-// candidate per (member, candidate weight), and refuse bad input with exit status 2.
+// candidate per (member, candidate weight), and refuse bad input with exit status 2. With three
+// objectives (MO-Hopper-v3's settings) the candidates it lists are the ones the run's selection drew
+// from its random stream: the straightforward greedy selection over them, from the listed archive,
+// must pick exactly the run's tasks.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -135,6 +138,92 @@ TEST(History, RebuildsEveryStageOfARun) {
   EXPECT_NE(bad.output.find("loadCheckpoint"), std::string::npos) << bad.output;
   EXPECT_NE(::access((dir + "_y").c_str(), F_OK), 0);
   pgmorl::test_support::runCommand("rm -rf " + dir + " " + dir + "_w " + dir + ".bin " + dir + "_bad.bin");
+}
+
+TEST(History, ThreeObjectiveCandidatesAreTheOnesTheRunChoseFrom) {
+  EvolutionConfig cfg = loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/hopper_v3.yaml").evolution;
+  cfg.algorithm = Algorithm::kPgmorl;
+  cfg.seed = 5;
+  cfg.schedule = makeSchedule(6 * 512 * 4, 512, 4, 2, 2);  // warm-up 2 + 2 generations of 2
+  const int m = 3;
+  std::map<int64_t, pgmorl::Objectives> store;
+  int64_t next = 0;
+  Checkpoint ck;
+  ck.identity = RunIdentity::of(cfg, "MO-Hopper-v3", 512, 4, 1);
+  for (int k = 0; k < cfg.num_tasks; ++k) {
+    pgmorl::Objectives f = {1.0 + 0.1 * k, 2.0 - 0.1 * k, 1.5 + 0.05 * k};
+    store[next] = f;
+    ck.root_ids.push_back(next++);
+    ck.root_objectives.push_back(f);
+  }
+  Evolution evo(cfg);
+  std::vector<Task> tasks = evo.start(ck.root_ids, ck.root_objectives);
+  std::vector<std::vector<Task>> chosen;
+  std::vector<std::vector<Member>> pops;
+  while (!tasks.empty()) {
+    std::vector<std::vector<Snapshot>> snaps;
+    for (const Task& t : tasks) {
+      pgmorl::Objectives f = store.at(t.parent_policy);
+      const double n = std::sqrt(t.weight[0] * t.weight[0] + t.weight[1] * t.weight[1] + t.weight[2] * t.weight[2]);
+      std::vector<Snapshot> out;
+      for (int i = 0; i < t.iterations; ++i) {
+        for (int k = 0; k < m; ++k) f[k] += 0.25 * (10.0 * t.weight[k] / n - f[k]);
+        store[next] = f;
+        out.push_back({next++, f});
+      }
+      snaps.push_back(out);
+    }
+    tasks = evo.finishStage(snaps);
+    ck.stages.push_back(snaps);
+    chosen.push_back(tasks);
+    pops.push_back(evo.population());
+  }
+  ASSERT_EQ(chosen.size(), 3u);
+  ck.next_id = next;
+  ck.captureVerification(evo);
+  const std::string dir = "/tmp/pgmorl_test_history3_" + std::to_string(::getpid());
+  saveCheckpoint(ck, dir + ".bin");
+  const auto r = pgmorl::test_support::runCommand(std::string(PGMORL_HISTORY_BIN) + " " + dir + ".bin " + dir);
+  ASSERT_EQ(r.status, 0) << r.output;
+  int stages_with_tasks = 0;
+  for (std::size_t s = 0; s < chosen.size(); ++s) {
+    const std::string d = dir + "/" + std::to_string(s);
+    if (chosen[s].empty()) {
+      EXPECT_NE(::access((d + "/candidates.csv").c_str(), F_OK), 0) << "stage " << s;
+      continue;
+    }
+    ++stages_with_tasks;
+    std::string header;
+    const auto cand = readCsv(d + "/candidates.csv", &header);
+    EXPECT_EQ(header, "member,node,status,w_1,w_2,w_3,p_1,p_2,p_3");
+    ASSERT_FALSE(cand.empty()) << "stage " << s;
+    pgmorl::Front archive;
+    for (const auto& a : readCsv(d + "/archive.csv")) archive.push_back({a[1], a[2], a[3]});
+    std::vector<Candidate> scored;
+    std::map<int, int> per_member;
+    for (const auto& c : cand) {
+      const int member = static_cast<int>(c[0]);
+      ASSERT_LT(static_cast<std::size_t>(member), pops[s].size());
+      EXPECT_EQ(static_cast<int>(c[1]), pops[s][member].node);
+      EXPECT_NEAR(c[3] + c[4] + c[5], 1.0, 1e-12);
+      ++per_member[member];
+      if (static_cast<int>(c[2]) != 2) scored.push_back({member, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}});
+    }
+    for (const auto& [member, count] : per_member) EXPECT_LE(count, cfg.num_weight_candidates) << "member " << member;
+    const auto picks = greedySelectReference(archive, scored, cfg.num_tasks, cfg.sparsity_alpha, nullptr, 1);
+    ASSERT_EQ(picks.size(), chosen[s].size()) << "stage " << s;
+    for (std::size_t i = 0; i < picks.size(); ++i) {
+      const Candidate& c = scored[static_cast<std::size_t>(picks[i])];
+      const Task& t = chosen[s][i];
+      EXPECT_EQ(pops[s][c.member].node, t.parent_node) << "stage " << s << " task " << i;
+      for (int k = 0; k < m; ++k) {
+        EXPECT_EQ(c.weight[k], t.weight[k]) << "stage " << s << " task " << i;  // 17 digits: exact
+        EXPECT_EQ(c.prediction[k], t.prediction[k]) << "stage " << s << " task " << i;
+      }
+    }
+  }
+  EXPECT_EQ(stages_with_tasks, 2);
+  pgmorl::test_support::runCommand("rm -rf " + dir + " " + dir + ".bin");
 }
 
 int main(int argc, char** argv) {
