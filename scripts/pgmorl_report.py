@@ -88,29 +88,34 @@ def fmt(x):
     return "%.3g" % x
 
 
+def groups(rows, profile):
+    """(problem, algorithm, rows) for every pair with runs of the profile, in Table 1's order."""
+    for p in PROBLEMS:
+        for a in ALGORITHMS:
+            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
+            if sel:
+                yield p, a, sel
+
+
 def table(rows, profile):
     out = ["| problem | algorithm | seeds | HV ours (mean ± std) | HV paper | ours/paper | sparsity ours (mean ± std) "
            "| sparsity paper | ours/paper | expected utility | cardinality | env steps | wall [min] |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for p in PROBLEMS:
-        for a in ALGORITHMS:
-            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
-            if not sel:
-                continue
-            hv, hv_s = mean_std([r["hypervolume"] for r in sel])
-            sp, sp_s = mean_std([r["sparsity"] for r in sel])
-            eu, _ = mean_std([r["expected_utility"] for r in sel])
-            card, _ = mean_std([r["cardinality"] for r in sel])
-            steps, _ = mean_std([r["env_steps"] for r in sel])
-            wall, _ = mean_std([r["wall_seconds"] / 60.0 for r in sel])
-            paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
-            phv = fmt(paper[0]) if paper else "-"
-            psp = fmt(paper[1]) if paper else "-"
-            rhv = "%.3f" % (hv / paper[0]) if paper else "-"
-            rsp = "%.2f" % (sp / paper[1]) if paper else "-"
-            out.append("| %s | %s | %d | %s ± %s | %s | %s | %s ± %s | %s | %s | %s | %.0f | %s | %.0f |" % (
-                p, a, len(sel), fmt(hv), fmt(hv_s), phv, rhv, fmt(sp), fmt(sp_s), psp, rsp, fmt(eu), card,
-                fmt(steps), wall))
+    for p, a, sel in groups(rows, profile):
+        hv, hv_s = mean_std([r["hypervolume"] for r in sel])
+        sp, sp_s = mean_std([r["sparsity"] for r in sel])
+        eu, _ = mean_std([r["expected_utility"] for r in sel])
+        card, _ = mean_std([r["cardinality"] for r in sel])
+        steps, _ = mean_std([r["env_steps"] for r in sel])
+        wall, _ = mean_std([r["wall_seconds"] / 60.0 for r in sel])
+        paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
+        phv = fmt(paper[0]) if paper else "-"
+        psp = fmt(paper[1]) if paper else "-"
+        rhv = "%.3f" % (hv / paper[0]) if paper else "-"
+        rsp = "%.2f" % (sp / paper[1]) if paper else "-"
+        out.append("| %s | %s | %d | %s ± %s | %s | %s | %s ± %s | %s | %s | %s | %.0f | %s | %.0f |" % (
+            p, a, len(sel), fmt(hv), fmt(hv_s), phv, rhv, fmt(sp), fmt(sp_s), psp, rsp, fmt(eu), card,
+            fmt(steps), wall))
     return "\n".join(out) + "\n"
 
 
@@ -131,24 +136,20 @@ def density(root, rows, profile, k=3):
     out = ["| problem | algorithm | seeds | sparsity min | median | max | paper | paper inside [min, max] "
            "| share of the %d largest gaps per objective (mean over seeds) |" % k,
            "|---|---|---|---|---|---|---|---|---|"]
-    for p in PROBLEMS:
-        for a in ALGORITHMS:
-            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
-            if not sel:
-                continue
-            sp = np.array([r["sparsity"] for r in sel])
-            shares = []
-            for r in sel:
-                path = os.path.join(root, "%s_%s" % (p, profile), a, str(r["seed"]), "policies", "manifest.csv")
-                if os.path.isfile(path):
-                    shares.append(largest_gaps_share(read_front(path)[1], k))
-            shares = [x for x in shares if not math.isnan(x)]
-            paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
-            inside = "-" if not paper else ("yes" if sp.min() <= paper[1] <= sp.max() else "no")
-            out.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
-                p, a, len(sel), fmt(sp.min()), fmt(float(np.median(sp))), fmt(sp.max()),
-                fmt(paper[1]) if paper else "-", inside,
-                ("%.2f (%d)" % (float(np.mean(shares)), len(shares))) if shares else "-"))
+    for p, a, sel in groups(rows, profile):
+        sp = np.array([r["sparsity"] for r in sel])
+        shares = []
+        for r in sel:
+            path = os.path.join(root, "%s_%s" % (p, profile), a, str(r["seed"]), "policies", "manifest.csv")
+            if os.path.isfile(path):
+                shares.append(largest_gaps_share(read_front(path)[1], k))
+        shares = [x for x in shares if not math.isnan(x)]
+        paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
+        inside = "-" if not paper else ("yes" if sp.min() <= paper[1] <= sp.max() else "no")
+        out.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
+            p, a, len(sel), fmt(sp.min()), fmt(float(np.median(sp))), fmt(sp.max()),
+            fmt(paper[1]) if paper else "-", inside,
+            ("%.2f (%d)" % (float(np.mean(shares)), len(shares))) if shares else "-"))
     return "\n".join(out) + "\n"
 
 
