@@ -167,17 +167,18 @@ def main():
             by_member.setdefault(int(c[0]), []).append(c)
         mismatch = []
 
-        def ours(_args, _graph, node, weights):
+        def same_weights(node, weights):
             cs = by_node.get(node, [])
-            if len(cs) != len(weights) or any(
-                    np.max(np.abs(np.array(c[3:3 + m]) - w / np.sum(w))) > 1e-9 for c, w in zip(cs, weights)):
+            return len(cs) == len(weights) and all(
+                np.max(np.abs(np.array(c[3:3 + m]) - w / np.sum(w))) <= 1e-9 for c, w in zip(cs, weights))
+
+        def ours(_args, _graph, node, weights):
+            if not same_weights(node, weights):
                 raise RuntimeError("stage %d node %d: candidate weights differ from ours" % (s, node))
-            return {"sample_index": node, "predictions": [np.array(c[3 + m:3 + 2 * m]) for c in cs]}
+            return {"sample_index": node, "predictions": [np.array(c[3 + m:3 + 2 * m]) for c in by_node[node]]}
 
         def theirs_checked(_args, _graph, node, weights):
-            cs = by_node.get(node, [])
-            if len(cs) != len(weights) or any(
-                    np.max(np.abs(np.array(c[3:3 + m]) - w / np.sum(w))) > 1e-9 for c, w in zip(cs, weights)):
+            if not same_weights(node, weights):
                 mismatch.append(node)
             return real_predict(_args, _graph, node, weights)
 

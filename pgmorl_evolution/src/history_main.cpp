@@ -6,8 +6,8 @@
 //   OUT_DIR/<stage>/archive.csv     policy_id,f_1..f_m            (external Pareto archive)
 //   OUT_DIR/<stage>/tasks.csv       index,parent_policy,parent_node,iterations,w_1..w_m,p_1..p_m
 //   OUT_DIR/<stage>/candidates.csv  member,node,status,w_1..w_m,p_1..p_m  (PGMORL: every candidate
-//                                   task with its prediction, each member's in its weight order;
-//                                   3 or more objectives: as the selection drew them)
+//                                   task with its prediction, in population and weight order, as
+//                                   the selection made them)
 // plus OUT_DIR/run.txt with the run's identity. Used to inspect a run after the fact and to drive
 // a second implementation of the selection with exactly our inputs (docs/RESULTS.md, density).
 // Exit status 0 on success, 2 on bad input (unreadable or corrupt checkpoint, unwritable folder).
@@ -94,22 +94,18 @@ class RecordingSelector : public pgmorl_evolution::Selector {
   std::vector<Task> select(const pgmorl_evolution::SelectionInput& in, std::mt19937_64& rng,
                            pgmorl_evolution::SelectionReport& report) const override {
     auto tasks = inner_->select(in, rng, report);
-    last_->candidates = report.candidates;
-    last_->fallback = report.fallback_candidates;
+    *last_ = report;
     return tasks;
   }
-  struct Last {
-    std::vector<pgmorl_evolution::Candidate> candidates, fallback;
-  };
-  std::shared_ptr<Last> last() const { return last_; }
+  const pgmorl_evolution::SelectionReport& last() const { return *last_; }
 
  private:
   std::shared_ptr<const Selector> inner_;
-  std::shared_ptr<Last> last_ = std::make_shared<Last>();
+  std::shared_ptr<pgmorl_evolution::SelectionReport> last_ = std::make_shared<pgmorl_evolution::SelectionReport>();
 };
 
 void writeStage(const std::string& dir, const Evolution& evo, const std::vector<Task>& tasks,
-                const RecordingSelector::Last& drawn) {
+                const pgmorl_evolution::SelectionReport& drawn) {
   makeDir(dir);
   const int m = evo.config().obj_dim;
   {
@@ -154,42 +150,17 @@ void writeStage(const std::string& dir, const Evolution& evo, const std::vector<
       f << '\n';
     }
   }
-  // With 2 objectives the candidates are pure functions of the graph and are recomputed here; with
-  // more they depend on the selection's random stream and come from the selection's own report.
   const auto& cfg = evo.config();
-  if (m >= 3 && cfg.algorithm == pgmorl_evolution::Algorithm::kPgmorl && !tasks.empty()) {
+  if (cfg.algorithm == pgmorl_evolution::Algorithm::kPgmorl && !tasks.empty()) {
     auto f = openOut(dir + "/candidates.csv");
     f << "member,node,status" << header("w_", m) << header("p_", m) << '\n';
     const auto& pop = evo.population();
-    std::vector<int> status(pop.size(), -1);  // fit status per member, computed once
-    for (const auto* list : {&drawn.candidates, &drawn.fallback}) {
-      for (const auto& c : *list) {
-        const auto i = static_cast<std::size_t>(c.member);
-        if (status[i] < 0)
-          status[i] = static_cast<int>(pgmorl_evolution::Predictor::build(evo.graph(), pop[i].node, cfg.prediction).status());
-        f << i << ',' << pop[i].node << ',' << status[i];
-        row(f, c.weight);
-        row(f, c.prediction);
-        f << '\n';
-      }
-    }
-  }
-  if (m == 2 && cfg.algorithm == pgmorl_evolution::Algorithm::kPgmorl && !tasks.empty()) {
-    auto f = openOut(dir + "/candidates.csv");
-    f << "member,node,status,w_1,w_2,p_1,p_2\n";
-    const auto& pop = evo.population();
-    for (std::size_t i = 0; i < pop.size(); ++i) {
-      const auto& node = evo.graph().node(pop[i].node);
-      std::vector<std::vector<double>> tried;
-      for (int ch : node.children) tried.push_back(evo.graph().node(ch).weight);
-      const auto weights = pgmorl_evolution::candidateWeights2d(node.weight, tried, cfg.num_weight_candidates);
-      const auto pred = pgmorl_evolution::Predictor::build(evo.graph(), pop[i].node, cfg.prediction);
-      for (const auto& w : weights) {
-        f << i << ',' << pop[i].node << ',' << static_cast<int>(pred.status());
-        row(f, w);
-        row(f, pred.predict(w));
-        f << '\n';
-      }
+    for (const auto& c : drawn.candidates) {
+      const auto i = static_cast<std::size_t>(c.member);
+      f << i << ',' << pop[i].node << ',' << static_cast<int>(drawn.fit_status[i]);
+      row(f, c.weight);
+      row(f, c.prediction);
+      f << '\n';
     }
   }
 }
@@ -235,7 +206,7 @@ int main(int argc, char** argv) {
     for (std::size_t s = 0; s < c.stages.size(); ++s) {
       if (tasks.empty()) throw std::invalid_argument("the checkpoint has more stages than its schedule");
       tasks = evo.finishStage(c.stages[s]);
-      writeStage(out + "/" + std::to_string(s), evo, tasks, *recorder->last());
+      writeStage(out + "/" + std::to_string(s), evo, tasks, recorder->last());
     }
     // The snapshots alone fix the archive; the chosen tasks fix the graph's weights. A run made with
     // other selection settings (e.g. the other prediction fit) gives its population members other

@@ -37,12 +37,13 @@ struct SelectionReport {
   bool greedy_ran = false;         // the PGMORL greedy step ran (the two fields below are set)
   GreedyStats greedy_stats;
   double greedy_seconds = 0.0;  // wall time of the greedy step [s]
-  // PGMORL: every candidate task with its prediction, in the greedy step's order (per member, in
-  // its candidate-weight order), then those of members whose fit failed. With 3 or more
-  // objectives the candidate weights depend on the run's random stream, so this is the only
-  // record of what the selection chose from (pgmorl_history writes it out).
+  // PGMORL: every candidate task with its prediction, in population order and each member's
+  // candidate-weight order (those of members whose fit failed included), and each population
+  // member's fit status. With 3 or more objectives the candidate weights depend on the run's
+  // random stream, so this is the only record of what the selection chose from (pgmorl_history
+  // writes it out).
   std::vector<Candidate> candidates;
-  std::vector<Candidate> fallback_candidates;
+  std::vector<Predictor::Status> fit_status;
 };
 
 class Selector {

@@ -131,6 +131,9 @@ class PgmorlSelector : public Selector {
       }
       auto& dest = pred.status() == Predictor::Status::kFailed ? fallback : cands;
       for (const auto& w : weights) dest.push_back({static_cast<int>(i), w, pred.predict(w)});
+      report.fit_status.push_back(pred.status());
+      report.candidates.insert(report.candidates.end(), dest.end() - static_cast<std::ptrdiff_t>(weights.size()),
+                               dest.end());
     }
     const auto g0 = std::chrono::steady_clock::now();
     report.greedy_ran = true;
@@ -161,8 +164,6 @@ class PgmorlSelector : public Selector {
       t.prediction = c->prediction;
       out.push_back(std::move(t));
     }
-    report.candidates = std::move(cands);
-    report.fallback_candidates = std::move(fallback);
     return out;
   }
 
