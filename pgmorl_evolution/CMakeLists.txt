@@ -6,6 +6,8 @@ project(pgmorl_evolution)
 
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag)
 find_package(NLopt REQUIRED)
+# the reference-trf fit takes its SVD from LAPACK's dgesdd, the routine scipy uses (src/core/trf_fit.cpp)
+find_package(LAPACK REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
@@ -15,13 +17,13 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-# ---- pgmorl_evolution_core (ROS-free: pgmorl_core + NLopt) ----
+# ---- pgmorl_evolution_core (ROS-free: pgmorl_core + NLopt + LAPACK) ----
 file(GLOB PGMORL_EVOLUTION_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_evolution_core ${PGMORL_EVOLUTION_CORE_SOURCES})
 # the config loader fills pgmorl_learner's MopgConfig and checks names against pgmorl_sim's registry
 target_include_directories(pgmorl_evolution_core PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(pgmorl_evolution_core PUBLIC ${pgmorl_LIBRARIES} ${pgmorl_sim_LIBRARIES} ${pgmorl_learner_LIBRARIES}
-  PRIVATE ${NLOPT_LIBRARIES} yaml-cpp)
+  PRIVATE ${NLOPT_LIBRARIES} ${LAPACK_LIBRARIES} yaml-cpp)
 # the shipped run configurations, for tests and benchmarks
 set(PGMORL_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../config")
 

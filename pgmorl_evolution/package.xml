@@ -15,5 +15,6 @@
   <depend>rosbag</depend>
   <depend>yaml-cpp</depend>
   <depend>libnlopt-cxx-dev</depend>
+  <depend>liblapack-dev</depend>
   <test_depend>rostest</test_depend>
 </package>

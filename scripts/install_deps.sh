@@ -11,7 +11,7 @@ PKGS=(
   python3-rostopic python3-rosservice python3-rosnode python3-rosmsg
   libactionlib-dev ros-actionlib-msgs python3-actionlib-msgs
   libvisualization-msgs-dev ros-visualization-msgs python3-visualization-msgs
-  libgtest-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev
+  libgtest-dev libeigen3-dev libnlopt-cxx-dev liblapack-dev libyaml-cpp-dev
   libmujoco-dev libqhull-dev
   python3-matplotlib python3-numpy python3-scipy python3-sklearn
   ffmpeg libegl-dev libpng-dev libegl1 libegl-mesa0 libgl1-mesa-dri

@@ -8,8 +8,22 @@
 // algorithm's description: Coleman-Li scaling, the exact trust-region subproblem by SVD and
 // Moré's iteration on the Levenberg-Marquardt parameter, and a choice between the reflected step,
 // the step shortened to stay strictly inside, and the scaled gradient step.
-// GCC 12 reports maybe-uninitialized lanes inside the AVX-512 intrinsics that Eigen's SVD inlines
-// at -march=native; they are the intrinsics' masked-off lanes, not a defect here.
+//
+// Two choices make the arithmetic the authors' and not only the algorithm:
+// - The model and its derivatives are evaluated in their form, (e^z - 1) / (e^z + 1) and
+//   2 e^z / (e^z + 1)^2 with z = a (x - b), not through tanh. Where z is large (a steep tanh far
+//   from its centre) tanh saturates to exactly 1 and the a and b derivatives become exactly 0,
+//   while the exponential form leaves them tiny but non-zero. Coleman-Li scaling turns a tiny
+//   non-zero gradient component into a step to that bound, so the two forms take different steps
+//   from the same point (on one MO-HalfCheetah-v2 run, 46 of 3154 fits ended elsewhere).
+// - The subproblem's SVD is LAPACK's dgesdd with the optimal workspace, the routine and the call
+//   scipy.linalg.svd makes (Debian's scipy links the same liblapack). In the same degenerate
+//   steps the singular vectors of the tiny singular values carry rounding of the size of the
+//   values themselves, so another SVD (Eigen's Jacobi) rounds them differently and steps
+//   elsewhere (18 more of those 3154 fits).
+// docs/RESULTS.md ("The fit's arithmetic") has the measurements.
+// GCC 12 reports maybe-uninitialized lanes inside the AVX-512 intrinsics that Eigen's small matrix
+// products inline at -march=native; they are the intrinsics' masked-off lanes, not a defect here.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Dense>
 #include <algorithm>
@@ -17,8 +31,13 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pgmorl_evolution/prediction.h"
+
+extern "C" void dgesdd_(const char* jobz, const int* m, const int* n, double* a, const int* lda, double* s, double* u,
+                        const int* ldu, double* vt, const int* ldvt, double* work, const int* lwork, int* iwork,
+                        int* info);
 
 namespace pgmorl_evolution {
 
@@ -39,17 +58,20 @@ struct Problem {
 
   Eigen::VectorXd residuals(const Vec& p) const {
     Eigen::VectorXd f(m());
-    for (int i = 0; i < m(); ++i)
-      f[i] = (*ss)[i] * (p[0] * std::tanh(p[1] * ((*xs)[i] - p[2]) / 2.0) + p[3] - (*ys)[i]);
+    for (int i = 0; i < m(); ++i) {
+      const double e = std::exp(p[1] * ((*xs)[i] - p[2]));
+      f[i] = (*ss)[i] * (p[0] * (e - 1.0) / (e + 1.0) + p[3] - (*ys)[i]);
+    }
     return f;
   }
   Mat jacobian(const Vec& p) const {
     Mat J(m(), kN);
     for (int i = 0; i < m(); ++i) {
-      const double u = (*xs)[i] - p[2], t = std::tanh(p[1] * u / 2.0), sech2 = 1.0 - t * t, s = (*ss)[i];
-      J(i, 0) = s * t;
-      J(i, 1) = s * p[0] * sech2 * u / 2.0;
-      J(i, 2) = -s * p[0] * sech2 * p[1] / 2.0;
+      const double u = (*xs)[i] - p[2], e = std::exp(p[1] * u), s = (*ss)[i];
+      const double dt = 2.0 * e / ((e + 1.0) * (e + 1.0));  // d/dz of (e^z - 1) / (e^z + 1)
+      J(i, 0) = s * (e - 1.0) / (e + 1.0);
+      J(i, 1) = s * p[0] * u * dt;
+      J(i, 2) = -s * p[0] * p[1] * dt;
       J(i, 3) = s;
     }
     return J;
@@ -166,6 +188,27 @@ double minimize1d(double a, double b, double c, double lo, double hi, double& va
   return ts[best];
 }
 
+// Thin SVD A = U diag(s) V' of the (m + 4) x 4 augmented matrix by LAPACK's dgesdd (jobz 'S',
+// workspace from its own query), as scipy.linalg.svd computes it. False if LAPACK fails.
+bool thinSvd(const Mat& A_in, Vec& s, Mat& V, Mat& U) {
+  Mat A = A_in;  // dgesdd overwrites its input; Eigen's default storage is column-major, as LAPACK's
+  const int M = static_cast<int>(A.rows()), N = kN, lda = M, ldu = M, ldvt = N;
+  U.resize(M, N);
+  Mat VT(N, N);
+  int info = 0, lwork = -1, iwork[8 * kN];
+  const char jobz = 'S';
+  double query = 0.0;
+  dgesdd_(&jobz, &M, &N, A.data(), &lda, s.data(), U.data(), &ldu, VT.data(), &ldvt, &query, &lwork, iwork, &info);
+  if (info != 0) return false;
+  lwork = static_cast<int>(query);
+  std::vector<double> work(static_cast<std::size_t>(std::max(1, lwork)));
+  dgesdd_(&jobz, &M, &N, A.data(), &lda, s.data(), U.data(), &ldu, VT.data(), &ldvt, work.data(), &lwork, iwork,
+          &info);
+  if (info != 0) return false;
+  V = VT.transpose();
+  return true;
+}
+
 // Step of length <= Delta minimising |J p + f|^2 from the SVD of the augmented matrix (Moré's
 // iteration on the Levenberg-Marquardt parameter alpha, started from the previous alpha).
 Vec trustRegionStep(int m_residuals, const Eigen::VectorXd& uf, const Vec& s, const Mat& V, double Delta,
@@ -239,10 +282,10 @@ FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<doub
   double Delta = x.cwiseQuotient(v.cwiseSqrt()).norm();
   if (Delta == 0.0) Delta = 1.0;
   double alpha = 0.0;
-  int status = 0;  // 0 running, 1 gtol, 2 ftol, 3 xtol, 4 ftol+xtol, -1 evaluation limit
+  int status = 0;  // 0 running, 1 gtol, 2 ftol, 3 xtol, 4 ftol+xtol, -1 evaluation limit, -2 SVD failed
   std::string why;
   Eigen::VectorXd f_aug = Eigen::VectorXd::Zero(m + kN);
-  Mat J_aug(m + kN, kN);
+  Mat J_aug(m + kN, kN), uf_u;
   while (true) {
     clScaling(x, g, lb, ub, v, dv);
     const double g_norm = g.cwiseProduct(v).cwiseAbs().maxCoeff();
@@ -259,10 +302,14 @@ FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<doub
     J_aug.topRows(m) = J * d.asDiagonal();
     J_aug.bottomRows(kN) = diag_h.cwiseSqrt().asDiagonal();
     const Mat J_h = J_aug.topRows(m);
-    Eigen::JacobiSVD<Mat> svd(J_aug, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Vec sv = svd.singularValues();
-    const Mat V = svd.matrixV();
-    const Eigen::VectorXd uf = svd.matrixU().transpose() * f_aug;
+    Vec sv;
+    Mat V;
+    Eigen::VectorXd uf;
+    if (!thinSvd(J_aug, sv, V, uf_u)) {
+      status = -2;
+      break;
+    }
+    uf = uf_u.transpose() * f_aug;
     const double theta = std::max(0.995, 1.0 - g_norm);
     double actual = -1.0;
     Vec x_new = x;
@@ -374,14 +421,14 @@ FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<doub
       break;
     }
   }
-  static const char* kWhy[] = {"evaluation limit", "", "gradient tolerance", "cost tolerance", "step tolerance",
+  static const char* kWhy[] = {"LAPACK dgesdd failed", "evaluation limit", "", "gradient tolerance", "cost tolerance", "step tolerance",
                                "cost and step tolerances"};
   res.params = {x[0], x[1], x[2], x[3]};
   res.cost = softL1Cost(res.params, xs, ys, ss, f_scale);
   res.evaluations = nfev;
   // the reference uses the end point whatever the stop reason, so the evaluation limit counts too
-  res.ok = std::isfinite(res.cost) && status != 0;
-  res.message = std::string("trf: ") + kWhy[status + 1] + " after " + std::to_string(nfev) + " evaluations";
+  res.ok = std::isfinite(res.cost) && status != 0 && status != -2;
+  res.message = std::string("trf: ") + kWhy[status + 2] + " after " + std::to_string(nfev) + " evaluations";
   return res;
 }
 

@@ -6,8 +6,9 @@ Input lines:  n x_1..x_n y_1..y_n s_1..s_n   (weight component, improvement, imp
 Output lines: cost A a b c                   (scipy's cost = sum C^2 (sqrt(1 + (r/C)^2) - 1))
 
 The model, residuals, bounds, start and loss follow pgmorl_evolution/prediction.h: residual
-r_i = s_i (A tanh(a (x_i - b) / 2) + c - y_i), soft_l1 with f_scale 20, start (1, 1, 1, 1) and
-bounds A in [0, clip(max y - min y, 1, 500)], a in [0.1, 20], b in [-5, 5], c in [-500, 500].
+r_i = s_i (A tanh(a (x_i - b) / 2) + c - y_i), evaluated through exp as the authors do, soft_l1
+with f_scale 20, start (1, 1, 1, 1) and bounds A in [0, clip(max y - min y, 1, 500)], a in
+[0.1, 20], b in [-5, 5], c in [-500, 500].
 """
 import sys
 
@@ -16,15 +17,19 @@ from scipy.optimize import least_squares
 
 
 def fit(x, y, s):
+    # the model in the exponential form the PGMORL authors evaluate it in: (e^z - 1) / (e^z + 1)
+    # is tanh(z / 2), but where tanh saturates to 1 its a and b derivatives stay tiny instead of 0,
+    # and the solver's steps depend on that (pgmorl_evolution/src/core/trf_fit.cpp)
     def residuals(p):
         A, a, b, c = p
-        return s * (A * np.tanh(a * (x - b) / 2.0) + c - y)
+        e = np.exp(a * (x - b))
+        return s * (A * (e - 1.0) / (e + 1.0) + c - y)
 
     def jacobian(p):
         A, a, b, c = p
-        t = np.tanh(a * (x - b) / 2.0)
-        sech2 = 1.0 - t * t
-        return np.stack([s * t, s * A * sech2 * (x - b) / 2.0, -s * A * sech2 * a / 2.0, s], axis=1)
+        e = np.exp(a * (x - b))
+        dt = 2.0 * e / (e + 1.0) ** 2
+        return np.stack([s * (e - 1.0) / (e + 1.0), s * A * (x - b) * dt, -s * A * a * dt, s], axis=1)
 
     hi_A = float(np.clip(y.max() - y.min(), 1.0, 500.0))
     res = least_squares(residuals, np.ones(4), jac=jacobian, loss="soft_l1", f_scale=20.0,

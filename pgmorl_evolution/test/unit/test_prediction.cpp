@@ -159,6 +159,30 @@ struct FitSet {
 struct ScipyFit {
   double cost = 0, p[4] = {0, 0, 0, 0};
 };
+// Each set fitted by scipy_fit.py (scipy's least_squares, method trf), one line per set.
+void scipyFits(const std::vector<FitSet>& sets, std::vector<ScipyFit>& fits) {
+  const std::string in = testing::TempDir() + "pgmorl_fit_sets.txt", out = testing::TempDir() + "pgmorl_fit_scipy.txt";
+  {
+    std::ofstream f(in);
+    f.precision(17);
+    for (const FitSet& d : sets) {
+      f << d.xs.size();
+      for (const auto* v : {&d.xs, &d.ys, &d.ss})
+        for (double x : *v) f << ' ' << x;
+      f << '\n';
+    }
+  }
+  const auto run = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_SCIPY_FIT_SCRIPT + " " +
+                                                   in + " " + out);
+  ASSERT_EQ(run.status, 0) << run.output;
+  std::ifstream f(out);
+  fits.assign(sets.size(), ScipyFit{});
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    ScipyFit& sf = fits[i];
+    ASSERT_TRUE(static_cast<bool>(f >> sf.cost >> sf.p[0] >> sf.p[1] >> sf.p[2] >> sf.p[3])) << "scipy output line " << i;
+  }
+}
+
 // 600 data sets shaped like the ones the prediction model sees: 4-40 samples, weight
 // components in [0, 1] (often repeated, as candidate weights are), improvements in the hundreds
 // (half from a noisy hyperbolic model, half scattered), importance exp(-d^2 / 2 sigma^2), each
@@ -184,26 +208,16 @@ void scipyFitSets(std::vector<FitSet>& sets, std::vector<ScipyFit>& fits) {
       d.ss.push_back(std::exp(-0.5 * dist * dist));
     }
   }
-  const std::string in = testing::TempDir() + "pgmorl_fit_sets.txt", out = testing::TempDir() + "pgmorl_fit_scipy.txt";
-  {
-    std::ofstream f(in);
-    f.precision(17);
-    for (const FitSet& d : sets) {
-      f << d.xs.size();
-      for (const auto* v : {&d.xs, &d.ys, &d.ss})
-        for (double x : *v) f << ' ' << x;
-      f << '\n';
-    }
-  }
-  const auto run = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_SCIPY_FIT_SCRIPT + " " +
-                                                   in + " " + out);
-  ASSERT_EQ(run.status, 0) << run.output;
-  std::ifstream f(out);
-  fits.assign(sets.size(), ScipyFit{});
-  for (std::size_t i = 0; i < sets.size(); ++i) {
-    ScipyFit& sf = fits[i];
-    ASSERT_TRUE(static_cast<bool>(f >> sf.cost >> sf.p[0] >> sf.p[1] >> sf.p[2] >> sf.p[3])) << "scipy output line " << i;
-  }
+  scipyFits(sets, fits);
+}
+
+// Same local minimum: cost within 1e-4 relative and every parameter within 1e-3 of its bound range.
+bool sameMinimum(const FitResult& r, const ScipyFit& sf, const std::vector<double>& ys) {
+  const FitBounds bd = referenceBounds(ys);
+  const double q[4] = {r.params.A, r.params.a, r.params.b, r.params.c};
+  bool close = std::fabs(r.cost - sf.cost) <= 1e-4 * (1 + sf.cost);
+  for (int k = 0; k < 4; ++k) close = close && std::fabs(q[k] - sf.p[k]) <= 1e-3 * (bd.hi[k] - bd.lo[k]);
+  return close;
 }
 }  // namespace
 
@@ -245,7 +259,7 @@ TEST(Fit, AtLeastAsGoodAsScipyTrfOnReferenceShapedData) {
 
 TEST(Fit, ReferenceTrfEndsWhereScipyTrfEnds) {
   // The single trf solve must stop in scipy's local minimum, not merely at a cost as low: same
-  // cost within 1e-4 relative and every parameter within 1e-3 of its bound range, on >= 95 %.
+  // cost within 1e-4 relative and every parameter within 1e-3 of its bound range, on >= 98 %.
   std::vector<FitSet> sets;
   std::vector<ScipyFit> fits;
   scipyFitSets(sets, fits);
@@ -257,13 +271,11 @@ TEST(Fit, ReferenceTrfEndsWhereScipyTrfEnds) {
     EXPECT_TRUE(r.ok) << i << ": " << r.message;
     const FitBounds bd = referenceBounds(d.ys);
     const double q[4] = {r.params.A, r.params.a, r.params.b, r.params.c};
-    bool close = std::fabs(r.cost - fits[i].cost) <= 1e-4 * (1 + fits[i].cost);
     for (int k = 0; k < 4; ++k) {
       EXPECT_GE(q[k], bd.lo[k]);
       EXPECT_LE(q[k], bd.hi[k]);
-      close = close && std::fabs(q[k] - fits[i].p[k]) <= 1e-3 * (bd.hi[k] - bd.lo[k]);
     }
-    if (close) {
+    if (sameMinimum(r, fits[i], d.ys)) {
       ++same;
     } else {
       (r.cost < fits[i].cost ? lower : higher)++;
@@ -274,7 +286,40 @@ TEST(Fit, ReferenceTrfEndsWhereScipyTrfEnds) {
   }
   std::printf("reference trf vs scipy trf: same minimum on %d of %zu (elsewhere lower cost %d, higher %d)\n", same,
               sets.size(), lower, higher);
-  EXPECT_GE(same, static_cast<int>(0.95 * sets.size()));
+  EXPECT_GE(same, static_cast<int>(0.98 * sets.size()));
+}
+
+TEST(Fit, ReferenceTrfFollowsScipyWhereTheTanhSaturates) {
+  // Two data sets of a MO-HalfCheetah-v2 paper run (seed 5, the speed objective of nodes 16 and
+  // 27). On both the solve passes points where a (x - b) is far beyond tanh's range, so the a and
+  // b derivatives are tiny and the Coleman-Li step in their direction hangs on how they are
+  // computed: through tanh they were exactly 0 and the solve ended in another minimum (costs 2867
+  // and 27490 against scipy's 1590 and 18378); on the second the step also hangs on the rounding
+  // of the SVD's smallest singular vectors.
+  std::vector<FitSet> sets(2);
+  sets[0].xs = {0.40000000000000002, 0.060585668940602681, 0.59999999999999998, 0.59999999999999998, 0.80000000000000004};
+  sets[0].ys = {499.39843144410588, -1851.7449075928862, 529.55487449814336, 91.909583781244692, 572.44567614659718};
+  sets[0].ss = {1, 0.06885575763087394, 0.10019453082420193, 0.0019235277283142199, 0.0023984849685244514};
+  sets[1].xs = {0, 0.19999999999999998, 0.40000000000000002, 0.59999999999999998, 0.46775348909555237,
+                0.80000000000000004, 0.80000000000000004, 0.37499999999999994, 1, 1, 0.46775348909555237,
+                0.93941433105939742, 0.60000000000000009};
+  sets[1].ys = {131.79422512349191, 426.83560559032719, 157.31682667253563, 91.909583781244692, 92.595566133257762,
+                572.44567614659718, 107.3483201612803, 80.494340964876301, 1936.2245719992793, 84.263686695348952,
+                -29.455113462168811, 21.369871522945687, 14.691118203883434};
+  sets[1].ss = {0.0080080528060655961, 0.82613125695188772, 0.012437980754611382, 7.9925130649498386e-05,
+                7.9925130649498386e-05, 0.0016339513042619676, 0.00096607093793628276, 0.0012055893996222426, 1,
+                0.0038496640310603071, 0.00010675842663024313, 0.00010675842663024313, 0.00010675842663024313};
+  std::vector<ScipyFit> fits;
+  scipyFits(sets, fits);
+  if (HasFatalFailure()) return;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const FitResult r = fitHyperbolicTrf(sets[i].xs, sets[i].ys, sets[i].ss);
+    EXPECT_TRUE(r.ok) << r.message;
+    EXPECT_TRUE(sameMinimum(r, fits[i], sets[i].ys))
+        << "set " << i << ": trf " << r.cost << " at (" << r.params.A << ", " << r.params.a << ", " << r.params.b
+        << ", " << r.params.c << "), scipy " << fits[i].cost << " at (" << fits[i].p[0] << ", " << fits[i].p[1]
+        << ", " << fits[i].p[2] << ", " << fits[i].p[3] << ")";
+  }
 }
 #endif
 
