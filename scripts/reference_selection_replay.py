@@ -6,7 +6,8 @@ inputs our selection saw in a run, and compares the tasks both choose.
 Usage:
   pgmorl_history <run>/checkpoint.bin HIST_DIR          # our per-stage state and chosen tasks
   scripts/reference_selection_replay.py HIST_DIR REF_REPO [--csv OUT.csv] [--our-predictions]
-                                        [--stages A-B]
+                                        [--stages A-B] [--fits FITS.txt]
+  bench_fit_agreement FITS.txt                          # our fit on every data set their fit saw
 
 REF_REPO is a clone of the authors' repository (not part of pgmorl and not needed by anything
 else; without it this script says so and exits 0). Only population_2d.py / population_3d.py,
@@ -63,6 +64,9 @@ def main():
     ap.add_argument("ref_repo")
     ap.add_argument("--csv", help="write one row per stage")
     ap.add_argument("--stages", help="only these stages, e.g. 0-2 or 5")
+    ap.add_argument("--fits", help="write every least_squares call of their prediction model (stage node objective "
+                                   "n cost A a b c, then the n weights, improvements and importances) for "
+                                   "bench_fit_agreement")
     ap.add_argument("--our-predictions", action="store_true",
                     help="feed the authors' candidate generation and greedy selection with our predictions "
                          "(candidates.csv) instead of their fit: isolates the selection from the fit")
@@ -96,6 +100,10 @@ def main():
             print("reference_selection_replay: --stages wants A-B or A, got %r" % a.stages, file=sys.stderr)
             return 2
 
+    if a.fits and a.our_predictions:
+        print("reference_selection_replay: --fits records their fit, which --our-predictions does not run",
+              file=sys.stderr)
+        return 2
     stub_torch()
     sys.path.insert(0, morl)
     import numpy as np
@@ -137,8 +145,29 @@ def main():
     out_rows, all_ok = [], True
     real_shuffle = np.random.shuffle
     real_predict = population_mod.predict_hyperbolic
+    fits_out = open(a.fits, "w") if a.fits else None
+    fit_at = {}
+    if fits_out:
+        real_ls = population_mod.least_squares
+
+        def recording_ls(fun, p0, **kw):
+            # their residual function weighs by the importances through its closure variable w
+            res = real_ls(fun, p0, **kw)
+            x, y = kw["args"]
+            w = dict(zip(fun.__code__.co_freevars, (c.cell_contents for c in fun.__closure__)))["w"]
+            fits_out.write("%d %d %d %d %s\n" % (fit_at["stage"], fit_at["node"], fit_at["objective"], len(x), " ".join(
+                "%.17g" % v for v in [res.cost] + list(res.x) + list(x) + list(y) + list(w))))
+            fit_at["objective"] += 1
+            return res
+
+        population_mod.least_squares = recording_ls
+
+        def recorded_predict(_args, _graph, node, weights):
+            fit_at.update(node=node, objective=0)
+            return real_predict(_args, _graph, node, weights)
     for s in stages:
         d = os.path.join(a.hist_dir, str(s))
+        fit_at["stage"] = s
         _, tasks = read_csv(os.path.join(d, "tasks.csv"))
         if not tasks:
             continue
@@ -177,10 +206,12 @@ def main():
                 raise RuntimeError("stage %d node %d: candidate weights differ from ours" % (s, node))
             return {"sample_index": node, "predictions": [np.array(c[3 + m:3 + 2 * m]) for c in by_node[node]]}
 
+        theirs = recorded_predict if fits_out else real_predict
+
         def theirs_checked(_args, _graph, node, weights):
             if not same_weights(node, weights):
                 mismatch.append(node)
-            return real_predict(_args, _graph, node, weights)
+            return theirs(_args, _graph, node, weights)
 
         if m == 3:
             grid = []
@@ -201,7 +232,7 @@ def main():
                 arr[:] = order + [j for j in range(len(arr)) if j not in order]
 
             np.random.shuffle = our_draw
-        population_mod.predict_hyperbolic = ours if a.our_predictions else (theirs_checked if m == 3 else real_predict)
+        population_mod.predict_hyperbolic = ours if a.our_predictions else (theirs_checked if m == 3 else theirs)
         try:
             elites, scals, preds = population.prediction_guided_selection(args, 0, ep, g, Scal())
         finally:
@@ -224,6 +255,8 @@ def main():
                 print("   task %d: reference node %d w %s pred %s | ours node %d w %s pred %s"
                       % (i, rn, np.round(rw, 4), np.round(rp, 2), on, np.round(ow, 4), np.round(op, 2)))
         out_rows.append((s, agree, len(ours), dpred))
+    if fits_out:
+        fits_out.close()
     if a.csv:
         with open(a.csv, "w") as f:
             f.write("stage,tasks_agreeing,tasks,max_rel_prediction_difference\n")
