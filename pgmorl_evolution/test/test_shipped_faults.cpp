@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -17,6 +18,8 @@
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+
+#include <pgmorl_msgs/TaskActionFeedback.h>
 
 #include "pgmorl/test_support/run_command.h"
 #include "pgmorl_evolution/experiment.h"
@@ -92,6 +95,21 @@ bool waitTraining(const Started& s)
       [&] { return slurp(s.log).find("evolution_node: MO-Hopper-v3, pgmorl") != std::string::npos; }, 120.0);
 }
 
+// Waits until `learner` reports the first iteration of a task (its action feedback): the task then
+// has iterations left, so a kill now loses it. A fixed delay after the start is not enough: on a
+// loaded machine the learner can be between tasks at that moment, and nothing is lost.
+bool waitInsideTask(const std::string& learner, double seconds)
+{
+  ros::NodeHandle nh;
+  std::atomic<bool> inside{ false };
+  const ros::Subscriber sub = nh.subscribe<pgmorl_msgs::TaskActionFeedback>(
+      learner + "/task/feedback", 10, [&](const pgmorl_msgs::TaskActionFeedback::ConstPtr& m) {
+        if (m->feedback.snapshot.iteration == 1)
+          inside = true;
+      });
+  return pgmorl::test_support::waitFor([&] { return inside.load(); }, seconds, /*spin=*/true);
+}
+
 // run_summary.txt as the experiment runner reads it; empty when the run did not finish
 std::map<std::string, std::string> summary(const std::string& dir)
 {
@@ -110,8 +128,9 @@ TEST(ShippedFaults, KilledLearnerAndSimNodeAreRestartedAndTheRunCompletes)
 {
   const Started s = startRun("learner_sim_killed");
   ASSERT_TRUE(waitTraining(s)) << slurp(s.log);
-  std::this_thread::sleep_for(std::chrono::seconds(3));  // both learners inside their first warm-up task
   const int learner = nodePid("/learner_1"), sim = nodePid("/sim_0");
+  // killed one iteration into a warm-up task (4 iterations), so that the task is lost for certain
+  ASSERT_TRUE(waitInsideTask("/learner_1", 120.0)) << slurp(s.log);
   ASSERT_GT(learner, 0);
   ASSERT_GT(sim, 0);
   ASSERT_EQ(::kill(learner, SIGKILL), 0);
