@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
           if (std::fabs(w[k] - v[k]) > 1e-9)
             throw std::invalid_argument("the replay does not reproduce the run: policy " + std::to_string(pol.id) +
                                         " was produced with another weight (was the run made with the other "
-                                        "prediction fit? see --fit)");
+                                        "prediction fit, see --fit, or by a pgmorl version whose fit differs?)");
         ++checked;
       }
     }

@@ -380,7 +380,13 @@ Checkpoint loadCheckpoint(const std::string& path) {
 }
 
 std::vector<Task> replayCheckpoint(const Checkpoint& c, Evolution& evo) {
-  auto fail = [](const std::string& why) { throw std::invalid_argument("replayCheckpoint: " + why); };
+  // The replay re-runs the selection, so it reproduces the run only under the selection settings and the
+  // prediction-fit arithmetic that wrote the checkpoint; the hint names the usual cause of a difference.
+  auto fail = [](const std::string& why) {
+    throw std::invalid_argument("replayCheckpoint: " + why +
+                                " (a checkpoint resumes only with the selection settings and pgmorl version that "
+                                "wrote it)");
+  };
   std::vector<Task> tasks = evo.start(c.root_ids, c.root_objectives);
   for (std::size_t s = 0; s < c.stages.size(); ++s) {
     if (tasks.empty()) fail("the checkpoint has " + std::to_string(c.stages.size()) + " stages but the run ends after " +
