@@ -9,7 +9,6 @@
 // Usage: bench_fit_agreement FITS.txt [--multistart] [--show N (differences listed, default 20)]
 // Line format: stage node objective n cost A a b c x_1..x_n y_1..y_n s_1..s_n
 // Exit status 0, or 2 on an unreadable or malformed file.
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -41,14 +40,6 @@ bool parse(const std::string& line, Record& r) {
   }
   std::string extra;
   return !(is >> extra);
-}
-
-bool sameMinimum(const pgmorl_evolution::FitResult& f, const Record& r) {
-  const auto bd = pgmorl_evolution::referenceBounds(r.ys);
-  const double q[4] = {f.params.A, f.params.a, f.params.b, f.params.c};
-  bool close = std::fabs(f.cost - r.cost) <= 1e-4 * (1 + r.cost);
-  for (int k = 0; k < 4; ++k) close = close && std::fabs(q[k] - r.p[k]) <= 1e-3 * (bd.hi[k] - bd.lo[k]);
-  return close;
 }
 
 struct Tally {
@@ -113,7 +104,7 @@ int main(int argc, char** argv) {
       if (k >= 9) key += tok + ' ';
     auto tally = [&](Tally& t, const pgmorl_evolution::FitResult& f, const char* name) {
       t.distinct_all.insert(key);
-      if (sameMinimum(f, r)) {
+      if (pgmorl_evolution::sameFitMinimum(f, r.cost, {r.p[0], r.p[1], r.p[2], r.p[3]}, r.ys)) {
         ++t.same;
         t.distinct_same.insert(key);
         return;

@@ -60,6 +60,11 @@ void checkFitInput(const std::vector<double>& xs, const std::vector<double>& ys,
 FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<double>& ys,
                            const std::vector<double>& ss, double f_scale = 20.0);
 
+// Whether a fit ended in the same local minimum as another solve (e.g. scipy's) on data with
+// improvements ys: cost within 1e-4 relative and every parameter within 1e-3 of its bound range.
+bool sameFitMinimum(const FitResult& fit, double other_cost, const HyperbolicParams& other,
+                    const std::vector<double>& ys);
+
 // Which fit the prediction model uses.
 enum class FitMethod {
   kMultiStart,    // fitHyperbolic: the lowest cost found from several starts

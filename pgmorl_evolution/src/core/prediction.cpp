@@ -21,6 +21,16 @@ FitBounds referenceBounds(const std::vector<double>& ys) {
   return b;
 }
 
+bool sameFitMinimum(const FitResult& fit, double other_cost, const HyperbolicParams& other,
+                    const std::vector<double>& ys) {
+  const FitBounds bd = referenceBounds(ys);
+  const double q[4] = {fit.params.A, fit.params.a, fit.params.b, fit.params.c};
+  const double o[4] = {other.A, other.a, other.b, other.c};
+  bool close = std::fabs(fit.cost - other_cost) <= 1e-4 * (1 + other_cost);
+  for (int k = 0; k < 4; ++k) close = close && std::fabs(q[k] - o[k]) <= 1e-3 * (bd.hi[k] - bd.lo[k]);
+  return close;
+}
+
 double softL1Cost(const HyperbolicParams& p, const std::vector<double>& xs,
                   const std::vector<double>& ys, const std::vector<double>& ss, double f_scale,
                   double* grad) {

@@ -15,12 +15,12 @@
 //   from its centre) tanh saturates to exactly 1 and the a and b derivatives become exactly 0,
 //   while the exponential form leaves them tiny but non-zero. Coleman-Li scaling turns a tiny
 //   non-zero gradient component into a step to that bound, so the two forms take different steps
-//   from the same point (on one MO-HalfCheetah-v2 run, 46 of 3154 fits ended elsewhere).
+//   from the same point.
 // - The subproblem's SVD is LAPACK's dgesdd with the optimal workspace, the routine and the call
 //   scipy.linalg.svd makes (Debian's scipy links the same liblapack). In the same degenerate
 //   steps the singular vectors of the tiny singular values carry rounding of the size of the
 //   values themselves, so another SVD (Eigen's Jacobi) rounds them differently and steps
-//   elsewhere (18 more of those 3154 fits).
+//   elsewhere.
 // docs/RESULTS.md ("The fit's arithmetic") has the measurements.
 // GCC 12 reports maybe-uninitialized lanes inside the AVX-512 intrinsics that Eigen's small matrix
 // products inline at -march=native; they are the intrinsics' masked-off lanes, not a defect here.
@@ -188,26 +188,44 @@ double minimize1d(double a, double b, double c, double lo, double hi, double& va
   return ts[best];
 }
 
-// Thin SVD A = U diag(s) V' of the (m + 4) x 4 augmented matrix by LAPACK's dgesdd (jobz 'S',
-// workspace from its own query), as scipy.linalg.svd computes it. False if LAPACK fails.
-bool thinSvd(const Mat& A_in, Vec& s, Mat& V, Mat& U) {
-  Mat A = A_in;  // dgesdd overwrites its input; Eigen's default storage is column-major, as LAPACK's
-  const int M = static_cast<int>(A.rows()), N = kN, lda = M, ldu = M, ldvt = N;
-  U.resize(M, N);
-  Mat VT(N, N);
-  int info = 0, lwork = -1, iwork[8 * kN];
-  const char jobz = 'S';
-  double query = 0.0;
-  dgesdd_(&jobz, &M, &N, A.data(), &lda, s.data(), U.data(), &ldu, VT.data(), &ldvt, &query, &lwork, iwork, &info);
-  if (info != 0) return false;
-  lwork = static_cast<int>(query);
-  std::vector<double> work(static_cast<std::size_t>(std::max(1, lwork)));
-  dgesdd_(&jobz, &M, &N, A.data(), &lda, s.data(), U.data(), &ldu, VT.data(), &ldvt, work.data(), &lwork, iwork,
-          &info);
-  if (info != 0) return false;
-  V = VT.transpose();
-  return true;
-}
+// Thin SVD A = U diag(s) V' of the (rows) x 4 augmented matrix by LAPACK's dgesdd (jobz 'S', the
+// workspace size from its own query), as scipy.linalg.svd computes it. The workspace depends only
+// on the shape, so it is queried once per fit.
+class ThinSvd {
+ public:
+  explicit ThinSvd(int rows) : M_(rows), U_(rows, kN), VT_(kN, kN) {
+    double query = 0.0;
+    int lwork = -1, info = 0;
+    Mat probe(M_, kN);
+    call(probe, &query, lwork, info);
+    ok_ = info == 0;
+    work_.resize(static_cast<std::size_t>(std::max(1, static_cast<int>(query))));
+  }
+  // Decomposes A, which dgesdd overwrites (Eigen's column-major storage is LAPACK's). False if
+  // LAPACK fails.
+  bool compute(Mat& A, Vec& s, Mat& V) {
+    int info = 0;
+    if (ok_) call(A, work_.data(), static_cast<int>(work_.size()), info, s.data());
+    if (!ok_ || info != 0) return false;
+    V = VT_.transpose();
+    return true;
+  }
+  const Mat& U() const { return U_; }
+
+ private:
+  void call(Mat& A, double* work, int lwork, int& info, double* s = nullptr) {
+    const char jobz = 'S';
+    const int N = kN, lda = M_, ldu = M_, ldvt = kN;
+    double s_query[kN];
+    dgesdd_(&jobz, &M_, &N, A.data(), &lda, s ? s : s_query, U_.data(), &ldu, VT_.data(), &ldvt, work, &lwork,
+            iwork_, &info);
+  }
+  int M_;
+  Mat U_, VT_;
+  std::vector<double> work_;
+  int iwork_[8 * kN];
+  bool ok_ = false;
+};
 
 // Step of length <= Delta minimising |J p + f|^2 from the SVD of the augmented matrix (Moré's
 // iteration on the Levenberg-Marquardt parameter alpha, started from the previous alpha).
@@ -285,7 +303,8 @@ FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<doub
   int status = 0;  // 0 running, 1 gtol, 2 ftol, 3 xtol, 4 ftol+xtol, -1 evaluation limit, -2 SVD failed
   std::string why;
   Eigen::VectorXd f_aug = Eigen::VectorXd::Zero(m + kN);
-  Mat J_aug(m + kN, kN), uf_u;
+  Mat J_aug(m + kN, kN);
+  ThinSvd svd(m + kN);
   while (true) {
     clScaling(x, g, lb, ub, v, dv);
     const double g_norm = g.cwiseProduct(v).cwiseAbs().maxCoeff();
@@ -304,12 +323,11 @@ FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<doub
     const Mat J_h = J_aug.topRows(m);
     Vec sv;
     Mat V;
-    Eigen::VectorXd uf;
-    if (!thinSvd(J_aug, sv, V, uf_u)) {
+    if (!svd.compute(J_aug, sv, V)) {  // J_aug is rebuilt before its next use
       status = -2;
       break;
     }
-    uf = uf_u.transpose() * f_aug;
+    const Eigen::VectorXd uf = svd.U().transpose() * f_aug;
     const double theta = std::max(0.995, 1.0 - g_norm);
     double actual = -1.0;
     Vec x_new = x;
@@ -421,7 +439,8 @@ FitResult fitHyperbolicTrf(const std::vector<double>& xs, const std::vector<doub
       break;
     }
   }
-  static const char* kWhy[] = {"LAPACK dgesdd failed", "evaluation limit", "", "gradient tolerance", "cost tolerance", "step tolerance",
+  static const char* kWhy[] = {"LAPACK dgesdd failed", "evaluation limit", "",
+                               "gradient tolerance",   "cost tolerance",   "step tolerance",
                                "cost and step tolerances"};
   res.params = {x[0], x[1], x[2], x[3]};
   res.cost = softL1Cost(res.params, xs, ys, ss, f_scale);

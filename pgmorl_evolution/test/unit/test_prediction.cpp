@@ -211,14 +211,8 @@ void scipyFitSets(std::vector<FitSet>& sets, std::vector<ScipyFit>& fits) {
   scipyFits(sets, fits);
 }
 
-// Same local minimum: cost within 1e-4 relative and every parameter within 1e-3 of its bound range.
-bool sameMinimum(const FitResult& r, const ScipyFit& sf, const std::vector<double>& ys) {
-  const FitBounds bd = referenceBounds(ys);
-  const double q[4] = {r.params.A, r.params.a, r.params.b, r.params.c};
-  bool close = std::fabs(r.cost - sf.cost) <= 1e-4 * (1 + sf.cost);
-  for (int k = 0; k < 4; ++k) close = close && std::fabs(q[k] - sf.p[k]) <= 1e-3 * (bd.hi[k] - bd.lo[k]);
-  return close;
-}
+// scipy's end point as model parameters
+HyperbolicParams paramsOf(const ScipyFit& sf) { return {sf.p[0], sf.p[1], sf.p[2], sf.p[3]}; }
 }  // namespace
 
 TEST(Fit, AtLeastAsGoodAsScipyTrfOnReferenceShapedData) {
@@ -275,7 +269,7 @@ TEST(Fit, ReferenceTrfEndsWhereScipyTrfEnds) {
       EXPECT_GE(q[k], bd.lo[k]);
       EXPECT_LE(q[k], bd.hi[k]);
     }
-    if (sameMinimum(r, fits[i], d.ys)) {
+    if (sameFitMinimum(r, fits[i].cost, paramsOf(fits[i]), d.ys)) {
       ++same;
     } else {
       (r.cost < fits[i].cost ? lower : higher)++;
@@ -315,7 +309,7 @@ TEST(Fit, ReferenceTrfFollowsScipyWhereTheTanhSaturates) {
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const FitResult r = fitHyperbolicTrf(sets[i].xs, sets[i].ys, sets[i].ss);
     EXPECT_TRUE(r.ok) << r.message;
-    EXPECT_TRUE(sameMinimum(r, fits[i], sets[i].ys))
+    EXPECT_TRUE(sameFitMinimum(r, fits[i].cost, paramsOf(fits[i]), sets[i].ys))
         << "set " << i << ": trf " << r.cost << " at (" << r.params.A << ", " << r.params.a << ", " << r.params.b
         << ", " << r.params.c << "), scipy " << fits[i].cost << " at (" << fits[i].p[0] << ", " << fits[i].p[1]
         << ", " << fits[i].p[2] << ", " << fits[i].p[3] << ")";
