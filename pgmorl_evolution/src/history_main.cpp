@@ -8,7 +8,12 @@
 //   OUT_DIR/<stage>/candidates.csv  member,node,status,w_1..w_m,p_1..p_m  (PGMORL: every candidate
 //                                   task with its prediction, in population and weight order, as
 //                                   the selection made them)
-// plus OUT_DIR/run.txt with the run's identity. Used to inspect a run after the fact and to drive
+// plus OUT_DIR/run.txt with the run's identity and OUT_DIR/stages.csv, one row per stage:
+//   stage,archive,population,candidates,raising_predictions,tasks
+// where raising_predictions counts the candidates whose prediction would raise the archive's
+// hypervolume (PGMORL; empty for the other algorithms). A run of PGMORL whose rows show 0 there has
+// stalled: every prediction lies inside the archive, so the greedy step picks by sparsity or by
+// candidate order alone; the tool names those stages. Used to inspect a run after the fact and to drive
 // a second implementation of the selection with exactly our inputs (docs/RESULTS.md, density).
 // Exit status 0 on success, 2 on bad input (unreadable or corrupt checkpoint, unwritable folder).
 #include <sys/stat.h>
@@ -98,6 +103,8 @@ class RecordingSelector : public pgmorl_evolution::Selector {
     return tasks;
   }
   const pgmorl_evolution::SelectionReport& last() const { return *last_; }
+  // cleared before each stage, so that a stage without a selection call reports nothing
+  pgmorl_evolution::SelectionReport* lastMutable() const { return last_.get(); }
 
  private:
   std::shared_ptr<const Selector> inner_;
@@ -202,12 +209,23 @@ int main(int argc, char** argv) {
         << "\nnum_weight_candidates " << id.num_weight_candidates << "\npbuffer_num " << id.pbuffer_num
         << "\npbuffer_size " << id.pbuffer_size << "\nstages " << c.stages.size() << '\n';
     }
+    auto summary = openOut(out + "/stages.csv");
+    summary << "stage,archive,population,candidates,raising_predictions,tasks\n";
+    std::vector<std::size_t> stalled;
     std::vector<Task> tasks = evo.start(c.root_ids, c.root_objectives);
     for (std::size_t s = 0; s < c.stages.size(); ++s) {
       if (tasks.empty()) throw std::invalid_argument("the checkpoint has more stages than its schedule");
+      *recorder->lastMutable() = pgmorl_evolution::SelectionReport{};
       tasks = evo.finishStage(c.stages[s]);
-      writeStage(out + "/" + std::to_string(s), evo, tasks, recorder->last());
+      const auto& rep = recorder->last();
+      writeStage(out + "/" + std::to_string(s), evo, tasks, rep);
+      summary << s << ',' << evo.archive().size() << ',' << evo.population().size() << ',' << rep.candidates.size()
+              << ',';
+      if (rep.raising_predictions >= 0) summary << rep.raising_predictions;
+      summary << ',' << tasks.size() << '\n';
+      if (rep.raising_predictions == 0 && !tasks.empty()) stalled.push_back(s);
     }
+    summary.close();
     // The snapshots alone fix the archive; the chosen tasks fix the graph's weights. A run made with
     // other selection settings (e.g. the other prediction fit) gives its population members other
     // producing weights than the checkpoint stored for them.
@@ -229,6 +247,12 @@ int main(int argc, char** argv) {
       std::cerr << "pgmorl_history: warning: the checkpoint holds no population weights to verify the replay\n";
     std::cout << "pgmorl_history: " << c.stages.size() << " stages of " << c.identity.problem << " / "
               << c.identity.algorithm << " seed " << c.identity.seed << " written to " << out << '\n';
+    if (!stalled.empty()) {
+      std::cout << "pgmorl_history: no prediction would raise the archive's hypervolume at " << stalled.size()
+                << " stage(s):";
+      for (std::size_t s : stalled) std::cout << ' ' << s;
+      std::cout << " (see stages.csv)\n";
+    }
   } catch (const std::exception& e) {
     std::cerr << "pgmorl_history: " << e.what() << '\n';
     return 2;

@@ -72,6 +72,13 @@ std::vector<int> greedySelect(const pgmorl::Front& archive, const std::vector<Ca
                               int n, double alpha, std::vector<double>* scores = nullptr,
                               int num_threads = 1, GreedyStats* stats = nullptr);
 
+// How many candidates' predictions would raise the hypervolume of `archive` (reference the
+// origin) if inserted alone: every component > 0 and no archive point >= it in all objectives.
+// When none does, every greedy score differs from the archive's own by its sparsity change only,
+// and where no prediction changes the archive at all the picks are simply the first candidates,
+// in population order. Throws std::invalid_argument on inconsistent lengths.
+int countHypervolumeRaisingPredictions(const pgmorl::Front& archive, const std::vector<Candidate>& candidates);
+
 // The straightforward greedy selection (same contract): every score inserts the prediction into
 // a copy of EP' and recomputes frontQuality of the whole front. O(candidates x n x N log N).
 std::vector<int> greedySelectReference(const pgmorl::Front& archive,

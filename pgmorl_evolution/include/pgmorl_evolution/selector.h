@@ -37,6 +37,9 @@ struct SelectionReport {
   bool greedy_ran = false;         // the PGMORL greedy step ran (the two fields below are set)
   GreedyStats greedy_stats;
   double greedy_seconds = 0.0;  // wall time of the greedy step [s]
+  // PGMORL: candidates (with a usable fit) whose prediction would raise the archive's hypervolume
+  // (countHypervolumeRaisingPredictions); -1 where the greedy step did not run.
+  int raising_predictions = -1;
   // PGMORL: every candidate task with its prediction, in population order and each member's
   // candidate-weight order (those of members whose fit failed included), and each population
   // member's fit status. With 3 or more objectives the candidate weights depend on the run's

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "pgmorl/hypervolume.h"
+#include "pgmorl/pareto.h"
 #include "pgmorl_evolution/opt_graph.h"
 
 namespace pgmorl_evolution {
@@ -639,6 +640,29 @@ std::vector<TaskChoice> selectRandom(int population_size, int n, int m, double m
     out.push_back(std::move(c));
   }
   return out;
+}
+
+int countHypervolumeRaisingPredictions(const pgmorl::Front& archive, const std::vector<Candidate>& candidates) {
+  int count = 0;
+  for (const Candidate& c : candidates) {
+    const auto& p = c.prediction;
+    const int m = static_cast<int>(p.size());
+    bool positive = m > 0;
+    for (double v : p) positive = positive && v > 0.0;  // NaN fails too
+    if (!positive) continue;
+    bool covered = false;
+    for (const auto& a : archive) {
+      if (a.size() != p.size())
+        throw std::invalid_argument("countHypervolumeRaisingPredictions: archive point of " + std::to_string(a.size()) +
+                                    " objectives, prediction of " + std::to_string(p.size()));
+      if (pgmorl::weaklyDominates(a.data(), p.data(), m)) {
+        covered = true;
+        break;
+      }
+    }
+    if (!covered) ++count;
+  }
+  return count;
 }
 
 }  // namespace pgmorl_evolution

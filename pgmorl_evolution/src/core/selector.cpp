@@ -135,13 +135,19 @@ class PgmorlSelector : public Selector {
       report.candidates.insert(report.candidates.end(), dest.end() - static_cast<std::ptrdiff_t>(weights.size()),
                                dest.end());
     }
+    const pgmorl::Front archive = in.archive.objectives();
+    report.raising_predictions = countHypervolumeRaisingPredictions(archive, cands);
+    if (report.raising_predictions == 0 && !cands.empty())
+      report.notes.push_back("no candidate's prediction raises the archive's hypervolume: the greedy scores differ by "
+                             "sparsity alone, and where no prediction changes the archive the tasks are the first "
+                             "candidates in population order");
     const auto g0 = std::chrono::steady_clock::now();
     report.greedy_ran = true;
     report.greedy_stats = GreedyStats{};
     const std::vector<int> picks = reference_
-                                       ? greedySelectReference(in.archive.objectives(), cands, cfg.num_tasks,
+                                       ? greedySelectReference(archive, cands, cfg.num_tasks,
                                                                cfg.sparsity_alpha, nullptr, cfg.selection_threads)
-                                       : greedySelect(in.archive.objectives(), cands, cfg.num_tasks, cfg.sparsity_alpha,
+                                       : greedySelect(archive, cands, cfg.num_tasks, cfg.sparsity_alpha,
                                                       nullptr, cfg.selection_threads, &report.greedy_stats);
     if (reference_) {
       report.greedy_stats.reference = true;

@@ -126,6 +126,30 @@ TEST(History, RebuildsEveryStageOfARun) {
       EXPECT_EQ(readCsv(d + "/candidates.csv").size(), seen[s].candidates) << "stage " << s;
     }
   }
+  // stages.csv: one row per stage; its count of hypervolume-raising predictions is the one the
+  // stage's own candidates.csv and archive.csv give (failed fits, status 2, do not compete)
+  const auto st = readCsv(dir + "/stages.csv");
+  ASSERT_EQ(st.size(), seen.size());
+  int stalled = 0;
+  for (std::size_t s = 0; s < seen.size(); ++s) {
+    const std::string d = dir + "/" + std::to_string(s);
+    EXPECT_EQ(st[s][0], static_cast<double>(s));
+    EXPECT_EQ(st[s][1], static_cast<double>(seen[s].archive.size()));
+    EXPECT_EQ(st[s][2], static_cast<double>(seen[s].population.size()));
+    EXPECT_EQ(st[s][5], static_cast<double>(seen[s].tasks.size()));
+    if (seen[s].tasks.empty()) {
+      EXPECT_TRUE(std::isnan(st[s][4])) << "the last stage selects nothing";
+      continue;
+    }
+    pgmorl::Front arch;
+    for (const auto& r : readCsv(d + "/archive.csv")) arch.push_back({r[1], r[2]});
+    std::vector<Candidate> cands;
+    for (const auto& r : readCsv(d + "/candidates.csv"))
+      if (r[2] != 2) cands.push_back({static_cast<int>(r[0]), {r[3], r[4]}, {r[5], r[6]}});
+    EXPECT_EQ(st[s][4], static_cast<double>(countHypervolumeRaisingPredictions(arch, cands))) << "stage " << s;
+    if (st[s][4] == 0) ++stalled;
+  }
+  EXPECT_EQ(r.output.find("no prediction would raise") != std::string::npos, stalled > 0) << r.output;
   // bad input: a missing checkpoint, a corrupt one; nothing is written for either
   EXPECT_EQ(pgmorl::test_support::runCommand(std::string(PGMORL_HISTORY_BIN) + " /nonexistent.bin " + dir + "_x").status,
             2);

@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "pgmorl/hypervolume.h"
 #include "pgmorl/weights.h"
 #include "pgmorl_evolution/selection.h"
 
@@ -155,7 +156,9 @@ TEST(Candidates3d, RoundOffBelowZeroInTheGridGivesTrueWeights) {
     const auto grid = pgmorl::simplexWeightGrid(3, delta);
     int negative = 0;
     for (const auto& g : grid) negative += (g[2] < 0.0);
-    if (delta == 1.0 / 20.0) ASSERT_GT(negative, 0) << "the case this test is about must occur";
+    if (delta == 1.0 / 20.0) {
+      ASSERT_GT(negative, 0) << "the case this test is about must occur";
+    }
     for (std::vector<double> wc : grid) {
       for (double& v : wc) v = std::max(0.0, v);  // a centre is a task's weight: already true
       std::mt19937_64 rng(3);
@@ -416,6 +419,59 @@ TEST(Greedy, FastPathRareCasesAndOtherDimensions) {
   EXPECT_TRUE(st.reference);
   EXPECT_THROW(greedySelect(ep, cands, -1, 1.0), std::invalid_argument);
   EXPECT_THROW(greedySelectReference(ep, cands, -1, 1.0), std::invalid_argument);
+}
+
+// The stall indicator against a second method: a prediction raises the archive's hypervolume when
+// the hypervolume of the archive with it, computed over the whole union, exceeds the archive's own.
+TEST(Greedy, CountsThePredictionsThatRaiseTheHypervolume) {
+  std::mt19937_64 gen(20261218);
+  long raising = 0, compared = 0, unresolved = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int m = trial % 2 ? 3 : 2;
+    const Problem pr = randomProblem(gen, m);
+    const double base = pr.archive.empty() ? 0.0 : pgmorl::hypervolume(pr.archive);
+    const double scale = std::max(base, 1.0);
+    for (const Candidate& c : pr.cands) {
+      const int got = countHypervolumeRaisingPredictions(pr.archive, {c});
+      bool finite = true;
+      for (double v : c.prediction) finite = finite && std::isfinite(v);
+      if (!finite) {  // the hypervolume refuses it; it can raise nothing
+        EXPECT_EQ(got, 0);
+        continue;
+      }
+      Front with = pr.archive;
+      with.push_back(c.prediction);
+      const double gain = pgmorl::hypervolume(with) - base;
+      // a prediction 1e-5 beyond an archive point, below its neighbours, adds a sliver of about
+      // 2e-13 of the hypervolume; rounding of the two hypervolumes stays below 4e-16 of it here.
+      // Gains between the two bands would be left uncompared.
+      if (gain > 5e-14 * scale) {
+        EXPECT_EQ(got, 1) << "trial " << trial << " gain " << gain;
+      } else if (gain <= 5e-15 * scale) {
+        EXPECT_EQ(got, 0) << "trial " << trial << " gain " << gain;
+      } else {
+        ++unresolved;
+        continue;
+      }
+      ++compared;
+      raising += got;
+    }
+    int sum = 0;
+    for (const Candidate& c : pr.cands) sum += countHypervolumeRaisingPredictions(pr.archive, {c});
+    EXPECT_EQ(countHypervolumeRaisingPredictions(pr.archive, pr.cands), sum);
+  }
+  EXPECT_EQ(unresolved, 0);
+  // the generator mixes raising and non-raising predictions
+  EXPECT_GT(raising, compared / 10);
+  EXPECT_LT(raising, compared * 9 / 10);
+  // by hand: inside, on a point, on the axis, outside
+  const Front ep = {{1, 3}, {2, 2}, {3, 1}};
+  EXPECT_EQ(countHypervolumeRaisingPredictions(ep, {{0, {0.5, 0.5}, {1.5, 1.5}}}), 0);
+  EXPECT_EQ(countHypervolumeRaisingPredictions(ep, {{0, {0.5, 0.5}, {2, 2}}}), 0);
+  EXPECT_EQ(countHypervolumeRaisingPredictions(ep, {{0, {0.5, 0.5}, {0, 9}}}), 0);
+  EXPECT_EQ(countHypervolumeRaisingPredictions(ep, {{0, {0.5, 0.5}, {2.5, 2.5}}, {0, {1, 0}, {NAN, 9}}}), 1);
+  EXPECT_EQ(countHypervolumeRaisingPredictions({}, {{0, {0.5, 0.5}, {1e-9, 1e-9}}}), 1);
+  EXPECT_THROW(countHypervolumeRaisingPredictions(ep, {{0, {0.3, 0.3, 0.4}, {9, 9, 9}}}), std::invalid_argument);
 }
 
 TEST(Baselines, RaAndPfa) {
