@@ -1,6 +1,7 @@
 # Our Table 1 at the paper's budget (supplement Table 2), in the order the runs are worth having:
 # PGMORL once on every problem, then the five algorithms x six seeds on Swimmer and HalfCheetah,
-# then more Hopper-v3 seeds; Humanoid (~120 M env steps) last. Days of 2-core time in all: stop
+# then more Hopper-v3 seeds and Humanoid (~120 M env steps); then six seeds of the problems whose
+# density or HV needs a spread over seeds (Walker2d, Hopper-v3, Hopper-v2). Days of 2-core time in all: stop
 # with Ctrl-C whenever, and the same command continues where it stopped.
 #   nohup scripts/experiment.sh config/plans/table1.yaml > table1.log 2>&1 &
 output_root: ~/pgmorl_runs
@@ -24,3 +25,7 @@ runs:
     seeds: [1, 2]
   - problems: [humanoid_v2]
     seeds: [0]
+  - problems: [walker2d_v2, hopper_v2]
+    seeds: 1-5
+  - problems: [hopper_v3]
+    seeds: 3-5
