@@ -13,8 +13,8 @@
 // where raising_predictions counts the candidates whose prediction would raise the archive's
 // hypervolume (PGMORL; empty for the other algorithms). A run of PGMORL whose rows show 0 there has
 // stalled: every prediction lies inside the archive, so the greedy step picks by sparsity or by
-// candidate order alone; the tool names those stages. Used to inspect a run after the fact and to drive
-// a second implementation of the selection with exactly our inputs (docs/RESULTS.md, density).
+// candidate order alone; the tool names those stages. Used to inspect a run after the fact and to
+// drive a second implementation of the selection with exactly our inputs (docs/RESULTS.md, density).
 // Exit status 0 on success, 2 on bad input (unreadable or corrupt checkpoint, unwritable folder).
 #include <sys/stat.h>
 
@@ -103,8 +103,8 @@ class RecordingSelector : public pgmorl_evolution::Selector {
     return tasks;
   }
   const pgmorl_evolution::SelectionReport& last() const { return *last_; }
-  // cleared before each stage, so that a stage without a selection call reports nothing
-  pgmorl_evolution::SelectionReport* lastMutable() const { return last_.get(); }
+  // called before each stage, so that a stage without a selection call reports nothing
+  void clear() { *last_ = pgmorl_evolution::SelectionReport{}; }
 
  private:
   std::shared_ptr<const Selector> inner_;
@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
     std::vector<Task> tasks = evo.start(c.root_ids, c.root_objectives);
     for (std::size_t s = 0; s < c.stages.size(); ++s) {
       if (tasks.empty()) throw std::invalid_argument("the checkpoint has more stages than its schedule");
-      *recorder->lastMutable() = pgmorl_evolution::SelectionReport{};
+      recorder->clear();
       tasks = evo.finishStage(c.stages[s]);
       const auto& rep = recorder->last();
       writeStage(out + "/" + std::to_string(s), evo, tasks, rep);
