@@ -2,10 +2,13 @@
 """Report of an experiment: our Table 1, learning curves and fronts, from the run folders of
 pgmorl_experiment (scripts/experiment.sh).
 
-    scripts/pgmorl_report.py ROOT [-o DIR] [--seed N] [--profile paper]
+    scripts/pgmorl_report.py ROOT [ROOT...] [-o DIR] [--seed N] [--profile paper]
 
 ROOT holds results.csv and the run folders <problem>_<profile>/<algorithm>/<seed>/ (each with
-curve.csv and policies/manifest.csv). Writes to DIR (default ROOT/report):
+curve.csv and policies/manifest.csv). With several ROOTs (e.g. runs of two settings), each problem
+and algorithm is taken whole from the first ROOT that has runs of it, so seeds of different
+settings are never averaged together; the tables then name the ROOT of every row. Writes to DIR
+(default: the first ROOT's report/):
   table1.md           mean +- std over seeds of HV and sparsity per problem and algorithm, the
                       paper's Table 1 figure beside ours and the ratio; also expected utility,
                       cardinality, env steps and wall time
@@ -79,6 +82,25 @@ def read_results(path):
     return rows
 
 
+def merge(tables):
+    """Rows of every (problem, algorithm, profile) from the first (root, rows) that has any, each
+    tagged with its root in "_root"."""
+    taken = {}
+    merged = []
+    for root, rows in tables:
+        keys = set()
+        for r in rows:
+            key = (r["problem"], r["algorithm"], r["profile"])
+            if taken.get(key, root) != root:
+                continue
+            keys.add(key)
+            r["_root"] = root
+            merged.append(r)
+        for key in keys:
+            taken.setdefault(key, root)
+    return merged
+
+
 def mean_std(v):
     v = np.asarray(v, dtype=float)
     return float(v.mean()), (float(v.std(ddof=1)) if v.size > 1 else 0.0)
@@ -97,10 +119,16 @@ def groups(rows, profile):
                 yield p, a, sel
 
 
-def table(rows, profile):
+def runs_column(sel, several):
+    """The ' runs from |' cell of a row when the report merges several roots, else nothing."""
+    return " %s |" % sel[0]["_root"] if several else ""
+
+
+def table(rows, profile, several=False):
     out = ["| problem | algorithm | seeds | HV ours (mean ± std) | HV paper | ours/paper | sparsity ours (mean ± std) "
-           "| sparsity paper | ours/paper | expected utility | cardinality | env steps | wall [min] |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "| sparsity paper | ours/paper | expected utility | cardinality | env steps | wall [min] |" +
+           (" runs from |" if several else ""),
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if several else "")]
     for p, a, sel in groups(rows, profile):
         hv, hv_s = mean_std([r["hypervolume"] for r in sel])
         sp, sp_s = mean_std([r["sparsity"] for r in sel])
@@ -115,7 +143,7 @@ def table(rows, profile):
         rsp = "%.2f" % (sp / paper[1]) if paper else "-"
         out.append("| %s | %s | %d | %s ± %s | %s | %s | %s ± %s | %s | %s | %s | %.0f | %s | %.0f |" % (
             p, a, len(sel), fmt(hv), fmt(hv_s), phv, rhv, fmt(sp), fmt(sp_s), psp, rsp, fmt(eu), card,
-            fmt(steps), wall))
+            fmt(steps), wall) + runs_column(sel, several))
     return "\n".join(out) + "\n"
 
 
@@ -132,15 +160,19 @@ def largest_gaps_share(pts, k=3):
     return top / total if total > 0 else float("nan")
 
 
-def density(root, rows, profile, k=3):
+def run_dir(r, profile):
+    return os.path.join(r["_root"], "%s_%s" % (r["problem"], profile), r["algorithm"], str(r["seed"]))
+
+
+def density(rows, profile, k=3, several=False):
     out = ["| problem | algorithm | seeds | sparsity min | median | max | paper | paper inside [min, max] "
-           "| share of the %d largest gaps per objective (mean over seeds) |" % k,
-           "|---|---|---|---|---|---|---|---|---|"]
+           "| share of the %d largest gaps per objective (mean over seeds) |" % k + (" runs from |" if several else ""),
+           "|---|---|---|---|---|---|---|---|---|" + ("---|" if several else "")]
     for p, a, sel in groups(rows, profile):
         sp = np.array([r["sparsity"] for r in sel])
         shares = []
         for r in sel:
-            path = os.path.join(root, "%s_%s" % (p, profile), a, str(r["seed"]), "policies", "manifest.csv")
+            path = os.path.join(run_dir(r, profile), "policies", "manifest.csv")
             if os.path.isfile(path):
                 shares.append(largest_gaps_share(read_front(path)[1], k))
         shares = [x for x in shares if not math.isnan(x)]
@@ -149,7 +181,7 @@ def density(root, rows, profile, k=3):
         out.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
             p, a, len(sel), fmt(sp.min()), fmt(float(np.median(sp))), fmt(sp.max()),
             fmt(paper[1]) if paper else "-", inside,
-            ("%.2f (%d)" % (float(np.mean(shares)), len(shares))) if shares else "-"))
+            ("%.2f (%d)" % (float(np.mean(shares)), len(shares))) if shares else "-") + runs_column(sel, several))
     return "\n".join(out) + "\n"
 
 
@@ -166,7 +198,7 @@ def read_curve(path):
     return np.array([[float(r["hypervolume"]), float(r["sparsity"])] for r in rows])
 
 
-def curves(root, rows, profile, outdir):
+def curves(rows, profile, outdir):
     made = []
     for p in PROBLEMS:
         fig, ax = plt.subplots(1, 2, figsize=(11, 4))
@@ -175,7 +207,7 @@ def curves(root, rows, profile, outdir):
             sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
             cs = []
             for r in sel:
-                path = os.path.join(root, "%s_%s" % (p, profile), a, str(r["seed"]), "curve.csv")
+                path = os.path.join(run_dir(r, profile), "curve.csv")
                 if os.path.isfile(path):
                     c = read_curve(path)
                     if len(c):  # META writes its front once, at the end: no curve to draw
@@ -214,14 +246,16 @@ def read_front(path):
     return names, pts.reshape(-1, len(cols))
 
 
-def fronts(root, profile, seed, outdir):
+def fronts(rows, profile, seed, outdir):
     made = []
     for p in PROBLEMS:
         data = {}
         names = None
         for a in ALGORITHMS:
-            path = os.path.join(root, "%s_%s" % (p, profile), a, str(seed), "policies", "manifest.csv")
-            if os.path.isfile(path):
+            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile
+                   and r["seed"] == seed]
+            path = os.path.join(run_dir(sel[0], profile), "policies", "manifest.csv") if sel else ""
+            if path and os.path.isfile(path):
                 names, pts = read_front(path)
                 if len(pts):
                     data[a] = pts
@@ -268,25 +302,29 @@ def fronts(root, profile, seed, outdir):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("root")
+    ap.add_argument("roots", nargs="+", metavar="ROOT")
     ap.add_argument("-o", "--out", default=None)
     ap.add_argument("--seed", type=int, default=0, help="seed whose fronts are drawn (default 0)")
     ap.add_argument("--profile", default="paper")
     args = ap.parse_args()
-    if not os.path.isdir(args.root):
-        fail("%s: not a folder" % args.root)
-    out = args.out or os.path.join(args.root, "report")
+    for root in args.roots:
+        if not os.path.isdir(root):
+            fail("%s: not a folder" % root)
+    if len(set(os.path.realpath(r) for r in args.roots)) < len(args.roots):
+        fail("a ROOT is named twice")
+    out = args.out or os.path.join(args.roots[0], "report")
     os.makedirs(out, exist_ok=True)
-    rows = read_results(os.path.join(args.root, "results.csv"))
+    rows = merge([(root, read_results(os.path.join(root, "results.csv"))) for root in args.roots])
+    several = len(args.roots) > 1
     with open(os.path.join(out, "table1.md"), "w") as f:
         f.write("Our Table 1 (%s profile): mean ± sample std over seeds; the paper's Table 1 means beside ours. "
                 "HV with the origin as reference point.\n\n" % args.profile)
-        f.write(table(rows, args.profile))
+        f.write(table(rows, args.profile, several))
     with open(os.path.join(out, "density.md"), "w") as f:
         f.write("Density (%s profile): sparsity over seeds (lower is denser) and the share of each final archive's "
                 "sparsity that its 3 largest gaps per objective make, from policies/manifest.csv.\n\n" % args.profile)
-        f.write(density(args.root, rows, args.profile))
-    made = curves(args.root, rows, args.profile, out) + fronts(args.root, args.profile, args.seed, out)
+        f.write(density(rows, args.profile, several=several))
+    made = curves(rows, args.profile, out) + fronts(rows, args.profile, args.seed, out)
     print("pgmorl_report: %s/table1.md, density.md and %d figures: %s" % (out, len(made), " ".join(os.path.basename(m) for m in made)))
 
 

@@ -276,6 +276,43 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
                                                    root + "/swimmer_v2_paper");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("no results table"), std::string::npos) << bad.output;
+
+  // two roots: a first root with one PGMORL seed (HV 25700, sparsity 9.9: ratios 1.000 and 1.00)
+  // takes PGMORL whole, so the second root's two seeds are not mixed in; RA, only in the second
+  // root, comes from there (HV 23300 / 2.33e4 = 1.000)
+  const std::string first = tempDir("report_first");
+  writeFile(first + "/results.csv", resultHeader() + "\n" + "swimmer_v2,pgmorl,0,paper,100,60,2,25700,9.9,100,2,0\n");
+  writeFile(first + "/swimmer_v2_paper/pgmorl/0/curve.csv",
+            "stage,iterations,env_steps,points,hypervolume,sparsity\n0,40,10,1,100,5\n");
+  writeFile(first + "/swimmer_v2_paper/pgmorl/0/policies/manifest.csv",
+            "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n1,1,3,1,0,0,a\n2,3,1,0,1,1,b\n");
+  writeFile(root + "/results.csv", resultHeader() + "\n" +
+                                       "swimmer_v2,pgmorl,0,paper,100,60,2,20000,10,100,2,0\n"
+                                       "swimmer_v2,pgmorl,1,paper,100,60,2,30000,20,110,2,0\n"
+                                       "swimmer_v2,ra,0,paper,100,60,2,23300,44.3,100,2,0\n");
+  writeFile(root + "/swimmer_v2_paper/ra/0/policies/manifest.csv",
+            "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n1,1,2,1,0,0,a\n");
+  const std::string merged = tempDir("report_merged");
+  const auto two = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " +
+                                                   first + " " + root + " -o " + merged);
+  ASSERT_EQ(two.status, 0) << two.output;
+  std::ifstream fm(merged + "/table1.md");
+  std::stringstream sm;
+  sm << fm.rdbuf();
+  const std::string m = sm.str();
+  EXPECT_NE(m.find("| runs from |"), std::string::npos) << m;
+  EXPECT_NE(m.find("| swimmer_v2 | pgmorl | 1 | 2.57e+04 ± 0 | 2.57e+04 | 1.000 | 9.9 ± 0 | 9.9 | 1.00 |"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("| " + first + " |"), std::string::npos) << m;
+  EXPECT_NE(m.find("| swimmer_v2 | ra | 1 | 2.33e+04 ± 0 | 2.33e+04 | 1.000 |"), std::string::npos) << m;
+  EXPECT_NE(m.find("| " + root + " |"), std::string::npos) << m;
+  EXPECT_TRUE(fs::file_size(merged + "/fronts_swimmer_v2.png") > 1000);
+  // the same root twice is refused
+  const auto twice = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " +
+                                                     root + " " + root + " -o " + merged);
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.output.find("named twice"), std::string::npos) << twice.output;
 }
 #endif
 
