@@ -56,7 +56,7 @@ using Parents = std::map<int64_t, pgmorl::PolicyState>;
 // at_iteration(i) may stop the work (returns false: no result). Throws what MopgLearner throws.
 std::optional<TaskResult> trainTask(const Parents& parents, const Task& t, const std::string& problem,
                                     const std::function<bool(int)>& at_iteration) {
-  const auto& info = pgmorl_sim::problemInfo(problem);
+  (void)pgmorl_sim::problemInfo(problem);  // an unknown problem name throws here, before any setup
   pgmorl_learner::MopgConfig cfg;
   cfg.total_iterations = 6;
   cfg.steps_per_env = kSteps;
