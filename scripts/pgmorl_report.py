@@ -17,7 +17,8 @@ settings are never averaged together; the tables then name the ROOT of every row
                       few largest gaps make (sparsity is a sum of squared gaps, so a handful of
                       wide ones at the front's ends can outweigh hundreds of narrow ones)
   curves_<p>.png      HV and sparsity per generation, mean with a +-1 std band over seeds
-  fronts_<p>.png      final fronts of all algorithms for one seed (3 objectives: 3-D scatter and a
+  fronts_<p>.png      final fronts of all algorithms for one seed (--seed, or the problem's first
+                      seed when it has no run of that one; 3 objectives: 3-D scatter and a
                       barycentric view of the min-max normalised objectives)
 Exit status 2 with a message when ROOT has no results.csv or the CSV is malformed.
 """
@@ -251,9 +252,13 @@ def fronts(rows, profile, seed, outdir):
     for p in PROBLEMS:
         data = {}
         names = None
+        seeds = sorted({r["seed"] for r in rows if r["problem"] == p and r["profile"] == profile})
+        if not seeds:
+            continue
+        shown = seed if seed in seeds else seeds[0]  # a problem without that seed is drawn at its first seed
         for a in ALGORITHMS:
             sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile
-                   and r["seed"] == seed]
+                   and r["seed"] == shown]
             path = os.path.join(run_dir(sel[0], profile), "policies", "manifest.csv") if sel else ""
             if path and os.path.isfile(path):
                 names, pts = read_front(path)
@@ -294,7 +299,7 @@ def fronts(rows, profile, seed, outdir):
             ax2.set_aspect("equal")
             ax2.axis("off")
             ax2.set_title("barycentric view of min-max normalised objectives", fontsize=9)
-        fig.suptitle("%s (%s profile), seed %d: final fronts" % (p, profile, seed))
+        fig.suptitle("%s (%s profile), seed %d: final fronts" % (p, profile, shown))
         fig.tight_layout()
         made.append(save(fig, outdir, "fronts", p))
     return made

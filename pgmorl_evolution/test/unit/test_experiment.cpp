@@ -281,7 +281,15 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   // takes PGMORL whole, so the second root's two seeds are not mixed in; RA, only in the second
   // root, comes from there (HV 23300 / 2.33e4 = 1.000)
   const std::string first = tempDir("report_first");
-  writeFile(first + "/results.csv", resultHeader() + "\n" + "swimmer_v2,pgmorl,0,paper,100,60,2,25700,9.9,100,2,0\n");
+  // a problem with seed 2 only still gets its fronts drawn, at that seed
+  writeFile(first + "/results.csv", resultHeader() + "\n" + "swimmer_v2,pgmorl,0,paper,100,60,2,25700,9.9,100,2,0\n" +
+                                        "hopper_v2,pgmorl,2,paper,100,60,2,1000,1,10,2,0\n" +
+                                        "hopper_v3,pgmorl,1,paper,100,60,3,1000,1,10,3,0\n");
+  writeFile(first + "/hopper_v3_paper/pgmorl/1/policies/manifest.csv",
+            "policy_id,obj_Speed,obj_Height,obj_Energy,w1,w2,w3,generation,file\n"
+            "1,10,1,1,1,0,0,0,a\n2,1,10,1,0,1,0,0,b\n3,1,1,10,0,0,1,0,c\n");
+  writeFile(first + "/hopper_v2_paper/pgmorl/2/policies/manifest.csv",
+            "policy_id,obj_Speed,obj_Height,w1,w2,generation,file\n1,10,30,1,0,0,a\n2,30,10,0,1,1,b\n");
   writeFile(first + "/swimmer_v2_paper/pgmorl/0/curve.csv",
             "stage,iterations,env_steps,points,hypervolume,sparsity\n0,40,10,1,100,5\n");
   writeFile(first + "/swimmer_v2_paper/pgmorl/0/policies/manifest.csv",
@@ -308,6 +316,9 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   EXPECT_NE(m.find("| swimmer_v2 | ra | 1 | 2.33e+04 ± 0 | 2.33e+04 | 1.000 |"), std::string::npos) << m;
   EXPECT_NE(m.find("| " + root + " |"), std::string::npos) << m;
   EXPECT_TRUE(fs::file_size(merged + "/fronts_swimmer_v2.png") > 1000);
+  EXPECT_TRUE(fs::exists(merged + "/fronts_hopper_v2.png"));
+  EXPECT_NE(two.output.find("fronts_hopper_v2.png"), std::string::npos) << two.output;
+  EXPECT_TRUE(fs::file_size(merged + "/fronts_hopper_v3.png") > 1000);  // the 3-D and barycentric views
   // the same root twice is refused
   const auto twice = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " +
                                                      root + " " + root + " -o " + merged);
