@@ -86,20 +86,20 @@ def read_results(path):
 def merge(tables):
     """Rows of every (problem, algorithm, profile) from the first (root, rows) that has any, each
     tagged with its root in "_root"."""
-    taken = {}
+    owner = {}
     merged = []
     for root, rows in tables:
-        keys = set()
         for r in rows:
-            key = (r["problem"], r["algorithm"], r["profile"])
-            if taken.get(key, root) != root:
-                continue
-            keys.add(key)
-            r["_root"] = root
-            merged.append(r)
-        for key in keys:
-            taken.setdefault(key, root)
+            if owner.setdefault((r["problem"], r["algorithm"], r["profile"]), root) == root:
+                r["_root"] = root
+                merged.append(r)
     return merged
+
+
+def select(rows, profile, problem, algorithm=None, seed=None):
+    """The rows of one problem (and algorithm, and seed, where given) at the profile."""
+    return [r for r in rows if r["problem"] == problem and r["profile"] == profile
+            and algorithm in (None, r["algorithm"]) and seed in (None, r["seed"])]
 
 
 def mean_std(v):
@@ -115,7 +115,7 @@ def groups(rows, profile):
     """(problem, algorithm, rows) for every pair with runs of the profile, in Table 1's order."""
     for p in PROBLEMS:
         for a in ALGORITHMS:
-            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
+            sel = select(rows, profile, p, a)
             if sel:
                 yield p, a, sel
 
@@ -125,11 +125,14 @@ def runs_column(sel, several):
     return " %s |" % sel[0]["_root"] if several else ""
 
 
+def header(names, columns, several):
+    """A markdown header and its rule, with the 'runs from' column when several roots are merged."""
+    return [names + (" runs from |" if several else ""), "|---" * (columns + int(several)) + "|"]
+
+
 def table(rows, profile, several=False):
-    out = ["| problem | algorithm | seeds | HV ours (mean ± std) | HV paper | ours/paper | sparsity ours (mean ± std) "
-           "| sparsity paper | ours/paper | expected utility | cardinality | env steps | wall [min] |" +
-           (" runs from |" if several else ""),
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if several else "")]
+    out = header("| problem | algorithm | seeds | HV ours (mean ± std) | HV paper | ours/paper | sparsity ours (mean ± std) "
+                 "| sparsity paper | ours/paper | expected utility | cardinality | env steps | wall [min] |", 13, several)
     for p, a, sel in groups(rows, profile):
         hv, hv_s = mean_std([r["hypervolume"] for r in sel])
         sp, sp_s = mean_std([r["sparsity"] for r in sel])
@@ -166,9 +169,8 @@ def run_dir(r, profile):
 
 
 def density(rows, profile, k=3, several=False):
-    out = ["| problem | algorithm | seeds | sparsity min | median | max | paper | paper inside [min, max] "
-           "| share of the %d largest gaps per objective (mean over seeds) |" % k + (" runs from |" if several else ""),
-           "|---|---|---|---|---|---|---|---|---|" + ("---|" if several else "")]
+    out = header("| problem | algorithm | seeds | sparsity min | median | max | paper | paper inside [min, max] "
+                 "| share of the %d largest gaps per objective (mean over seeds) |" % k, 9, several)
     for p, a, sel in groups(rows, profile):
         sp = np.array([r["sparsity"] for r in sel])
         shares = []
@@ -205,7 +207,7 @@ def curves(rows, profile, outdir):
         fig, ax = plt.subplots(1, 2, figsize=(11, 4))
         any_curve = False
         for a in ALGORITHMS:
-            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile]
+            sel = select(rows, profile, p, a)
             cs = []
             for r in sel:
                 path = os.path.join(run_dir(r, profile), "curve.csv")
@@ -252,13 +254,12 @@ def fronts(rows, profile, seed, outdir):
     for p in PROBLEMS:
         data = {}
         names = None
-        seeds = sorted({r["seed"] for r in rows if r["problem"] == p and r["profile"] == profile})
+        seeds = sorted({r["seed"] for r in select(rows, profile, p)})
         if not seeds:
             continue
         shown = seed if seed in seeds else seeds[0]  # a problem without that seed is drawn at its first seed
         for a in ALGORITHMS:
-            sel = [r for r in rows if r["problem"] == p and r["algorithm"] == a and r["profile"] == profile
-                   and r["seed"] == shown]
+            sel = select(rows, profile, p, a, shown)
             path = os.path.join(run_dir(sel[0], profile), "policies", "manifest.csv") if sel else ""
             if path and os.path.isfile(path):
                 names, pts = read_front(path)
