@@ -39,6 +39,13 @@ void writeFile(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
+std::string readFile(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
 }  // namespace
 
 TEST(Plan, NamesFollowTheRegistry) {
@@ -254,21 +261,16 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   }
   const auto r = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " + root);
   ASSERT_EQ(r.status, 0) << r.output;
-  std::ifstream f(root + "/report/table1.md");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string t = ss.str();
+  const std::string t = readFile(root + "/report/table1.md");
   EXPECT_NE(t.find("| swimmer_v2 | pgmorl | 2 | 2.5e+04 ± 7.07e+03 | 2.57e+04 | 0.973 | 15 ± 7.07 | 9.9 | 1.52 |"),
             std::string::npos)
       << t;
   // density.md: sparsity 10 and 20 over the two seeds, the paper's 9.9 outside that range; the 3
   // largest gaps per objective make all of seed 0's sparsity (two points, one gap of 2 per
   // objective) and 102 of seed 1's 104 per objective (gaps 1, 1, 1, 1, 10): mean (1 + 0.981) / 2
-  std::ifstream fd(root + "/report/density.md");
-  std::stringstream sd;
-  sd << fd.rdbuf();
-  EXPECT_NE(sd.str().find("| swimmer_v2 | pgmorl | 2 | 10 | 15 | 20 | 9.9 | no | 0.99 (2) |"), std::string::npos)
-      << sd.str();
+  const std::string d = readFile(root + "/report/density.md");
+  EXPECT_NE(d.find("| swimmer_v2 | pgmorl | 2 | 10 | 15 | 20 | 9.9 | no | 0.99 (2) |"), std::string::npos)
+      << d;
   EXPECT_TRUE(fs::file_size(root + "/report/curves_swimmer_v2.png") > 1000);
   EXPECT_TRUE(fs::file_size(root + "/report/fronts_swimmer_v2.png") > 1000);
   // no results table: a message and exit status 2
@@ -304,10 +306,7 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   const auto two = pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " +
                                                    first + " " + root + " -o " + merged);
   ASSERT_EQ(two.status, 0) << two.output;
-  std::ifstream fm(merged + "/table1.md");
-  std::stringstream sm;
-  sm << fm.rdbuf();
-  const std::string m = sm.str();
+  const std::string m = readFile(merged + "/table1.md");
   EXPECT_NE(m.find("| runs from |"), std::string::npos) << m;
   EXPECT_NE(m.find("| swimmer_v2 | pgmorl | 1 | 2.57e+04 ± 0 | 2.57e+04 | 1.000 | 9.9 ± 0 | 9.9 | 1.00 |"),
             std::string::npos)
