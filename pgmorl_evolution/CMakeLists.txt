@@ -60,15 +60,17 @@ if(CATKIN_ENABLE_TESTING)
       target_compile_definitions(evo_${n} PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
     endif()
   endforeach()
-  # the fit test runs scipy (Debian's python3-scipy) as its second method
+  # the experiment test drives the report and the results collector as a user would
   if(TARGET evo_test_experiment)
     target_compile_definitions(evo_test_experiment PRIVATE
-      PGMORL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/pgmorl_report.py")
+      PGMORL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/pgmorl_report.py"
+      PGMORL_COLLECT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/collect_results.sh")
   endif()
   if(TARGET evo_test_history)
     target_compile_definitions(evo_test_history PRIVATE PGMORL_HISTORY_BIN="$<TARGET_FILE:pgmorl_history>")
     add_dependencies(evo_test_history pgmorl_history)
   endif()
+  # the fit test runs scipy (Debian's python3-scipy) as its second method
   if(TARGET evo_test_prediction)
     target_compile_definitions(evo_test_prediction PRIVATE
       PGMORL_SCIPY_FIT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/test/unit/scipy_fit.py")

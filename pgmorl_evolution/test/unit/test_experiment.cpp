@@ -326,6 +326,81 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
 }
 #endif
 
+#ifdef PGMORL_COLLECT_SCRIPT
+namespace {
+// a finished run folder as the runner leaves it: summary, curve, manifest and a policy state that
+// must not be collected
+void writeRun(const std::string& root, const std::string& rel, const std::string& tag) {
+  writeFile(root + "/" + rel + "/run_summary.txt", "summary " + tag + "\n");
+  writeFile(root + "/" + rel + "/curve.csv", "stage,iterations,env_steps,points,hypervolume,sparsity\n0,1,1,1,1,0\n");
+  writeFile(root + "/" + rel + "/policies/manifest.csv", "policy_id,obj_A,obj_B,w1,w2,generation,file\n1,1,1,1,0,0,p1\n");
+  writeFile(root + "/" + rel + "/policies/p1.bin", "state");
+}
+
+pgmorl::test_support::CommandResult collect(const std::string& args) {
+  return pgmorl::test_support::runCommand(std::string("bash ") + PGMORL_COLLECT_SCRIPT + " " + args);
+}
+}  // namespace
+
+TEST(Collect, MergesRowsIntoAnExistingTableAndCopiesOnlyText) {
+  const std::string root = tempDir("collect_root"), dest = tempDir("collect_dest");
+  const std::string h = resultHeader() + "\n";
+  // DEST already holds two runs from another machine; ROOT has a newer result for one of them
+  writeFile(dest + "/results.csv", h + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0\n" +
+                                       "hopper_v3,pgmorl,2,paper,1,1,1,200,1,1,1,0\n");
+  writeFile(root + "/results.csv", h + "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0\n" +
+                                       "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0\n" +
+                                       "half_cheetah_v2,moead,1,paper,1,1,1,500,1,1,1,0\n");
+  writeRun(root, "hopper_v3_paper/pgmorl/2", "new");
+  writeRun(root, "half_cheetah_v2_paper/ra/1", "ra");
+  writeRun(root, "half_cheetah_v2_paper/moead/1", "moead");
+  const std::string before = readFile(dest + "/results.csv");
+
+  // refusals change nothing: a run without a row, a malformed run name, a run whose manifest is gone
+  auto r = collect(root + " " + dest + " hopper_v3/pgmorl/2 walker2d_v2/pgmorl/0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("walker2d_v2/pgmorl/0 has no row"), std::string::npos) << r.output;
+  r = collect(root + " " + dest + " hopper_v3/pgmorl");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("'hopper_v3/pgmorl' is not problem/algorithm/seed"), std::string::npos) << r.output;
+  fs::rename(root + "/half_cheetah_v2_paper/moead/1/policies/manifest.csv", root + "/moved.csv");
+  r = collect(root + " " + dest);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("moead/1/policies/manifest.csv is missing"), std::string::npos) << r.output;
+  fs::rename(root + "/moved.csv", root + "/half_cheetah_v2_paper/moead/1/policies/manifest.csv");
+  EXPECT_EQ(readFile(dest + "/results.csv"), before);
+  EXPECT_FALSE(fs::exists(dest + "/hopper_v3_paper"));
+
+  // two named runs: DEST keeps its other row, the newer hopper_v3 row replaces the old one, moead stays out
+  r = collect(root + " " + dest + " hopper_v3/pgmorl/2 half_cheetah_v2/ra/1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(readFile(dest + "/results.csv"), h + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0\n" +
+                                                  "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0\n" +
+                                                  "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0\n");
+  EXPECT_EQ(readFile(dest + "/hopper_v3_paper/pgmorl/2/run_summary.txt"), "summary new\n");
+  EXPECT_TRUE(fs::exists(dest + "/half_cheetah_v2_paper/ra/1/curve.csv"));
+  EXPECT_TRUE(fs::exists(dest + "/half_cheetah_v2_paper/ra/1/policies/manifest.csv"));
+  EXPECT_FALSE(fs::exists(dest + "/half_cheetah_v2_paper/ra/1/policies/p1.bin"));
+  EXPECT_FALSE(fs::exists(dest + "/half_cheetah_v2_paper/moead"));
+
+  // no names: every finished run, and collecting again adds no duplicate row
+  ASSERT_EQ(collect(root + " " + dest).status, 0);
+  ASSERT_EQ(collect(root + " " + dest).status, 0);
+  EXPECT_EQ(readFile(dest + "/results.csv"), h + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0\n" +
+                                                  "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0\n" +
+                                                  "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0\n" +
+                                                  "half_cheetah_v2,moead,1,paper,1,1,1,500,1,1,1,0\n");
+
+  // a table of another layout is not merged into
+  const std::string other = tempDir("collect_other");
+  writeFile(other + "/results.csv", "problem,algorithm,seed\nx,y,0\n");
+  r = collect(root + " " + other);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("another header"), std::string::npos) << r.output;
+  EXPECT_EQ(readFile(other + "/results.csv"), "problem,algorithm,seed\nx,y,0\n");
+}
+#endif
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
