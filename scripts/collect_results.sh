@@ -43,24 +43,23 @@ else
   done
 fi
 
-# Every collected row's run folder must hold its files before anything is copied.
+# Every collected row's run folder (the runner's layout) must hold its files before anything is copied.
+rels=()
 while IFS=, read -r problem algorithm seed profile _; do
-  run="$root/${problem}_${profile}/$algorithm/$seed"
+  rel="${problem}_${profile}/$algorithm/$seed"
   for f in run_summary.txt policies/manifest.csv; do
-    [[ -f "$run/$f" ]] || { echo "collect_results: $run/$f is missing; nothing collected" >&2; exit 2; }
+    [[ -f "$root/$rel/$f" ]] || { echo "collect_results: $root/$rel/$f is missing; nothing collected" >&2; exit 2; }
   done
+  rels+=("$rel")
 done < "$rows"
 
 mkdir -p "$dest"
-n=0
-while IFS=, read -r problem algorithm seed profile _; do
-  rel="${problem}_${profile}/$algorithm/$seed"
+for rel in "${rels[@]}"; do
   mkdir -p "$dest/$rel/policies"
   cp "$root/$rel/run_summary.txt" "$dest/$rel/"
   [[ -f "$root/$rel/curve.csv" ]] && cp "$root/$rel/curve.csv" "$dest/$rel/"
   cp "$root/$rel/policies/manifest.csv" "$dest/$rel/policies/"
-  n=$((n + 1))
-done < "$rows"
+done
 
 # DEST's rows whose key is not collected now, then the collected rows, under one header.
 merged="$dest/results.csv.tmp"
@@ -73,4 +72,4 @@ merged="$dest/results.csv.tmp"
   cat "$rows"
 } > "$merged"
 mv "$merged" "$dest/results.csv"
-echo "collect_results: $n finished runs from $root into $dest ($(($(wc -l < "$dest/results.csv") - 1)) rows there)"
+echo "collect_results: ${#rels[@]} finished runs from $root into $dest ($(($(wc -l < "$dest/results.csv") - 1)) rows there)"
