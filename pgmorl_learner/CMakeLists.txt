@@ -35,7 +35,8 @@ target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TOR
 # learning parity against the PyTorch reference trainer
 add_executable(bench_parity bench/bench_parity.cpp)
 target_link_libraries(bench_parity pgmorl_mopg ${pgmorl_sim_LIBRARIES})
-target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}")
+target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}"
+  PGMORL_TORCH_HUMANOID_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/bench/torch_humanoid/mo_humanoid.py")
 
 install(TARGETS pgmorl_mopg pgmorl_meta_core pgmorl_meta bench_mopg bench_parity
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

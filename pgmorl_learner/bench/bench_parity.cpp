@@ -2,7 +2,11 @@
 // this repository; the comparison is skipped where it is absent), for several
 // seeds, from fresh random policies: MO-Hopper-v2 with weight (0.5, 0.5) and MO-Hopper-v3 with
 // (1/3, 1/3, 1/3), 60 iterations of 2048 x 4 steps, lr decay with T_total = 976, deterministic
-// evaluation after every iteration. Prints mean and spread over seeds of the scalarised evaluated
+// evaluation after every iteration. MO-Humanoid-v2 with (0.5, 0.5) runs only when asked for with
+// --problem (about 25 s per torch iteration): 2048 x 8 steps, discount 0.99, T_total = 1220, 6
+// evaluation episodes, the settings of config/humanoid_v2.yaml; torch_ref has no Humanoid, so its
+// trainer runs through bench/torch_humanoid/mo_humanoid.py, which gives it a Humanoid env of its own.
+// Prints mean and spread over seeds of the scalarised evaluated
 // objective w.F at iterations 10, 20, ..., its area under the curve (mean of w.F over all
 // iterations), wall time per iteration, and the ratios ours / reference. --csv writes the curves.
 // Usage: bench_parity [--seeds N] [--iters N] [--problem NAME] [--no-torch] [--torch-dir DIR] [--csv FILE]
@@ -37,10 +41,28 @@ double dot(const std::vector<double>& w, const std::vector<double>& f) {
   return s;
 }
 
-Run runOurs(const std::string& problem, const std::vector<double>& w, int seed, int iters) {
+// One compared task: the problem, its weight and the learner settings that differ between problems
+// (everything else is MopgConfig's default, the reference's).
+struct Task {
+  std::string problem;
+  std::vector<double> w;
+  int num_envs = 4;
+  double gamma = 0.995;
+  int total_iterations = 976;
+  int eval_episodes = 1;
+  bool on_request = false;  // only with --problem: too slow for the default run
+  std::string torch_script;  // empty: torch_ref's own mopg_bench.py
+};
+
+Run runOurs(const Task& task, int seed, int iters) {
+  const std::string& problem = task.problem;
+  const std::vector<double>& w = task.w;
   const auto& info = pgmorl_sim::problemInfo(problem);
-  pgmorl_learner::MopgConfig cfg;  // the reference's settings of the Hopper problems
-  cfg.total_iterations = 976;
+  pgmorl_learner::MopgConfig cfg;
+  cfg.total_iterations = task.total_iterations;
+  cfg.num_envs = task.num_envs;
+  cfg.gamma = task.gamma;
+  cfg.eval_episodes = task.eval_episodes;
   pgmorl::PolicyState st = pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64},
                                                       static_cast<uint64_t>(seed));
   pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(problem, cfg.num_envs, static_cast<uint64_t>(seed));
@@ -54,17 +76,23 @@ Run runOurs(const std::string& problem, const std::vector<double>& w, int seed, 
 }
 
 // Parses every "objs": [ ... ] and "total_s": x inside "iterations" of torch_ref's JSON.
-Run runTorch(const std::string& dir, const std::string& xml, int m, const std::vector<double>& w, int seed,
-             int iters) {
+Run runTorch(const std::string& dir, const std::string& xml, int m, const Task& task, int seed, int iters) {
+  const std::vector<double>& w = task.w;
   Run r;
   const std::string json = "/tmp/bench_parity_torch_" + std::to_string(m) + "_" + std::to_string(seed) + ".json";
   std::remove(json.c_str());
   std::ostringstream ws;
   for (size_t i = 0; i < w.size(); ++i) ws << (i ? "," : "") << w[i];
-  const std::string cmd = "cd '" + dir + "' && /usr/bin/python3 mopg_bench.py --xml '" + xml + "' --m " +
+  const std::string script = task.torch_script.empty() ? "mopg_bench.py"
+                                                       : "'" + task.torch_script + "' --torch-dir '" + dir +
+                                                             "' --eval-episodes " + std::to_string(task.eval_episodes);
+  std::ostringstream gamma;
+  gamma << task.gamma;
+  const std::string cmd = "cd '" + dir + "' && /usr/bin/python3 " + script + " --xml '" + xml + "' --m " +
                           std::to_string(m) + " --weights " + ws.str() + " --iters " + std::to_string(iters) +
-                          " --warmup 0 --raw-steps 0 --total-iters 976 --seed " + std::to_string(seed) +
-                          " --json " + json + " > " + json + ".log 2>&1";
+                          " --warmup 0 --raw-steps 0 --total-iters " + std::to_string(task.total_iterations) +
+                          " --num-envs " + std::to_string(task.num_envs) + " --gamma " + gamma.str() +
+                          " --seed " + std::to_string(seed) + " --json " + json + " > " + json + ".log 2>&1";
   if (std::system(cmd.c_str()) != 0) return r;
   std::ifstream f(json);
   std::stringstream ss;
@@ -132,6 +160,26 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_parity: --seeds and --iters must be >= 1\n");
     return 2;
   }
+  std::vector<Task> tasks(3);
+  tasks[0].problem = "MO-Hopper-v2";
+  tasks[0].w = {0.5, 0.5};
+  tasks[1].problem = "MO-Hopper-v3";
+  tasks[1].w = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+  tasks[2].problem = "MO-Humanoid-v2";
+  tasks[2].w = {0.5, 0.5};
+  tasks[2].num_envs = 8;
+  tasks[2].gamma = 0.99;
+  tasks[2].total_iterations = 1220;
+  tasks[2].eval_episodes = 6;
+  tasks[2].on_request = true;
+  tasks[2].torch_script = PGMORL_TORCH_HUMANOID_SCRIPT;
+  bool known = only.empty();
+  for (const Task& task : tasks) known = known || task.problem == only;
+  if (!known) {
+    std::fprintf(stderr, "bench_parity: --problem must be one of MO-Hopper-v2, MO-Hopper-v3, MO-Humanoid-v2, got '%s'\n",
+                 only.c_str());
+    return 2;
+  }
   struct stat sb;
   const bool have_torch = torch && stat((torch_dir + "/mopg_bench.py").c_str(), &sb) == 0;
   if (torch && !have_torch) std::printf("# torch_ref not found at %s: ours only\n", torch_dir.c_str());
@@ -140,24 +188,21 @@ int main(int argc, char** argv) {
     out.open(csv);
     out << "problem,impl,seed,iteration,wF\n";
   }
-  std::printf("# bench_parity: %d seeds x %d iterations of 2048 x 4 steps, T_total 976, deterministic eval each iteration\n",
-              seeds, iters);
-  struct Task {
-    std::string problem;
-    std::vector<double> w;
-  };
-  const std::vector<Task> tasks = {{"MO-Hopper-v2", {0.5, 0.5}}, {"MO-Hopper-v3", {1.0 / 3, 1.0 / 3, 1.0 / 3}}};
   for (const Task& task : tasks) {
-    if (!only.empty() && task.problem != only) continue;
+    if (only.empty() ? task.on_request : task.problem != only) continue;
+    std::printf("# bench_parity %s: %d seeds x %d iterations of 2048 x %d steps, T_total %d, discount %g, %d eval "
+                "episode(s) each iteration\n",
+                task.problem.c_str(), seeds, iters, task.num_envs, task.total_iterations, task.gamma,
+                task.eval_episodes);
     const auto& info = pgmorl_sim::problemInfo(task.problem);
     const std::string xml = pgmorl_sim::modelDir() + "/" + info.model_file;
     std::vector<Run> ours, ref;
     for (int s = 0; s < seeds; ++s) {
-      ours.push_back(runOurs(task.problem, task.w, s, iters));
+      ours.push_back(runOurs(task, s, iters));
       std::printf("  %s seed %d ours: final w.F %.2f, %.3f s/iter\n", task.problem.c_str(), s, ours.back().wf.back(),
                   ours.back().sec_per_iter);
       if (have_torch) {
-        ref.push_back(runTorch(torch_dir, xml, info.obj_dim, task.w, s, iters));
+        ref.push_back(runTorch(torch_dir, xml, info.obj_dim, task, s, iters));
         if (ref.back().ok)
           std::printf("  %s seed %d torch: final w.F %.2f, %.3f s/iter\n", task.problem.c_str(), s,
                       ref.back().wf.back(), ref.back().sec_per_iter);
