@@ -3,7 +3,7 @@
 // seeds, from fresh random policies: MO-Hopper-v2 with weight (0.5, 0.5) and MO-Hopper-v3 with
 // (1/3, 1/3, 1/3), 60 iterations of 2048 x 4 steps, lr decay with T_total = 976, deterministic
 // evaluation after every iteration. MO-Humanoid-v2 with (0.5, 0.5) runs only when asked for with
-// --problem (about 25 s per torch iteration): 2048 x 8 steps, discount 0.99, T_total = 1220, 6
+// --problem (about 23 s per torch iteration here): 2048 x 8 steps, discount 0.99, T_total = 1220, 6
 // evaluation episodes, the settings of config/humanoid_v2.yaml; torch_ref has no Humanoid, so its
 // trainer runs through bench/torch_humanoid/mo_humanoid.py, which gives it a Humanoid env of its own.
 // Prints mean and spread over seeds of the scalarised evaluated
@@ -174,10 +174,13 @@ int main(int argc, char** argv) {
   tasks[2].on_request = true;
   tasks[2].torch_script = PGMORL_TORCH_HUMANOID_SCRIPT;
   bool known = only.empty();
-  for (const Task& task : tasks) known = known || task.problem == only;
+  std::string names;
+  for (const Task& task : tasks) {
+    known = known || task.problem == only;
+    names += (names.empty() ? "" : ", ") + task.problem;
+  }
   if (!known) {
-    std::fprintf(stderr, "bench_parity: --problem must be one of MO-Hopper-v2, MO-Hopper-v3, MO-Humanoid-v2, got '%s'\n",
-                 only.c_str());
+    std::fprintf(stderr, "bench_parity: --problem must be one of %s, got '%s'\n", names.c_str(), only.c_str());
     return 2;
   }
   struct stat sb;
