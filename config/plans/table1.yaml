@@ -1,8 +1,9 @@
 # Our Table 1 at the paper's budget (supplement Table 2), in the order the runs are worth having:
 # PGMORL once on every problem, then the five algorithms x six seeds on Swimmer and HalfCheetah,
 # then more Hopper-v3 seeds and Humanoid (~120 M env steps); then six seeds of the problems whose
-# density or HV needs a spread over seeds (Walker2d, Hopper-v3, Hopper-v2). Days of 2-core time in all: stop
-# with Ctrl-C whenever, and the same command continues where it stopped.
+# density or HV needs a spread over seeds (Walker2d, Hopper-v3, Hopper-v2, then Ant at ~2 h a
+# seed). Days of 2-core time in all: stop with Ctrl-C whenever, and the same command continues
+# where it stopped.
 #   nohup scripts/experiment.sh config/plans/table1.yaml > table1.log 2>&1 &
 output_root: ~/pgmorl_runs
 profile: paper
@@ -29,3 +30,5 @@ runs:
     seeds: 1-5
   - problems: [hopper_v3]
     seeds: 3-5
+  - problems: [ant_v2]
+    seeds: 1-5
