@@ -44,6 +44,11 @@ foreach(src ${PGMORL_EVOLUTION_BENCHES})
   target_link_libraries(${n} pgmorl_evolution_core)
   target_compile_definitions(${n} PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
 endforeach()
+# bench_parity also runs the optional PyTorch reference trainer (the cache entry pgmorl_learner's
+# bench_mopg reads; unset, the bench runs our learner alone)
+set(PGMORL_TORCH_REF_DIR "" CACHE PATH "folder of the optional PyTorch reference trainer (torch_ref)")
+target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}"
+  PGMORL_TORCH_HUMANOID_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/bench/torch_humanoid/mo_humanoid.py")
 
 install(TARGETS pgmorl_evolution_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

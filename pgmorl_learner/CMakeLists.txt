@@ -32,13 +32,10 @@ set(PGMORL_TORCH_REF_DIR "" CACHE PATH "folder of the optional PyTorch reference
 add_executable(bench_mopg bench/bench_mopg.cpp)
 target_link_libraries(bench_mopg pgmorl_mopg ${pgmorl_sim_LIBRARIES})
 target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}")
-# learning parity against the PyTorch reference trainer
-add_executable(bench_parity bench/bench_parity.cpp)
-target_link_libraries(bench_parity pgmorl_mopg ${pgmorl_sim_LIBRARIES})
-target_compile_definitions(bench_parity PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TORCH_REF_DIR}"
-  PGMORL_TORCH_HUMANOID_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/bench/torch_humanoid/mo_humanoid.py")
+# bench_parity (learning parity against the same trainer) lives in pgmorl_evolution: it takes its
+# settings from config/<problem>.yaml through that package's loader
 
-install(TARGETS pgmorl_mopg pgmorl_meta_core pgmorl_meta bench_mopg bench_parity
+install(TARGETS pgmorl_mopg pgmorl_meta_core pgmorl_meta bench_mopg
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,11 +1,15 @@
 // Learning parity: the same MOPG task in ours and in the PyTorch reference harness (torch_ref, kept outside
 // this repository; the comparison is skipped where it is absent), for several
 // seeds, from fresh random policies: MO-Hopper-v2 with weight (0.5, 0.5) and MO-Hopper-v3 with
-// (1/3, 1/3, 1/3), 60 iterations of 2048 x 4 steps, lr decay with T_total = 976, deterministic
-// evaluation after every iteration. MO-Humanoid-v2 with (0.5, 0.5) runs only when asked for with
-// --problem (about 23 s per torch iteration here): 2048 x 8 steps, discount 0.99, T_total = 1220, 6
-// evaluation episodes, the settings of config/humanoid_v2.yaml; torch_ref has no Humanoid, so its
-// trainer runs through bench/torch_humanoid/mo_humanoid.py, which gives it a Humanoid env of its own.
+// (1/3, 1/3, 1/3), 60 iterations, deterministic evaluation after every iteration. MO-Humanoid-v2 with
+// (0.5, 0.5) runs only when asked for with --problem (about 23 s per torch iteration here); torch_ref
+// has no Humanoid, so its trainer runs through bench/torch_humanoid/mo_humanoid.py, which gives it a
+// Humanoid env of its own. Every learner setting (envs, rollout length, discount, evaluation
+// episodes, lr decay over T_total) is the paper profile's of config/<problem>.yaml, read with the
+// runs' own loader, so the bench learns with what a paper run's tasks learn with; the torch side is
+// handed every one of them its command line takes (envs, rollout length, epochs, minibatches,
+// discount, GAE lambda, lr, T_total, evaluation episodes) and keeps its own defaults, the
+// reference's, for the rest.
 // Prints mean and spread over seeds of the scalarised evaluated
 // objective w.F at iterations 10, 20, ..., its area under the curve (mean of w.F over all
 // iterations), wall time per iteration, and the ratios ours / reference. --csv writes the curves.
@@ -21,10 +25,10 @@
 #include <vector>
 
 #include "pgmorl/policy_state.h"
+#include "pgmorl_evolution/config.h"
 #include "pgmorl_learner/mopg.h"
 #include "pgmorl_sim/env.h"
 #include "pgmorl_sim/rollout.h"
-#include "pgmorl_sim/env.h"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -41,28 +45,31 @@ double dot(const std::vector<double>& w, const std::vector<double>& f) {
   return s;
 }
 
-// One compared task: the problem, its weight and the learner settings that differ between problems
-// (everything else is MopgConfig's default, the reference's).
+// One compared task: the problem, its weight and its learner settings.
 struct Task {
   std::string problem;
   std::vector<double> w;
-  int num_envs = 4;
-  double gamma = 0.995;
-  int total_iterations = 976;
-  int eval_episodes = 1;
-  bool on_request = false;  // only with --problem: too slow for the default run
-  std::string torch_script;  // empty: torch_ref's own mopg_bench.py
+  pgmorl_learner::MopgConfig learner;  // the paper profile of config/<problem>.yaml
+  bool on_request = false;             // only with --problem: too slow for the default run
+  std::string torch_script;            // empty: torch_ref's own mopg_bench.py
 };
+
+Task makeTask(const std::string& problem, std::vector<double> w) {
+  Task t;
+  t.problem = problem;
+  t.w = std::move(w);
+  t.learner = pgmorl_evolution::loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/" +
+                                                  pgmorl_sim::fileName(problem) + ".yaml")
+                  .run("paper")
+                  .learner;
+  return t;
+}
 
 Run runOurs(const Task& task, int seed, int iters) {
   const std::string& problem = task.problem;
   const std::vector<double>& w = task.w;
   const auto& info = pgmorl_sim::problemInfo(problem);
-  pgmorl_learner::MopgConfig cfg;
-  cfg.total_iterations = task.total_iterations;
-  cfg.num_envs = task.num_envs;
-  cfg.gamma = task.gamma;
-  cfg.eval_episodes = task.eval_episodes;
+  const pgmorl_learner::MopgConfig& cfg = task.learner;
   pgmorl::PolicyState st = pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64},
                                                       static_cast<uint64_t>(seed));
   pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(problem, cfg.num_envs, static_cast<uint64_t>(seed));
@@ -85,13 +92,15 @@ Run runTorch(const std::string& dir, const std::string& xml, int m, const Task& 
   for (size_t i = 0; i < w.size(); ++i) ws << (i ? "," : "") << w[i];
   const std::string script = task.torch_script.empty() ? "mopg_bench.py"
                                                        : "'" + task.torch_script + "' --torch-dir '" + dir +
-                                                             "' --eval-episodes " + std::to_string(task.eval_episodes);
-  std::ostringstream gamma;
-  gamma << task.gamma;
+                                                             "' --eval-episodes " + std::to_string(task.learner.eval_episodes);
+  const pgmorl_learner::MopgConfig& lc = task.learner;
+  std::ostringstream hp;  // every setting torch_ref's command line takes, from the same config
+  hp << " --num-envs " << lc.num_envs << " --num-steps " << lc.steps_per_env << " --ppo-epoch " << lc.epochs
+     << " --num-mini-batch " << lc.minibatches << " --gamma " << lc.gamma << " --gae-lambda " << lc.gae_lambda
+     << " --lr " << lc.lr << " --total-iters " << lc.total_iterations;
   const std::string cmd = "cd '" + dir + "' && /usr/bin/python3 " + script + " --xml '" + xml + "' --m " +
                           std::to_string(m) + " --weights " + ws.str() + " --iters " + std::to_string(iters) +
-                          " --warmup 0 --raw-steps 0 --total-iters " + std::to_string(task.total_iterations) +
-                          " --num-envs " + std::to_string(task.num_envs) + " --gamma " + gamma.str() +
+                          " --warmup 0 --raw-steps 0" + hp.str() +
                           " --seed " + std::to_string(seed) + " --json " + json + " > " + json + ".log 2>&1";
   if (std::system(cmd.c_str()) != 0) return r;
   std::ifstream f(json);
@@ -160,17 +169,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_parity: --seeds and --iters must be >= 1\n");
     return 2;
   }
-  std::vector<Task> tasks(3);
-  tasks[0].problem = "MO-Hopper-v2";
-  tasks[0].w = {0.5, 0.5};
-  tasks[1].problem = "MO-Hopper-v3";
-  tasks[1].w = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-  tasks[2].problem = "MO-Humanoid-v2";
-  tasks[2].w = {0.5, 0.5};
-  tasks[2].num_envs = 8;
-  tasks[2].gamma = 0.99;
-  tasks[2].total_iterations = 1220;
-  tasks[2].eval_episodes = 6;
+  std::vector<Task> tasks;
+  try {
+    tasks.push_back(makeTask("MO-Hopper-v2", {0.5, 0.5}));
+    tasks.push_back(makeTask("MO-Hopper-v3", {1.0 / 3, 1.0 / 3, 1.0 / 3}));
+    tasks.push_back(makeTask("MO-Humanoid-v2", {0.5, 0.5}));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_parity: %s\n", e.what());
+    return 2;
+  }
   tasks[2].on_request = true;
   tasks[2].torch_script = PGMORL_TORCH_HUMANOID_SCRIPT;
   bool known = only.empty();
@@ -193,10 +200,11 @@ int main(int argc, char** argv) {
   }
   for (const Task& task : tasks) {
     if (only.empty() ? task.on_request : task.problem != only) continue;
-    std::printf("# bench_parity %s: %d seeds x %d iterations of 2048 x %d steps, T_total %d, discount %g, %d eval "
-                "episode(s) each iteration\n",
-                task.problem.c_str(), seeds, iters, task.num_envs, task.total_iterations, task.gamma,
-                task.eval_episodes);
+    const pgmorl_learner::MopgConfig& lc = task.learner;
+    std::printf("# bench_parity %s: %d seeds x %d iterations of %d x %d steps, T_total %d, discount %g, %d eval "
+                "episode(s) each iteration (config/%s.yaml, profile paper)\n",
+                task.problem.c_str(), seeds, iters, lc.steps_per_env, lc.num_envs, lc.total_iterations, lc.gamma,
+                lc.eval_episodes, pgmorl_sim::fileName(task.problem).c_str());
     const auto& info = pgmorl_sim::problemInfo(task.problem);
     const std::string xml = pgmorl_sim::modelDir() + "/" + info.model_file;
     std::vector<Run> ours, ref;
