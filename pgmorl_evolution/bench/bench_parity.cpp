@@ -54,10 +54,13 @@ struct Task {
   std::string torch_script;            // empty: torch_ref's own mopg_bench.py
 };
 
-Task makeTask(const std::string& problem, std::vector<double> w) {
+Task makeTask(const std::string& problem, std::vector<double> w, bool on_request = false,
+              std::string torch_script = "") {
   Task t;
   t.problem = problem;
   t.w = std::move(w);
+  t.on_request = on_request;
+  t.torch_script = std::move(torch_script);
   t.learner = pgmorl_evolution::loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/" +
                                                   pgmorl_sim::fileName(problem) + ".yaml")
                   .run("paper")
@@ -90,10 +93,10 @@ Run runTorch(const std::string& dir, const std::string& xml, int m, const Task& 
   std::remove(json.c_str());
   std::ostringstream ws;
   for (size_t i = 0; i < w.size(); ++i) ws << (i ? "," : "") << w[i];
+  const pgmorl_learner::MopgConfig& lc = task.learner;
   const std::string script = task.torch_script.empty() ? "mopg_bench.py"
                                                        : "'" + task.torch_script + "' --torch-dir '" + dir +
-                                                             "' --eval-episodes " + std::to_string(task.learner.eval_episodes);
-  const pgmorl_learner::MopgConfig& lc = task.learner;
+                                                             "' --eval-episodes " + std::to_string(lc.eval_episodes);
   std::ostringstream hp;  // every setting torch_ref's command line takes, from the same config
   hp << " --num-envs " << lc.num_envs << " --num-steps " << lc.steps_per_env << " --ppo-epoch " << lc.epochs
      << " --num-mini-batch " << lc.minibatches << " --gamma " << lc.gamma << " --gae-lambda " << lc.gae_lambda
@@ -173,13 +176,11 @@ int main(int argc, char** argv) {
   try {
     tasks.push_back(makeTask("MO-Hopper-v2", {0.5, 0.5}));
     tasks.push_back(makeTask("MO-Hopper-v3", {1.0 / 3, 1.0 / 3, 1.0 / 3}));
-    tasks.push_back(makeTask("MO-Humanoid-v2", {0.5, 0.5}));
+    tasks.push_back(makeTask("MO-Humanoid-v2", {0.5, 0.5}, true, PGMORL_TORCH_HUMANOID_SCRIPT));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_parity: %s\n", e.what());
     return 2;
   }
-  tasks[2].on_request = true;
-  tasks[2].torch_script = PGMORL_TORCH_HUMANOID_SCRIPT;
   bool known = only.empty();
   std::string names;
   for (const Task& task : tasks) {
