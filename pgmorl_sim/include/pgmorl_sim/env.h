@@ -13,6 +13,7 @@
 #include <mujoco/mujoco.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,14 +22,22 @@ namespace pgmorl_sim {
 
 class Env;
 struct ProblemInfo;
-// Builds the problem's Env on a model whose sizes were checked against the entry.
-using EnvFactory = std::unique_ptr<Env> (*)(const ProblemInfo& info, std::shared_ptr<const mjModel> model);
+// Builds the problem's Env on a model whose sizes were checked against the entry. A std::function so
+// that a declared (YAML) problem's factory can carry its compiled declaration.
+using EnvFactory = std::function<std::unique_ptr<Env>(const ProblemInfo& info, std::shared_ptr<const mjModel> model)>;
 
 // Static description of one problem: its registry entry, the only place that names the problem,
 // its sizes, its model file and its Env class. Learner and run settings live in config/*.yaml.
 struct ProblemInfo {
   std::string name;                        // registry name, e.g. "MO-Hopper-v2"
-  std::string model_file;                  // MJCF file name in pgmorl_sim/models/
+  std::string model_file;                  // MJCF file name (as declared)
+  std::string model_path;                  // absolute path of the MJCF file (empty: modelDir()/model_file)
+  std::string package;                     // catkin package that declares the problem
+  std::string kind;                        // "c++" (an Env class in a library) or "yaml" (declared)
+  std::string declared_in;                 // the file that declares it (manifest or problem YAML)
+  // mjData fields beyond qpos and qvel that writeObs reads (e.g. "cinert"); a robot's stack must
+  // provide them for observeFrom. Empty for problems that observe joint states only.
+  std::vector<std::string> extra_obs_fields;
   int obs_dim = 0, act_dim = 0, obj_dim = 0;  // observation / action / objective sizes
   std::vector<std::string> objective_names;   // obj_dim display names
   std::vector<double> action_low, action_high;  // act_dim env clipping bounds [action units]
