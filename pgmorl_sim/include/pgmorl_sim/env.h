@@ -63,7 +63,8 @@ class Env {
 
   const ProblemInfo& info() const;                 // this env's registry entry
   // Starts an episode: MuJoCo reset to the model's initial state (Humanoid: + uniform
-  // ±0.01 noise on qpos and qvel drawn from `seed`; other problems ignore seed). Writes obs_dim values.
+  // ±0.01 noise on qpos and qvel drawn from `seed`; declared problems: their own half-widths;
+  // the others ignore seed). Writes obs_dim values.
   void reset(uint64_t seed, double* obs);
   // One env step (frame_skip mj_step calls) with action[act_dim]; writes obs[obs_dim] and
   // reward[obj_dim]. No auto-reset: after a step with terminated or truncated set, call reset()
@@ -72,28 +73,40 @@ class Env {
   StepResult step(const double* action, double* obs, double* reward);
   int episodeStep() const;                         // env steps since the last reset
   // Complete simulator + episode state, layout: time, qpos[nq], qvel[nv], act[na], ctrl[nu],
-  // qacc_warmstart[nv], progress[2] (tracked positions), episode_step, started, ended.
+  // qacc_warmstart[nv], progress[n] (tracked positions; n = 2 for the built-ins, see the
+  // constructor), episode_step, started, ended.
   // setState restores it bit-exactly (size mismatch: std::invalid_argument); the next step is
   // then identical to the step the saved env would have taken.
   void getState(std::vector<double>& s) const;
   void setState(const std::vector<double>& s);
 
+  // Most positions an env can track between steps (readProgress).
+  static constexpr int kMaxTracked = 16;
+
   const mjModel* model() const;                    // the shared model (read-only)
   const mjData* data() const;                      // this env's data (read-only view, for tests/tools)
 
  protected:
-  Env(const ProblemInfo& info, std::shared_ptr<const mjModel> model);
+  // n_tracked: how many positions readProgress writes (0..kMaxTracked). The built-ins track two;
+  // a declared problem tracks one per distinct quantity its velocity terms differentiate.
+  Env(const ProblemInfo& info, std::shared_ptr<const mjModel> model, int n_tracked = 2);
   // Problem hooks. The data holds the state directly after the last mj_step (derived fields
   // from the last forward pass inside the step, as in the reference).
   virtual void writeObs(double* obs) const = 0;                 // obs[obs_dim]
-  virtual void readProgress(double* p) const = 0;               // p[2]: tracked position(s) [m]
+  virtual void readProgress(double* p) const = 0;               // p[n_tracked]: tracked positions [m]
   // reward[obj_dim] from the applied action a[act_dim] (after env clipping) and the tracked
   // positions before/after the step.
   virtual void computeReward(const double* a, const double* before, const double* after,
                              double* reward) const = 0;
   virtual bool isTerminated() const = 0;                        // problem end condition
   virtual bool envClipsAction() const { return true; }          // false: raw action to ctrl (Humanoid)
-  virtual bool resetNoise() const { return false; }             // true: ±0.01 reset noise (Humanoid)
+  virtual bool resetNoise() const { return false; }             // true: uniform reset noise (Humanoid)
+  // Half-width of the uniform reset noise on qpos[i] (qvel false) or qvel[i] (qvel true), read
+  // only when resetNoise() is true. Humanoid: 0.01 everywhere; a declared problem may vary it.
+  virtual double resetNoiseHalfWidth(bool qvel, int i) const { (void)qvel; (void)i; return 0.01; }
+  // Per-entry factor from the (clipped) action to ctrl, or nullptr for none (ctrl = action, every
+  // built-in). Read once per step; the reward still sees the unscaled action.
+  virtual const double* ctrlScale() const { return nullptr; }
 
   const ProblemInfo& info_;
   std::shared_ptr<const mjModel> model_;
@@ -104,7 +117,8 @@ class Env {
   bool stateFinite() const;
   void sanitize(double* obs, double* reward) const;
   std::vector<double> action_;      // act_dim, the applied action (preallocated)
-  double progress_[2] = {0.0, 0.0}; // tracked positions after the last step / reset
+  int n_tracked_;                   // entries of progress_ in use
+  double progress_[kMaxTracked] = {}; // tracked positions after the last step / reset
   int episode_step_ = 0;
   bool started_ = false;            // reset() was called
   bool ended_ = false;              // last step terminated / truncated

@@ -49,9 +49,12 @@ void installMujocoHandlers() {
 
 // ---------------------------------------------------------------- Env
 
-Env::Env(const ProblemInfo& info, std::shared_ptr<const mjModel> model)
-    : info_(info), model_(std::move(model)), m_(model_.get()), d_(nullptr) {
+Env::Env(const ProblemInfo& info, std::shared_ptr<const mjModel> model, int n_tracked)
+    : info_(info), model_(std::move(model)), m_(model_.get()), d_(nullptr), n_tracked_(n_tracked) {
   installMujocoHandlers();
+  if (n_tracked < 0 || n_tracked > kMaxTracked)
+    throw std::invalid_argument("Env::Env: " + info_.name + ": " + std::to_string(n_tracked) +
+                                " tracked positions (at most " + std::to_string(kMaxTracked) + ")");
   d_ = mj_makeData(m_);
   if (!d_) throw std::runtime_error("Env::Env: mj_makeData failed for " + info_.name);
   action_.assign(info_.act_dim, 0.0);
@@ -67,11 +70,13 @@ const mjData* Env::data() const { return d_; }
 void Env::reset(uint64_t seed, double* obs) {
   mj_resetData(m_, d_);  // qpos0, zero qvel/ctrl/warmstart, time 0 (as gym's sim.reset())
   if (resetNoise()) {
-    // uniform [-0.01, 0.01) on every qpos then every qvel entry; 53-bit doubles from mt19937_64
+    // uniform [-w, w) on every qpos then every qvel entry; 53-bit doubles from mt19937_64. One
+    // draw per entry even where w is 0, so the entries after it see the same numbers. For w = 0.01,
+    // w + w is exactly 0.02: the Humanoid's noise is the same double as -0.01 + 0.02 * x.
     std::mt19937_64 gen(seed);
-    auto u = [&gen] { return -0.01 + 0.02 * (static_cast<double>(gen() >> 11) * 0x1.0p-53); };
-    for (int i = 0; i < m_->nq; ++i) d_->qpos[i] += u();
-    for (int i = 0; i < m_->nv; ++i) d_->qvel[i] += u();
+    auto u = [&gen](double w) { return -w + (w + w) * (static_cast<double>(gen() >> 11) * 0x1.0p-53); };
+    for (int i = 0; i < m_->nq; ++i) d_->qpos[i] += u(resetNoiseHalfWidth(false, i));
+    for (int i = 0; i < m_->nv; ++i) d_->qvel[i] += u(resetNoiseHalfWidth(true, i));
   }
   try {
     mj_forward(m_, d_);
@@ -104,15 +109,17 @@ StepResult Env::step(const double* action, double* obs, double* reward) {
   if (ended_)
     throw std::logic_error("Env::step: " + info_.name + ": episode ended (terminated/truncated); call reset()");
   const bool clip = envClipsAction();
+  const double* scale = ctrlScale();
   for (int i = 0; i < info_.act_dim; ++i) {
     double a = action[i];
     if (!std::isfinite(a))
       throw std::invalid_argument("Env::step: " + info_.name + ": action[" + std::to_string(i) + "] is not finite");
     if (clip) a = std::min(std::max(a, info_.action_low[i]), info_.action_high[i]);
     action_[i] = a;
-    d_->ctrl[i] = a;
+    d_->ctrl[i] = scale ? scale[i] * a : a;
   }
-  const double before[2] = {progress_[0], progress_[1]};
+  double before[kMaxTracked];
+  std::copy(progress_, progress_ + n_tracked_, before);
   StepResult r;
   for (int w = 0; w < mjNWARNING; ++w) d_->warning[w].number = 0;
   t_warnings = 0;
@@ -137,11 +144,11 @@ StepResult Env::step(const double* action, double* obs, double* reward) {
     ended_ = true;
     return r;
   }
-  double after[2] = {0.0, 0.0};
+  double after[kMaxTracked];
+  std::fill(after, after + n_tracked_, 0.0);
   readProgress(after);
   computeReward(action_.data(), before, after, reward);
-  progress_[0] = after[0];
-  progress_[1] = after[1];
+  std::copy(after, after + n_tracked_, progress_);
   writeObs(obs);
   r.terminated = isTerminated();
   r.truncated = !r.terminated && episode_step_ >= info_.horizon;
@@ -149,14 +156,14 @@ StepResult Env::step(const double* action, double* obs, double* reward) {
   return r;
 }
 
-// layout: time | qpos nq | qvel nv | act na | ctrl nu | qacc_warmstart nv | progress 2 |
+// layout: time | qpos nq | qvel nv | act na | ctrl nu | qacc_warmstart nv | progress n_tracked |
 //         episode_step | started | ended
-static size_t stateSize(const mjModel* m) {
-  return 1 + m->nq + m->nv + m->na + m->nu + m->nv + 2 + 3;
+static size_t stateSize(const mjModel* m, int n_tracked) {
+  return 1 + m->nq + m->nv + m->na + m->nu + m->nv + n_tracked + 3;
 }
 
 void Env::getState(std::vector<double>& s) const {
-  s.resize(stateSize(m_));
+  s.resize(stateSize(m_, n_tracked_));
   double* p = s.data();
   *p++ = d_->time;
   p = std::copy(d_->qpos, d_->qpos + m_->nq, p);
@@ -164,17 +171,16 @@ void Env::getState(std::vector<double>& s) const {
   p = std::copy(d_->act, d_->act + m_->na, p);
   p = std::copy(d_->ctrl, d_->ctrl + m_->nu, p);
   p = std::copy(d_->qacc_warmstart, d_->qacc_warmstart + m_->nv, p);
-  *p++ = progress_[0];
-  *p++ = progress_[1];
+  p = std::copy(progress_, progress_ + n_tracked_, p);
   *p++ = episode_step_;
   *p++ = started_ ? 1.0 : 0.0;
   *p++ = ended_ ? 1.0 : 0.0;
 }
 
 void Env::setState(const std::vector<double>& s) {
-  if (s.size() != stateSize(m_))
+  if (s.size() != stateSize(m_, n_tracked_))
     throw std::invalid_argument("Env::setState: " + info_.name + ": state has " + std::to_string(s.size()) +
-                                " values, expected " + std::to_string(stateSize(m_)));
+                                " values, expected " + std::to_string(stateSize(m_, n_tracked_)));
   const double* p = s.data();
   d_->time = *p++;
   std::copy(p, p + m_->nq, d_->qpos); p += m_->nq;
@@ -182,8 +188,7 @@ void Env::setState(const std::vector<double>& s) {
   std::copy(p, p + m_->na, d_->act); p += m_->na;
   std::copy(p, p + m_->nu, d_->ctrl); p += m_->nu;
   std::copy(p, p + m_->nv, d_->qacc_warmstart); p += m_->nv;
-  progress_[0] = *p++;
-  progress_[1] = *p++;
+  std::copy(p, p + n_tracked_, progress_); p += n_tracked_;
   episode_step_ = static_cast<int>(*p++);
   started_ = *p++ != 0.0;
   ended_ = *p++ != 0.0;
