@@ -6,6 +6,7 @@ project(pgmorl_sim)
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs roscpp)
 find_package(mujoco REQUIRED)
 find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)  # declared problems (problem YAML files)
 
 # absolute path of libmujoco, exported so downstream packages that include env.h also link MuJoCo
 get_target_property(PGMORL_SIM_MUJOCO_LIB mujoco::mujoco LOCATION)
@@ -24,7 +25,10 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 file(GLOB PGMORL_ENVS_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_envs ${PGMORL_ENVS_SOURCES})
 target_include_directories(pgmorl_envs PUBLIC include ${pgmorl_INCLUDE_DIRS})
-target_link_libraries(pgmorl_envs PUBLIC ${pgmorl_LIBRARIES} mujoco::mujoco Threads::Threads)
+target_link_libraries(pgmorl_envs PUBLIC ${pgmorl_LIBRARIES} mujoco::mujoco Threads::Threads PRIVATE yaml-cpp)
+# The declared problems' evaluator rounds exactly as each declaration says (fma only where a term
+# asks for it), so the compiler must not fuse its multiply-adds on its own.
+set_source_files_properties(src/core/declared_problem.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # compile-time default model folder; PGMORL_MODEL_DIR overrides it at run time
 target_compile_definitions(pgmorl_envs PRIVATE PGMORL_SIM_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 
@@ -35,6 +39,10 @@ foreach(src ${PGMORL_SIM_BENCHES})
   add_executable(${n} ${src})
   target_link_libraries(${n} pgmorl_envs)
 endforeach()
+# bench_envs also times the declared versions of the built-ins
+if(TARGET bench_envs)
+  target_compile_definitions(bench_envs PRIVATE PGMORL_SIM_DECLARED_DIR="${PROJECT_SOURCE_DIR}/problems/declared")
+endif()
 
 # ---- tools (tools/<name>.cpp -> pgmorl_sim_<name>) ----
 file(GLOB PGMORL_SIM_TOOLS CONFIGURE_DEPENDS tools/*.cpp)
@@ -48,7 +56,7 @@ install(TARGETS pgmorl_envs
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY models problems DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # every test/unit/test_*.cpp is one ROS-free gtest linked to pgmorl_envs
@@ -62,6 +70,12 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(sim_test_contact_pairs PRIVATE
       PGMORL_CONTACT_PAIRS_TOOL="$<TARGET_FILE:pgmorl_sim_contact_pairs>")
     add_dependencies(sim_test_contact_pairs pgmorl_sim_contact_pairs)
+  endif()
+  # the declared built-ins side by side with their C++ classes, and bad problem files
+  if(TARGET sim_test_declared_problems)
+    target_compile_definitions(sim_test_declared_problems PRIVATE
+      PGMORL_SIM_DECLARED_DIR="${PROJECT_SOURCE_DIR}/problems/declared"
+      PGMORL_SIM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   endif()
   # vectorised rollouts and evaluation (rollout.h)
   pgmorl_add_gtest(test_rollout test/test_rollout.cpp LIBS pgmorl_envs)

@@ -10,5 +10,6 @@
   <depend>pgmorl_msgs</depend>
   <depend>roscpp</depend>
   <depend>libmujoco-dev</depend>
+  <depend>yaml-cpp</depend>
   <test_depend>rostest</test_depend>
 </package>
