@@ -4,7 +4,9 @@
 // of heap allocations made inside the timed env steps (target 0).
 // Second table: each built-in's C++ class against its declared version (problems/declared/*.yaml)
 // on the same model, actions and resets, timed the same interleaved way; ratio = declared / C++
-// (target >= 0.95), allocations of the declared env's steps.
+// over all steps (target >= 0.95), the median of the per-chunk ratios (less moved by bursts of
+// load from other processes, which hit one side of a chunk pair more than the other), and the
+// allocations of the declared env's steps.
 // Usage: bench_envs [scale=1.0] [rounds=3] [tables=all|bare|declared]
 //   (scale multiplies the steps per round)
 #include "pgmorl_sim/declared_problem.h"
@@ -69,8 +71,8 @@ void declaredTable(double scale, int rounds) {
       {"MO-Hopper-v3", "hopper_v3.yaml"},            {"MO-Swimmer-v2", "swimmer_v2.yaml"},
       {"MO-Ant-v2", "ant_v2.yaml"},                  {"MO-Walker2d-v2", "walker2d_v2.yaml"},
       {"MO-Humanoid-v2", "humanoid_v2.yaml"}};
-  std::printf("\n%-18s %7s %13s %13s %7s %7s\n", "declared as", "steps", "C++ [st/s]", "decl [st/s]", "ratio",
-              "allocs");
+  std::printf("\n%-18s %7s %13s %13s %7s %7s %7s\n", "declared as", "steps", "C++ [st/s]", "decl [st/s]", "ratio",
+              "median", "allocs");
   for (const auto& pr : pairs) {
     const pgmorl_sim::ProblemInfo& p = pgmorl_sim::problemInfo(pr.first);
     const pgmorl_sim::ProblemInfo decl_info =
@@ -89,25 +91,32 @@ void declaredTable(double scale, int rounds) {
     double time_cpp = 0.0, time_decl = 0.0;
     long allocs = 0;
     const int chunk = 100;
+    std::vector<double> chunk_ratios;  // C++ time / declared time of one chunk pair
     for (int round = 0; round < rounds; ++round) {
       cpp->reset(0, obs.data());
       decl->reset(0, obs.data());
       for (int c0 = 0, c = 0; c0 < w.steps; c0 += chunk, ++c) {
         const int c1 = std::min(w.steps, c0 + chunk);
+        double pair[2] = {0.0, 0.0};  // C++, declared
         for (int side = 0; side < 2; ++side) {
           const bool first = (side == 0) == (c % 2 == 0);
           const long a0 = g_allocs.load();
           const auto t0 = Clock::now();
           run(first ? *cpp : *decl, c0, c1);
           const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+          pair[first ? 0 : 1] = dt;
           if (first) time_cpp += dt; else { time_decl += dt; allocs += g_allocs.load() - a0; }
         }
+        chunk_ratios.push_back(pair[0] / pair[1]);
       }
     }
     const double total = static_cast<double>(w.steps) * rounds;
     const double cpp_rate = total / time_cpp, decl_rate = total / time_decl;
-    std::printf("%-18s %7d %13.0f %13.0f %7.3f %7ld\n", p.name.c_str(), w.steps * rounds, cpp_rate, decl_rate,
-                decl_rate / cpp_rate, allocs);
+    std::sort(chunk_ratios.begin(), chunk_ratios.end());
+    const size_t n = chunk_ratios.size();
+    const double median = n % 2 ? chunk_ratios[n / 2] : 0.5 * (chunk_ratios[n / 2 - 1] + chunk_ratios[n / 2]);
+    std::printf("%-18s %7d %13.0f %13.0f %7.3f %7.3f %7ld\n", p.name.c_str(), w.steps * rounds, cpp_rate, decl_rate,
+                decl_rate / cpp_rate, median, allocs);
     std::fflush(stdout);
   }
 }
