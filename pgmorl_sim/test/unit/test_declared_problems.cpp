@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -307,6 +308,38 @@ reset_noise:
   }
 }
 
+// `fma: true` adds a term with one rounding, without it the product is rounded first. The
+// action's squares sum to 1.8125 exactly, where the two roundings of 0.3 - 0.15 * 1.8125 differ.
+TEST(DeclaredEnv, FmaKeyChoosesTheRounding) {
+  TempDir dir;
+  const std::string yaml = dir.write("fma.yaml", "name: fma\nmodel: " + kModelsDir + "/hopper.xml\n" + R"(frame_skip: 5
+horizon: 10
+observation:
+  - {field: qpos}
+action: {low: ctrlrange, high: ctrlrange}
+objectives:
+  - name: fused
+    terms:
+      - {term: constant, value: 0.3}
+      - {term: control_cost, weight: -0.15, fma: true}
+  - name: rounded twice
+    terms:
+      - {term: constant, value: 0.3}
+      - {term: control_cost, weight: -0.15}
+)");
+  const ProblemInfo d = loadDeclaredProblem(yaml);
+  auto env = d.create(d, nullptr);
+  std::vector<double> o(d.obs_dim), r(d.obj_dim);
+  const double a[3] = {1.0, 0.75, 0.5};
+  env->reset(0, o.data());
+  env->step(a, o.data(), r.data());
+  const volatile double product = -0.15 * 1.8125;  // volatile: rounded on its own
+  const double fused = std::fma(-0.15, 1.8125, 0.3), twice = 0.3 + product;
+  ASSERT_NE(fused, twice);
+  EXPECT_EQ(r[0], fused) << hex(r[0]);
+  EXPECT_EQ(r[1], twice) << hex(r[1]);
+}
+
 // ---------------------------------------------------------------- bad input
 
 // A valid file, into which each bad case substitutes one piece.
@@ -376,6 +409,8 @@ TEST(DeclaredProblemBadInput, EachErrorNamesTheFileAndTheKey) {
       {"missing required key", replaced(ok, "horizon: 100\n", ""), {"horizon", "missing"}},
       {"duplicate key", ok + "horizon: 5\n", {"horizon", "twice"}},
       {"reset noise of the wrong size", ok + "reset_noise: {qvel: [0.1, 0.1]}\n", {"reset_noise.qvel", "nv = 6"}},
+      {"fma on the first term", replaced(ok, "{term: velocity, joint: rootx}", "{term: velocity, joint: rootx, fma: true}"),
+       {"objectives[0].terms[0].fma", "first term"}},
       {"not YAML", "name: [unclosed\n", {"YAML"}},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
