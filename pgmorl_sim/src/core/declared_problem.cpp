@@ -565,11 +565,11 @@ void compileObservation(const YAML::Node& obs, const Compiler& C, Declaration& D
         spans.emplace_back(m->sensor_adr[id], m->sensor_dim[id]);
       }
     } else {
-      const int from = n["from"] ? R.integer(n["from"], Reader::sub(bk, "from"), 0, rows) : 0;
-      const int to = n["to"] ? R.integer(n["to"], Reader::sub(bk, "to"), 0, rows) : rows;
-      if (n["from"] && from >= rows)
-        R.fail(Reader::sub(bk, "from"), std::to_string(from) + " is out of range: " + fname + " has " +
-                                            rowName(f->rows) + " = " + std::to_string(rows) + " rows");
+      const std::string size = fname + " has " + rowName(f->rows) + " = " + std::to_string(rows) + " rows";
+      const int from = n["from"] ? R.integer(n["from"], Reader::sub(bk, "from"), 0, 1 << 30) : 0;
+      const int to = n["to"] ? R.integer(n["to"], Reader::sub(bk, "to"), 0, 1 << 30) : rows;
+      if (from >= rows) R.fail(Reader::sub(bk, "from"), std::to_string(from) + " is out of range: " + size);
+      if (to > rows) R.fail(Reader::sub(bk, "to"), std::to_string(to) + " is out of range: " + size);
       if (to < from) R.fail(Reader::sub(bk, "to"), "to (" + std::to_string(to) + ") is below from (" + std::to_string(from) + ")");
       if (to == from)
         R.fail(bk, "selects no entries (" + fname + " has " + rowName(f->rows) + " = " + std::to_string(rows) + ")");
