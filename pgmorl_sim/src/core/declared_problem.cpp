@@ -50,19 +50,17 @@ struct ObsRun {
   double lo, hi;
 };
 
-enum class TermKind : unsigned char {
-  kConstant, kAlive, kVelocity, kDisplacement, kPosition, kControlCost, kSum
-};
+enum class TermKind : unsigned char { kConstant, kAlive, kVelocity, kDisplacement, kPosition, kControlCost, kSum };
 struct Term {
   TermKind kind = TermKind::kConstant;
   double weight = 1.0;
-  double value = 0.0;        // constant, alive: weight * value, rounded once at load
-  bool fma = false;          // added to the running sum as fma(weight, quantity, sum)
-  bool clamped = false;      // control cost of the action clamped to the ctrlrange
-  int tracked = 0;           // velocity, displacement: index into the tracked positions
-  bool per_dt = false;       // displacement: divide the weighted displacement by dt
-  Quantity quantity;         // position
-  bool relative = false;     // position: subtract `reference`
+  double value = 0.0;     // constant, alive: weight * value, rounded once at load
+  bool fma = false;       // added to the running sum as fma(weight, quantity, sum)
+  bool clamped = false;   // control cost of the action clamped to the ctrlrange
+  int tracked = 0;        // velocity, displacement: index into the tracked positions
+  bool per_dt = false;    // displacement: divide the weighted displacement by dt
+  Quantity quantity;      // position
+  bool relative = false;  // position: subtract `reference`
   double reference = 0.0;
   bool has_lo = false, has_hi = false;  // clip of the term's value
   double lo = 0.0, hi = 0.0;
@@ -82,8 +80,8 @@ struct Rule {
 struct Declaration {
   std::shared_ptr<const mjModel> model;  // the model compiled at load
   std::vector<ObsRun> obs;
-  std::vector<Quantity> tracked;         // positions differentiated by velocity/displacement terms
-  std::vector<Term> terms;               // objectives' terms first, then the terms of sums
+  std::vector<Quantity> tracked;  // positions differentiated by velocity/displacement terms
+  std::vector<Term> terms;        // objectives' terms first, then the terms of sums
   std::vector<int> objective_first, objective_count;
   std::vector<Rule> rules;
   bool clip_action = true;
@@ -93,7 +91,7 @@ struct Declaration {
   bool noise = false;
   std::vector<double> noise_qpos, noise_qvel;  // half-widths
   double dt = 0.0;
-  int nsensordata = 0, na = 0;           // further sizes a substitute model must match
+  int nsensordata = 0, na = 0;  // further sizes a substitute model must match
 };
 
 namespace {
@@ -161,9 +159,7 @@ class DeclaredEnv : private DeclaredEnvOwner, public Env {
 
   bool envClipsAction() const override { return D_.clip_action; }
   bool resetNoise() const override { return D_.noise; }
-  double resetNoiseHalfWidth(bool qvel, int i) const override {
-    return qvel ? D_.noise_qvel[i] : D_.noise_qpos[i];
-  }
+  double resetNoiseHalfWidth(bool qvel, int i) const override { return qvel ? D_.noise_qvel[i] : D_.noise_qpos[i]; }
   const double* ctrlScale() const override { return D_.ctrl_scale.empty() ? nullptr : D_.ctrl_scale.data(); }
 
  private:
@@ -189,8 +185,10 @@ class DeclaredEnv : private DeclaredEnvOwner, public Env {
     double r = term(D_.terms[first], s);
     for (int k = first + 1; k < first + count; ++k) {
       const Term& t = D_.terms[k];
-      if (t.fma) r = std::fma(t.weight, quantity(t, s), r);
-      else r += term(t, s);
+      if (t.fma)
+        r = std::fma(t.weight, quantity(t, s), r);
+      else
+        r += term(t, s);
     }
     return r;
   }
@@ -404,7 +402,8 @@ class Compiler {
     for (const char* k : allowed)
       if (t[k]) found.push_back(k);
     if (found.size() != 1)
-      R.fail(key, found.empty() ? "needs one of: " + joined(allowed) : "has both '" + found[0] + "' and '" + found[1] + "'");
+      R.fail(key,
+             found.empty() ? "needs one of: " + joined(allowed) : "has both '" + found[0] + "' and '" + found[1] + "'");
     const std::string& k = found[0];
     const std::string kk = Reader::sub(key, k);
     Quantity q;
@@ -525,8 +524,8 @@ void compileObservation(const YAML::Node& obs, const Compiler& C, Declaration& D
     const int rows = rowCount(f->rows, m);
     // selection: rows [from, to), or named joints / bodies / sensors; default all rows
     std::vector<std::pair<int, int>> spans;  // entry offset, count
-    const int selectors = (n["from"] || n["to"] ? 1 : 0) + (n["joints"] ? 1 : 0) + (n["bodies"] ? 1 : 0) +
-                          (n["sensors"] ? 1 : 0);
+    const int selectors =
+        (n["from"] || n["to"] ? 1 : 0) + (n["joints"] ? 1 : 0) + (n["bodies"] ? 1 : 0) + (n["sensors"] ? 1 : 0);
     if (selectors > 1) R.fail(bk, "choose one of from/to, joints, bodies, sensors");
     if (n["joints"]) {
       const std::string k = Reader::sub(bk, "joints");
@@ -540,8 +539,10 @@ void compileObservation(const YAML::Node& obs, const Compiler& C, Declaration& D
         const int type = m->jnt_type[j];
         const int nqj = type == mjJNT_FREE ? 7 : type == mjJNT_BALL ? 4 : 1;
         const int nvj = type == mjJNT_FREE ? 6 : type == mjJNT_BALL ? 3 : 1;
-        if (f->member == &mjData::qpos) spans.emplace_back(m->jnt_qposadr[j], nqj);
-        else spans.emplace_back(m->jnt_dofadr[j], nvj);
+        if (f->member == &mjData::qpos)
+          spans.emplace_back(m->jnt_qposadr[j], nqj);
+        else
+          spans.emplace_back(m->jnt_dofadr[j], nvj);
       }
     } else if (n["bodies"]) {
       const std::string k = Reader::sub(bk, "bodies");
@@ -570,7 +571,8 @@ void compileObservation(const YAML::Node& obs, const Compiler& C, Declaration& D
       const int to = n["to"] ? R.integer(n["to"], Reader::sub(bk, "to"), 0, 1 << 30) : rows;
       if (from >= rows) R.fail(Reader::sub(bk, "from"), std::to_string(from) + " is out of range: " + size);
       if (to > rows) R.fail(Reader::sub(bk, "to"), std::to_string(to) + " is out of range: " + size);
-      if (to < from) R.fail(Reader::sub(bk, "to"), "to (" + std::to_string(to) + ") is below from (" + std::to_string(from) + ")");
+      if (to < from)
+        R.fail(Reader::sub(bk, "to"), "to (" + std::to_string(to) + ") is below from (" + std::to_string(from) + ")");
       if (to == from)
         R.fail(bk, "selects no entries (" + fname + " has " + rowName(f->rows) + " = " + std::to_string(rows) + ")");
       spans.emplace_back(f->width * from, f->width * (to - from));
@@ -591,8 +593,10 @@ void compileObservation(const YAML::Node& obs, const Compiler& C, Declaration& D
       const bool joins = !D.obs.empty() && D.obs.back().field == f->member &&
                          D.obs.back().offset + D.obs.back().count == s.first && D.obs.back().clip == clip &&
                          (!clip || (D.obs.back().lo == lo && D.obs.back().hi == hi));
-      if (joins) D.obs.back().count += s.second;
-      else D.obs.push_back(ObsRun{f->member, s.first, s.second, clip, lo, hi});
+      if (joins)
+        D.obs.back().count += s.second;
+      else
+        D.obs.push_back(ObsRun{f->member, s.first, s.second, clip, lo, hi});
       dim += s.second;
     }
     if (fname != "qpos" && fname != "qvel" &&
@@ -627,19 +631,20 @@ void compileTerm(const YAML::Node& t, const std::string& key, const Compiler& C,
     if (kind == "velocity")
       R.map(t, key, {"term", "joint", "qpos", "body", "body_com", "com", "axis", "weight", "fma", "clip"});
     else if (kind == "displacement")
-      R.map(t, key, {"term", "joint", "qpos", "body", "body_com", "com", "axis", "divide_by_dt", "weight",
-                     "fma", "clip"});
+      R.map(t, key,
+            {"term", "joint", "qpos", "body", "body_com", "com", "axis", "divide_by_dt", "weight", "fma", "clip"});
     else
-      R.map(t, key, {"term", "joint", "qpos", "body", "body_com", "com", "axis", "relative_to", "weight",
-                     "fma", "clip"});
+      R.map(t, key,
+            {"term", "joint", "qpos", "body", "body_com", "com", "axis", "relative_to", "weight", "fma", "clip"});
     const Quantity q = C.quantity(t, key, kPositionSources);
     if (kind == "position") {
       x.kind = TermKind::kPosition;
       x.quantity = q;
       if (t["relative_to"]) {
         x.relative = true;
-        x.reference = R.isString(t["relative_to"], "start") ? C.initial(q)
-                                                            : R.number(t["relative_to"], Reader::sub(key, "relative_to"));
+        x.reference = R.isString(t["relative_to"], "start")
+                          ? C.initial(q)
+                          : R.number(t["relative_to"], Reader::sub(key, "relative_to"));
       }
     } else {
       x.kind = kind == "velocity" ? TermKind::kVelocity : TermKind::kDisplacement;
@@ -673,8 +678,14 @@ void compileTerm(const YAML::Node& t, const std::string& key, const Compiler& C,
     const YAML::Node c = t["clip"];
     R.list(c, k);
     if (c.size() != 2) R.fail(k, "expected [low, high] (null for no bound)");
-    if (!c[0].IsNull()) { x.has_lo = true; x.lo = R.number(c[0], Reader::at(k, 0)); }
-    if (!c[1].IsNull()) { x.has_hi = true; x.hi = R.number(c[1], Reader::at(k, 1)); }
+    if (!c[0].IsNull()) {
+      x.has_lo = true;
+      x.lo = R.number(c[0], Reader::at(k, 0));
+    }
+    if (!c[1].IsNull()) {
+      x.has_hi = true;
+      x.hi = R.number(c[1], Reader::at(k, 1));
+    }
     if (x.has_lo && x.has_hi && !(x.lo <= x.hi)) R.fail(k, "low is above high");
   }
   if (t["fma"] && R.boolean(t["fma"], Reader::sub(key, "fma"))) {
@@ -721,8 +732,14 @@ void compileTermination(const YAML::Node& n, const Compiler& C, Declaration& D) 
     Rule x;
     if (r["abs"]) x.abs = R.boolean(r["abs"], Reader::sub(rk, "abs"));
     if (r["inclusive"]) x.inclusive = R.boolean(r["inclusive"], Reader::sub(rk, "inclusive"));
-    if (r["min"]) { x.has_lo = true; x.lo = R.angle(r["min"], Reader::sub(rk, "min")); }
-    if (r["max"]) { x.has_hi = true; x.hi = R.angle(r["max"], Reader::sub(rk, "max")); }
+    if (r["min"]) {
+      x.has_lo = true;
+      x.lo = R.angle(r["min"], Reader::sub(rk, "min"));
+    }
+    if (r["max"]) {
+      x.has_hi = true;
+      x.hi = R.angle(r["max"], Reader::sub(rk, "max"));
+    }
     if (!x.has_lo && !x.has_hi) R.fail(rk, "needs min, max or both");
     if (x.has_lo && x.has_hi && !(x.lo <= x.hi)) R.fail(rk, "min is above max");
     // a list of joints or bodies is one rule per entry, in the listed order
@@ -761,7 +778,8 @@ void compileAction(const YAML::Node& n, const Reader& R, const mjModel* m, Decla
   R.map(n, key, {"dim", "low", "high", "clip", "scale"});
   if (n["dim"]) {
     const int dim = R.integer(n["dim"], "action.dim", 0, 1 << 20);
-    if (dim != m->nu) R.fail("action.dim", std::to_string(dim) + " does not fit the model: nu = " + std::to_string(m->nu));
+    if (dim != m->nu)
+      R.fail("action.dim", std::to_string(dim) + " does not fit the model: nu = " + std::to_string(m->nu));
   }
   R.require(n, key, "low");
   R.require(n, key, "high");
@@ -835,8 +853,9 @@ namespace {
 ProblemInfo compileFile(const YAML::Node& root, const Reader& R, const std::string& yaml_path,
                         const std::string& package) {
   namespace fs = std::filesystem;
-  R.map(root, "", {"name", "description", "model", "timestep", "frame_skip", "horizon", "observation", "action",
-                   "objectives", "termination", "reset_noise"});
+  R.map(root, "",
+        {"name", "description", "model", "timestep", "frame_skip", "horizon", "observation", "action", "objectives",
+         "termination", "reset_noise"});
   for (const char* k : {"name", "model", "frame_skip", "horizon", "observation", "action", "objectives"})
     R.require(root, "", k);
   if (root["description"]) R.string(root["description"], "description");
@@ -913,8 +932,10 @@ ProblemInfo compileFile(const YAML::Node& root, const Reader& R, const std::stri
     R.map(n, "reset_noise", {"qpos", "qvel"});
     if (n["qpos"]) D.noise_qpos = R.perEntry(n["qpos"], "reset_noise.qpos", m->nq, "nq");
     if (n["qvel"]) D.noise_qvel = R.perEntry(n["qvel"], "reset_noise.qvel", m->nv, "nv");
-    for (double w : D.noise_qpos) if (!(w >= 0.0) || !std::isfinite(w)) R.fail("reset_noise.qpos", "half-widths must be finite and >= 0");
-    for (double w : D.noise_qvel) if (!(w >= 0.0) || !std::isfinite(w)) R.fail("reset_noise.qvel", "half-widths must be finite and >= 0");
+    for (double w : D.noise_qpos)
+      if (!(w >= 0.0) || !std::isfinite(w)) R.fail("reset_noise.qpos", "half-widths must be finite and >= 0");
+    for (double w : D.noise_qvel)
+      if (!(w >= 0.0) || !std::isfinite(w)) R.fail("reset_noise.qvel", "half-widths must be finite and >= 0");
     D.noise = true;
   }
   D.ctrl_lo.assign(m->nu, -HUGE_VAL);
@@ -927,8 +948,10 @@ ProblemInfo compileFile(const YAML::Node& root, const Reader& R, const std::stri
 
   std::shared_ptr<const Declaration> compiled = decl;
   info.create = [compiled](const ProblemInfo& i, std::shared_ptr<const mjModel> model) -> std::unique_ptr<Env> {
-    if (!model) model = compiled->model;
-    else if (model != compiled->model) checkSubstitute(i, *compiled, model.get());
+    if (!model)
+      model = compiled->model;
+    else if (model != compiled->model)
+      checkSubstitute(i, *compiled, model.get());
     return std::unique_ptr<Env>(new DeclaredEnv(i, std::move(model), compiled));
   };
   return info;

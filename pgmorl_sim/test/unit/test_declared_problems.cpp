@@ -25,11 +25,17 @@ namespace {
 const std::string kDeclaredDir = PGMORL_SIM_DECLARED_DIR;
 const std::string kModelsDir = PGMORL_SIM_MODELS_DIR;
 
-struct Pair { const char* cpp; const char* file; };
+struct Pair {
+  const char* cpp;
+  const char* file;
+};
 const Pair kPairs[] = {
-    {"MO-HalfCheetah-v2", "half_cheetah_v2.yaml"}, {"MO-Hopper-v2", "hopper_v2.yaml"},
-    {"MO-Hopper-v3", "hopper_v3.yaml"},            {"MO-Swimmer-v2", "swimmer_v2.yaml"},
-    {"MO-Ant-v2", "ant_v2.yaml"},                  {"MO-Walker2d-v2", "walker2d_v2.yaml"},
+    {"MO-HalfCheetah-v2", "half_cheetah_v2.yaml"},
+    {"MO-Hopper-v2", "hopper_v2.yaml"},
+    {"MO-Hopper-v3", "hopper_v3.yaml"},
+    {"MO-Swimmer-v2", "swimmer_v2.yaml"},
+    {"MO-Ant-v2", "ant_v2.yaml"},
+    {"MO-Walker2d-v2", "walker2d_v2.yaml"},
     {"MO-Humanoid-v2", "humanoid_v2.yaml"},
 };
 
@@ -76,8 +82,8 @@ TEST_P(DeclaredBuiltIn, EntryMatchesTheBuiltIn) {
   EXPECT_EQ(d.nv, c.nv);
   EXPECT_EQ(d.nu, c.nu);
   EXPECT_EQ(d.nbody, c.nbody);
-  const std::vector<std::string> extra =
-      std::string(p.cpp) == "MO-Humanoid-v2" ? std::vector<std::string>{"cinert", "cvel", "qfrc_actuator", "cfrc_ext"}
+  const std::vector<std::string> extra = std::string(p.cpp) == "MO-Humanoid-v2"
+                                             ? std::vector<std::string>{"cinert", "cvel", "qfrc_actuator", "cfrc_ext"}
                                              : std::vector<std::string>{};
   EXPECT_EQ(d.extra_obs_fields, extra);
 }
@@ -132,7 +138,8 @@ INSTANTIATE_TEST_SUITE_P(All, DeclaredBuiltIn, ::testing::ValuesIn(kPairs),
                          [](const ::testing::TestParamInfo<Pair>& i) {
                            std::string s = i.param.file;
                            s = s.substr(0, s.find('.'));
-                           for (char& c : s) if (c == '_') c = 'x';
+                           for (char& c : s)
+                             if (c == '_') c = 'x';
                            return s;
                          });
 
@@ -237,7 +244,7 @@ class TempDir {
 TEST(DeclaredEnv, FeaturesBeyondTheBuiltInsComputeWhatTheDocumentSays) {
   TempDir dir;
   const std::string yaml = dir.write("hopper_more.yaml", "name: hopper-more\nmodel: " + kModelsDir + "/hopper.xml\n" +
-                                                            R"(frame_skip: 5
+                                                             R"(frame_skip: 5
 horizon: 50
 observation:
   - {field: qpos, joints: [rootz, rooty]}
@@ -384,32 +391,42 @@ TEST(DeclaredProblemBadInput, EachErrorNamesTheFileAndTheKey) {
   ASSERT_EQ(loadDeclaredProblem(dir.write("ok.yaml", ok)).obs_dim, 11);
   const std::vector<BadCase> cases = {
       {"unknown top-level key", ok + "horizn: 5\n", {"horizn", "unknown key"}},
-      {"unknown term", replaced(ok, "term: velocity", "term: velocty"),
+      {"unknown term",
+       replaced(ok, "term: velocity", "term: velocty"),
        {"objectives[0].terms[0]", "unknown term 'velocty'", "known:"}},
       {"unknown key in a term", replaced(ok, "value: 1.0", "valu: 1.0"), {"objectives[0].terms[1].valu"}},
-      {"unknown joint", replaced(ok, "joint: rootx", "joint: rootq"),
+      {"unknown joint",
+       replaced(ok, "joint: rootx", "joint: rootq"),
        {"objectives[0].terms[0].joint", "no joint 'rootq'"}},
-      {"unknown body", replaced(ok, "joint: rootx", "body: torsoo, axis: x"),
+      {"unknown body",
+       replaced(ok, "joint: rootx", "body: torsoo, axis: x"),
        {"objectives[0].terms[0].body", "no body 'torsoo'"}},
-      {"unknown joint in a rule", replaced(ok, "{joint: rootz, min: 0.4}", "{joint: [rooty, knee], max: 1}"),
+      {"unknown joint in a rule",
+       replaced(ok, "{joint: rootz, min: 0.4}", "{joint: [rooty, knee], max: 1}"),
        {"termination.healthy[0].joint[1]", "no joint 'knee'"}},
-      {"index out of range", replaced(ok, "{field: qpos, from: 1}", "{field: qpos, from: 1, to: 7}"),
+      {"index out of range",
+       replaced(ok, "{field: qpos, from: 1}", "{field: qpos, from: 1, to: 7}"),
        {"observation[0].to", "out of range"}},
-      {"qpos index out of range", replaced(ok, "{joint: rootz, min: 0.4}", "{qpos: 6, min: 0.4}"),
+      {"qpos index out of range",
+       replaced(ok, "{joint: rootz, min: 0.4}", "{qpos: 6, min: 0.4}"),
        {"termination.healthy[0].qpos", "out of range"}},
       {"wrong type", replaced(ok, "horizon: 100", "horizon: long"), {"horizon", "expected an integer", "'long'"}},
-      {"wrong type of a weight", replaced(ok, "{term: velocity, joint: rootx}", "{term: velocity, joint: rootx, weight: [1]}"),
+      {"wrong type of a weight",
+       replaced(ok, "{term: velocity, joint: rootx}", "{term: velocity, joint: rootx, weight: [1]}"),
        {"objectives[0].terms[0].weight", "expected a number"}},
-      {"act size not matching nu", replaced(ok, "low: [-2, -2, -4]", "low: [-2, -2]"),
+      {"act size not matching nu",
+       replaced(ok, "low: [-2, -2, -4]", "low: [-2, -2]"),
        {"action.low", "2 values", "nu = 3"}},
       {"action dim not matching nu", replaced(ok, "action:\n", "action:\n  dim: 4\n"), {"action.dim", "nu = 3"}},
       {"timestep not matching the model", ok + "timestep: 0.01\n", {"timestep", "0.002"}},
-      {"unknown observation field", replaced(ok, "{field: qvel}", "{field: qvell}"),
+      {"unknown observation field",
+       replaced(ok, "{field: qvel}", "{field: qvell}"),
        {"observation[1].field", "unknown field 'qvell'"}},
       {"missing required key", replaced(ok, "horizon: 100\n", ""), {"horizon", "missing"}},
       {"duplicate key", ok + "horizon: 5\n", {"horizon", "twice"}},
       {"reset noise of the wrong size", ok + "reset_noise: {qvel: [0.1, 0.1]}\n", {"reset_noise.qvel", "nv = 6"}},
-      {"fma on the first term", replaced(ok, "{term: velocity, joint: rootx}", "{term: velocity, joint: rootx, fma: true}"),
+      {"fma on the first term",
+       replaced(ok, "{term: velocity, joint: rootx}", "{term: velocity, joint: rootx, fma: true}"),
        {"objectives[0].terms[0].fma", "first term"}},
       {"not YAML", "name: [unclosed\n", {"YAML"}},
   };
