@@ -28,7 +28,7 @@ target_include_directories(pgmorl_envs PUBLIC include ${pgmorl_INCLUDE_DIRS})
 target_link_libraries(pgmorl_envs PUBLIC ${pgmorl_LIBRARIES} mujoco::mujoco Threads::Threads PRIVATE yaml-cpp)
 # The declared problems' evaluator rounds exactly as each declaration says (fma only where a term
 # asks for it), so the compiler must not fuse its multiply-adds on its own.
-set_source_files_properties(src/core/declared_problem.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(src/core/declared_problem.cpp PROPERTIES COMPILE_FLAGS -ffp-contract=off)
 # compile-time default model folder; PGMORL_MODEL_DIR overrides it at run time
 target_compile_definitions(pgmorl_envs PRIVATE PGMORL_SIM_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 
