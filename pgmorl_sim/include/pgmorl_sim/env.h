@@ -88,7 +88,7 @@ class Env {
 
  protected:
   // n_tracked: how many positions readProgress writes (0..kMaxTracked). The built-ins track two;
-  // a declared problem tracks one per distinct quantity its velocity terms differentiate.
+  // a declared problem tracks one per distinct position its velocity/displacement terms use.
   Env(const ProblemInfo& info, std::shared_ptr<const mjModel> model, int n_tracked = 2);
   // Problem hooks. The data holds the state directly after the last mj_step (derived fields
   // from the last forward pass inside the step, as in the reference).
