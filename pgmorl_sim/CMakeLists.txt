@@ -6,7 +6,7 @@ project(pgmorl_sim)
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs roscpp)
 find_package(mujoco REQUIRED)
 find_package(Threads REQUIRED)
-find_package(yaml-cpp REQUIRED)  # declared problems (problem YAML files)
+find_package(yaml-cpp REQUIRED)  # problems manifests and declared problems (problem YAML files)
 
 # absolute path of libmujoco, exported so downstream packages that include env.h also link MuJoCo
 get_target_property(PGMORL_SIM_MUJOCO_LIB mujoco::mujoco LOCATION)
@@ -25,12 +25,26 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 file(GLOB PGMORL_ENVS_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_envs ${PGMORL_ENVS_SOURCES})
 target_include_directories(pgmorl_envs PUBLIC include ${pgmorl_INCLUDE_DIRS})
-target_link_libraries(pgmorl_envs PUBLIC ${pgmorl_LIBRARIES} mujoco::mujoco Threads::Threads PRIVATE yaml-cpp)
+target_link_libraries(pgmorl_envs PUBLIC ${pgmorl_LIBRARIES} mujoco::mujoco Threads::Threads
+  PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
 # The declared problems' evaluator rounds exactly as each declaration says (fma only where a term
 # asks for it), so the compiler must not fuse its multiply-adds on its own.
 set_source_files_properties(src/core/declared_problem.cpp PROPERTIES COMPILE_FLAGS -ffp-contract=off)
-# compile-time default model folder; PGMORL_MODEL_DIR overrides it at run time
-target_compile_definitions(pgmorl_envs PRIVATE PGMORL_SIM_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+# compile-time default model folder (PGMORL_MODEL_DIR overrides it at run time) and this package's
+# problems manifest, read from here when no ROS environment lists it (registry.cpp)
+target_compile_definitions(pgmorl_envs PRIVATE PGMORL_SIM_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
+  PGMORL_SIM_MANIFEST="${PROJECT_SOURCE_DIR}/problems.yaml")
+
+# ---- pgmorl_builtin_problems: the seven problems, a problem library like any user's ----
+# Nothing links it: the registry loads it at run time (problems.yaml). Programs that step the
+# built-ins depend on it so that it is built with them.
+add_library(pgmorl_builtin_problems SHARED src/problems/builtin_problems.cpp)
+target_link_libraries(pgmorl_builtin_problems PRIVATE pgmorl_envs)
+
+# pgmorl_problems: the registered problems, and `--check NAME` (ROS-free)
+add_executable(pgmorl_problems src/problems_main.cpp)
+target_link_libraries(pgmorl_problems pgmorl_envs)
+add_dependencies(pgmorl_problems pgmorl_builtin_problems)
 
 # ---- benchmarks (bench/<name>.cpp -> <name>) ----
 file(GLOB PGMORL_SIM_BENCHES CONFIGURE_DEPENDS bench/*.cpp)
@@ -52,11 +66,13 @@ foreach(src ${PGMORL_SIM_TOOLS})
   target_link_libraries(pgmorl_sim_${n} mujoco::mujoco)
 endforeach()
 
-install(TARGETS pgmorl_envs
+install(TARGETS pgmorl_envs pgmorl_builtin_problems pgmorl_problems
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY models problems DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES problems.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # every test/unit/test_*.cpp is one ROS-free gtest linked to pgmorl_envs
@@ -79,6 +95,12 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   # vectorised rollouts and evaluation (rollout.h)
   pgmorl_add_gtest(test_rollout test/test_rollout.cpp LIBS pgmorl_envs)
+  # the registry through pgmorl_problems: listing, broken declarations, duplicate names, --check
+  pgmorl_add_gtest(test_problem_registry test/test_problem_registry.cpp LIBS pgmorl_envs)
+  if(TARGET test_problem_registry)
+    target_compile_definitions(test_problem_registry PRIVATE PGMORL_PROBLEMS_TOOL="$<TARGET_FILE:pgmorl_problems>")
+    add_dependencies(test_problem_registry pgmorl_problems pgmorl_builtin_problems)
+  endif()
 endif()
 
 # ==== sim_node: node targets and rostests ====

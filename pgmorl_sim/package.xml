@@ -12,4 +12,8 @@
   <depend>libmujoco-dev</depend>
   <depend>yaml-cpp</depend>
   <test_depend>rostest</test_depend>
+  <export>
+    <!-- the problems of this package; any package that depends on pgmorl_sim exports its own the same way -->
+    <pgmorl_sim problems="${prefix}/problems.yaml"/>
+  </export>
 </package>

@@ -7,7 +7,7 @@ PKGS=(
   build-essential cmake git
   catkin libroscpp-dev ros-message-generation ros-message-runtime
   libstd-msgs-dev ros-std-msgs librosbag-dev python3-rosbag
-  librostest-dev python3-rostest python3-roslaunch rosbash
+  librostest-dev python3-rostest python3-roslaunch rosbash rospack-tools
   python3-rostopic python3-rosservice python3-rosnode python3-rosmsg
   libactionlib-dev ros-actionlib-msgs python3-actionlib-msgs
   libvisualization-msgs-dev ros-visualization-msgs python3-visualization-msgs

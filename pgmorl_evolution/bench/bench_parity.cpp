@@ -207,7 +207,7 @@ int main(int argc, char** argv) {
                 task.problem.c_str(), seeds, iters, lc.steps_per_env, lc.num_envs, lc.total_iterations, lc.gamma,
                 lc.eval_episodes, pgmorl_sim::fileName(task.problem).c_str());
     const auto& info = pgmorl_sim::problemInfo(task.problem);
-    const std::string xml = pgmorl_sim::modelDir() + "/" + info.model_file;
+    const std::string xml = pgmorl_sim::modelPath(info);
     std::vector<Run> ours, ref;
     for (int s = 0; s < seeds; ++s) {
       ours.push_back(runOurs(task, s, iters));

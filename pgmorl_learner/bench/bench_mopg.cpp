@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
     double t_sps = NAN, t_roll = NAN, t_upd = NAN, t_eval = NAN, t_total = NAN;
     int rc = -1;
     if (have_torch) {
-      const std::string xml = pgmorl_sim::modelDir() + "/" + info.model_file;
+      const std::string xml = pgmorl_sim::modelPath(info);
       const std::string json = "/tmp/bench_mopg_torch_" + std::to_string(info.obj_dim) + ".json";
       std::remove(json.c_str());
       const std::string cmd = "cd '" + torch_dir + "' && /usr/bin/python3 mopg_bench.py --xml '" + xml + "' --m " +

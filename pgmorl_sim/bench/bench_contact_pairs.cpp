@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 std::shared_ptr<const mjModel> dynamicModel(const pgmorl_sim::ProblemInfo& p) {
-  std::ifstream in(pgmorl_sim::modelDir() + "/" + p.model_file);
+  std::ifstream in(pgmorl_sim::modelPath(p));
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string path = "/tmp/bench_contact_pairs_" + std::to_string(getpid()) + ".xml";

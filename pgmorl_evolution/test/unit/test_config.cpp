@@ -99,7 +99,10 @@ TEST(Config, EveryShippedConfigLoadsAndNamesItsRegistryProblem) {
       EXPECT_NO_THROW(run.learner.validate());
     }
   }
-  EXPECT_EQ(files, static_cast<int>(pgmorl_sim::registry().size()));
+  // one file for each of pgmorl_sim's problems (other packages keep their configs themselves)
+  int builtins = 0;
+  for (const auto& p : pgmorl_sim::registry()) builtins += p.package == "pgmorl_sim";
+  EXPECT_EQ(files, builtins);
 }
 
 TEST(Config, ProfileSizesReplaceTheLearnersAndGiveTheSchedule) {

@@ -38,6 +38,7 @@ struct ProblemInfo {
   // mjData fields beyond qpos and qvel that writeObs reads (e.g. "cinert"); a robot's stack must
   // provide them for observeFrom. Empty for problems that observe joint states only.
   std::vector<std::string> extra_obs_fields;
+  std::string config_path;                 // the run settings' file: <manifest's config_dir>/<file name>.yaml
   int obs_dim = 0, act_dim = 0, obj_dim = 0;  // observation / action / objective sizes
   std::vector<std::string> objective_names;   // obj_dim display names
   std::vector<double> action_low, action_high;  // act_dim env clipping bounds [action units]
@@ -124,21 +125,30 @@ class Env {
   bool ended_ = false;              // last step terminated / truncated
 };
 
-const std::vector<ProblemInfo>& registry();                    // all seven problems
+// Every registered problem: the problems that packages declare (pgmorl_sim's seven first), loaded
+// once per process from the problems manifests (registry.cpp; docs/OWN_PROBLEM.md). Entries never
+// move, so references to them stay valid.
+const std::vector<ProblemInfo>& registry();
+// Declarations that failed to load (a manifest that does not parse, a library that does not load,
+// two problems of one name, ...), one message each naming the file and the key.
+const std::vector<std::string>& registryErrors();
 // The entry of a registry name ("MO-Hopper-v3") or of its file name ("hopper_v3", see fileName);
-// throws std::invalid_argument naming it.
+// throws std::invalid_argument naming it (and the declarations that did not load).
 const ProblemInfo& problemInfo(const std::string& name);
 // The problem's name in file names (config/<name>.yaml, <name>.launch): "MO-HalfCheetah-v2" ->
 // "half_cheetah_v2" (no "MO-", words joined by '_', lower case).
 std::string fileName(const std::string& registry_name);
-// Loads info.model_file from $PGMORL_MODEL_DIR or the package's models/ folder; RAII (mj_deleteModel);
-// throws std::runtime_error naming the path on a missing file or a compile error.
+// The problem's MJCF file: $PGMORL_MODEL_DIR/<file name> when that is set, else info.model_path,
+// else modelDir()/model_file.
+std::string modelPath(const ProblemInfo& info);
+// Loads modelPath(info); RAII (mj_deleteModel); throws std::runtime_error naming the path on a
+// missing file or a compile error.
 std::shared_ptr<const mjModel> loadModel(const ProblemInfo&);
 // New env of problem `name` on `model` (nullptr: loadModel). Throws std::invalid_argument for an
 // unknown name or a model whose sizes do not fit the problem.
 std::unique_ptr<Env> makeEnv(const std::string& name, std::shared_ptr<const mjModel> model = nullptr);
 
-// Directory the models are loaded from [path] ($PGMORL_MODEL_DIR if set, else the compile-time default).
+// pgmorl_sim's own model folder [path] ($PGMORL_MODEL_DIR if set, else the compile-time default).
 std::string modelDir();
 // Installs MuJoCo error/warning handlers that never exit the process (errors throw
 // std::runtime_error; warnings are counted per thread). Idempotent; called by loadModel/makeEnv.

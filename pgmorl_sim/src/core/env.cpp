@@ -1,7 +1,6 @@
-// Env base class (reset/step/state), MuJoCo handlers, model loading, registry, factory.
+// Env base class (reset/step/state) and the MuJoCo handlers. Model loading, the registry and the
+// factory are in registry.cpp.
 #include "pgmorl_sim/env.h"
-
-#include "problems.h"
 
 #include <cctype>
 #include <algorithm>
@@ -13,10 +12,6 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
-
-#ifndef PGMORL_SIM_MODEL_DIR
-#define PGMORL_SIM_MODEL_DIR "models"
-#endif
 
 namespace pgmorl_sim {
 
@@ -194,59 +189,6 @@ void Env::setState(const std::vector<double>& s) {
   ended_ = *p++ != 0.0;
   // derived fields (xpos, cinert, ...) are recomputed by the next mj_step; no mj_forward here
   // because it would overwrite qacc_warmstart (and reset a non-finite state before step sees it)
-}
-
-// ---------------------------------------------------------------- loading, registry
-
-std::string modelDir() {
-  const char* env = std::getenv("PGMORL_MODEL_DIR");
-  if (env && *env) return env;
-  return PGMORL_SIM_MODEL_DIR;
-}
-
-std::shared_ptr<const mjModel> loadModel(const ProblemInfo& info) {
-  installMujocoHandlers();
-  const std::string path = modelDir() + "/" + info.model_file;
-  if (!std::ifstream(path).good())
-    throw std::runtime_error("loadModel: model file not found: " + path + " (problem " + info.name +
-                             "; set PGMORL_MODEL_DIR to the folder holding the models)");
-  char err[1024] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
-  if (!m) throw std::runtime_error("loadModel: cannot compile " + path + ": " + err);
-  return std::shared_ptr<const mjModel>(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
-}
-
-std::string fileName(const std::string& registry_name) {
-  std::string s = registry_name;
-  if (s.rfind("MO-", 0) == 0) s = s.substr(3);
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    if (c == '-') {
-      out += '_';
-    } else if (std::isupper(static_cast<unsigned char>(c))) {
-      if (i > 0 && s[i - 1] != '-') out += '_';
-      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-const ProblemInfo& problemInfo(const std::string& name) {
-  for (const auto& p : registry()) if (p.name == name) return p;
-  for (const auto& p : registry()) if (fileName(p.name) == name) return p;
-  std::string known;
-  for (const auto& p : registry()) known += (known.empty() ? "" : ", ") + p.name;
-  throw std::invalid_argument("problemInfo: unknown problem '" + name + "' (known: " + known + ")");
-}
-
-std::unique_ptr<Env> makeEnv(const std::string& name, std::shared_ptr<const mjModel> model) {
-  const ProblemInfo& info = problemInfo(name);
-  if (!model) model = loadModel(info);
-  checkModel(info, model.get());
-  return createEnv(info, std::move(model));
 }
 
 }  // namespace pgmorl_sim

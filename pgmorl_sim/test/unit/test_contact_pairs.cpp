@@ -50,7 +50,7 @@ TEST(ContactPairs, PredefinedPairsReproduceDynamicCollisionBitForBit) {
   for (const Case& c : kCases) {
     SCOPED_TRACE(c.problem);
     const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(c.problem);
-    const std::string text = readFile(pgmorl_sim::modelDir() + "/" + info.model_file);
+    const std::string text = readFile(pgmorl_sim::modelPath(info));
     ASSERT_NE(text.find(pgmorl_sim_tools::kPairsBegin), std::string::npos) << "no generated contact pairs";
     auto shipped = pgmorl_sim::loadModel(info);  // the file as the envs load it
     mjModel* dyn = compileText(pgmorl_sim_tools::withDynamicCollision(text), "dyn");
@@ -131,7 +131,7 @@ TEST(ContactPairs, EveryPairTheDynamicFilterAdmitsIsListedInItsOrder) {
     SCOPED_TRACE(c.problem);
     const pgmorl_sim::ProblemInfo& info = pgmorl_sim::problemInfo(c.problem);
     auto shipped = pgmorl_sim::loadModel(info);
-    mjModel* dyn = compileText(pgmorl_sim_tools::withDynamicCollision(readFile(pgmorl_sim::modelDir() + "/" + info.model_file)), "all");
+    mjModel* dyn = compileText(pgmorl_sim_tools::withDynamicCollision(readFile(pgmorl_sim::modelPath(info))), "all");
     ASSERT_NE(dyn, nullptr);
     for (int g = 0; g < dyn->ngeom; ++g) dyn->geom_margin[g] = 1000.0;
     dyn->nconmax = 20 * dyn->ngeom * dyn->ngeom;  // room for every pair's contacts (buffer size only)
@@ -161,7 +161,7 @@ TEST(ContactPairs, EveryPairTheDynamicFilterAdmitsIsListedInItsOrder) {
 TEST(ContactPairs, ShippedModelsAreWhatTheToolWrites) {
   for (const Case& c : kCases) {
     SCOPED_TRACE(c.problem);
-    const std::string file = pgmorl_sim::modelDir() + "/" + pgmorl_sim::problemInfo(c.problem).model_file;
+    const std::string file = pgmorl_sim::modelPath(pgmorl_sim::problemInfo(c.problem));
     const std::string out = "/tmp/pgmorl_contact_pairs_regen_" + std::to_string(getpid()) + ".xml";
     const std::string cmd = std::string(PGMORL_CONTACT_PAIRS_TOOL) + " " + file + " -o " + out + " 2>/dev/null";
     const int st = std::system(cmd.c_str());

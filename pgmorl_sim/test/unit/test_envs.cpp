@@ -17,6 +17,15 @@ using namespace pgmorl_sim;
 
 namespace {
 
+// The seven built-ins: the registry also holds the problems that other packages on the ROS package
+// path declare (the examples, a user's).
+std::vector<ProblemInfo> builtins() {
+  std::vector<ProblemInfo> v;
+  for (const auto& p : registry())
+    if (p.package == "pgmorl_sim") v.push_back(p);
+  return v;
+}
+
 struct Expected { const char* name; int obs, act, obj, frame_skip; double dt; int horizon; };
 // sizes of docs/PROBLEMS.md, written independently of the registry
 const Expected kExpected[] = {
@@ -106,7 +115,7 @@ bool bitsEqual(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 TEST(Registry, ListsAllSevenProblemsWithTheirSizes) {
-  ASSERT_EQ(registry().size(), 7u);
+  ASSERT_EQ(builtins().size(), 7u);
   for (const auto& e : kExpected) {
     SCOPED_TRACE(e.name);
     const ProblemInfo& p = problemInfo(e.name);
@@ -129,7 +138,7 @@ TEST(Registry, ListsAllSevenProblemsWithTheirSizes) {
 }
 
 TEST(Registry, SmokeEveryProblemRunsAnEpisodeWithFiniteValues) {
-  for (const auto& p : registry()) {
+  for (const auto& p : builtins()) {
     SCOPED_TRACE(p.name);
     auto env = makeEnv(p.name);
     EXPECT_EQ(env->info().name, p.name);
@@ -149,7 +158,7 @@ TEST(Registry, SmokeEveryProblemRunsAnEpisodeWithFiniteValues) {
 }
 
 TEST(Envs, ObservationRewardAndTerminationRecomputedByHand) {
-  for (const auto& p : registry()) {
+  for (const auto& p : builtins()) {
     SCOPED_TRACE(p.name);
     auto env = makeEnv(p.name);
     const mjModel* m = env->model();
@@ -212,7 +221,7 @@ TEST(Envs, ActionClippingEntersEnergyTerms) {
 }
 
 TEST(Envs, ResetIsDeterministicExceptHumanoidNoise) {
-  for (const auto& p : registry()) {
+  for (const auto& p : builtins()) {
     SCOPED_TRACE(p.name);
     auto env = makeEnv(p.name);
     std::vector<double> o1(p.obs_dim), o2(p.obs_dim), o3(p.obs_dim);
@@ -255,7 +264,7 @@ TEST(Envs, HumanoidContactForcesInObservationStayZero) {
 }
 
 TEST(Envs, TruncationAtHorizonIsReportedApartFromTermination) {
-  for (const auto& p : registry()) {
+  for (const auto& p : builtins()) {
     SCOPED_TRACE(p.name);
     auto env = makeEnv(p.name);
     std::vector<double> obs(p.obs_dim), r(p.obj_dim), a(p.act_dim, 0.0), s;
@@ -329,7 +338,7 @@ TEST(Envs, TerminationConditions) {
 }
 
 TEST(Envs, SameSeedAndActionsGiveBitIdenticalTrajectories) {
-  for (const auto& p : registry()) {
+  for (const auto& p : builtins()) {
     SCOPED_TRACE(p.name);
     auto e1 = makeEnv(p.name);
     auto e2 = makeEnv(p.name, loadModel(p));  // separately loaded model
@@ -355,7 +364,7 @@ TEST(Envs, SameSeedAndActionsGiveBitIdenticalTrajectories) {
 }
 
 TEST(Envs, StateSaveRestoreIsBitExactAndTheNextStepsAreIdentical) {
-  for (const auto& p : registry()) {
+  for (const auto& p : builtins()) {
     SCOPED_TRACE(p.name);
     auto a_env = makeEnv(p.name);
     auto b_env = makeEnv(p.name);
@@ -459,7 +468,7 @@ TEST(Envs, ContactFilteringAsInTheReference) {
 }
 
 TEST(Envs, NonFiniteStateEndsEpisodeAsUnstableWithoutCrash) {
-  for (const auto& p : registry()) {
+  for (const auto& p : builtins()) {
     SCOPED_TRACE(p.name);
     auto env = makeEnv(p.name);
     std::vector<double> obs(p.obs_dim), r(p.obj_dim), a(p.act_dim, 0.0), s;

@@ -20,6 +20,15 @@ using pgmorl_sim::problemInfo;
 
 namespace {
 
+// The seven built-ins: the registry also holds the problems that other packages on the ROS package
+// path declare (the examples, a user's).
+std::vector<pgmorl_sim::ProblemInfo> builtins() {
+  std::vector<pgmorl_sim::ProblemInfo> v;
+  for (const auto& p : pgmorl_sim::registry())
+    if (p.package == "pgmorl_sim") v.push_back(p);
+  return v;
+}
+
 std::array<double, 3> sorted3(const double* v) {
   std::array<double, 3> a = {v[0], v[1], v[2]};
   std::sort(a.begin(), a.end());
@@ -74,8 +83,8 @@ TEST(Models, SizesAndQpos0MatchCheckTable) {
 // model's, and the check table (written from the reference's files, independently of the registry)
 // must agree with both.
 TEST(Models, RegistrySizesMatchTheCompiledModelsAndTheCheckTable) {
-  ASSERT_EQ(pgmorl_sim::registry().size(), 7u);
-  for (const auto& info : pgmorl_sim::registry()) {
+  ASSERT_EQ(builtins().size(), 7u);
+  for (const auto& info : builtins()) {
     SCOPED_TRACE(info.name);
     auto m = loadModel(info);
     EXPECT_EQ(info.nq, m->nq);

@@ -1,7 +1,9 @@
 // The seven PGMORL problems: registry entries and observation / reward / termination rules
 // (docs/PROBLEMS.md). All quantities are read directly after the last mj_step of an env step,
 // without an extra mj_forward (as the reference does).
-#include "problems.h"
+// Built as the library pgmorl_builtin_problems, which the registry loads like any other problem
+// library (pgmorl_sim/problems.yaml names it; problem_plugin.h is the interface).
+#include "pgmorl_sim/problem_plugin.h"
 
 #include <algorithm>
 #include <cmath>
@@ -176,7 +178,7 @@ class Humanoid : public Env {
 
 template <class E>
 std::unique_ptr<Env> create(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
-  return std::unique_ptr<Env>(new E(info, std::move(model)));
+  return createEnvOf<E>(info, std::move(model));
 }
 std::unique_ptr<Env> createHopperV2(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
   return std::unique_ptr<Env>(new Hopper(info, std::move(model), false));
@@ -216,13 +218,15 @@ ProblemInfo toInfo(const Entry& e) {
   p.nu = e.nu;
   p.nbody = e.nbody;
   p.create = e.create;
+  p.kind = "c++";
   return p;
 }
 
 }  // namespace
 
-const std::vector<ProblemInfo>& registry() {
-  static const std::vector<ProblemInfo> r = [] {
+// The seven entries, in the order of the paper's tables.
+static std::vector<ProblemInfo> builtinRegistry() {
+  {
     const std::vector<std::string> speed_energy = {"Forward Speed", "Energy Efficiency"};
     // name, model, obs, act, objectives, action bounds, horizon, frame_skip, timestep, nq nv nu nbody, Env
     const Entry entries[] = {
@@ -244,30 +248,19 @@ const std::vector<ProblemInfo>& registry() {
     };
     std::vector<ProblemInfo> v;
     for (const Entry& e : entries) v.push_back(toInfo(e));
+    // what a robot's stack must send beside joint states and odometry (writeObs reads them)
+    for (auto& p : v)
+      if (p.name == "MO-Humanoid-v2") p.extra_obs_fields = {"cinert", "cvel", "qfrc_actuator", "cfrc_ext"};
     return v;
-  }();
-  return r;
-}
-
-void checkModel(const ProblemInfo& info, const mjModel* m) {
-  auto bad = [&](const char* what, int got, int want) {
-    if (got != want)
-      throw std::invalid_argument("makeEnv: model for " + info.name + " has " + what + " = " + std::to_string(got) +
-                                  ", expected " + std::to_string(want));
-  };
-  bad("nq", m->nq, info.nq);
-  bad("nv", m->nv, info.nv);
-  bad("nu", m->nu, info.nu);
-  bad("nbody", m->nbody, info.nbody);
-  const double ts = info.dt / info.frame_skip;
-  if (std::abs(m->opt.timestep - ts) > 1e-12 * ts)
-    throw std::invalid_argument("makeEnv: model for " + info.name + " has timestep " +
-                                std::to_string(m->opt.timestep) + ", expected " + std::to_string(ts));
-}
-
-std::unique_ptr<Env> createEnv(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
-  if (!info.create) throw std::invalid_argument("makeEnv: problem " + info.name + " has no Env class");
-  return info.create(info, std::move(model));
+  }
 }
 
 }  // namespace pgmorl_sim
+
+namespace {
+void builtinProblems(pgmorl_sim::ProblemList& out) {
+  for (const auto& p : pgmorl_sim::builtinRegistry()) out.push_back(p);
+}
+}  // namespace
+
+PGMORL_SIM_EXPORT_PROBLEMS(builtinProblems)
