@@ -8,10 +8,12 @@
        <output_dir>/front.bag (front_resumed.bag with resume:=true, so the first part's bag is kept).
        With discover (default), learners started later with learners.launch, on this host or another,
        join the run (README, "More machines"); num_learners:=0 leaves all learning to them.
-       Everything about the run is in the config file; the nodes get the problem's name from it
-       (evolution_node) or from `problem` (its file name, which the simulator's registry resolves). -->
-  <arg name="problem"/>                            <!-- config/<problem>.yaml, e.g. hopper_v3 -->
-  <arg name="config" default="$(find pgmorl)/config/$(arg problem).yaml"/>
+       Everything about the run is in the config file: config:=FILE, or else config/<problem>.yaml of the
+       package that declares the problem (evolution_node and meta_node find it through the registry and
+       refuse a config of another problem); learners and sim_nodes get `problem` (a registry name or
+       file name, which the simulator's registry resolves). -->
+  <arg name="problem"/>                            <!-- any registered problem (rosrun pgmorl_sim pgmorl_problems), e.g. hopper_v3 -->
+  <arg name="config" default=""/>                  <!-- empty: config/<problem>.yaml of the problem's own package -->
   <arg name="algorithm" default="pgmorl"/>         <!-- pgmorl | ra | pfa | moead | random | meta -->
   <arg name="seed" default="0"/>
   <arg name="num_tasks" default=""/>               <!-- empty: the config's evolution/num_tasks -->
@@ -42,8 +44,9 @@
   <group if="$(eval num_learners >= 8)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="7"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
 
   <node unless="$(eval algorithm == 'meta')" pkg="pgmorl_evolution" type="evolution_node" name="evolution_node" output="screen" required="true">
-    <rosparam command="load" file="$(arg config)"/>
+    <rosparam command="load" file="$(arg config)" if="$(eval config != '')"/>
     <param name="config_file" value="$(arg config)"/>
+    <param name="config_problem" value="$(arg problem)"/>
     <param name="algorithm" value="$(arg algorithm)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="num_tasks" value="$(arg num_tasks)" if="$(eval num_tasks != '')"/>
@@ -60,6 +63,7 @@
        run's of this config and profile (META's own settings: docs/META.md, as ~parameters) -->
   <node if="$(eval algorithm == 'meta')" pkg="pgmorl_evolution" type="meta_node" name="meta_node" output="screen" required="true">
     <param name="config_file" value="$(arg config)"/>
+    <param name="config_problem" value="$(arg problem)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="num_tasks" value="$(arg num_tasks)" if="$(eval num_tasks != '')"/>
     <param name="profile" value="$(arg profile)"/>

@@ -116,17 +116,36 @@ pgmorl_evolution::ConfigValue fromXmlRpc(XmlRpc::XmlRpcValue& v)
 // same strict loader as the files themselves; the node's own keys are the others allowed there.
 NodeParams readParameters(const ros::NodeHandle& pnh)
 {
-  std::string config_file;
+  std::string config_file, config_problem;
   readParam(pnh, "config_file", config_file, false);
+  readParam(pnh, "config_problem", config_problem, false);
   XmlRpc::XmlRpcValue tree;
   if (!ros::param::get(pnh.getNamespace(), tree) || tree.getType() != XmlRpc::XmlRpcValue::TypeStruct)
     throw std::invalid_argument("evolution_node: no parameters under " + pnh.getNamespace() +
                                 " (is the problem config loaded?)");
-  const pgmorl_evolution::ConfigSource source{ "evolution_node: parameters of " + pnh.getNamespace() +
-                                                   (config_file.empty() ? "" : " (config " + config_file + ")"),
-                                               pnh.getNamespace() + "/" };
+  pgmorl_evolution::ConfigValue root = fromXmlRpc(tree);
+  pgmorl_evolution::ConfigSource source{ "evolution_node: parameters of " + pnh.getNamespace() +
+                                             (config_file.empty() ? "" : " (config " + config_file + ")"),
+                                         pnh.getNamespace() + "/" };
+  // Without a loaded config, the node reads ~config_file, or the config of ~config_problem that its
+  // package provides (run.launch without config:=), with the same strict loader.
+  if (!root.find("problem"))
+  {
+    if (config_file.empty() && config_problem.empty())
+      throw std::invalid_argument("evolution_node: no problem config: load one into " + pnh.getNamespace() +
+                                  ", or set ~config_file or ~config_problem");
+    if (config_file.empty())
+      config_file = pgmorl_evolution::problemConfigPath(config_problem);
+    const pgmorl_evolution::ConfigValue file = pgmorl_evolution::readYamlFile(config_file);
+    if (file.type != pgmorl_evolution::ConfigValue::Type::kMap)
+      throw std::invalid_argument(config_file + ": expected a map of settings at the top, got " + file.typeName());
+    root.map.insert(root.map.begin(), file.map.begin(), file.map.end());
+    source = { config_file, "" };
+  }
   const pgmorl_evolution::ProblemConfig config =
-      pgmorl_evolution::parseProblemConfig(fromXmlRpc(tree), source, pgmorl_evolution::nodeParamKeys());
+      pgmorl_evolution::parseProblemConfig(root, source, pgmorl_evolution::nodeParamKeys());
+  if (!config_problem.empty())
+    pgmorl_evolution::checkConfigProblem(config, source.name, config_problem);
   pgmorl_evolution::NodeSettings s;
   readParam(pnh, "algorithm", s.algorithm, false);
   readParam(pnh, "seed", s.seed, false);

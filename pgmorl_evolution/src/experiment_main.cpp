@@ -1,5 +1,5 @@
 // pgmorl_experiment: runs an experiment plan (problems x algorithms x seeds x profile) one run at
-// a time, each through its problem's launch file (launch_checked.sh, so a failed run is seen).
+// a time, each through run.launch problem:=<problem> (launch_checked.sh, so a failed run is seen).
 // Finished runs are skipped, interrupted ones resume from their checkpoint, and every finished
 // run adds one row to the results table and writes its learning curve (curve.csv).
 //
@@ -69,7 +69,7 @@ void record(const Plan& plan, const PlannedRun& run, const std::string& prefix) 
 // Runs one launch; returns its exit status (-1 when it died by a signal or could not start).
 int launch(const Plan& plan, const PlannedRun& run, bool resume, const std::string& launcher, const std::string& prefix) {
   fs::create_directories(run.dir);
-  std::vector<std::string> args = {launcher, "pgmorl_evolution", run.problem + ".launch", "profile:=" + run.profile,
+  std::vector<std::string> args = {launcher, "pgmorl_evolution", "run.launch", "problem:=" + run.problem, "profile:=" + run.profile,
                                    "algorithm:=" + run.algorithm, "seed:=" + std::to_string(run.seed),
                                    "output_dir:=" + run.dir, std::string("resume:=") + (resume ? "true" : "false"),
                                    "markers:=false"};

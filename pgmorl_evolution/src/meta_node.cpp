@@ -65,7 +65,7 @@ bool readParam(const ros::NodeHandle& pnh, const std::string& key, T& out, bool 
 
 struct NodeParams
 {
-  std::string config_file, profile = "quick", output_dir;
+  std::string config_file, config_problem, profile = "quick", output_dir;
   uint64_t seed = 0;
   int num_tasks = 0;  // 0: the config's evolution/num_tasks
   std::vector<std::string> learners;
@@ -83,7 +83,7 @@ struct NodeParams
 const std::set<std::string>& knownParams()
 {
   static const std::set<std::string> k = {
-    "config_file", "output_dir", "profile", "seed", "num_tasks", "learners", "resume", "overwrite",
+    "config_file", "config_problem", "output_dir", "profile", "seed", "num_tasks", "learners", "resume", "overwrite",
     "wait_subscribers", "linger", "task_attempts", "heartbeat_timeout", "lost_timeout", "server_timeout",
     "env_steps", "meta_batch", "fast_batch", "inner_steps", "fast_lr", "first_order", "max_kl", "adapt_fraction",
     "adapt_weights", "adapt_steps", "rollout_steps", "num_threads"
@@ -110,7 +110,13 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
       throw std::invalid_argument("meta_node: unknown parameter " + pnh.resolveName(key) + " (known: " + known + ")");
     }
   }
-  readParam(pnh, "config_file", p.config_file, true);
+  // ~config_file, or the config that ~config_problem's package provides (run.launch without config:=)
+  readParam(pnh, "config_file", p.config_file, false);
+  readParam(pnh, "config_problem", p.config_problem, false);
+  if (p.config_file.empty() && p.config_problem.empty())
+    badValue(pnh, "config_file", "is required (or ~config_problem, whose package provides the config)");
+  if (p.config_file.empty())
+    p.config_file = pgmorl_evolution::problemConfigPath(p.config_problem);
   readParam(pnh, "output_dir", p.output_dir, true);
   readParam(pnh, "profile", p.profile, false);
   int seed = 0;
@@ -148,6 +154,8 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
 
   // the run's config: problem, PGMORL's budget of this profile, the evaluation episodes
   const pgmorl_evolution::ProblemConfig pc = pgmorl_evolution::loadProblemConfig(p.config_file);
+  if (!p.config_problem.empty())
+    pgmorl_evolution::checkConfigProblem(pc, p.config_file, p.config_problem);
   const pgmorl_evolution::RunConfig rc = pc.run(p.profile);
   pgmorl_learner::MetaConfig& m = p.meta;
   m.problem = rc.problem;

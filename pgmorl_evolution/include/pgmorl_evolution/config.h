@@ -94,6 +94,13 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
                                  const std::set<std::string>& other_keys = {});
 // readYamlFile + parseProblemConfig with the path as source.
 ProblemConfig loadProblemConfig(const std::string& path);
+// The run settings of a registered problem (name or file name): config/<file name>.yaml in the
+// folder its package's problems manifest names (pgmorl_sim::ProblemInfo::config_path). Throws
+// ConfigError naming the path when there is no such file.
+std::string problemConfigPath(const std::string& problem);
+// Throws ConfigError when `config` (read from `source`) is not the config of `problem` (a name or
+// file name of the registry), so that nodes of one run never simulate different problems.
+void checkConfigProblem(const ProblemConfig& config, const std::string& source, const std::string& problem);
 
 // Upper bounds of the config's sizes: far above any real run, so that a typo cannot make a node
 // (or the learners its goals go to) allocate without limit; the sizes are the learners' and

@@ -412,6 +412,32 @@ ProblemConfig loadProblemConfig(const std::string& path) {
   return parseProblemConfig(readYamlFile(path), ConfigSource{path, ""});
 }
 
+std::string problemConfigPath(const std::string& problem) {
+  const pgmorl_sim::ProblemInfo* info = nullptr;
+  try {
+    info = &pgmorl_sim::problemInfo(problem);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  if (info->config_path.empty() || !std::ifstream(info->config_path).good())
+    throw ConfigError("no run settings for problem " + info->name + ": expected " + info->config_path +
+                      " (config/<file name>.yaml beside its package's problems manifest, " + info->declared_in +
+                      "); write one, or give the config file (config:=FILE)");
+  return info->config_path;
+}
+
+void checkConfigProblem(const ProblemConfig& config, const std::string& source, const std::string& problem) {
+  std::string want;
+  try {
+    want = pgmorl_sim::problemInfo(problem).name;
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  if (config.problem != want)
+    throw ConfigError(source + ": is the config of problem " + config.problem + ", but the run is of problem " + want +
+                      " (problem:=" + problem + ")");
+}
+
 RunConfig ProblemConfig::run(const std::string& profile) const {
   const auto it = profiles.find(profile);
   if (it == profiles.end()) {

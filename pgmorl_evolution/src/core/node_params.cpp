@@ -18,7 +18,7 @@ const std::set<std::string>& nodeParamKeys() {
   static const std::set<std::string> keys = {
       "algorithm", "seed",      "num_tasks",         "profile",      "output_dir",    "learners",   "server_timeout",
       "linger",    "resume",    "overwrite",         "wait_subscribers", "heartbeat_timeout", "lost_timeout",
-      "task_attempts", "config_file", "discover", "discover_namespace", "discover_interval"};
+      "task_attempts", "config_file", "config_problem", "discover", "discover_namespace", "discover_interval"};
   return keys;
 }
 
