@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Creates (or refreshes) a catkin workspace whose src/ links the repo root (package pgmorl)
-# and every pgmorl_* sub-package; prints the workspace path.  Usage: scripts/make_ws.sh [WS]
+# and every pgmorl_* sub-package and examples/* package; prints the workspace path.  Usage: scripts/make_ws.sh [WS]
 # (default <repo>/.ws, which is gitignored): catkin_make needs every package under one src/ folder.
 set -euo pipefail
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -8,7 +8,8 @@ WS=${1:-$REPO/.ws}
 mkdir -p "$WS/src"
 WS=$(cd "$WS" && pwd)
 ln -sfn "$REPO" "$WS/src/pgmorl"
-for d in "$REPO"/pgmorl_*; do
+# the example packages too (examples/*: problems brought from outside pgmorl's own packages)
+for d in "$REPO"/pgmorl_* "$REPO"/examples/*; do
   [[ -f "$d/package.xml" ]] && ln -sfn "$d" "$WS/src/$(basename "$d")"
 done
 # drop links to sub-packages that no longer exist

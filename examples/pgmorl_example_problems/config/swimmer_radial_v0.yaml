@@ -1,0 +1,40 @@
+# swimmer-radial-v0 (src/swimmer_radial.cpp): every setting of a run, in the layout of pgmorl's
+# config/*.yaml (pgmorl_evolution/config.h); the PPO and selection settings are MO-Swimmer-v2's.
+problem: swimmer-radial-v0
+profile_long:                # a long run (the budget of MO-Swimmer-v2 in the paper)
+  env_steps_per_task: 2000000     # environment steps per task over the whole run
+  warmup_iterations: 40      # m_w
+  update_iterations: 10      # m_t
+profile_quick:               # about a minute on 2 cores: 6 tasks x 100 iterations of 512 x 4 env steps
+  env_steps_per_task: 204800
+  warmup_iterations: 40
+  update_iterations: 10
+  steps_per_env: 512
+evolution:
+  num_tasks: 6              # n tasks per generation
+  delta_weight: 0.2           # warm-up simplex grid step
+  min_weight: 0.0
+  max_weight: 1.0
+  pbuffer_num: 100            # P_num (m=3: number of simplex directions)
+  pbuffer_size: 2            # P_size
+  num_weight_candidates: 7   # K
+  sparsity_alpha: 1.0        # alpha in HV - alpha*S (paper's notation: -alpha)
+  prediction_fit: reference_trf  # the authors' single trust-region-reflective solve (their selection, docs/RESULTS.md "Density"); multistart: lowest cost of several starts
+learner:                     # pgmorl_learner::MopgConfig, sent to the learners with every task
+  steps_per_env: 2048        # rollout length per env per iteration [steps]
+  num_envs: 4                # env copies per task
+  lr: 3.0e-4                 # initial Adam learning rate
+  lr_decay_ratio: 1.0        # linear decay to 0 over the run's T_total iterations (0: constant)
+  adam_beta1: 0.9
+  adam_beta2: 0.999
+  adam_eps: 1.0e-5
+  gamma: 0.995               # discount (also of the per-objective reward scaling)
+  gae_lambda: 0.95
+  clip_coef: 0.2             # PPO ratio clip and value clip
+  value_loss_coef: 0.5
+  entropy_coef: 0.0
+  max_grad_norm: 0.5
+  reward_clip: 10.0          # clip of the scaled objective rewards
+  epochs: 10                 # PPO epochs per iteration
+  minibatches: 32            # minibatches per epoch
+  eval_episodes: 1           # deterministic evaluation episodes per snapshot (and per warm-up root)
