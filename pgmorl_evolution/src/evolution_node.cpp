@@ -663,6 +663,12 @@ private:
              stage, p_.evo.schedule.numGenerations(), stage == 0 ? " (warm-up)" : "",
              static_cast<unsigned long>(run_.envSteps()), static_cast<unsigned long>(run_.budgetEnvSteps()), run_.evolution().archive().size(),
              hv, sp, elapsed, eta, rl_s, sel_s);
+    // The archive keeps only policies whose objectives all exceed the hypervolume's reference point,
+    // the origin (the paper's rule): a problem whose returns are negative ends with nothing, so say why.
+    if (run_.evolution().archive().size() == 0)
+      ROS_WARN("evolution_node: the archive is empty: no policy has every objective above 0, the reference point "
+               "of the archive and the hypervolume. A problem whose episode returns can be negative needs a "
+               "constant term per step that keeps them positive (pgmorl_problems --check shows their ranges)");
   }
 
   // ~pick: the request and the answer converted; PickArchive checks and picks.

@@ -84,6 +84,13 @@ int check(const std::string& name, long steps, uint64_t seed) {
     if (per_episode[k].n) std::printf("   %14.6g %14.6g\n", per_episode[k].lo, per_episode[k].hi);
     else std::printf("   %14s %14s\n", "(no episode", "ended)");
   }
+  // PGMORL's archive and hypervolume take the origin as reference point: a policy counts only when
+  // every episode return is above 0
+  for (int k = 0; k < info.obj_dim; ++k)
+    if (per_episode[k].n && per_episode[k].lo <= 0.0)
+      std::printf("  note: random actions gave %s episode returns <= 0; a run archives only policies whose "
+                  "every objective is above 0 (the hypervolume's reference point): if trained policies cannot "
+                  "get there, add a constant term per step\n", info.objective_names[k].c_str());
   return 0;
 }
 
