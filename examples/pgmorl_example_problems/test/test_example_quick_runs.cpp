@@ -71,12 +71,12 @@ TEST(ExampleProblems, DeclaredHalfCheetahV5QuickRun)
   ASSERT_GE(rows.size(), 2u) << o.output;
   for (const Row& r : rows)
   {
-    // 1000 steps without termination (one evaluation episode): energy = -sum_t |a_t|^2 with the
-    // 6 actions clipped to [-1, 1], so it lies in [-6000, 0]; the speed objective is the root's
-    // displacement / dt summed, i.e. (x_end - x_0) / 0.05, finite
-    EXPECT_LE(r.obj[1], 0.0) << r.file;
-    EXPECT_GE(r.obj[1], -6000.0) << r.file;
-    EXPECT_TRUE(std::isfinite(r.obj[0])) << r.file;
+    // 1000 steps without termination (one evaluation episode): energy = sum_t (6 - |a_t|^2) with
+    // the 6 actions clipped to [-1, 1], so it lies in [0, 6000]; the speed objective is
+    // sum_t (v_t + 1) = (x_end - x_0) / 0.05 + 1000, above 0 for an archived policy
+    EXPECT_GE(r.obj[1], 0.0) << r.file;
+    EXPECT_LE(r.obj[1], 6000.0) << r.file;
+    EXPECT_GT(r.obj[0], 0.0) << r.file;
   }
 }
 
