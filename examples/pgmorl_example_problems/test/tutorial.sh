@@ -19,6 +19,7 @@ export ROS_MASTER_URI=http://127.0.0.1:$((20000 + RANDOM % 20000)) ROS_HOME="$WO
 fail=0
 check() { if ! grep -qF -- "$1" "$WORK/out.txt"; then echo "tutorial.sh: FAILED: the output lacks '$1'"; fail=1; fi; }
 # what the text says the commands print
+check "my_robot_problems $HOME/my_ws/src/my_robot_problems/problems.yaml"
 check "my-swimmer-sideways-v0 8 2 2 my_robot_problems yaml"
 check "my-swimmer-sideways-v0: package my_robot_problems (yaml"
 check "1000 random steps"
