@@ -4,11 +4,15 @@ project(pgmorl_evolution)
 # model with NLopt, task selection, baselines). evolution_node (ROS shell) goes in the marked
 # block at the end.
 
-find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag)
+find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag
+  std_msgs sensor_msgs nav_msgs dynamic_reconfigure)
 find_package(NLopt REQUIRED)
 # the reference-trf fit takes its SVD from LAPACK's dgesdd, the routine scipy uses (src/core/trf_fit.cpp)
 find_package(LAPACK REQUIRED)
 find_package(yaml-cpp REQUIRED)
+
+# policy_node's live weight (rosrun dynamic_reconfigure dynparam set)
+generate_dynamic_reconfigure_options(cfg/PolicyNode.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -172,3 +176,10 @@ if(CATKIN_ENABLE_TESTING)
   set_tests_properties(evolution_hosts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
 # ==== end of evolution_node ====
+
+# ==== policy_node: a run's Pareto set driving a robot on standard topics ====
+add_executable(policy_node src/policy_node.cpp)
+target_link_libraries(policy_node PRIVATE pgmorl_evolution_core ${catkin_LIBRARIES})
+add_dependencies(policy_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+install(TARGETS policy_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# ==== end of policy_node ====

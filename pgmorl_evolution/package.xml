@@ -13,6 +13,10 @@
   <depend>roscpp</depend>
   <depend>actionlib</depend>
   <depend>rosbag</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>yaml-cpp</depend>
   <depend>libnlopt-cxx-dev</depend>
   <depend>liblapack-dev</depend>

@@ -9,6 +9,9 @@
   <depend>pgmorl</depend>
   <depend>pgmorl_msgs</depend>
   <depend>roscpp</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>libmujoco-dev</depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -11,6 +11,8 @@ PKGS=(
   python3-rostopic python3-rosservice python3-rosnode python3-rosmsg
   libactionlib-dev ros-actionlib-msgs python3-actionlib-msgs
   libvisualization-msgs-dev ros-visualization-msgs python3-visualization-msgs
+  libsensor-msgs-dev ros-sensor-msgs python3-sensor-msgs libnav-msgs-dev ros-nav-msgs python3-nav-msgs
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure python3-onnx
   libgtest-dev libeigen3-dev libnlopt-cxx-dev liblapack-dev libyaml-cpp-dev
   libmujoco-dev libqhull-dev
   python3-matplotlib python3-numpy python3-scipy python3-sklearn

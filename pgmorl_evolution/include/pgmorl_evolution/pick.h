@@ -63,6 +63,9 @@ class PickArchive {
   // Throws std::invalid_argument when the sizes differ.
   void update(pgmorl::Manifest archive, std::vector<pgmorl::PolicyState> states);
   void update(const Run& run);
+  // Same with the family of each entry given (e.g. pgmorl_analyze's families.csv: labels >= 0, one
+  // per entry) instead of computed at the first interpolated request.
+  void update(pgmorl::Manifest archive, std::vector<pgmorl::PolicyState> states, std::vector<int> families);
 
   // Never throws for a bad request: success false and a message that names the problem.
   PickResult pick(const PickRequest& request) const;

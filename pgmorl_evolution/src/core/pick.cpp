@@ -1,6 +1,7 @@
 // The ~pick service's archive copy and picks (pick.h).
 #include "pgmorl_evolution/pick.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -27,6 +28,22 @@ void PickArchive::update(pgmorl::Manifest archive, std::vector<pgmorl::PolicySta
   d->states = std::move(states);
   std::lock_guard<std::mutex> lock(mu_);
   data_ = std::move(d);
+}
+
+void PickArchive::update(pgmorl::Manifest archive, std::vector<pgmorl::PolicyState> states, std::vector<int> families) {
+  if (families.size() != states.size())
+    throw std::invalid_argument("PickArchive::update: " + std::to_string(families.size()) + " family labels for " +
+                                std::to_string(states.size()) + " states");
+  int k = 0;
+  for (int f : families) {
+    if (f < 0) throw std::invalid_argument("PickArchive::update: family label " + std::to_string(f) + " is negative");
+    k = std::max(k, f + 1);
+  }
+  update(std::move(archive), std::move(states));
+  std::shared_ptr<const Data> d = current();
+  std::lock_guard<std::mutex> lock(d->mu);
+  d->family = std::move(families);
+  d->num_families = k;
 }
 
 void PickArchive::update(const Run& run) {
@@ -101,7 +118,9 @@ void PickArchive::computeFamilies(const Data& d) const {
   std::vector<std::vector<double>> objectives;
   for (const auto& e : d.archive.entries) objectives.push_back(e.objectives);
   const bool tsne = family_options_.method == "tsne";
-  if (n < 3 || (tsne && !(static_cast<double>(n) - 1.0 > family_options_.tsne.perplexity))) {
+  if (d.family.size() == n) {
+    // given with the archive (update with families)
+  } else if (n < 3 || (tsne && !(static_cast<double>(n) - 1.0 > family_options_.tsne.perplexity))) {
     // too few policies to embed: one family
     d.family.assign(n, 0);
     d.num_families = 1;

@@ -78,6 +78,16 @@ class Env {
   void getState(std::vector<double>& s) const;
   void setState(const std::vector<double>& s);
 
+  // The problem's own observation of a state given from outside (a robot's joint states, root
+  // odometry and extra fields): qpos[nq] and qvel[nv] and, in the order of
+  // info().extra_obs_fields, each extra mjData field whole (extras[k] has that field's size) are
+  // copied into this env's data, then writeObs fills obs[obs_dim]. Nothing is recomputed, so the
+  // observation is the one the problem would make of exactly that data. Overwrites this env's
+  // state (use an env kept for observing). A wrong number of extras or a wrong field size:
+  // std::invalid_argument naming the field.
+  void observeFrom(const double* qpos, const double* qvel, const std::vector<std::vector<double>>& extras,
+                   double* obs);
+
   const mjModel* model() const;                    // the shared model (read-only)
   const mjData* data() const;                      // this env's data (read-only view, for tests/tools)
 
@@ -123,6 +133,10 @@ std::shared_ptr<const mjModel> loadModel(const ProblemInfo&);
 // New env of problem `name` on `model` (nullptr: loadModel). Throws std::invalid_argument for an
 // unknown name or a model whose sizes do not fit the problem.
 std::unique_ptr<Env> makeEnv(const std::string& name, std::shared_ptr<const mjModel> model = nullptr);
+
+// The mjData array of that name ("cinert", "qfrc_actuator", any pointer field MuJoCo lists) and its
+// size in values; std::invalid_argument for a name that is no mjNum array of mjData.
+double* dataField(const mjModel* m, mjData* d, const std::string& name, int* size);
 
 // Directory the models are loaded from [path] ($PGMORL_MODEL_DIR if set, else the compile-time default).
 std::string modelDir();

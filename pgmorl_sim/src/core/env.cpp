@@ -13,6 +13,9 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
+#include <type_traits>
+
+#include <mujoco/mjxmacro.h>
 
 #ifndef PGMORL_SIM_MODEL_DIR
 #define PGMORL_SIM_MODEL_DIR "models"
@@ -189,6 +192,40 @@ void Env::setState(const std::vector<double>& s) {
   ended_ = *p++ != 0.0;
   // derived fields (xpos, cinert, ...) are recomputed by the next mj_step; no mj_forward here
   // because it would overwrite qacc_warmstart (and reset a non-finite state before step sees it)
+}
+
+void Env::observeFrom(const double* qpos, const double* qvel, const std::vector<std::vector<double>>& extras,
+                      double* obs) {
+  const std::vector<std::string>& fields = info_.extra_obs_fields;
+  if (extras.size() != fields.size())
+    throw std::invalid_argument("Env::observeFrom: " + info_.name + " observes " + std::to_string(fields.size()) +
+                                " extra fields, got " + std::to_string(extras.size()));
+  for (size_t k = 0; k < fields.size(); ++k) {
+    int n = 0;
+    double* dst = dataField(m_, d_, fields[k], &n);
+    if (static_cast<int>(extras[k].size()) != n)
+      throw std::invalid_argument("Env::observeFrom: " + info_.name + ": field " + fields[k] + " has " +
+                                  std::to_string(n) + " values, got " + std::to_string(extras[k].size()));
+    std::copy(extras[k].begin(), extras[k].end(), dst);
+  }
+  std::copy(qpos, qpos + m_->nq, d_->qpos);
+  std::copy(qvel, qvel + m_->nv, d_->qvel);
+  writeObs(obs);
+}
+
+double* dataField(const mjModel* m, mjData* d, const std::string& name, int* size) {
+  // MuJoCo's own list of mjData's arrays (mjxmacro.h), so that any field a problem reads is reachable
+  MJDATA_POINTERS_PREAMBLE(m)
+  (void)nv;
+  (void)njmax;
+#define X(type, field, nr, nc)                                                  \
+  if (std::is_same_v<type, mjtNum> && name == #field) {                         \
+    *size = static_cast<int>(m->nr) * static_cast<int>(nc);                     \
+    return reinterpret_cast<double*>(d->field);                                 \
+  }
+  MJDATA_POINTERS
+#undef X
+  throw std::invalid_argument("dataField: '" + name + "' is not an mjtNum array of mjData");
 }
 
 // ---------------------------------------------------------------- loading, registry

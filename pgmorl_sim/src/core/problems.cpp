@@ -244,6 +244,9 @@ const std::vector<ProblemInfo>& registry() {
     };
     std::vector<ProblemInfo> v;
     for (const Entry& e : entries) v.push_back(toInfo(e));
+    // the mjData fields beyond qpos/qvel that Humanoid's writeObs reads (a robot must publish them)
+    for (ProblemInfo& p : v)
+      if (p.name == "MO-Humanoid-v2") p.extra_obs_fields = {"cinert", "cvel", "qfrc_actuator", "cfrc_ext"};
     return v;
   }();
   return r;
