@@ -182,4 +182,16 @@ add_executable(policy_node src/policy_node.cpp)
 target_link_libraries(policy_node PRIVATE pgmorl_evolution_core ${catkin_LIBRARIES})
 add_dependencies(policy_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 install(TARGETS policy_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  pgmorl_executable(PGMORL_ROBOT_SIM_PATH pgmorl_sim robot_sim)
+  set(PGMORL_POLICY_NODE_DEFS ROBOT_SIM_BIN="${PGMORL_ROBOT_SIM_PATH}" POLICY_NODE_BIN="$<TARGET_FILE:policy_node>"
+    FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  # lockstep closed loop through topics against in-process evaluation, bit for bit
+  add_rostest_gtest(test_policy_node_lockstep test/policy_node_lockstep.test test/test_policy_node_lockstep.cpp)
+  target_link_libraries(test_policy_node_lockstep pgmorl_evolution_core ${catkin_LIBRARIES})
+  target_compile_definitions(test_policy_node_lockstep PRIVATE ${PGMORL_POLICY_NODE_DEFS})
+  add_dependencies(test_policy_node_lockstep policy_node)
+  pgmorl_depend_on(test_policy_node_lockstep robot_sim)
+endif()
 # ==== end of policy_node ====

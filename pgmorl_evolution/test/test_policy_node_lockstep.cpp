@@ -1,0 +1,171 @@
+// rostest (policy_node_lockstep.test): a closed loop policy_node <-> robot_sim in lockstep mode,
+// through the standard topics, gives the same episode objectives and lengths as in-process
+// evaluation (what run_policy --in_process prints) of the same policy and seeds, bit for bit:
+// trained HalfCheetah policies of the fixture (archived by weight, and interpolated on the
+// continuous front, where the truth is the blend of the corners that ~active names) and fresh
+// policies of Hopper-v2 (planar, clipped velocities), Ant-v2 (free root through odometry) and
+// Humanoid-v2 (free root, reset noise from the seed, extra observation fields).
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_msgs/Float64MultiArray.h>
+
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "pgmorl/analysis/continuous_front.h"
+#include "pgmorl/policy_pick.h"
+#include "pgmorl_msgs/ActivePolicy.h"
+#include "pgmorl_sim/rollout.h"
+#include "policy_node_support.h"
+
+#ifndef ROBOT_SIM_BIN
+#error "ROBOT_SIM_BIN must be defined"
+#endif
+#ifndef POLICY_NODE_BIN
+#error "POLICY_NODE_BIN must be defined"
+#endif
+#ifndef FIXTURE_DIR
+#error "FIXTURE_DIR must be defined"
+#endif
+
+namespace fs = std::filesystem;
+using policy_node_test::Child;
+
+namespace {
+
+struct Loop {
+  std::vector<std::vector<double>> episodes;  // objective sums, length, seed
+  pgmorl_msgs::ActivePolicy active;
+  bool have_active = false;
+  std::string robot_log, node_log;
+};
+
+// Runs robot_sim (lockstep, `episodes` episodes from `seed`) and policy_node on `run` with `args`.
+Loop runLoop(const std::string& tag, const std::string& problem, const std::string& run,
+             const std::vector<std::string>& node_args, int episodes, int seed) {
+  ros::NodeHandle nh;
+  const std::string ns = "/robot_" + tag;
+  Loop loop;
+  std::mutex mu;
+  ros::Subscriber ep = nh.subscribe<std_msgs::Float64MultiArray>(ns + "/episode_objectives", 100,
+      [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        loop.episodes.push_back(m->data);
+      });
+  ros::Subscriber act = nh.subscribe<pgmorl_msgs::ActivePolicy>("/policy_" + tag + "/active", 1,
+      [&](const pgmorl_msgs::ActivePolicy::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        loop.active = *m;
+        loop.have_active = true;
+      });
+  loop.robot_log = "/tmp/pgmorl_lockstep_robot_" + tag + ".log";
+  loop.node_log = "/tmp/pgmorl_lockstep_policy_" + tag + ".log";
+  Child robot({ROBOT_SIM_BIN, "__name:=robot_" + tag, "_problem:=" + problem, "_lockstep:=true",
+               "_episodes:=" + std::to_string(episodes), "_seed:=" + std::to_string(seed),
+               "_robot_namespace:=" + ns, "_wait_subscribers:=1"},
+              loop.robot_log);
+  std::vector<std::string> a = {POLICY_NODE_BIN, "__name:=policy_" + tag, "_problem:=" + problem, "_run:=" + run,
+                                "_match_stamps:=true", "_robot_namespace:=" + ns};
+  a.insert(a.end(), node_args.begin(), node_args.end());
+  Child node(a, loop.node_log);
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(90.0);
+  while (ros::WallTime::now() < end) {
+    {
+      std::lock_guard<std::mutex> l(mu);
+      if (static_cast<int>(loop.episodes.size()) >= episodes && loop.have_active) break;
+    }
+    ros::WallDuration(0.02).sleep();
+  }
+  std::lock_guard<std::mutex> l(mu);
+  return loop;
+}
+
+void expectSame(const Loop& loop, const pgmorl_sim::EvalResult& truth, int episodes, int seed, int m) {
+  ASSERT_EQ(static_cast<int>(loop.episodes.size()), episodes)
+      << "episodes seen; logs " << loop.robot_log << ":\n" << policy_node_test::readText(loop.robot_log) << "\n"
+      << loop.node_log << ":\n" << policy_node_test::readText(loop.node_log);
+  uint32_t steps = 0;
+  for (uint32_t n : truth.episode_lengths) steps += n;
+  EXPECT_GE(steps, 10u) << "the episodes are too short to show anything";
+  for (int k = 0; k < episodes; ++k) {
+    const auto& e = loop.episodes[k];
+    ASSERT_EQ(static_cast<int>(e.size()), m + 2);
+    EXPECT_EQ(e[m], static_cast<double>(truth.episode_lengths[k])) << "length of episode " << k;
+    EXPECT_EQ(e[m + 1], static_cast<double>(seed + k)) << "seed of episode " << k;
+    for (int j = 0; j < m; ++j) {
+      const double want = truth.episode_objectives[k * m + j];
+      EXPECT_EQ(e[j], want) << "episode " << k << " objective " << j << ": through topics " << policy_node_test::hex(e[j])
+                            << ", evaluation " << policy_node_test::hex(want);
+    }
+  }
+}
+
+// A problem without a trained fixture: a fresh policy in its own run folder.
+void freshCase(const std::string& tag, const std::string& problem, uint64_t policy_seed, int episodes, int seed) {
+  const auto& info = pgmorl_sim::problemInfo(problem);
+  const pgmorl::PolicyState p =
+      pgmorl::PolicyState::fresh(pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64}, policy_seed);
+  const fs::path dir = fs::temp_directory_path() / ("pgmorl_lockstep_" + tag);
+  fs::remove_all(dir);
+  const pgmorl_sim::EvalResult truth = pgmorl_sim::evaluate(p, problem, episodes, static_cast<uint64_t>(seed));
+  policy_node_test::writeRun(dir, problem, p, 7, truth.mean_objectives);
+  const Loop loop = runLoop(tag, problem, dir.string(), {}, episodes, seed);
+  expectSame(loop, truth, episodes, seed, info.obj_dim);
+  EXPECT_EQ(loop.active.policy_id, 7u);
+  fs::remove_all(dir);
+}
+
+const std::string kCheetah = "MO-HalfCheetah-v2";
+
+TEST(PolicyNodeLockstep, ArchivedHalfCheetahPolicyMatchesEvaluation) {
+  const std::string run = FIXTURE_DIR "/half_cheetah_quick";
+  const pgmorl::Manifest man = pgmorl::readManifest(run);
+  const std::vector<double> w = {1.0, 0.0};
+  const auto& entry = man.entries[pgmorl::pickForPreference(man, w)];
+  const pgmorl::PolicyState p = pgmorl::PolicyState::load(entry.file);
+  const int episodes = 2, seed = 11;
+  const pgmorl_sim::EvalResult truth = pgmorl_sim::evaluate(p, kCheetah, episodes, seed);
+  const Loop loop = runLoop("cheetah", kCheetah, run, {"_weight:=1,0"}, episodes, seed);
+  expectSame(loop, truth, episodes, seed, 2);
+  EXPECT_EQ(static_cast<int64_t>(loop.active.policy_id), entry.policy_id);
+  EXPECT_EQ(loop.active.objectives_kind, "archived");
+  EXPECT_EQ(loop.active.objectives, entry.objectives);
+}
+
+TEST(PolicyNodeLockstep, InterpolatedHalfCheetahPolicyMatchesItsBlend) {
+  const std::string run = FIXTURE_DIR "/half_cheetah_quick";
+  const pgmorl::Manifest man = pgmorl::readManifest(run);
+  const int episodes = 1, seed = 0;
+  const Loop loop = runLoop("blend", kCheetah, run, {"_weight:=0.5,0.5", "_interpolate:=true"}, episodes, seed);
+  ASSERT_TRUE(loop.have_active);
+  ASSERT_TRUE(loop.active.interpolated) << loop.active.message;
+  EXPECT_EQ(loop.active.objectives_kind, "predicted");
+  ASSERT_EQ(loop.active.corner_ids.size(), 2u);
+  // the blend of the corners it names, made here from the policy files
+  std::vector<pgmorl::PolicyState> corners;
+  for (uint64_t id : loop.active.corner_ids)
+    for (const auto& e : man.entries)
+      if (static_cast<uint64_t>(e.policy_id) == id) corners.push_back(pgmorl::PolicyState::load(e.file));
+  ASSERT_EQ(corners.size(), 2u);
+  const pgmorl::PolicyState blend = pgmorl::analysis::blendPolicies({&corners[0], &corners[1]}, loop.active.coefficients);
+  expectSame(loop, pgmorl_sim::evaluate(blend, kCheetah, episodes, seed), episodes, seed, 2);
+}
+
+TEST(PolicyNodeLockstep, FreshHopperPolicyMatchesEvaluation) { freshCase("hopper", "MO-Hopper-v2", 5, 3, 2); }
+
+// free root: the odometry round trip (linear velocity rotated into the body frame and back) may
+// differ in the last bits; the observation is rounded to float by the normaliser, which absorbs it
+TEST(PolicyNodeLockstep, FreshAntPolicyMatchesEvaluation) { freshCase("ant", "MO-Ant-v2", 6, 2, 4); }
+TEST(PolicyNodeLockstep, FreshHumanoidPolicyMatchesEvaluation) { freshCase("humanoid", "MO-Humanoid-v2", 8, 3, 9); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_policy_node_lockstep");
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
