@@ -193,5 +193,11 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_policy_node_lockstep PRIVATE ${PGMORL_POLICY_NODE_DEFS})
   add_dependencies(test_policy_node_lockstep policy_node)
   pgmorl_depend_on(test_policy_node_lockstep robot_sim)
+  # control.launch as a user runs it: the weight switched live; bad input live and at start
+  add_rostest_gtest(test_policy_node_control test/policy_node_control.test test/test_policy_node_control.cpp)
+  target_link_libraries(test_policy_node_control ${catkin_LIBRARIES})
+  target_compile_definitions(test_policy_node_control PRIVATE ${PGMORL_POLICY_NODE_DEFS})
+  add_dependencies(test_policy_node_control policy_node)
+  pgmorl_depend_on(test_policy_node_control robot_sim)
 endif()
 # ==== end of policy_node ====

@@ -70,6 +70,8 @@ std::vector<double> vectorParam(const ros::NodeHandle& pnh, const std::string& k
     }
     return out;
   }
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return {static_cast<double>(v)};
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return {static_cast<double>(static_cast<int>(v))};
   if (v.getType() == XmlRpc::XmlRpcValue::TypeArray) {
     for (int i = 0; i < v.size(); ++i) {
       if (v[i].getType() == XmlRpc::XmlRpcValue::TypeDouble) out.push_back(static_cast<double>(v[i]));

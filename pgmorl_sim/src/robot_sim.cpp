@@ -65,11 +65,12 @@ class RobotSim {
     model_ = pgmorl_sim::loadModel(*info_);
     layout_ = pgmorl_sim::robotLayout(*info_, model_.get());
     ros::NodeHandle rnh(ns);
-    // latched, so that a controller that connects late still gets the state it must answer
-    joints_pub_ = rnh.advertise<sensor_msgs::JointState>("joint_states", 1, lockstep_);
-    if (layout_.has_root) odom_pub_ = rnh.advertise<nav_msgs::Odometry>("odom", 1, lockstep_);
+    // latched, so that a controller that connects late still gets the state it must answer (in
+    // lockstep mode, and free-running before the first command, nothing else would come)
+    joints_pub_ = rnh.advertise<sensor_msgs::JointState>("joint_states", 1, true);
+    if (layout_.has_root) odom_pub_ = rnh.advertise<nav_msgs::Odometry>("odom", 1, true);
     if (!layout_.extra_fields.empty())
-      extra_pub_ = rnh.advertise<pgmorl_msgs::ExtraObservation>("extra_observation", 1, lockstep_);
+      extra_pub_ = rnh.advertise<pgmorl_msgs::ExtraObservation>("extra_observation", 1, true);
     obj_pub_ = rnh.advertise<std_msgs::Float64MultiArray>("objectives", 100);
     episode_pub_ = rnh.advertise<std_msgs::Float64MultiArray>("episode_objectives", 100, true);
     late_pub_ = pnh.advertise<std_msgs::UInt64>("late_commands", 1, true);
@@ -110,12 +111,12 @@ class RobotSim {
     while (ros::ok() && !done_) {
       next += std::chrono::duration_cast<Clock::duration>(period);
       std::this_thread::sleep_until(next);
-      fresh_ = false;
       ros::spinOnce();
       if (!fresh_) {
         ++late_;
         publishLate();
       }
+      fresh_ = false;
       step();
     }
     while (ros::ok()) {  // finished: keep the latched topics served
