@@ -182,6 +182,13 @@ add_executable(policy_node src/policy_node.cpp)
 target_link_libraries(policy_node PRIVATE pgmorl_evolution_core ${catkin_LIBRARIES})
 add_dependencies(policy_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 install(TARGETS policy_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# the latency benchmark (globbed above with the core) also runs a policy_node and speaks ROS
+if(TARGET bench_policy_latency)
+  target_link_libraries(bench_policy_latency ${catkin_LIBRARIES})
+  target_compile_definitions(bench_policy_latency PRIVATE POLICY_NODE_BIN="$<TARGET_FILE:policy_node>"
+    FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  add_dependencies(bench_policy_latency policy_node ${catkin_EXPORTED_TARGETS})
+endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   pgmorl_executable(PGMORL_ROBOT_SIM_PATH pgmorl_sim robot_sim)

@@ -23,6 +23,7 @@ namespace policy_node_test {
 class Child {
  public:
   Child(const std::vector<std::string>& argv, const std::string& log) {
+    std::fflush(stdout);  // else the child's freopen writes the parent's pending output a second time
     pid_ = fork();
     if (pid_ == 0) {
       std::FILE* f = std::freopen(log.c_str(), "w", stdout);
