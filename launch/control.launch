@@ -17,6 +17,7 @@
   <arg name="episodes" default="0" doc="robot_sim: stop after this many episodes (0: never)"/>
   <arg name="robot" default="true" doc="false: no robot_sim (a real robot provides the topics)"/>
   <arg name="rviz" default="false" doc="RViz: the robot's geoms and the front with the active point"/>
+  <arg name="markers" default="$(arg rviz)" doc="robot_markers (/robot/markers) without RViz"/>
   <node if="$(arg robot)" pkg="pgmorl_sim" type="robot_sim" name="robot_sim" output="screen" required="true">
     <param name="problem" value="$(arg problem)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
@@ -33,4 +34,9 @@
     <!-- robot_sim stamps every part of one instant alike -->
     <param name="match_stamps" value="$(arg robot)"/>
   </node>
+  <node if="$(arg markers)" pkg="pgmorl_sim" type="robot_markers" name="robot_markers">
+    <param name="problem" value="$(arg problem)"/>
+  </node>
+  <!-- rviz is optional (scripts/install_deps.sh with the rviz option) -->
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pgmorl)/config/pgmorl_control.rviz"/>
 </launch>

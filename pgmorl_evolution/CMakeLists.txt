@@ -5,7 +5,7 @@ project(pgmorl_evolution)
 # block at the end.
 
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag
-  std_msgs sensor_msgs nav_msgs dynamic_reconfigure)
+  std_msgs sensor_msgs nav_msgs visualization_msgs dynamic_reconfigure)
 find_package(NLopt REQUIRED)
 # the reference-trf fit takes its SVD from LAPACK's dgesdd, the routine scipy uses (src/core/trf_fit.cpp)
 find_package(LAPACK REQUIRED)

@@ -16,6 +16,7 @@
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>yaml-cpp</depend>
   <depend>libnlopt-cxx-dev</depend>

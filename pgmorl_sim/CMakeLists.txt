@@ -3,7 +3,7 @@ project(pgmorl_sim)
 # pgmorl_envs: the ROS-free environment library (seven MO MuJoCo problems + vectorised rollouts).
 # sim_node (ROS shell) lives in the marked block at the end.
 
-find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs roscpp std_msgs sensor_msgs nav_msgs)
+find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs roscpp std_msgs sensor_msgs nav_msgs visualization_msgs)
 find_package(mujoco REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -16,7 +16,7 @@ get_target_property(PGMORL_SIM_MUJOCO_LIB mujoco::mujoco LOCATION)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pgmorl_envs pgmorl_sim_ros pgmorl_sim_server ${PGMORL_SIM_MUJOCO_LIB}
-  CATKIN_DEPENDS pgmorl pgmorl_msgs roscpp std_msgs sensor_msgs nav_msgs)
+  CATKIN_DEPENDS pgmorl pgmorl_msgs roscpp std_msgs sensor_msgs nav_msgs visualization_msgs)
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
@@ -159,5 +159,9 @@ endif()
 add_executable(robot_sim src/robot_sim.cpp)
 target_link_libraries(robot_sim pgmorl_envs ${catkin_LIBRARIES})
 add_dependencies(robot_sim ${catkin_EXPORTED_TARGETS})
-install(TARGETS robot_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# robot_markers: the robot's geoms for RViz from the same topics
+add_executable(robot_markers src/robot_markers.cpp)
+target_link_libraries(robot_markers pgmorl_envs ${catkin_LIBRARIES})
+add_dependencies(robot_markers ${catkin_EXPORTED_TARGETS})
+install(TARGETS robot_sim robot_markers RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # ==== end of robot_sim ====

@@ -12,6 +12,7 @@
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>libmujoco-dev</depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -13,7 +13,9 @@
 // Parameters: ~problem, ~run (required); ~weight or ~objectives ("w1,w2[,w3]" or a list; default
 // the uniform weight), ~interpolate, ~blend_across (false), ~match_stamps (false: act on each joint
 // state with the latest odometry / extra observation; true: only with those of the same stamp, as
-// robot_sim gives them), ~control_period (the problem's dt [s], for missed steps), ~robot_namespace.
+// robot_sim gives them), ~control_period (the problem's dt [s], for missed steps), ~robot_namespace;
+// for RViz ~front_markers (visualization_msgs/MarkerArray, latched: the front with the active point
+// highlighted) in ~frame_id (world) at ~front_origin ("0,2,0": beside the robot).
 // The preference is changed on its own thread (service and dynamic_reconfigure), so a slow choice
 // (families computed on the first interpolated request) never delays a control step; the new
 // policy takes over between two steps. A refused request leaves the previous policy driving.
@@ -24,6 +26,7 @@
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/UInt64.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <atomic>
 #include <cmath>
@@ -111,6 +114,13 @@ class PolicyNode {
     command_pub_ = rnh.advertise<std_msgs::Float64MultiArray>("command", 1);
     active_pub_ = pnh.advertise<pgmorl_msgs::ActivePolicy>("active", 1, true);
     missed_pub_ = pnh.advertise<std_msgs::UInt64>("missed_steps", 1, true);
+    front_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("front_markers", 1, true);
+    const std::vector<double> origin = vectorParam(pnh, "front_origin");
+    if (!origin.empty()) {
+      if (origin.size() != 3) throw std::invalid_argument(std::string(kWho) + ": ~front_origin needs x,y,z");
+      std::copy(origin.begin(), origin.end(), front_origin_);
+    }
+    pgmorl::readParam(pnh, "frame_id", frame_id_, false, kWho);
     publishMissed();
     std::string why;
     if (!apply(first, &why)) throw std::invalid_argument(std::string(kWho) + ": initial preference refused: " + why);
@@ -193,7 +203,77 @@ class PolicyNode {
     a.message = res.message;
     active_ = a;
     active_pub_.publish(a);
+    publishFront();
     return true;
+  }
+
+  // RViz: the archive's front beside the robot, min-max normalised to 2 m per objective (objective 0
+  // along x, 1 up, 2 along y), the active point (archived or predicted) large and red.
+  void publishFront() {
+    const auto& entries = set_->manifest().entries;
+    const int m = set_->info().obj_dim;
+    std::vector<double> lo(m, 1e300), hi(m, -1e300);
+    for (const auto& e : entries)
+      for (int i = 0; i < m; ++i) {
+        lo[i] = std::min(lo[i], e.objectives[i]);
+        hi[i] = std::max(hi[i], e.objectives[i]);
+      }
+    auto place = [&](const std::vector<double>& f) {
+      geometry_msgs::Point p;
+      double g[3] = {0, 0, 0};
+      for (int i = 0; i < m && i < 3; ++i) g[i] = 2.0 * (f[i] - lo[i]) / (hi[i] > lo[i] ? hi[i] - lo[i] : 1.0);
+      p.x = front_origin_[0] + g[0];
+      p.z = front_origin_[2] + g[1];
+      p.y = front_origin_[1] + g[2];
+      return p;
+    };
+    visualization_msgs::MarkerArray arr;
+    visualization_msgs::Marker pts;
+    pts.header.frame_id = frame_id_;
+    pts.header.stamp = ros::Time::now();
+    pts.ns = "front";
+    pts.type = visualization_msgs::Marker::SPHERE_LIST;
+    pts.pose.orientation.w = 1.0;
+    pts.scale.x = pts.scale.y = pts.scale.z = 0.06;
+    pts.color.r = 0.4f;
+    pts.color.g = 0.6f;
+    pts.color.b = 1.0f;
+    pts.color.a = 1.0f;
+    for (const auto& e : entries) pts.points.push_back(place(e.objectives));
+    arr.markers.push_back(pts);
+    visualization_msgs::Marker act = pts;
+    act.ns = "active";
+    act.type = visualization_msgs::Marker::SPHERE;
+    act.points.clear();
+    act.pose.position = place(active_.objectives);
+    act.scale.x = act.scale.y = act.scale.z = 0.15;
+    act.color.r = 1.0f;
+    act.color.g = 0.2f;
+    act.color.b = 0.2f;
+    arr.markers.push_back(act);
+    visualization_msgs::Marker label = act;
+    label.ns = "labels";
+    label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+    label.pose.position.z += 0.25;
+    label.scale.x = label.scale.y = label.scale.z = 0.12;
+    label.color.r = label.color.g = label.color.b = 1.0f;
+    std::ostringstream t;
+    t << (active_.interpolated ? "interpolated" : "policy " + std::to_string(active_.policy_id)) << " (";
+    for (int i = 0; i < m; ++i) t << (i ? ", " : "") << static_cast<long long>(std::llround(active_.objectives[i]));
+    t << (active_.interpolated ? ") predicted" : ")");
+    label.text = t.str();
+    arr.markers.push_back(label);
+    for (int i = 0; i < m && i < 3; ++i) {  // axis names at the ends of the axes
+      visualization_msgs::Marker ax = label;
+      ax.id = 1 + i;
+      std::vector<double> f = lo;
+      f[i] = hi[i];
+      ax.pose.position = place(f);
+      ax.text = set_->info().objective_names[i];
+      ax.color.g = ax.color.b = 0.7f;
+      arr.markers.push_back(ax);
+    }
+    front_pub_.publish(arr);
   }
 
   bool onSetPreference(pgmorl_msgs::SetPreference::Request& req, pgmorl_msgs::SetPreference::Response& res) {
@@ -330,7 +410,9 @@ class PolicyNode {
   pgmorl_evolution::PolicyNodeConfig last_config_;
   bool configured_ = false, match_stamps_ = false;
   double period_ = 0.0;
-  ros::Publisher command_pub_, active_pub_, missed_pub_;
+  ros::Publisher command_pub_, active_pub_, missed_pub_, front_pub_;
+  double front_origin_[3] = {0.0, 2.0, 0.0};
+  std::string frame_id_ = "world";
   ros::Subscriber joints_sub_, odom_sub_, extra_sub_;
   ros::ServiceServer service_;
   sensor_msgs::JointState::ConstPtr joints_;

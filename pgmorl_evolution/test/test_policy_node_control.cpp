@@ -4,7 +4,8 @@
 // over the following steps, with no control step missed (policy_node's ~missed_steps, robot_sim's
 // ~late_commands); ~set_preference switches back. Bad input while it runs (weights of the wrong
 // size, negative, NaN, all zero; JointStates of the wrong size or joint names) is refused with a
-// message and the previous policy keeps driving. Bad input at start (the same weights, a run of
+// message and the previous policy keeps driving. The RViz markers: the front with the active point
+// where the normalised objectives put it, and one marker per geom of the running robot. Bad input at start (the same weights, a run of
 // another problem, a missing policy file) ends policy_node with status 2 and a message.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -12,6 +13,7 @@
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/UInt64.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -21,6 +23,7 @@
 
 #include "pgmorl_msgs/ActivePolicy.h"
 #include "pgmorl_msgs/SetPreference.h"
+#include "pgmorl_sim/env.h"
 #include "policy_node_support.h"
 
 #ifndef POLICY_NODE_BIN
@@ -46,6 +49,8 @@ struct Graph {
   int active_count = 0;
   uint64_t missed = 0, late = 0;
   std::vector<std::string> errors;  // policy_node's error log lines
+  visualization_msgs::MarkerArray front, robot;  // the last of each
+  double robot_x0 = 1e300, robot_x1 = -1e300;    // range of the torso marker's x
 
   size_t steps() {
     std::lock_guard<std::mutex> l(mu);
@@ -112,14 +117,48 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
     std::lock_guard<std::mutex> l(g.mu);
     g.errors.push_back(m->msg);
   });
+  auto s6 = nh.subscribe<visualization_msgs::MarkerArray>("/policy_node/front_markers", 10,
+      [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(g.mu);
+        g.front = *m;
+      });
+  auto s7 = nh.subscribe<visualization_msgs::MarkerArray>("/robot/markers", 10,
+      [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(g.mu);
+        g.robot = *m;
+        for (const auto& k : m->markers)
+          if (k.ns == "geoms" && k.id == 1) {  // geom 1: the torso (geom 0 is the floor)
+            g.robot_x0 = std::min(g.robot_x0, k.pose.position.x);
+            g.robot_x1 = std::max(g.robot_x1, k.pose.position.x);
+          }
+      });
+  // the active point of the front markers, and the count of archive points
+  auto activePoint = [&](geometry_msgs::Point* p) {
+    std::lock_guard<std::mutex> l(g.mu);
+    size_t points = 0;
+    bool found = false;
+    for (const auto& k : g.front.markers) {
+      if (k.ns == "front") points = k.points.size();
+      if (k.ns == "active") {
+        *p = k.pose.position;
+        found = true;
+      }
+    }
+    return found && points == 5;
+  };
   const std::string log = "/tmp/pgmorl_control_launch.log";
   Child launch({"roslaunch", "pgmorl", "control.launch", "problem:=MO-HalfCheetah-v2", "run:=" + kRun, "weight:=1,0",
-                "real_time_factor:=2"},
+                "real_time_factor:=2", "markers:=true"},
                log);
   ASSERT_TRUE(waitFor([&] { return g.steps() >= 80 && g.current().policy_id == 315; }, 60.0)) << readText(log);
   const pgmorl_msgs::ActivePolicy fast = g.current();
   EXPECT_EQ(fast.objectives_kind, "archived");
   EXPECT_EQ(fast.request, (std::vector<double>{1.0, 0.0}));
+  // RViz: the fastest policy sits at the speed end of the normalised front (x 2 m, up 0) beside the robot (y 2 m)
+  geometry_msgs::Point p;
+  ASSERT_TRUE(waitFor([&] { return activePoint(&p) && std::abs(p.x - 2.0) < 1e-9; }, 5.0));
+  EXPECT_NEAR(p.y, 2.0, 1e-9);
+  EXPECT_NEAR(p.z, 0.0, 1e-9);
 
   // the user's switch: dynamic_reconfigure from the command line
   const size_t before = g.steps();
@@ -128,6 +167,8 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
   ASSERT_TRUE(waitFor([&] { return g.current().policy_id == 361; }, 10.0));
   const pgmorl_msgs::ActivePolicy slow = g.current();
   EXPECT_EQ(slow.request, (std::vector<double>{0.0, 1.0}));
+  ASSERT_TRUE(waitFor([&] { return activePoint(&p) && std::abs(p.z - 2.0) < 1e-9; }, 5.0));  // energy end, up
+  EXPECT_NEAR(p.x, 0.0, 1e-9);
   const size_t switched = std::max<size_t>(before, slow.step);
   ASSERT_TRUE(waitFor([&] { return g.steps() >= switched + 100; }, 30.0));
   // the speed policy's last 60 steps before the request against steps 20..100 after the switch
@@ -193,6 +234,15 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
   EXPECT_TRUE(waitFor([&] { return g.steps() >= now + 40; }, 10.0)) << "the robot is no longer driven";
   EXPECT_EQ(g.current().policy_id, 315u);
   EXPECT_GT(mean(g, now, now + 40, 0), 2.0) << "the speed policy drives";
+  {
+    // the robot's markers: one per geom of the model, the torso carried along by the run
+    const auto model = pgmorl_sim::loadModel(pgmorl_sim::problemInfo("MO-HalfCheetah-v2"));
+    std::lock_guard<std::mutex> l(g.mu);
+    int geoms = 0;
+    for (const auto& k : g.robot.markers) geoms += k.ns == "geoms";
+    EXPECT_EQ(geoms, model->ngeom);
+    EXPECT_GT(g.robot_x1 - g.robot_x0, 1.0) << "the torso marker does not move with the robot";
+  }
   launch.stop();
 }
 

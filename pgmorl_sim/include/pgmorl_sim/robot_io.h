@@ -71,6 +71,8 @@ class ObservationBuilder {
   bool complete() const;
   // obs[obs_dim] from the parts last given; std::logic_error naming the missing part when incomplete.
   void observe(double* obs);
+  // The positions last given, as MuJoCo's qpos[nq] (the model's qpos0 where nothing was given yet).
+  const std::vector<double>& qpos() const { return qpos_; }
 
  private:
   std::unique_ptr<Env> env_;
@@ -81,5 +83,16 @@ class ObservationBuilder {
   std::vector<int> order_;               // its permutation onto the layout
   bool have_joints_ = false, have_root_ = false, have_extras_ = false;
 };
+
+// One geom of the model placed by forward kinematics, for drawing (robot_markers).
+struct GeomPose {
+  int type = 0;                 // mjtGeom
+  double pos[3] = {0, 0, 0};    // world position [m]
+  double quat[4] = {1, 0, 0, 0};  // world orientation (w, x, y, z)
+  double size[3] = {0, 0, 0};   // MuJoCo's geom_size
+  float rgba[4] = {1, 1, 1, 1};
+};
+// Every geom at positions qpos[nq] (mj_kinematics on d, which it overwrites).
+std::vector<GeomPose> geomPoses(const mjModel* m, mjData* d, const std::vector<double>& qpos);
 
 }  // namespace pgmorl_sim

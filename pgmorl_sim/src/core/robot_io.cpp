@@ -205,4 +205,21 @@ void ObservationBuilder::observe(double* obs) {
   env_->observeFrom(qpos_.data(), qvel_.data(), extras_, obs);
 }
 
+std::vector<GeomPose> geomPoses(const mjModel* m, mjData* d, const std::vector<double>& qpos) {
+  if (static_cast<int>(qpos.size()) != m->nq)
+    throw std::invalid_argument("geomPoses: " + std::to_string(qpos.size()) + " positions for nq " + std::to_string(m->nq));
+  std::copy(qpos.begin(), qpos.end(), d->qpos);
+  mj_kinematics(m, d);
+  std::vector<GeomPose> out(m->ngeom);
+  for (int g = 0; g < m->ngeom; ++g) {
+    GeomPose& p = out[g];
+    p.type = m->geom_type[g];
+    std::copy(d->geom_xpos + 3 * g, d->geom_xpos + 3 * g + 3, p.pos);
+    mju_mat2Quat(p.quat, d->geom_xmat + 9 * g);
+    std::copy(m->geom_size + 3 * g, m->geom_size + 3 * g + 3, p.size);
+    std::copy(m->geom_rgba + 4 * g, m->geom_rgba + 4 * g + 4, p.rgba);
+  }
+  return out;
+}
+
 }  // namespace pgmorl_sim
