@@ -1,6 +1,7 @@
 // rostest (policy_node_control.test): `roslaunch pgmorl control.launch` as a user runs it, on the
 // quick MO-HalfCheetah-v2 fixture, free-running at twice real time. Switching the weight from
-// (1, 0) to (0, 1) with `dynparam set` lowers the mean speed objective and raises the energy one
+// (1, 0) to (0, 1) with `dynparam set` (before it, each free-running step equals evaluation's, as no
+// command came late) lowers the mean speed objective and raises the energy one
 // over the following steps, with no control step missed (policy_node's ~missed_steps, robot_sim's
 // ~late_commands); ~set_preference switches back. Bad input while it runs (weights of the wrong
 // size, negative, NaN, all zero; JointStates of the wrong size or joint names) is refused with a
@@ -24,6 +25,8 @@
 #include "pgmorl_msgs/ActivePolicy.h"
 #include "pgmorl_msgs/SetPreference.h"
 #include "pgmorl_sim/env.h"
+#include "pgmorl_sim/policy_controller.h"
+#include "pgmorl/policy_state.h"
 #include "policy_node_support.h"
 
 #ifndef POLICY_NODE_BIN
@@ -181,6 +184,25 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
     std::lock_guard<std::mutex> l(g.mu);
     EXPECT_EQ(g.missed, 0u) << "policy_node missed control steps";
     EXPECT_EQ(g.late, 0u) << "robot_sim stepped without a fresh command";
+  }
+  {
+    // free-running with no step late, each step before the switch is the evaluation's step
+    const auto& info = pgmorl_sim::problemInfo("MO-HalfCheetah-v2");
+    pgmorl_sim::PolicyController c(info);
+    c.setPolicy(std::make_shared<const pgmorl::ActorPolicy>(pgmorl::PolicyState::load(kRun + "/policies/315.policy")));
+    auto env = pgmorl_sim::makeEnv(info.name);
+    std::vector<double> obs(info.obs_dim), act(info.act_dim), rew(info.obj_dim);
+    env->reset(0, obs.data());
+    std::lock_guard<std::mutex> l(g.mu);
+    ASSERT_LT(before, static_cast<size_t>(info.horizon));
+    double worst = 0.0;
+    for (size_t k = 0; k < before; ++k) {
+      c.act(obs.data(), act.data());
+      env->step(act.data(), obs.data(), rew.data());
+      for (int j = 0; j < info.obj_dim; ++j) worst = std::max(worst, std::abs(g.objectives[k][j] - rew[j]));
+    }
+    std::printf("free-running steps 0..%zu against evaluation: largest difference %g\n", before, worst);
+    EXPECT_EQ(worst, 0.0);
   }
 
   // back through the service
