@@ -27,6 +27,7 @@
 #include "pgmorl_msgs/ExtraObservation.h"
 #include "pgmorl_sim/policy_controller.h"
 #include "pgmorl_sim/robot_io.h"
+#include "pgmorl_sim/robot_msgs.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -129,29 +130,13 @@ std::vector<double> throughTopics(const std::string& problem, const std::string&
     if (l.has_root) {
       nav_msgs::Odometry o;
       o.header.stamp = stamp;
-      o.pose.pose.position.x = s.root.position[0];
-      o.pose.pose.position.y = s.root.position[1];
-      o.pose.pose.position.z = s.root.position[2];
-      o.pose.pose.orientation.w = s.root.quat[0];
-      o.pose.pose.orientation.x = s.root.quat[1];
-      o.pose.pose.orientation.y = s.root.quat[2];
-      o.pose.pose.orientation.z = s.root.quat[3];
-      o.twist.twist.linear.x = s.root.linear[0];
-      o.twist.twist.linear.y = s.root.linear[1];
-      o.twist.twist.linear.z = s.root.linear[2];
-      o.twist.twist.angular.x = s.root.angular[0];
-      o.twist.twist.angular.y = s.root.angular[1];
-      o.twist.twist.angular.z = s.root.angular[2];
+      pgmorl_sim::toMsg(s.root, o);
       od.publish(o);
     }
     if (!l.extra_fields.empty()) {
       pgmorl_msgs::ExtraObservation e;
       e.header.stamp = stamp;
-      e.fields = l.extra_fields;
-      for (const auto& f : s.extras) {
-        e.sizes.push_back(static_cast<uint32_t>(f.size()));
-        e.data.insert(e.data.end(), f.begin(), f.end());
-      }
+      pgmorl_sim::toMsg(l, s.extras, e);
       ex.publish(e);
     }
     sensor_msgs::JointState j;

@@ -47,6 +47,7 @@
 #include "pgmorl_msgs/SetPreference.h"
 #include "pgmorl_sim/policy_controller.h"
 #include "pgmorl_sim/robot_io.h"
+#include "pgmorl_sim/robot_msgs.h"
 
 namespace {
 
@@ -349,21 +350,8 @@ class PolicyNode {
     const sensor_msgs::JointState::ConstPtr js = joints_;
     joints_.reset();
     try {
-      builder_->setJoints(js->name, js->position, js->velocity);
-      if (layout.has_root) {
-        pgmorl_sim::RootState r;
-        const auto& p = odom_->pose.pose;
-        const auto& t = odom_->twist.twist;
-        const double pos[3] = {p.position.x, p.position.y, p.position.z};
-        const double q[4] = {p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z};
-        const double lin[3] = {t.linear.x, t.linear.y, t.linear.z}, ang[3] = {t.angular.x, t.angular.y, t.angular.z};
-        std::copy(pos, pos + 3, r.position);
-        std::copy(q, q + 4, r.quat);
-        std::copy(lin, lin + 3, r.linear);
-        std::copy(ang, ang + 3, r.angular);
-        builder_->setRoot(r);
-      }
-      if (!layout.extra_fields.empty()) builder_->setExtras(extra_->fields, extra_->sizes, extra_->data);
+      pgmorl_sim::setFrom(*builder_, *js, layout.has_root ? odom_.get() : nullptr,
+                          layout.extra_fields.empty() ? nullptr : extra_.get());
       builder_->observe(obs_.data());
     } catch (const std::exception& e) {
       ROS_ERROR_THROTTLE(1.0, "policy_node: observation refused: %s; no command for it, the policy stays", e.what());

@@ -17,6 +17,13 @@
 #include "pgmorl/policy_state.h"
 #include "pgmorl_sim/env.h"
 
+#ifndef POLICY_NODE_BIN
+#error "POLICY_NODE_BIN must be defined"
+#endif
+#ifndef FIXTURE_DIR
+#error "FIXTURE_DIR must be defined"
+#endif
+
 namespace policy_node_test {
 
 // A child process, stopped (SIGINT, then SIGKILL) when it goes out of scope.

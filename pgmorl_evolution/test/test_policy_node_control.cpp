@@ -29,12 +29,6 @@
 #include "pgmorl/policy_state.h"
 #include "policy_node_support.h"
 
-#ifndef POLICY_NODE_BIN
-#error "POLICY_NODE_BIN must be defined"
-#endif
-#ifndef FIXTURE_DIR
-#error "FIXTURE_DIR must be defined"
-#endif
 
 namespace fs = std::filesystem;
 using policy_node_test::Child;

@@ -23,12 +23,6 @@
 #ifndef ROBOT_SIM_BIN
 #error "ROBOT_SIM_BIN must be defined"
 #endif
-#ifndef POLICY_NODE_BIN
-#error "POLICY_NODE_BIN must be defined"
-#endif
-#ifndef FIXTURE_DIR
-#error "FIXTURE_DIR must be defined"
-#endif
 
 namespace fs = std::filesystem;
 using policy_node_test::Child;

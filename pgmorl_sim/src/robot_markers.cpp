@@ -16,6 +16,7 @@
 #include "pgmorl/ros/params.h"
 #include "pgmorl_sim/env.h"
 #include "pgmorl_sim/robot_io.h"
+#include "pgmorl_sim/robot_msgs.h"
 
 namespace {
 
@@ -133,15 +134,9 @@ int main(int argc, char** argv) {
     ros::Subscriber od;
     if (state.layout().has_root)
       od = rnh.subscribe<nav_msgs::Odometry>("odom", 1, [&](const nav_msgs::Odometry::ConstPtr& m) {
-        pgmorl_sim::RootState r;
-        const auto& p = m->pose.pose;
-        r.position[0] = p.position.x;
-        r.position[1] = p.position.y;
-        r.position[2] = p.position.z;
-        r.quat[0] = p.orientation.w;
-        r.quat[1] = p.orientation.x;
-        r.quat[2] = p.orientation.y;
-        r.quat[3] = p.orientation.z;
+        pgmorl_sim::RootState r = pgmorl_sim::fromMsg(*m);
+        std::fill(r.linear, r.linear + 3, 0.0);  // drawing needs the pose only
+        std::fill(r.angular, r.angular + 3, 0.0);
         try {
           state.setRoot(r);
         } catch (const std::exception& e) {

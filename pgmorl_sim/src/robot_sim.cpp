@@ -37,6 +37,7 @@
 #include "pgmorl_msgs/ExtraObservation.h"
 #include "pgmorl_sim/env.h"
 #include "pgmorl_sim/robot_io.h"
+#include "pgmorl_sim/robot_msgs.h"
 
 namespace {
 
@@ -200,31 +201,14 @@ class RobotSim {
       od.header.stamp = stamp;
       od.header.frame_id = frame_id_;
       od.child_frame_id = layout_.root_body;
-      od.pose.pose.position.x = root.position[0];
-      od.pose.pose.position.y = root.position[1];
-      od.pose.pose.position.z = root.position[2];
-      od.pose.pose.orientation.w = root.quat[0];
-      od.pose.pose.orientation.x = root.quat[1];
-      od.pose.pose.orientation.y = root.quat[2];
-      od.pose.pose.orientation.z = root.quat[3];
-      od.twist.twist.linear.x = root.linear[0];
-      od.twist.twist.linear.y = root.linear[1];
-      od.twist.twist.linear.z = root.linear[2];
-      od.twist.twist.angular.x = root.angular[0];
-      od.twist.twist.angular.y = root.angular[1];
-      od.twist.twist.angular.z = root.angular[2];
+      pgmorl_sim::toMsg(root, od);
       odom_pub_.publish(od);
     }
     if (!layout_.extra_fields.empty()) {
       pgmorl_msgs::ExtraObservation ex;
       ex.header.stamp = stamp;
-      ex.fields = layout_.extra_fields;
       // the data is only read here; readExtras takes mjData* because dataField serves both directions
-      const auto fields = pgmorl_sim::readExtras(layout_, model_.get(), const_cast<mjData*>(env_->data()));
-      for (const auto& f : fields) {
-        ex.sizes.push_back(static_cast<uint32_t>(f.size()));
-        ex.data.insert(ex.data.end(), f.begin(), f.end());
-      }
+      pgmorl_sim::toMsg(layout_, pgmorl_sim::readExtras(layout_, model_.get(), const_cast<mjData*>(env_->data())), ex);
       extra_pub_.publish(ex);
     }
     // joint states last: a controller that acts on the joint state then finds the rest already there
