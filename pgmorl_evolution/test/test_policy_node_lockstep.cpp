@@ -7,7 +7,9 @@
 // Humanoid-v2 (free root, reset noise from the seed, extra observation fields).
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64MultiArray.h>
+#include <std_msgs/UInt64.h>
 
 #include <filesystem>
 #include <mutex>
@@ -17,6 +19,7 @@
 #include "pgmorl/analysis/continuous_front.h"
 #include "pgmorl/policy_pick.h"
 #include "pgmorl_msgs/ActivePolicy.h"
+#include "pgmorl_sim/robot_io.h"
 #include "pgmorl_sim/rollout.h"
 #include "policy_node_support.h"
 
@@ -153,6 +156,61 @@ TEST(PolicyNodeLockstep, FreshHopperPolicyMatchesEvaluation) { freshCase("hopper
 // differ in the last bits; the observation is rounded to float by the normaliser, which absorbs it
 TEST(PolicyNodeLockstep, FreshAntPolicyMatchesEvaluation) { freshCase("ant", "MO-Ant-v2", 6, 2, 4); }
 TEST(PolicyNodeLockstep, FreshHumanoidPolicyMatchesEvaluation) { freshCase("humanoid", "MO-Humanoid-v2", 8, 3, 9); }
+
+// The missed-step count: observations stamped 0, dt, 2 dt, 5 dt, 6 dt, 10 dt (steps 3, 4, 7, 8, 9
+// never seen) give six commands and ~missed_steps 5. The test stands in for the robot.
+TEST(PolicyNodeLockstep, StampGapsAreReportedAsMissedSteps) {
+  ros::NodeHandle nh;
+  const std::string ns = "/robot_gap";
+  std::mutex mu;
+  int commands = 0;
+  uint64_t missed = 0;
+  ros::Subscriber cmd = nh.subscribe<std_msgs::Float64MultiArray>(ns + "/command", 10,
+      [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        commands += m->data.size() == 6;
+      });
+  ros::Subscriber ms = nh.subscribe<std_msgs::UInt64>("/policy_gap/missed_steps", 10,
+      [&](const std_msgs::UInt64::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        missed = m->data;
+      });
+  ros::Publisher js = nh.advertise<sensor_msgs::JointState>(ns + "/joint_states", 10);
+  const std::string log = "/tmp/pgmorl_lockstep_policy_gap.log";
+  Child node({POLICY_NODE_BIN, "__name:=policy_gap", "_problem:=" + kCheetah, "_run:=" FIXTURE_DIR "/half_cheetah_quick",
+              "_robot_namespace:=" + ns},
+             log);
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (ros::WallTime::now() < end && (js.getNumSubscribers() == 0 || cmd.getNumPublishers() == 0))
+    ros::WallDuration(0.01).sleep();
+  ASSERT_GT(js.getNumSubscribers(), 0u) << policy_node_test::readText(log);
+  auto env = pgmorl_sim::makeEnv(kCheetah);
+  const pgmorl_sim::RobotLayout l = pgmorl_sim::robotLayout(env->info(), env->model());
+  std::vector<double> obs(env->info().obs_dim);
+  env->reset(0, obs.data());
+  const double dt = env->info().dt;
+  int sent = 0;
+  for (int k : {0, 1, 2, 5, 6, 10}) {
+    sensor_msgs::JointState m;
+    m.header.stamp = ros::Time(100.0) + ros::Duration(k * dt);
+    m.name = l.joint_names;
+    pgmorl_sim::readJoints(l, env->data(), m.position, m.velocity);
+    js.publish(m);
+    ++sent;
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(5.0);
+    while (ros::WallTime::now() < until) {  // one at a time: the node's queue holds one observation
+      {
+        std::lock_guard<std::mutex> lk(mu);
+        if (commands >= sent) break;
+      }
+      ros::WallDuration(0.005).sleep();
+    }
+  }
+  ros::WallDuration(0.3).sleep();
+  std::lock_guard<std::mutex> lk(mu);
+  EXPECT_EQ(commands, 6);
+  EXPECT_EQ(missed, 5u);
+}
 
 }  // namespace
 
