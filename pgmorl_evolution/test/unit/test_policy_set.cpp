@@ -96,9 +96,13 @@ TEST_F(PolicySetTest, FamiliesFromTheAnalysis) {
   const auto res = s.choose(r);
   ASSERT_TRUE(res.success) << res.message;
   EXPECT_EQ(res.num_families, 2);
-  for (size_t c = 0; c < res.corner_ids.size(); ++c)
-    for (size_t e = 0; e < s.size(); ++e)
-      if (s.manifest().entries[e].policy_id == res.corner_ids[c]) EXPECT_EQ(res.corner_families[c], fam[e]);
+  for (size_t c = 0; c < res.corner_ids.size(); ++c) {
+    for (size_t e = 0; e < s.size(); ++e) {
+      if (s.manifest().entries[e].policy_id == res.corner_ids[c]) {
+        EXPECT_EQ(res.corner_families[c], fam[e]);
+      }
+    }
+  }
   // a stale file (ids of another archive)
   std::ofstream(dir_ / "run" / "policies" / "families.csv") << "policy_id,family,embed_x,embed_y\n1,0,0,0\n2,0,0,0\n";
   expectRefused(kCheetah, "families.csv");
