@@ -195,14 +195,15 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   pgmorl_executable(PGMORL_ROBOT_SIM_PATH pgmorl_sim robot_sim)
+  pgmorl_executable(PGMORL_RUN_POLICY_PATH pgmorl_sim run_policy)
   set(PGMORL_POLICY_NODE_DEFS ROBOT_SIM_BIN="${PGMORL_ROBOT_SIM_PATH}" POLICY_NODE_BIN="$<TARGET_FILE:policy_node>"
-    FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+    RUN_POLICY_BIN="${PGMORL_RUN_POLICY_PATH}" FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   # lockstep closed loop through topics against in-process evaluation, bit for bit
   add_rostest_gtest(test_policy_node_lockstep test/policy_node_lockstep.test test/test_policy_node_lockstep.cpp)
   target_link_libraries(test_policy_node_lockstep pgmorl_evolution_core ${catkin_LIBRARIES})
   target_compile_definitions(test_policy_node_lockstep PRIVATE ${PGMORL_POLICY_NODE_DEFS})
   add_dependencies(test_policy_node_lockstep policy_node)
-  pgmorl_depend_on(test_policy_node_lockstep robot_sim)
+  pgmorl_depend_on(test_policy_node_lockstep robot_sim run_policy)
   # control.launch as a user runs it: the weight switched live; bad input live and at start
   add_rostest_gtest(test_policy_node_control test/policy_node_control.test test/test_policy_node_control.cpp)
   target_link_libraries(test_policy_node_control ${catkin_LIBRARIES})

@@ -1,6 +1,6 @@
 // rostest (policy_node_lockstep.test): a closed loop policy_node <-> robot_sim in lockstep mode,
 // through the standard topics, gives the same episode objectives and lengths as in-process
-// evaluation (what run_policy --in_process prints) of the same policy and seeds, bit for bit:
+// evaluation of the same policy and seeds (and, for the archived policy, as run_policy prints them), bit for bit:
 // trained HalfCheetah policies of the fixture (archived by weight, and interpolated on the
 // continuous front, where the truth is the blend of the corners that ~active names) and fresh
 // policies of Hopper-v2 (planar, clipped velocities), Ant-v2 (free root through odometry) and
@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,9 @@
 
 #ifndef ROBOT_SIM_BIN
 #error "ROBOT_SIM_BIN must be defined"
+#endif
+#ifndef RUN_POLICY_BIN
+#error "RUN_POLICY_BIN must be defined"
 #endif
 
 namespace fs = std::filesystem;
@@ -126,6 +130,27 @@ TEST(PolicyNodeLockstep, ArchivedHalfCheetahPolicyMatchesEvaluation) {
   const pgmorl_sim::EvalResult truth = pgmorl_sim::evaluate(p, kCheetah, episodes, seed);
   const Loop loop = runLoop("cheetah", kCheetah, run, {"_weight:=1,0"}, episodes, seed);
   expectSame(loop, truth, episodes, seed, 2);
+  // and as the run_policy tool prints them (%.17g, which reads back to the same double)
+  const std::string log = "/tmp/pgmorl_lockstep_run_policy.log";
+  Child tool({RUN_POLICY_BIN, "__name:=run_policy_lockstep", "_problem:=" + kCheetah, "_policy:=" + entry.file,
+              "_episodes:=" + std::to_string(episodes), "_seed:=" + std::to_string(seed), "_in_process:=true"},
+             log);
+  ASSERT_EQ(tool.wait(60.0), 0) << policy_node_test::readText(log);
+  const std::string out = policy_node_test::readText(log);
+  for (int k = 0; k < episodes && k < static_cast<int>(loop.episodes.size()); ++k) {
+    const std::string head = "episode " + std::to_string(k) + " seed " + std::to_string(seed + k);
+    const size_t at = out.find(head);
+    ASSERT_NE(at, std::string::npos) << out;
+    std::istringstream line(out.substr(at, out.find('\n', at) - at));
+    std::string w;
+    int j = 0;
+    while (line >> w)
+      if (w.find('=') != std::string::npos) {
+        EXPECT_EQ(std::stod(w.substr(w.find('=') + 1)), loop.episodes[k][j]) << "run_policy " << w;
+        ++j;
+      }
+    EXPECT_EQ(j, 2);
+  }
   EXPECT_EQ(static_cast<int64_t>(loop.active.policy_id), entry.policy_id);
   EXPECT_EQ(loop.active.objectives_kind, "archived");
   EXPECT_EQ(loop.active.objectives, entry.objectives);
