@@ -207,6 +207,13 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
   EXPECT_TRUE(call.response.success) << call.response.message;
   EXPECT_EQ(call.response.active.policy_id, 315u);
   ASSERT_TRUE(waitFor([&] { return g.current().policy_id == 315; }, 5.0));
+  const size_t back = g.steps();
+  ASSERT_TRUE(waitFor([&] { return g.steps() >= back + 40; }, 10.0));
+  {
+    std::lock_guard<std::mutex> l(g.mu);
+    EXPECT_EQ(g.missed, 0u) << "policy_node missed control steps around the service's switch";
+    EXPECT_EQ(g.late, 0u) << "robot_sim stepped without a fresh command around the service's switch";
+  }
 
   // bad preferences: refused, the speed policy keeps driving
   struct Bad { std::vector<double> w; std::string says; };
