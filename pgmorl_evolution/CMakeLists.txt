@@ -4,11 +4,15 @@ project(pgmorl_evolution)
 # model with NLopt, task selection, baselines). evolution_node (ROS shell) goes in the marked
 # block at the end.
 
-find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag)
+find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim pgmorl_learner roscpp actionlib rosbag
+  std_msgs sensor_msgs nav_msgs visualization_msgs dynamic_reconfigure)
 find_package(NLopt REQUIRED)
 # the reference-trf fit takes its SVD from LAPACK's dgesdd, the routine scipy uses (src/core/trf_fit.cpp)
 find_package(LAPACK REQUIRED)
 find_package(yaml-cpp REQUIRED)
+
+# policy_node's live weight (rosrun dynamic_reconfigure dynparam set)
+generate_dynamic_reconfigure_options(cfg/PolicyNode.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -70,6 +74,9 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(evo_test_experiment PRIVATE
       PGMORL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/pgmorl_report.py"
       PGMORL_COLLECT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/collect_results.sh")
+  endif()
+  if(TARGET evo_test_policy_set)
+    target_compile_definitions(evo_test_policy_set PRIVATE FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   endif()
   if(TARGET evo_test_history)
     target_compile_definitions(evo_test_history PRIVATE PGMORL_HISTORY_BIN="$<TARGET_FILE:pgmorl_history>")
@@ -172,3 +179,36 @@ if(CATKIN_ENABLE_TESTING)
   set_tests_properties(evolution_hosts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
 # ==== end of evolution_node ====
+
+# ==== policy_node: a run's Pareto set driving a robot on standard topics ====
+add_executable(policy_node src/policy_node.cpp)
+target_link_libraries(policy_node PRIVATE pgmorl_evolution_core ${catkin_LIBRARIES})
+add_dependencies(policy_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+install(TARGETS policy_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# the latency benchmark (globbed above with the core) also runs a policy_node and speaks ROS
+if(TARGET bench_policy_latency)
+  target_link_libraries(bench_policy_latency ${catkin_LIBRARIES})
+  target_compile_definitions(bench_policy_latency PRIVATE POLICY_NODE_BIN="$<TARGET_FILE:policy_node>"
+    FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  add_dependencies(bench_policy_latency policy_node ${catkin_EXPORTED_TARGETS})
+endif()
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  pgmorl_executable(PGMORL_ROBOT_SIM_PATH pgmorl_sim robot_sim)
+  pgmorl_executable(PGMORL_RUN_POLICY_PATH pgmorl_sim run_policy)
+  set(PGMORL_POLICY_NODE_DEFS ROBOT_SIM_BIN="${PGMORL_ROBOT_SIM_PATH}" POLICY_NODE_BIN="$<TARGET_FILE:policy_node>"
+    RUN_POLICY_BIN="${PGMORL_RUN_POLICY_PATH}" FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  # lockstep closed loop through topics against in-process evaluation, bit for bit
+  add_rostest_gtest(test_policy_node_lockstep test/policy_node_lockstep.test test/test_policy_node_lockstep.cpp)
+  target_link_libraries(test_policy_node_lockstep pgmorl_evolution_core ${catkin_LIBRARIES})
+  target_compile_definitions(test_policy_node_lockstep PRIVATE ${PGMORL_POLICY_NODE_DEFS})
+  add_dependencies(test_policy_node_lockstep policy_node)
+  pgmorl_depend_on(test_policy_node_lockstep robot_sim run_policy)
+  # control.launch as a user runs it: the weight switched live; bad input live and at start
+  add_rostest_gtest(test_policy_node_control test/policy_node_control.test test/test_policy_node_control.cpp)
+  target_link_libraries(test_policy_node_control ${catkin_LIBRARIES})
+  target_compile_definitions(test_policy_node_control PRIVATE ${PGMORL_POLICY_NODE_DEFS})
+  add_dependencies(test_policy_node_control policy_node)
+  pgmorl_depend_on(test_policy_node_control robot_sim)
+endif()
+# ==== end of policy_node ====

@@ -9,6 +9,10 @@
   <depend>pgmorl</depend>
   <depend>pgmorl_msgs</depend>
   <depend>roscpp</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>libmujoco-dev</depend>
   <depend>yaml-cpp</depend>
   <test_depend>rostest</test_depend>
