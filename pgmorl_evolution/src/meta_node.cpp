@@ -114,7 +114,7 @@ NodeParams readParameters(const ros::NodeHandle& pnh)
   readParam(pnh, "config_file", p.config_file, false);
   readParam(pnh, "config_problem", p.config_problem, false);
   if (p.config_file.empty() && p.config_problem.empty())
-    badValue(pnh, "config_file", "is required (or ~config_problem, whose package provides the config)");
+    badValue(pnh, "config_file", "is missing (give it, or ~config_problem, whose package provides the config)");
   if (p.config_file.empty())
     p.config_file = pgmorl_evolution::problemConfigPath(p.config_problem);
   readParam(pnh, "output_dir", p.output_dir, true);

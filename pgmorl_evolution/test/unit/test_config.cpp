@@ -105,6 +105,29 @@ TEST(Config, EveryShippedConfigLoadsAndNamesItsRegistryProblem) {
   EXPECT_EQ(files, builtins);
 }
 
+// run.launch without config:= reads the config its problem's package keeps; for the seven that is
+// this repository's config/ (pgmorl_sim's manifest points there), found by name or file name.
+TEST(Config, AProblemsConfigIsFoundThroughTheRegistryAndMustBeOfThatProblem) {
+  for (const auto& p : pgmorl_sim::registry()) {
+    if (p.package != "pgmorl_sim") continue;
+    const std::string path = pgmorl_evolution::problemConfigPath(pgmorl_sim::fileName(p.name));
+    EXPECT_EQ(fs::path(path).filename().string(), pgmorl_sim::fileName(p.name) + ".yaml");
+    EXPECT_EQ(fs::canonical(path), fs::canonical(fs::path(kDir) / (pgmorl_sim::fileName(p.name) + ".yaml")));
+    EXPECT_EQ(pgmorl_evolution::problemConfigPath(p.name), path);
+    const auto c = loadProblemConfig(path);
+    EXPECT_NO_THROW(pgmorl_evolution::checkConfigProblem(c, path, p.name));
+  }
+  const auto swimmer = loadProblemConfig(pgmorl_evolution::problemConfigPath("swimmer_v2"));
+  try {
+    pgmorl_evolution::checkConfigProblem(swimmer, "FILE", "hopper_v3");
+    ADD_FAILURE() << "a swimmer config accepted for hopper_v3";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("FILE: is the config of problem MO-Swimmer-v2, but the run is of problem "
+                                         "MO-Hopper-v3 (problem:=hopper_v3)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(pgmorl_evolution::problemConfigPath("no_such_problem"), ConfigError);
+}
+
 TEST(Config, ProfileSizesReplaceTheLearnersAndGiveTheSchedule) {
   const auto c = loadProblemConfig(kDir + "/hopper_v3.yaml");
   const auto quick = c.run("quick");
