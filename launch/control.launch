@@ -15,6 +15,7 @@
   <arg name="lockstep" default="false" doc="robot_sim waits for each command (tests)"/>
   <arg name="seed" default="0" doc="robot_sim: episode k is reset with seed + k"/>
   <arg name="episodes" default="0" doc="robot_sim: stop after this many episodes (0: never)"/>
+  <arg name="wait_subscribers" default="0" doc="robot_sim: wait for this many subscribers of episode_objectives (tests)"/>
   <arg name="robot" default="true" doc="false: no robot_sim (a real robot provides the topics)"/>
   <arg name="rviz" default="false" doc="RViz: the robot's geoms and the front with the active point"/>
   <arg name="markers" default="$(arg rviz)" doc="robot_markers (/robot/markers) without RViz"/>
@@ -24,6 +25,7 @@
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="episodes" value="$(arg episodes)"/>
+    <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
   </node>
   <node pkg="pgmorl_evolution" type="policy_node" name="policy_node" output="screen" required="true">
     <param name="problem" value="$(arg problem)"/>

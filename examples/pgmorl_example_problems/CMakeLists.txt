@@ -19,10 +19,15 @@ install(DIRECTORY problems config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  find_package(catkin REQUIRED COMPONENTS pgmorl_sim pgmorl_msgs std_msgs)
+  include_directories(${catkin_INCLUDE_DIRS})
   # each problem's quick profile end to end through run.launch, as a user runs it
   add_rostest_gtest(test_example_quick_runs test/example_quick_runs.test test/test_example_quick_runs.cpp)
   target_link_libraries(test_example_quick_runs ${catkin_LIBRARIES})
   add_dependencies(test_example_quick_runs pgmorl_example_cpp_problems)
+  if(TARGET test_example_quick_runs)
+    target_link_libraries(test_example_quick_runs ${catkin_LIBRARIES})
+  endif()
 endif()
 
 if(CATKIN_ENABLE_TESTING)

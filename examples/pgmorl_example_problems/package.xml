@@ -9,6 +9,8 @@
   <depend>pgmorl_sim</depend>
   <exec_depend>pgmorl_evolution</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>pgmorl_msgs</test_depend>
+  <test_depend>std_msgs</test_depend>
   <export>
     <!-- read by the registry of pgmorl_sim; rospack plugins, attribute problems, of pgmorl_sim lists it -->
     <pgmorl_sim problems="${prefix}/problems.yaml"/>

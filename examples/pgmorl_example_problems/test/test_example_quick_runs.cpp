@@ -13,6 +13,11 @@
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <std_msgs/Float64MultiArray.h>
+
+#include <mutex>
+
+#include "pgmorl_msgs/ActivePolicy.h"
 
 #include "pgmorl/test_support/run_command.h"
 
@@ -111,6 +116,70 @@ TEST(ExampleProblems, CppSwimmerRadialQuickRunThroughSimNodes)
   }
 }
 
+// A plugin problem's policy as a controller: control.launch (robot_sim + policy_node on the standard
+// robot topics, lockstep) drives swimmer-radial-v0 with the archive's fastest policy; the episode's
+// objectives equal run_policy's evaluation of the policy that ~active names, to the last bit.
+TEST(ExampleProblems, PluginPolicyDrivesTheRobotLikeEvaluation)
+{
+  const std::string run = g_tmp + "/swimmer_radial_v0";  // the archive of the quick-run test above
+  ASSERT_TRUE(std::ifstream(run + "/policies/manifest.csv").good()) << "needs CppSwimmerRadialQuickRunThroughSimNodes";
+  ros::NodeHandle nh;
+  std::mutex mu;
+  std::vector<double> episode;
+  pgmorl_msgs::ActivePolicy active;
+  bool have_active = false;
+  ros::Subscriber ep = nh.subscribe<std_msgs::Float64MultiArray>(
+      "/robot/episode_objectives", 10, [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        if (episode.empty())
+          episode = m->data;
+      });
+  ros::Subscriber act = nh.subscribe<pgmorl_msgs::ActivePolicy>(
+      "/policy_node/active", 1, [&](const pgmorl_msgs::ActivePolicy::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        active = *m;
+        have_active = true;
+      });
+  // robot_sim stops stepping after one episode (and keeps its latched topics served): the launch
+  // runs in the background until the episode has arrived
+  const std::string log = g_tmp + "/control_launch.log";
+  const auto started = pgmorl::test_support::runCommand(
+      "roslaunch pgmorl control.launch problem:=swimmer_radial_v0 run:=" + run +
+      " weight:=1,0 lockstep:=true episodes:=1 wait_subscribers:=1 > " + log + " 2>&1 & echo $!");
+  const std::string pid = started.output.substr(0, started.output.find('\n'));
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(60.0);
+  while (ros::WallTime::now() < end)
+  {
+    {
+      std::lock_guard<std::mutex> l(mu);
+      if (!episode.empty() && have_active)
+        break;
+    }
+    ros::WallDuration(0.02).sleep();
+  }
+  pgmorl::test_support::runCommand("kill -INT " + pid + "; while kill -0 " + pid + " 2>/dev/null; do sleep 0.1; done");
+  std::ifstream lf(log);
+  std::stringstream o;
+  o << lf.rdbuf();
+  std::lock_guard<std::mutex> l(mu);
+  ASSERT_TRUE(have_active) << o.str();
+  ASSERT_EQ(episode.size(), 4u) << o.str();  // 2 objective sums, length, seed
+  EXPECT_EQ(active.problem, "swimmer-radial-v0");
+  EXPECT_EQ(episode[2], 500.0);
+  EXPECT_EQ(episode[3], 0.0);
+  const auto e = pgmorl::test_support::runCommand(
+      "rosrun pgmorl_sim run_policy _problem:=swimmer-radial-v0 _in_process:=true _episodes:=1 _seed:=0 _policy:=" + run +
+      "/policies/" + std::to_string(active.policy_id) + ".policy");
+  ASSERT_EQ(e.status, 0) << e.output;
+  const std::string key0 = "episode 0 seed 0 length 500: Radial Speed=", key1 = " Energy Efficiency=";
+  const auto a0 = e.output.find(key0);
+  ASSERT_NE(a0, std::string::npos) << e.output;
+  const auto a1 = e.output.find(key1, a0);
+  ASSERT_NE(a1, std::string::npos) << e.output;
+  EXPECT_EQ(std::strtod(e.output.c_str() + a0 + key0.size(), nullptr), episode[0]) << e.output;
+  EXPECT_EQ(std::strtod(e.output.c_str() + a1 + key1.size(), nullptr), episode[1]) << e.output;
+}
+
 // The tools beyond run.launch, each on a problem that pgmorl's sources do not know: META, learners
 // started apart with learners.launch, an experiment plan, pgmorl_analyze; and a config of another
 // problem refused before anything runs.
@@ -174,5 +243,7 @@ int main(int argc, char** argv)
   pnh.getParam("script", g_script);
   char tmpl[] = "/tmp/pgmorl_examples_XXXXXX";
   g_tmp = mkdtemp(tmpl);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
   return RUN_ALL_TESTS();
 }
