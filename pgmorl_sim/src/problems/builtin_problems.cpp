@@ -176,10 +176,6 @@ class Humanoid : public Env {
 };
 
 
-template <class E>
-std::unique_ptr<Env> create(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
-  return createEnvOf<E>(info, std::move(model));
-}
 std::unique_ptr<Env> createHopperV2(const ProblemInfo& info, std::shared_ptr<const mjModel> model) {
   return std::unique_ptr<Env>(new Hopper(info, std::move(model), false));
 }
@@ -231,20 +227,20 @@ static std::vector<ProblemInfo> builtinRegistry() {
     // name, model, obs, act, objectives, action bounds, horizon, frame_skip, timestep, nq nv nu nbody, Env
     const Entry entries[] = {
         {"MO-HalfCheetah-v2", "half_cheetah.xml", 17, 6, speed_energy, fill(6, -1), fill(6, 1), 500, 5, 0.01,
-         9, 9, 6, 8, &create<HalfCheetah>},
+         9, 9, 6, 8, &createEnvOf<HalfCheetah>},
         {"MO-Hopper-v2", "hopper.xml", 11, 3, {"Running Speed", "Jumping Height"}, {-2, -2, -4}, {2, 2, 4}, 500, 5,
          0.002, 6, 6, 3, 5, &createHopperV2},
         {"MO-Hopper-v3", "hopper.xml", 11, 3, {"Running Speed", "Jumping Height", "Energy Efficiency"},
          {-2, -2, -4}, {2, 2, 4}, 500, 5, 0.002, 6, 6, 3, 5, &createHopperV3},
         {"MO-Swimmer-v2", "swimmer.xml", 8, 2, speed_energy, fill(2, -1), fill(2, 1), 500, 4, 0.01,
-         5, 5, 2, 4, &create<Swimmer>},
+         5, 5, 2, 4, &createEnvOf<Swimmer>},
         {"MO-Ant-v2", "ant.xml", 27, 8, {"X-Axis Speed", "Y-Axis Speed"}, fill(8, -1), fill(8, 1), 500, 5, 0.01,
-         15, 14, 8, 14, &create<Ant>},
+         15, 14, 8, 14, &createEnvOf<Ant>},
         {"MO-Walker2d-v2", "walker2d.xml", 17, 6, speed_energy, fill(6, -1), fill(6, 1), 500, 4, 0.002,
-         9, 9, 6, 8, &create<Walker2d>},
+         9, 9, 6, 8, &createEnvOf<Walker2d>},
         // Humanoid: the bounds are the model's ctrlrange, applied by MuJoCo only
         {"MO-Humanoid-v2", "humanoid.xml", 376, 17, speed_energy, fill(17, -0.4), fill(17, 0.4), 1000, 5, 0.003,
-         24, 23, 17, 14, &create<Humanoid>},
+         24, 23, 17, 14, &createEnvOf<Humanoid>},
     };
     std::vector<ProblemInfo> v;
     for (const Entry& e : entries) v.push_back(toInfo(e));
