@@ -18,6 +18,9 @@ catkin_package(
   DEPENDS EIGEN3
   CFG_EXTRAS pgmorl-extras.cmake)
 
+# the workspace's setup.bash keeps a bare roslaunch on the loopback (ROS_IP=127.0.0.1 unless chosen)
+catkin_add_env_hooks(10.pgmorl_loopback SHELLS sh DIRECTORY ${PROJECT_SOURCE_DIR}/cmake/env-hooks)
+
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
 # catkin headers are added per target (pgmorl_ros only), so pgmorl_core cannot pick up ROS by accident
 
@@ -90,7 +93,9 @@ if(CATKIN_ENABLE_TESTING)
   # the scripts' ROS environment keeps the master and the nodes on the loopback (real roscore, ss)
   catkin_add_gtest(test_loopback test/ros/test_loopback.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   if(TARGET test_loopback)
-    target_compile_definitions(test_loopback PRIVATE PGMORL_REPO="${PROJECT_SOURCE_DIR}")
+    target_compile_definitions(test_loopback PRIVATE PGMORL_REPO="${PROJECT_SOURCE_DIR}"
+                                                     PGMORL_DEVEL_SETUP="${CATKIN_DEVEL_PREFIX}/setup.bash")
+    add_dependencies(test_loopback front_markers)
   endif()
   # ROS-linked tests (converters) live under test/ros/ and link pgmorl_ros
   catkin_add_gtest(test_ros_conversions test/ros/test_ros_conversions.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -11,4 +11,5 @@ export ROS_HOME=${ROS_HOME:-$PGMORL_WS/ros_home}
 if [[ -z "${ROS_IP:-}" && -z "${ROS_HOSTNAME:-}" ]]; then
   export ROS_IP=127.0.0.1
 fi
-export ROS_MASTER_URI=${ROS_MASTER_URI:-http://127.0.0.1:11311}
+# ROS_MASTER_URI is left as the user set it: launch_checked.sh gives each run a master of its own on a
+# free port unless the user named one.
