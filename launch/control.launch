@@ -19,7 +19,7 @@
   <arg name="robot" default="true" doc="false: no robot_sim (a real robot provides the topics)"/>
   <arg name="rviz" default="false" doc="RViz: the robot's geoms and the front with the active point"/>
   <arg name="markers" default="$(arg rviz)" doc="robot_markers (/robot/markers) without RViz"/>
-  <node if="$(arg robot)" pkg="pgmorl_sim" type="robot_sim" name="robot_sim" output="screen" required="true">
+  <node clear_params="true" if="$(arg robot)" pkg="pgmorl_sim" type="robot_sim" name="robot_sim" output="screen" required="true">
     <param name="problem" value="$(arg problem)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
@@ -27,7 +27,7 @@
     <param name="episodes" value="$(arg episodes)"/>
     <param name="wait_subscribers" value="$(arg wait_subscribers)"/>
   </node>
-  <node pkg="pgmorl_evolution" type="policy_node" name="policy_node" output="screen" required="true">
+  <node clear_params="true" pkg="pgmorl_evolution" type="policy_node" name="policy_node" output="screen" required="true">
     <param name="problem" value="$(arg problem)"/>
     <param name="run" value="$(arg run)"/>
     <param name="weight" type="str" value="$(arg weight)"/>
@@ -36,9 +36,9 @@
     <!-- robot_sim stamps every part of one instant alike -->
     <param name="match_stamps" value="$(arg robot)"/>
   </node>
-  <node if="$(arg markers)" pkg="pgmorl_sim" type="robot_markers" name="robot_markers">
+  <node clear_params="true" if="$(arg markers)" pkg="pgmorl_sim" type="robot_markers" name="robot_markers">
     <param name="problem" value="$(arg problem)"/>
   </node>
   <!-- rviz is optional (scripts/install_deps.sh with the rviz option) -->
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pgmorl)/config/pgmorl_control.rviz"/>
+  <node clear_params="true" if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pgmorl)/config/pgmorl_control.rviz"/>
 </launch>

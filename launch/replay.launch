@@ -13,11 +13,11 @@
   <arg name="scale" default="0.001" doc="marker metres per objective unit"/>
   <arg name="frame_id" default="pgmorl_front" doc="frame of the markers (RViz fixed frame)"/>
 
-  <node pkg="pgmorl" type="front_markers" name="front_markers" output="screen">
+  <node clear_params="true" pkg="pgmorl" type="front_markers" name="front_markers" output="screen">
     <param name="scale" value="$(arg scale)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
-  <node pkg="rosbag" type="play" name="play" output="screen"
+  <node clear_params="true" pkg="rosbag" type="play" name="play" output="screen"
         args="$(eval '-q -d %s -r %s %s%s' % (delay, rate, '--wait-for-subscribers ' if wait_for_subscribers else '', bag))"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pgmorl)/config/pgmorl_front.rviz"/>
+  <node clear_params="true" if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find pgmorl)/config/pgmorl_front.rviz"/>
 </launch>

@@ -12,7 +12,7 @@
     <arg name="problem" value="$(arg problem)"/>
     <arg name="num_threads" value="1"/>
   </include>
-  <node pkg="pgmorl_sim" type="run_policy" name="run_policy" output="screen" required="true">
+  <node clear_params="true" pkg="pgmorl_sim" type="run_policy" name="run_policy" output="screen" required="true">
     <param name="problem" value="$(arg problem)"/>
     <param name="policy" value="$(arg policy)"/>
     <param name="episodes" value="$(arg episodes)"/>

@@ -43,7 +43,7 @@
   <group if="$(eval num_learners >= 7)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="6"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
   <group if="$(eval num_learners >= 8)"><include file="$(dirname)/learner_pair.launch.xml"><arg name="k" value="7"/><arg name="problem" value="$(arg problem)"/><arg name="in_process" value="$(arg in_process)"/></include></group>
 
-  <node unless="$(eval algorithm == 'meta')" pkg="pgmorl_evolution" type="evolution_node" name="evolution_node" output="screen" required="true">
+  <node clear_params="true" unless="$(eval algorithm == 'meta')" pkg="pgmorl_evolution" type="evolution_node" name="evolution_node" output="screen" required="true">
     <rosparam command="load" file="$(arg config)" if="$(eval config != '')"/>
     <param name="config_file" value="$(arg config)"/>
     <param name="config_problem" value="$(arg problem)"/>
@@ -61,7 +61,7 @@
 
   <!-- META: the same learners do its meta-batch tasks and adaptations; its budget is the PGMORL
        run's of this config and profile (META's own settings: docs/META.md, as ~parameters) -->
-  <node if="$(eval algorithm == 'meta')" pkg="pgmorl_evolution" type="meta_node" name="meta_node" output="screen" required="true">
+  <node clear_params="true" if="$(eval algorithm == 'meta')" pkg="pgmorl_evolution" type="meta_node" name="meta_node" output="screen" required="true">
     <param name="config_file" value="$(arg config)"/>
     <param name="config_problem" value="$(arg problem)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -76,8 +76,8 @@
   </node>
 
   <!-- live RViz view of the front: rviz -d $(find pgmorl)/config/pgmorl_front.rviz -->
-  <node if="$(arg markers)" pkg="pgmorl" type="front_markers" name="front_markers"/>
+  <node clear_params="true" if="$(arg markers)" pkg="pgmorl" type="front_markers" name="front_markers"/>
 
-  <node if="$(arg record)" pkg="pgmorl_evolution" type="record_front.sh" name="front_recorder"
+  <node clear_params="true" if="$(arg record)" pkg="pgmorl_evolution" type="record_front.sh" name="front_recorder"
         args="$(eval output_dir + (' front_resumed.bag' if resume else ' front.bag'))"/>
 </launch>

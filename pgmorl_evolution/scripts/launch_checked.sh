@@ -8,11 +8,33 @@
 #   roslaunch's own status otherwise (e.g. 1 for an unknown launch file or bad launch args).
 # Ctrl-C stops the run as with plain roslaunch (roslaunch shuts the nodes down itself, which it does
 # not report as a death; the last checkpoint lets `resume:=true` continue).
-# Usage: launch_checked.sh PACKAGE FILE.launch [arg:=value ...]
+#
+# Each run gets a master of its own on a free port, so that two runs started side by side never
+# share one: on a shared master their nodes have the same names (the second replaces the first's),
+# and the end of the first run takes the master, and so the other run, down with it. A user who
+# wants runs on one master points them at it: `-p PORT` among the arguments, or ROS_MASTER_URI set to
+# anything but the stock default http://localhost:11311 (which a workspace's setup.bash sets when
+# nothing was chosen; hosts across a network always name their master explicitly). The chosen master
+# is printed, with the line to export to watch the run (rostopic, rviz).
+# Usage: launch_checked.sh PACKAGE FILE.launch [arg:=value ...] [-p PORT]
 set -uo pipefail
 if [[ $# -lt 2 ]]; then
-  echo "usage: $(basename "$0") PACKAGE FILE.launch [arg:=value ...]" >&2
+  echo "usage: $(basename "$0") PACKAGE FILE.launch [arg:=value ...] [-p PORT]" >&2
   exit 2
+fi
+chosen_port=false
+for a in "$@"; do
+  [[ "$a" == -p || "$a" == --port || "$a" == --port=* ]] && chosen_port=true
+done
+if ! $chosen_port && [[ -z "${ROS_MASTER_URI:-}" || "$ROS_MASTER_URI" == http://localhost:11311 ||
+  "$ROS_MASTER_URI" == http://localhost:11311/ ]]; then
+  # a port the kernel has just handed out and released: free now, and not handed out again soon
+  port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])') ||
+    { echo "launch_checked: could not find a free port for the run's master" >&2; exit 1; }
+  host=${ROS_IP:-${ROS_HOSTNAME:-127.0.0.1}}
+  export ROS_MASTER_URI="http://$host:$port"
+  set -- "$@" -p "$port"
+  echo "launch_checked: this run's master is $ROS_MASTER_URI (to watch it: export ROS_MASTER_URI=$ROS_MASTER_URI)"
 fi
 log=$(mktemp "${TMPDIR:-/tmp}/pgmorl_launch.XXXXXX.log")
 trap 'rm -f "$log"' EXIT

@@ -9,7 +9,7 @@
   <include file="$(find pgmorl_sim)/launch/sim.launch" if="$(eval with_sim and not in_process)">
     <arg name="problem" value="$(arg problem)"/>
   </include>
-  <node pkg="pgmorl_learner" type="learner_node" name="$(arg name)" output="screen" required="true">
+  <node clear_params="true" pkg="pgmorl_learner" type="learner_node" name="$(arg name)" output="screen" required="true">
     <param name="problem" value="$(arg problem)"/>
     <param name="in_process" value="$(arg in_process)"/>
     <param name="sim_node" value="$(arg sim_node)"/>

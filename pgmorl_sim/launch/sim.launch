@@ -10,7 +10,7 @@
   <arg name="max_episodes" default="100"/>
   <arg name="session_idle_timeout" default="600.0"/>
   <arg name="session_reclaim_idle" default="60.0"/>
-  <node pkg="pgmorl_sim" type="sim_node" name="$(arg name)" output="screen" required="true">
+  <node clear_params="true" pkg="pgmorl_sim" type="sim_node" name="$(arg name)" output="screen" required="true">
     <param name="problem" value="$(arg problem)"/>
     <param name="num_threads" value="$(arg num_threads)"/>
     <param name="seed" value="$(arg seed)"/>
