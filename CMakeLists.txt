@@ -24,10 +24,25 @@ catkin_add_env_hooks(10.pgmorl_loopback SHELLS sh DIRECTORY ${PROJECT_SOURCE_DIR
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
 # catkin headers are added per target (pgmorl_ros only), so pgmorl_core cannot pick up ROS by accident
 
+# ---- build provenance: the commit (and whether tracked files differed from it), compiler and flags,
+# as text in the package's share folder, brought up to date by every build; the runs copy it into
+# their folders (pgmorl::buildInfo) ----
+string(TOUPPER "${CMAKE_BUILD_TYPE}" PGMORL_BUILD_TYPE_UPPER)
+set(PGMORL_BUILD_INFO ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/build_info.txt)
+add_custom_target(pgmorl_build_info ALL
+  COMMAND ${CMAKE_COMMAND} -DREPO=${PROJECT_SOURCE_DIR} -DOUT=${PGMORL_BUILD_INFO}
+          "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${PGMORL_BUILD_TYPE_UPPER}}"
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  VERBATIM)
+
 # ---- core library (ROS-free: Eigen + std only) ----
 file(GLOB PGMORL_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(pgmorl_core ${PGMORL_CORE_SOURCES})
 target_link_libraries(pgmorl_core Eigen3::Eigen)
+set_source_files_properties(src/core/build_info.cpp PROPERTIES
+  COMPILE_DEFINITIONS "PGMORL_BUILD_INFO_PATH=\"${PGMORL_BUILD_INFO}\"")
+add_dependencies(pgmorl_core pgmorl_build_info)
 
 # ---- Pareto analysis library (ROS-free: families by embedding + k-means, continuous front with
 # qhull's Delaunay triangulation, policy blending); exported with the package (the evolution's ~pick
