@@ -50,6 +50,11 @@ struct CheckpointPolicy {
 
 struct Checkpoint {
   RunIdentity identity;
+  // Every setting the run was started with, flattened and sorted ("learner/lr" -> "0.0003"; see
+  // flattenConfig in config.h), and the code version that ran it (pgmorl::BuildInfo::codeVersion).
+  // Empty in a checkpoint of format 1, which recorded only the identity.
+  std::vector<std::pair<std::string, std::string>> settings;
+  std::string code_version;
   std::vector<int64_t> root_ids;                        // warm-up roots, grid order
   pgmorl::Front root_objectives;                        // their evaluated F
   std::vector<std::vector<std::vector<Snapshot>>> stages;  // [stage][task][iteration] fed to finishStage

@@ -47,6 +47,20 @@ struct ConfigValue {
   std::string shown() const;                               // the value as text (at most 80 characters)
 };
 
+// The tree's scalars as sorted "path" -> "value" pairs: map keys joined by '/', list items as
+// "path[k]", values in one canonical text (booleans true/false, integers in decimal, floats with 17
+// significant digits, strings quoted), so a file and the same file loaded into ROS parameters give
+// the same pairs. Top-level keys in `skip_top` are left out.
+std::vector<std::pair<std::string, std::string>> flattenConfig(const ConfigValue& root,
+                                                               const std::set<std::string>& skip_top = {});
+// "" when two sorted flattenings are equal, else the first key that differs:
+// "<key>: checkpoint <a>, this run <b>" (a side that lacks the key says "(absent)").
+std::string settingsMismatch(const std::vector<std::pair<std::string, std::string>>& checkpoint,
+                             const std::vector<std::pair<std::string, std::string>>& run);
+// The tree as YAML (block maps, flow lists, the canonical scalars of flattenConfig), which
+// parseYaml reads back to the same tree.
+std::string toYaml(const ConfigValue& root);
+
 // Parses YAML text; throws ConfigError naming `source` and the line on a syntax error.
 ConfigValue parseYaml(const std::string& text, const std::string& source);
 // Reads and parses a file; throws ConfigError naming it when it cannot be read.

@@ -89,6 +89,15 @@ class Run {
   // std::invalid_argument naming the problem; the Run is then unusable.
   std::vector<Task> resume(const Checkpoint& c);
 
+  // Every setting the run was started with (flattenConfig of the configuration as loaded, plus the
+  // launch's choices) and the code version running it: written into every checkpoint, and required
+  // of a resume, which is refused naming the first key that differs. With allow_other_code a resume
+  // by another code version goes on (the caller records that it did). Call before resume().
+  void recordSettings(std::vector<std::pair<std::string, std::string>> settings, std::string code_version,
+                      bool allow_other_code = false);
+  // After resume(): what it could not check or let pass, for the log ("" when nothing).
+  const std::string& resumeNote() const { return resume_note_; }
+
   // Fixes the policy ids of a stage before any result arrives: task t's snapshots get ids
   // base[t], base[t] + 1, ... (so ids do not depend on which learner finishes first).
   std::vector<int64_t> reserveIds(const std::vector<Task>& tasks);
@@ -137,6 +146,10 @@ class Run {
   uint64_t env_steps_ = 0;
   uint64_t selected_steps_ = 0;
   int failed_tasks_ = 0;
+  std::vector<std::pair<std::string, std::string>> settings_;
+  std::string code_version_;
+  bool allow_other_code_ = false;
+  std::string resume_note_;
 };
 
 }  // namespace pgmorl_evolution

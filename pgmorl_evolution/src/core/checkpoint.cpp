@@ -18,7 +18,8 @@ namespace pgmorl_evolution {
 namespace {
 
 constexpr char kMagic[8] = { 'P', 'G', 'M', 'O', 'R', 'L', 'C', 'K' };
-constexpr uint32_t kVersion = 1;
+// 2: the run's settings as loaded and its code version follow the identity; 1 (without them) still loads
+constexpr uint32_t kVersion = 2;
 
 uint64_t fnv1a(const char* data, std::size_t n) {
   uint64_t h = 1469598103934665603ULL;
@@ -251,6 +252,12 @@ void saveCheckpoint(const Checkpoint& c, const std::string& path) {
                  id.num_envs, id.eval_episodes, id.pbuffer_num, id.pbuffer_size, id.num_weight_candidates })
     w.pod<int32_t>(v);
   for (double v : { id.delta_weight, id.min_weight, id.max_weight, id.sparsity_alpha }) w.pod(v);
+  w.str(c.code_version);
+  w.pod<uint64_t>(c.settings.size());
+  for (const auto& kv : c.settings) {
+    w.str(kv.first);
+    w.str(kv.second);
+  }
   w.vec(c.root_ids);
   w.pod<uint64_t>(c.root_objectives.size());
   for (const auto& f : c.root_objectives) w.vec(f);
@@ -318,8 +325,8 @@ Checkpoint loadCheckpoint(const std::string& path) {
     head.fail("not an evolution checkpoint (bad magic or too short)");
   uint32_t version;
   std::memcpy(&version, data.data() + sizeof(kMagic), sizeof(version));
-  if (version != kVersion)
-    head.fail("checkpoint version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
+  if (version != kVersion && version != 1)
+    head.fail("checkpoint version " + std::to_string(version) + ", expected " + std::to_string(kVersion) + " or 1");
   const std::size_t body = data.size() - sizeof(uint64_t);
   uint64_t stored;
   std::memcpy(&stored, data.data() + body, sizeof(stored));
@@ -337,6 +344,14 @@ Checkpoint loadCheckpoint(const std::string& path) {
     *v = r.pod<int32_t>();
   for (double* v : { &id.delta_weight, &id.min_weight, &id.max_weight, &id.sparsity_alpha }) *v = r.pod<double>();
   const uint64_t max_items = r.left();  // every item takes at least one byte
+  if (version >= 2) {
+    c.code_version = r.str();
+    c.settings.resize(r.count(max_items));
+    for (auto& kv : c.settings) {
+      kv.first = r.str();
+      kv.second = r.str();
+    }
+  }
   c.root_ids = r.vec<int64_t>();
   c.root_objectives.resize(r.count(max_items));
   for (auto& f : c.root_objectives) f = r.vec<double>();

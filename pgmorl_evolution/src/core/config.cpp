@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -458,6 +459,128 @@ RunConfig ProblemConfig::run(const std::string& profile) const {
                                       r.budget.warmup_iterations, r.budget.update_iterations);
   r.learner.total_iterations = r.evolution.schedule.total_iters;
   return r;
+}
+
+namespace {
+
+// The canonical text of a scalar (flattenConfig, toYaml): it reads back as the same type and value.
+std::string canonical(const ConfigValue& v) {
+  switch (v.type) {
+    case ConfigValue::Type::kNull: return "~";
+    case ConfigValue::Type::kBool: return v.b ? "true" : "false";
+    case ConfigValue::Type::kInt: return std::to_string(v.i);
+    case ConfigValue::Type::kDouble: {
+      if (std::isnan(v.d)) return ".nan";
+      if (std::isinf(v.d)) return v.d > 0 ? ".inf" : "-.inf";
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", v.d);
+      std::string t = buf;
+      // YAML 1.1 needs a dot to read a float (and a signed exponent, which %g writes)
+      const auto e = t.find_first_of("eE");
+      const std::string mantissa = t.substr(0, e);
+      if (mantissa.find('.') == std::string::npos) t.insert(e == std::string::npos ? t.size() : e, ".0");
+      return t;
+    }
+    case ConfigValue::Type::kString: {
+      std::string q = "'";
+      for (char c : v.s) q += c == '\'' ? std::string("''") : std::string(1, c);
+      return q + "'";
+    }
+    default: return "";
+  }
+}
+
+void flattenInto(const ConfigValue& v, const std::string& path, std::vector<std::pair<std::string, std::string>>& out) {
+  if (v.type == ConfigValue::Type::kMap) {
+    for (const auto& kv : v.map) flattenInto(kv.second, path.empty() ? kv.first : path + "/" + kv.first, out);
+    if (v.map.empty()) out.emplace_back(path, "{}");
+  } else if (v.type == ConfigValue::Type::kList) {
+    for (std::size_t k = 0; k < v.list.size(); ++k) flattenInto(v.list[k], path + "[" + std::to_string(k) + "]", out);
+    if (v.list.empty()) out.emplace_back(path, "[]");
+  } else {
+    out.emplace_back(path, canonical(v));
+  }
+}
+
+bool isScalar(const ConfigValue& v) {
+  return v.type != ConfigValue::Type::kMap && v.type != ConfigValue::Type::kList;
+}
+
+// A value in YAML's flow style ({key: value, ...}, [a, b]).
+std::string flow(const ConfigValue& v) {
+  std::string out;
+  if (v.type == ConfigValue::Type::kMap) {
+    for (const auto& kv : v.map) out += (out.empty() ? "" : ", ") + kv.first + ": " + flow(kv.second);
+    return "{" + out + "}";
+  }
+  if (v.type == ConfigValue::Type::kList) {
+    for (const auto& e : v.list) out += (out.empty() ? "" : ", ") + flow(e);
+    return "[" + out + "]";
+  }
+  return canonical(v);
+}
+
+void yamlInto(const ConfigValue& v, int indent, std::string& out) {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  for (const auto& kv : v.map) {
+    const ConfigValue& c = kv.second;
+    out += pad + kv.first + ":";
+    if (c.type == ConfigValue::Type::kMap && !c.map.empty()) {
+      out += "\n";
+      yamlInto(c, indent + 2, out);
+    } else if (c.type == ConfigValue::Type::kMap) {
+      out += " {}\n";
+    } else if (c.type == ConfigValue::Type::kList) {
+      if (std::all_of(c.list.begin(), c.list.end(), isScalar)) {
+        out += " " + flow(c) + "\n";
+      } else {
+        out += "\n";
+        for (const auto& item : c.list) {
+          out += pad + "  - " + flow(item) + "\n";
+        }
+      }
+    } else {
+      out += " " + canonical(c) + "\n";
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> flattenConfig(const ConfigValue& root,
+                                                               const std::set<std::string>& skip_top) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (root.type == ConfigValue::Type::kMap) {
+    for (const auto& kv : root.map)
+      if (!skip_top.count(kv.first)) flattenInto(kv.second, kv.first, out);
+  } else {
+    flattenInto(root, "", out);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string settingsMismatch(const std::vector<std::pair<std::string, std::string>>& checkpoint,
+                             const std::vector<std::pair<std::string, std::string>>& run) {
+  std::size_t i = 0, j = 0;
+  while (i < checkpoint.size() || j < run.size()) {
+    if (j == run.size() || (i < checkpoint.size() && checkpoint[i].first < run[j].first))
+      return checkpoint[i].first + ": checkpoint " + checkpoint[i].second + ", this run (absent)";
+    if (i == checkpoint.size() || run[j].first < checkpoint[i].first)
+      return run[j].first + ": checkpoint (absent), this run " + run[j].second;
+    if (checkpoint[i].second != run[j].second)
+      return checkpoint[i].first + ": checkpoint " + checkpoint[i].second + ", this run " + run[j].second;
+    ++i;
+    ++j;
+  }
+  return "";
+}
+
+std::string toYaml(const ConfigValue& root) {
+  if (root.type != ConfigValue::Type::kMap) return canonical(root) + "\n";
+  std::string out;
+  yamlInto(root, 0, out);
+  return out;
 }
 
 }  // namespace pgmorl_evolution

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "pgmorl/weights.h"
+#include "pgmorl_evolution/config.h"
 
 namespace pgmorl_evolution {
 
@@ -102,9 +103,33 @@ std::vector<Task> Run::start(const RootEvaluator& evaluate, uint64_t seed) {
   return startFromRoots(roots, results);
 }
 
+void Run::recordSettings(std::vector<std::pair<std::string, std::string>> settings, std::string code_version,
+                         bool allow_other_code) {
+  std::sort(settings.begin(), settings.end());
+  settings_ = std::move(settings);
+  code_version_ = std::move(code_version);
+  allow_other_code_ = allow_other_code;
+}
+
 std::vector<Task> Run::resume(const Checkpoint& c) {
   const std::string why = c.identity.mismatch(identity_);
   if (!why.empty()) throw std::invalid_argument("the checkpoint belongs to another run (" + why + ")");
+  resume_note_.clear();
+  if (c.settings.empty()) {
+    resume_note_ = "the checkpoint records no settings (an older format): only the run's identity was checked";
+  } else if (!settings_.empty()) {
+    const std::string diff = settingsMismatch(c.settings, settings_);
+    if (!diff.empty())
+      throw std::invalid_argument("the run was started with other settings (" + diff +
+                                  "); resume with the settings it was started with, or start afresh with overwrite");
+  }
+  if (!c.settings.empty() && !settings_.empty() && c.code_version != code_version_) {
+    if (!allow_other_code_)
+      throw std::invalid_argument("the run was started by code version " + c.code_version + ", this is " +
+                                  code_version_ + "; resume with the code that started it, or set resume_other_code "
+                                  "to continue with this code");
+    resume_note_ = "continuing a run started by code version " + c.code_version + " with " + code_version_;
+  }
   std::vector<Task> tasks;
   try {
     tasks = replayCheckpoint(c, evo_);
@@ -220,6 +245,8 @@ const StoredPolicy& Run::policy(int64_t id) const {
 Checkpoint Run::checkpoint(double elapsed_seconds) const {
   Checkpoint c;
   c.identity = identity_;
+  c.settings = settings_;
+  c.code_version = code_version_;
   c.root_ids = root_ids_;
   c.root_objectives = root_f_;
   c.stages = stage_log_;

@@ -218,6 +218,43 @@ TEST(Config, ScalarsAreTypedAsPyYamlTypesThem) {
   std::remove(script.c_str());
 }
 
+// The settings a checkpoint records: flattened by hand for a small tree, and a config written back as
+// YAML (the run folder's config.yaml) reads back to the same settings for every shipped config.
+TEST(Config, SettingsFlattenCanonicallyAndRoundTripThroughYaml) {
+  using namespace pgmorl_evolution;
+  const ConfigValue t = parseYaml(
+      "problem: MO-Swimmer-v2\nlearner: {lr: 3.0e-4, gamma: 0.995, steps: 512, clip: 1.0, on: yes}\n"
+      "names: [a, 'it''s']\nempty: {}\nbig: 1.0e+20\nn: ~\n",
+      "t");
+  const std::vector<std::pair<std::string, std::string>> want = {
+      {"big", "1.0e+20"},       {"empty", "{}"},         {"learner/clip", "1.0"},
+      {"learner/gamma", "0.99500000000000000"}, {"learner/lr", "0.00029999999999999997"},
+      {"learner/on", "true"},   {"learner/steps", "512"}, {"n", "~"},
+      {"names[0]", "'a'"},      {"names[1]", "'it''s'"}, {"problem", "'MO-Swimmer-v2'"}};
+  auto got = flattenConfig(t);
+  // 0.995 has no exact binary value: its 17 digits are whatever the double prints as
+  char g[40];
+  std::snprintf(g, sizeof g, "%.17g", 0.995);
+  auto w = want;
+  w[3].second = g;
+  EXPECT_EQ(got, w);
+  EXPECT_EQ(flattenConfig(t, {"learner", "names"}).size(), 4u);  // big, empty, n, problem
+  EXPECT_EQ(settingsMismatch(got, got), "");
+  auto changed = got;
+  changed[2].second = "2.0";
+  EXPECT_EQ(settingsMismatch(got, changed), "learner/clip: checkpoint 1.0, this run 2.0");
+  EXPECT_EQ(flattenConfig(parseYaml(toYaml(t), "back")), got) << toYaml(t);
+  for (const auto& entry : fs::directory_iterator(kDir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const ConfigValue file = readYamlFile(entry.path().string());
+    const std::string yaml = toYaml(file);
+    EXPECT_EQ(flattenConfig(parseYaml(yaml, entry.path().string() + " (written back)")), flattenConfig(file))
+        << entry.path() << "\n" << yaml;
+    // and the written-back file is a config that loads
+    EXPECT_NO_THROW(parseProblemConfig(parseYaml(yaml, "back"), {"back", ""})) << entry.path();
+  }
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

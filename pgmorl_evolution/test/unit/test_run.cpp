@@ -272,6 +272,70 @@ TEST(Run, FailedTasksAndResultsThatDoNotFit) {
   EXPECT_EQ(again.failedTasks(), 1);
 }
 
+// The checkpoint carries every setting and the code version; a resume with a setting changed (one the
+// identity does not hold, e.g. the learner's lr) or by other code is refused naming it, through a
+// saved and reloaded file too.
+TEST(Run, ResumeRequiresTheSameSettingsAndCode) {
+  using Settings = std::vector<std::pair<std::string, std::string>>;
+  const Settings started = {{"seed", "3"}, {"learner/lr", "0.00029999999999999997"}, {"learner/gamma", "0.995"}};
+  pgmorl_evolution::Run run(tinySettings());
+  run.recordSettings(started, "abc123");
+  std::vector<Task> tasks = run.start(evaluateRoot, 3);
+  const auto base = run.reserveIds(tasks);
+  std::vector<std::optional<TaskResult>> results;
+  for (const Task& t : tasks) results.push_back(train(run, t, 0));
+  run.finishStage(tasks, base, results);
+  const std::string path = ::testing::TempDir() + "/settings_checkpoint.bin";
+  pgmorl_evolution::saveCheckpoint(run.checkpoint(0), path);
+  const Checkpoint c = pgmorl_evolution::loadCheckpoint(path);
+  EXPECT_EQ(c.code_version, "abc123");
+  Settings sorted = started;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(c.settings, sorted);
+
+  Settings changed = started;
+  changed[1].second = "0.0001";
+  pgmorl_evolution::Run other_lr(tinySettings());
+  other_lr.recordSettings(changed, "abc123");
+  try {
+    other_lr.resume(c);
+    ADD_FAILURE() << "a resume with another lr was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("learner/lr: checkpoint 0.00029999999999999997, this run 0.0001"),
+              std::string::npos)
+        << e.what();
+  }
+  Settings more = started;
+  more.emplace_back("learner/new_key", "1");
+  pgmorl_evolution::Run extra(tinySettings());
+  extra.recordSettings(more, "abc123");
+  try {
+    extra.resume(c);
+    ADD_FAILURE() << "a resume with an added setting was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("learner/new_key: checkpoint (absent), this run 1"), std::string::npos)
+        << e.what();
+  }
+  pgmorl_evolution::Run other_code(tinySettings());
+  other_code.recordSettings(started, "def456");
+  try {
+    other_code.resume(c);
+    ADD_FAILURE() << "a resume by other code was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("started by code version abc123, this is def456"), std::string::npos)
+        << e.what();
+  }
+  pgmorl_evolution::Run allowed(tinySettings());
+  allowed.recordSettings(started, "def456", true);
+  EXPECT_EQ(allowed.resume(c).size(), run.evolution().tasks().size());
+  EXPECT_NE(allowed.resumeNote().find("abc123"), std::string::npos) << allowed.resumeNote();
+  pgmorl_evolution::Run same(tinySettings());
+  same.recordSettings(started, "abc123");
+  same.resume(c);
+  EXPECT_EQ(same.resumeNote(), "");
+  EXPECT_EQ(same.evolution().archive().ids(), run.evolution().archive().ids());
+}
+
 // The roots as evaluation tasks (0 iterations) evaluated by the real learner's evaluate(), as a
 // learner_node does for such a goal: the same policies, ids and objectives bit for bit as the
 // in-process start, hence the same warm-up tasks.
