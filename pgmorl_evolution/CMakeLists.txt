@@ -73,7 +73,9 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET evo_test_experiment)
     target_compile_definitions(evo_test_experiment PRIVATE
       PGMORL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/pgmorl_report.py"
-      PGMORL_COLLECT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/collect_results.sh")
+      PGMORL_COLLECT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/collect_results.sh"
+      PGMORL_EXPERIMENT_BIN="$<TARGET_FILE:pgmorl_experiment>")
+    add_dependencies(evo_test_experiment pgmorl_experiment)
   endif()
   if(TARGET evo_test_policy_set)
     target_compile_definitions(evo_test_policy_set PRIVATE FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
@@ -171,6 +173,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_evolution_sim_restart ${catkin_LIBRARIES})
   add_dependencies(test_evolution_sim_restart evolution_node)
   pgmorl_depend_on(test_evolution_sim_restart learner_node sim_node)
+  # two runs side by side on one host: a master each; one killed, the other finishes; same archives
+  add_test(NAME evolution_two_runs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/two_runs.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
+  set_tests_properties(evolution_two_runs PROPERTIES TIMEOUT 900)
+  # a long-lived master: a run does not inherit the previous run's launch arguments
+  add_test(NAME evolution_params_per_run
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/params_per_run.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
+  set_tests_properties(evolution_params_per_run PROPERTIES TIMEOUT 300)
   # learners on another "host" (a network namespace joined by a veth pair) join a running evolution,
   # one joins mid-run, all of them are killed; the archive equals the one-host run's. Needs root
   # (ctest reports it skipped, exit 77, where namespaces cannot be made).

@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +21,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pgmorl_evolution/experiment.h"
@@ -66,8 +69,13 @@ void record(const Plan& plan, const PlannedRun& run, const std::string& prefix) 
               r.hypervolume, r.sparsity, r.expected_utility, r.cardinality, added ? " (row added)" : "");
 }
 
-// Runs one launch; returns its exit status (-1 when it died by a signal or could not start).
-int launch(const Plan& plan, const PlannedRun& run, bool resume, const std::string& launcher, const std::string& prefix) {
+// Runs one launch; returns its exit status (-1 when it died by a signal or could not start). With a
+// time limit, a launch that runs past it is stopped as Ctrl-C stops it (SIGINT to its process group:
+// the last checkpoint stays, so the run resumes next time), then killed if it has not ended a minute
+// later; *timed_out says so.
+int launch(const Plan& plan, const PlannedRun& run, bool resume, const std::string& launcher, const std::string& prefix,
+           bool* timed_out) {
+  *timed_out = false;
   fs::create_directories(run.dir);
   std::vector<std::string> args = {launcher, "pgmorl_evolution", "run.launch", "problem:=" + run.problem, "profile:=" + run.profile,
                                    "algorithm:=" + run.algorithm, "seed:=" + std::to_string(run.seed),
@@ -95,6 +103,21 @@ int launch(const Plan& plan, const PlannedRun& run, bool resume, const std::stri
   setpgid(pid, pid);
   g_child = pid;
   close(fds[1]);
+  std::atomic<bool> ended{false}, expired{false};
+  std::thread watchdog;
+  if (run.time_limit_s > 0) {
+    watchdog = std::thread([&] {
+      const auto t0 = std::chrono::steady_clock::now();
+      auto waited = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+      while (!ended && waited() < run.time_limit_s) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      if (ended) return;
+      expired = true;
+      kill(-pid, SIGINT);
+      const double stop_at = waited() + 60.0;
+      while (!ended && waited() < stop_at) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      if (!ended) kill(-pid, SIGKILL);
+    });
+  }
   std::ofstream log(run.dir + "/launch.log", std::ios::app);
   FILE* in = fdopen(fds[0], "r");
   char buf[8192];
@@ -125,6 +148,9 @@ int launch(const Plan& plan, const PlannedRun& run, bool resume, const std::stri
   int st = 0;
   while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
   }
+  ended = true;
+  if (watchdog.joinable()) watchdog.join();
+  *timed_out = expired;
   g_child = 0;
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
@@ -156,9 +182,11 @@ int main(int argc, char** argv) {
   }
   if (plan_path.empty()) return usage("no plan given");
   Plan plan;
+  std::optional<ExperimentLock> lock;  // held until the runner ends
   try {
     plan = loadPlan(plan_path);
     checkWritable(plan);
+    if (!dry) lock.emplace(plan.output_root);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pgmorl_experiment: %s\n", e.what());
     return 2;
@@ -190,8 +218,16 @@ int main(int argc, char** argv) {
       std::printf("%s: %s in %s\n", prefix.c_str(), state == RunState::kResumable ? "resuming" : "starting",
                   run.dir.c_str());
       const auto t0 = std::chrono::steady_clock::now();
-      const int rc = launch(plan, run, state == RunState::kResumable, launcher, prefix + " |");
+      bool timed_out = false;
+      const int rc = launch(plan, run, state == RunState::kResumable, launcher, prefix + " |", &timed_out);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (timed_out && !g_stop) {
+        ++failed;
+        std::printf("%s: STOPPED at its time limit of %.0f s; it resumes from its last checkpoint next time; the plan "
+                    "goes on\n",
+                    prefix.c_str(), run.time_limit_s);
+        continue;
+      }
       if (g_stop) {
         std::printf("%s: interrupted after %.0f s; the plan continues from its checkpoint next time\n", prefix.c_str(), s);
         break;

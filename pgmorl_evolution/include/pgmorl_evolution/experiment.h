@@ -30,6 +30,7 @@ struct PlannedRun {
   std::string profile;    // quick | paper
   std::string dir;        // run folder: <output_root>/<problem>_<profile>/<algorithm>/<seed>
   std::vector<std::pair<std::string, std::string>> launch_args;  // extra name:=value arguments
+  double time_limit_s = 0;  // wall-time limit of one launch [s]; 0: none
   std::string tag() const;  // "swimmer_v2/pgmorl/seed 0 (paper)"
 };
 
@@ -46,12 +47,14 @@ struct Plan {
 //   profile: paper                    # default for every entry (quick | paper)
 //   results: results.csv              # optional; relative paths are below output_root
 //   nice: 19                          # optional
+//   time_limit: 2h                    # optional wall-time limit of each run: seconds, or with s/m/h
 //   runs:                             # entries expand to problems x algorithms x seeds, in order
 //     - problems: [swimmer_v2, half_cheetah_v2]
 //       algorithms: [pgmorl, ra]      # default [pgmorl]
 //       seeds: [0, 1, 2]              # or "0-5"; default [0]
 //       profile: quick                # optional, overrides the plan's
 //       launch_args: {num_learners: 2}  # optional, passed to the launch file as name:=value
+//       time_limit: 90m               # optional, overrides the plan's
 // Unknown keys, unknown problems or algorithms, PFA on a 3-objective problem, bad seeds and
 // duplicate runs (same problem, algorithm, seed and profile) are PlanErrors naming the entry.
 // Nothing is created or written.
@@ -61,6 +64,23 @@ Plan loadPlan(const std::string& path);
 // Makes output_root (and the results file's folder) and checks that a file can be written
 // there; throws PlanError naming the folder otherwise.
 void checkWritable(const Plan& plan);
+
+// "90", "90s", "15m", "2h" -> seconds; throws PlanError naming `where` on anything else (<= 0 too).
+double parseDuration(const std::string& text, const std::string& where);
+
+// One runner per output root: holds an exclusive lock on <output_root>/.pgmorl_experiment.lock
+// (the kernel releases it when the process ends, however it ends) with the holder's pid inside.
+// Throws PlanError naming the root and the running runner's pid when another one holds it.
+class ExperimentLock {
+ public:
+  explicit ExperimentLock(const std::string& output_root);
+  ~ExperimentLock();
+  ExperimentLock(const ExperimentLock&) = delete;
+  ExperimentLock& operator=(const ExperimentLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 enum class RunState {
   kNew,        // nothing usable in the folder
@@ -93,13 +113,21 @@ struct ResultRow {
   double hypervolume = 0.0, sparsity = 0.0, expected_utility = 0.0;
   std::size_t cardinality = 0;
   int failed_tasks = 0;
+  // the code that ran it: provenance.txt's code_version ("A+B" when code B resumed a run of A),
+  // "unknown" for a folder without provenance
+  std::string code_version = "unknown";
 };
 std::string resultHeader();             // CSV header line (no newline)
 std::string resultLine(const ResultRow& r);  // CSV line (no newline)
-// Row of a finished run folder (run summary + manifest); throws std::runtime_error if unfinished.
+// Row of a finished run folder (run summary + manifest + provenance); throws std::runtime_error if
+// unfinished.
 ResultRow summarizeRun(const PlannedRun& run);
-// Appends the row unless the CSV already has one for the same problem/algorithm/seed/profile;
-// creates the file with its header. Returns true if a row was written.
+// Records the row: one row per problem/algorithm/seed/profile, the current one. A row of the same
+// run that differs (a run redone, or a stale copy) is replaced, duplicates are removed, a table of
+// the older header (without code_version) is rewritten with code version "unknown" for its rows;
+// the file is created with its header when missing. Written whole under a temporary name and
+// renamed. Returns true if the file changed; throws std::runtime_error naming the file on a bad
+// header or a write error (the file is then untouched).
 bool appendResult(const std::string& csv, const ResultRow& r);
 
 // Per-stage learning curve of a run folder from its stage files (<iterations>/ep/objs.txt):

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,9 +13,18 @@
 #include <set>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
 #include "pgmorl/front_io.h"
 #include "pgmorl/hypervolume.h"
 #include "pgmorl_evolution/evolution.h"
+#include "pgmorl_evolution/provenance.h"
 #include "pgmorl_evolution/schedule.h"
 #include "pgmorl_sim/env.h"
 
@@ -129,7 +139,7 @@ Plan parsePlan(const std::string& text, const std::string& file) {
     throw PlanError(file + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap()) throw PlanError(file + ": a plan is a YAML map with output_root and runs");
-  checkKeys(root, {"output_root", "profile", "results", "nice", "runs"}, file, "the plan");
+  checkKeys(root, {"output_root", "profile", "results", "nice", "time_limit", "runs"}, file, "the plan");
   Plan plan;
   plan.file = file;
   try {
@@ -149,6 +159,8 @@ Plan parsePlan(const std::string& text, const std::string& file) {
       plan.nice = root["nice"].as<int>();
       if (plan.nice < 0 || plan.nice > 19) throw PlanError(where(file, root["nice"]) + ": 'nice' must be in 0..19");
     }
+    double time_limit = 0;
+    if (root["time_limit"]) time_limit = parseDuration(root["time_limit"].as<std::string>(), where(file, root["time_limit"]));
     const YAML::Node runs = root["runs"];
     if (!runs || !runs.IsSequence() || runs.size() == 0) {
       throw PlanError(file + ": 'runs' must be a non-empty list of entries");
@@ -156,7 +168,9 @@ Plan parsePlan(const std::string& text, const std::string& file) {
     std::set<std::string> seen;
     for (const auto& e : runs) {
       if (!e.IsMap()) throw PlanError(where(file, e) + ": a run entry is a map with 'problems'");
-      checkKeys(e, {"problems", "algorithms", "seeds", "profile", "launch_args"}, file, "a run entry");
+      checkKeys(e, {"problems", "algorithms", "seeds", "profile", "launch_args", "time_limit"}, file, "a run entry");
+      const double entry_limit =
+          e["time_limit"] ? parseDuration(e["time_limit"].as<std::string>(), where(file, e["time_limit"])) : time_limit;
       if (!e["problems"]) throw PlanError(where(file, e) + ": a run entry needs 'problems'");
       const auto problems = stringList(e["problems"], file, "problems");
       const auto algorithms =
@@ -207,6 +221,7 @@ Plan parsePlan(const std::string& text, const std::string& file) {
             r.profile = prof;
             r.dir = plan.output_root + "/" + r.problem + "_" + prof + "/" + r.algorithm + "/" + std::to_string(s);
             r.launch_args = args;
+            r.time_limit_s = entry_limit;
             if (!seen.insert(r.dir).second) throw PlanError(where(file, e) + ": duplicate run " + r.tag());
             plan.runs.push_back(std::move(r));
           }
@@ -225,6 +240,46 @@ Plan loadPlan(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return parsePlan(ss.str(), path);
+}
+
+double parseDuration(const std::string& text, const std::string& where) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const std::string unit = used ? text.substr(used) : "";
+  const double scale = unit.empty() || unit == "s" ? 1 : unit == "m" ? 60 : unit == "h" ? 3600 : 0;
+  if (!used || scale == 0 || !(v > 0) || !std::isfinite(v))
+    throw PlanError(where + ": 'time_limit' must be a positive duration: seconds, or a number with s, m or h "
+                    "(e.g. 5400, 90m, 2h); got '" + text + "'");
+  return v * scale;
+}
+
+ExperimentLock::ExperimentLock(const std::string& output_root) {
+  const std::string path = output_root + "/.pgmorl_experiment.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw PlanError("cannot open the runner's lock " + path + ": " + std::strerror(errno));
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char buf[32] = {};
+    const ssize_t n = pread(fd_, buf, sizeof buf - 1, 0);
+    std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown";
+    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    throw PlanError("another pgmorl_experiment (pid " + pid + ") is running on " + output_root +
+                    "; one runner per output root (its runs and results.csv would collide)");
+  }
+  const std::string pid = std::to_string(getpid()) + "\n";
+  if (ftruncate(fd_, 0) != 0 || pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    // the lock holds without the pid; only the message of a refused second runner loses it
+  }
+}
+
+ExperimentLock::~ExperimentLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void checkWritable(const Plan& plan) {
@@ -343,7 +398,7 @@ std::size_t cardinality(const pgmorl::Front& front) {
 
 std::string resultHeader() {
   return "problem,algorithm,seed,profile,env_steps,wall_seconds,archive_size,hypervolume,sparsity,expected_utility,"
-         "cardinality,failed_tasks";
+         "cardinality,failed_tasks,code_version";
 }
 
 std::string resultLine(const ResultRow& r) {
@@ -351,7 +406,7 @@ std::string resultLine(const ResultRow& r) {
   os.precision(10);
   os << r.problem << ',' << r.algorithm << ',' << r.seed << ',' << r.profile << ',' << r.env_steps << ','
      << r.wall_seconds << ',' << r.archive_size << ',' << r.hypervolume << ',' << r.sparsity << ','
-     << r.expected_utility << ',' << r.cardinality << ',' << r.failed_tasks;
+     << r.expected_utility << ',' << r.cardinality << ',' << r.failed_tasks << ',' << r.code_version;
   return os.str();
 }
 
@@ -376,25 +431,68 @@ ResultRow summarizeRun(const PlannedRun& run) {
   r.sparsity = pgmorl::sparsity(front);
   r.expected_utility = expectedUtility(front);
   r.cardinality = cardinality(front);
+  const auto prov = readProvenance(run.dir);
+  if (prov.count("code_version") && !prov.at("code_version").empty()) {
+    r.code_version = prov.at("code_version");
+    if (prov.count("resumed_by")) {
+      std::istringstream others(prov.at("resumed_by"));
+      for (std::string v; others >> v;) r.code_version += "+" + v;
+    }
+  }
   return r;
 }
 
 bool appendResult(const std::string& csv, const ResultRow& r) {
+  const std::string header = resultHeader();
+  const std::string old_header = header.substr(0, header.rfind(','));  // before code_version
   const std::string key = r.problem + "," + r.algorithm + "," + std::to_string(r.seed) + "," + r.profile + ",";
-  bool exists = false;
+  const std::string line = resultLine(r);
+  std::vector<std::string> rows;
+  std::string before;
+  bool same = false;
   {
     std::ifstream f(csv);
-    std::string line;
-    exists = static_cast<bool>(f);
-    while (f && std::getline(f, line)) {
-      if (line.rfind(key, 0) == 0) return false;
+    if (f) {
+      std::ostringstream all;
+      all << f.rdbuf();
+      before = all.str();
+    }
+    std::istringstream in(before);
+    std::string first;
+    if (std::getline(in, first) && !first.empty()) {
+      const bool old = first == old_header;
+      if (!old && first != header)
+        throw std::runtime_error(csv + ": not a results table of this version (header '" + first + "'); nothing written");
+      int mine = 0;
+      for (std::string row; std::getline(in, row);) {
+        if (row.empty()) continue;
+        if (old) row += ",unknown";
+        if (row.rfind(key, 0) == 0) {
+          ++mine;
+          same = same || row == line;
+          continue;  // the run's row goes last, once
+        }
+        rows.push_back(row);
+      }
+      same = same && mine == 1 && !old;
     }
   }
-  std::ofstream f(csv, std::ios::app);
-  if (!f) throw std::runtime_error("cannot append to " + csv);
-  if (!exists || fs::file_size(csv) == 0) f << resultHeader() << '\n';
-  f << resultLine(r) << '\n';
-  if (!f) throw std::runtime_error("write error on " + csv);
+  if (same) return false;
+  rows.push_back(line);
+  std::string text = header + "\n";
+  for (const auto& row : rows) text += row + "\n";
+  if (text == before) return false;
+  const std::string tmp = csv + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write " + csv + " (" + tmp + ": " + std::strerror(errno) + ")");
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
+                  fsync(fileno(f)) == 0;
+  const int err = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed || std::rename(tmp.c_str(), csv.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("write error on " + csv + " (" + std::strerror(ok ? errno : err) + "); it is unchanged");
+  }
   return true;
 }
 

@@ -204,6 +204,140 @@ TEST(RunFolder, StatesSummaryManifestAndResultsTable) {
   }
 }
 
+TEST(RunFolder, ResultRowsStayOnePerRunAndCarryTheCodeVersion) {
+  const std::string d = tempDir("rows");
+  PlannedRun run;
+  run.problem = "swimmer_v2";
+  run.algorithm = "pgmorl";
+  run.seed = 1;
+  run.profile = "paper";
+  run.dir = d + "/swimmer_v2_paper/pgmorl/1";
+  writeFile(run.dir + "/policies/manifest.csv", "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n1,2,2,1,0,0,a\n");
+  writeFile(run.dir + "/run_summary.txt", "env_steps 10\nwall_seconds 1\n");
+  // a folder without provenance is marked, not guessed
+  ResultRow r = summarizeRun(run);
+  EXPECT_EQ(r.code_version, "unknown");
+  // provenance names the code; a resume by other code joins the versions
+  writeFile(run.dir + "/provenance.txt", "code_version: abc123\ncommit: abc123\ndirty: false\n");
+  EXPECT_EQ(summarizeRun(run).code_version, "abc123");
+  writeFile(run.dir + "/provenance.txt", "code_version: abc123\ncommit: abc123\nresumed_by: def456-dirty\n");
+  r = summarizeRun(run);
+  EXPECT_EQ(r.code_version, "abc123+def456-dirty");
+  EXPECT_EQ(resultLine(r).substr(resultLine(r).rfind(',') + 1), "abc123+def456-dirty");
+
+  // a table of the older header: its rows get "unknown", a duplicate of this run and its stale row go,
+  // the current row is written once, last
+  const std::string csv = d + "/results.csv";
+  const std::string old_header =
+      "problem,algorithm,seed,profile,env_steps,wall_seconds,archive_size,hypervolume,sparsity,expected_utility,"
+      "cardinality,failed_tasks";
+  writeFile(csv, old_header + "\n" + "hopper_v2,ra,0,paper,1,1,1,5,0,1,1,0\n" +
+                     "swimmer_v2,pgmorl,1,paper,9,9,9,9,9,9,9,0\n" + "swimmer_v2,pgmorl,1,paper,9,9,9,9,9,9,9,0\n");
+  EXPECT_TRUE(appendResult(csv, r));
+  EXPECT_EQ(readFile(csv), resultHeader() + "\n" + "hopper_v2,ra,0,paper,1,1,1,5,0,1,1,0,unknown\n" + resultLine(r) +
+                               "\n");
+  EXPECT_FALSE(appendResult(csv, r));  // nothing new: the file is left alone
+  // the run redone (another result): its row is replaced, not added
+  ResultRow redone = r;
+  redone.hypervolume = 7;
+  redone.code_version = "fedcba";
+  EXPECT_TRUE(appendResult(csv, redone));
+  EXPECT_EQ(readFile(csv), resultHeader() + "\n" + "hopper_v2,ra,0,paper,1,1,1,5,0,1,1,0,unknown\n" +
+                               resultLine(redone) + "\n");
+  // a file that is not a results table is refused, untouched
+  const std::string other = d + "/other.csv";
+  writeFile(other, "a,b,c\n1,2,3\n");
+  try {
+    appendResult(other, r);
+    ADD_FAILURE() << "a foreign table was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(other), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(readFile(other), "a,b,c\n1,2,3\n");
+}
+
+TEST(Plan, TimeLimitsAreDurations) {
+  EXPECT_DOUBLE_EQ(parseDuration("90", "x"), 90);
+  EXPECT_DOUBLE_EQ(parseDuration("90s", "x"), 90);
+  EXPECT_DOUBLE_EQ(parseDuration("1.5m", "x"), 90);
+  EXPECT_DOUBLE_EQ(parseDuration("2h", "x"), 7200);
+  for (const char* bad : {"", "h", "-5", "0", "5d", "5 m", "nan"}) {
+    try {
+      parseDuration(bad, "plan.yaml:3");
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const PlanError& e) {
+      EXPECT_NE(std::string(e.what()).find("plan.yaml:3: 'time_limit'"), std::string::npos) << e.what();
+    }
+  }
+  const Plan p = parsePlan(
+      "output_root: /tmp/x\ntime_limit: 2h\nruns:\n  - problems: [swimmer_v2]\n  - problems: [hopper_v2]\n"
+      "    time_limit: 90m\n",
+      "plan.yaml");
+  ASSERT_EQ(p.runs.size(), 2u);
+  EXPECT_DOUBLE_EQ(p.runs[0].time_limit_s, 7200);
+  EXPECT_DOUBLE_EQ(p.runs[1].time_limit_s, 5400);
+  EXPECT_DOUBLE_EQ(parsePlan("output_root: /tmp/x\nruns:\n  - problems: [swimmer_v2]\n").runs[0].time_limit_s, 0);
+}
+
+TEST(Runner, OneLockPerOutputRoot) {
+  const std::string root = tempDir("lock");
+  {
+    ExperimentLock first(root);
+    // a second holder (here: the same process through another open file) is refused with the pid
+    try {
+      ExperimentLock second(root);
+      ADD_FAILURE() << "a second lock on one output root was granted";
+    } catch (const PlanError& e) {
+      EXPECT_NE(std::string(e.what()).find("pid " + std::to_string(getpid())), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(root), std::string::npos) << e.what();
+    }
+  }
+  ExperimentLock again(root);  // released with its holder
+}
+
+#ifdef PGMORL_EXPERIMENT_BIN
+// The runner itself, with a launcher that only waits (a run that never ends): a second runner on the
+// same output root is refused naming the first's pid, and the first stops its run at the time limit.
+TEST(Runner, SecondRunnerRefusedAndTimeLimitStopsTheRun) {
+  using pgmorl::test_support::runCommand;
+  const std::string root = tempDir("runner");
+  const std::string launcher = root + "/slow_launcher.sh";
+  writeFile(launcher, "#!/bin/sh\nexec sleep 60\n");
+  ASSERT_EQ(runCommand("chmod +x " + launcher).status, 0);
+  const std::string plan = root + "/plan.yaml";
+  writeFile(plan, "output_root: " + root + "/out\ntime_limit: 3s\nruns:\n  - problems: [swimmer_v2]\n");
+  const std::string bin = PGMORL_EXPERIMENT_BIN;
+  const std::string log = root + "/first.log";
+  ASSERT_EQ(runCommand("setsid " + bin + " " + plan + " --launcher " + launcher + " > " + log + " 2>&1 & echo $! > " +
+                       root + "/first.pid")
+                .status,
+            0);
+  // the first runner holds the lock once its pid is in the lock file (polled, up to 10 s)
+  const std::string lock = root + "/out/.pgmorl_experiment.lock";
+  std::string pid;
+  for (int i = 0; i < 200 && pid.empty(); ++i) {
+    std::ifstream f(lock);
+    std::getline(f, pid);
+    if (pid.empty()) usleep(50000);
+  }
+  ASSERT_FALSE(pid.empty()) << readFile(log);
+  const auto second = runCommand(bin + " " + plan + " --launcher " + launcher);
+  EXPECT_EQ(second.status, 2) << second.output;
+  EXPECT_NE(second.output.find("another pgmorl_experiment (pid " + pid + ") is running on " + root + "/out"),
+            std::string::npos)
+      << second.output;
+  // the first ends by itself: its run stopped at 3 s (SIGINT to the launcher's group), counted failed
+  std::string out;
+  for (int i = 0; i < 400; ++i) {  // up to 20 s
+    out = readFile(log);
+    if (out.find("runs, 1 failed") != std::string::npos) break;
+    usleep(50000);
+  }
+  EXPECT_NE(out.find("STOPPED at its time limit of 3 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("1 runs, 1 failed"), std::string::npos) << out;
+}
+#endif
+
 TEST(Metrics, ExpectedUtilityAndCardinalityByHand) {
   // two points (1,0) and (0,1): E[max(w, 1 - w)], w ~ U(0,1), is 3/4
   EXPECT_NEAR(expectedUtility({{1, 0}, {0, 1}}, 200000), 0.75, 0.003);
