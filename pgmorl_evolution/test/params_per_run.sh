@@ -24,7 +24,7 @@ export ROS_MASTER_URI=http://127.0.0.1:$PORT
 master=""
 cleanup() {
   local rc=$?
-  [[ -n $master ]] && kill -INT -- "-$master" 2>/dev/null && sleep 1 && kill -KILL -- "-$master" 2>/dev/null
+  [[ -n $master ]] && pkill -INT -s "$master" 2>/dev/null && sleep 1 && pkill -KILL -s "$master" 2>/dev/null
   [[ $rc -ne 0 ]] && tail -n 30 "$WORK"/*.log 2>/dev/null
   rm -rf "$WORK"
   exit "$rc"

@@ -29,9 +29,9 @@ pids=()
 cleanup() {
   local rc=$?
   trap - EXIT INT TERM
-  for p in "${pids[@]}"; do kill -INT -- "-$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do pkill -INT -s "$p" 2>/dev/null; done
   sleep 1
-  for p in "${pids[@]}"; do kill -KILL -- "-$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do pkill -KILL -s "$p" 2>/dev/null; done
   if [[ $rc -ne 0 ]]; then
     for f in "$WORK"/*.log; do
       [[ -f $f ]] || continue
@@ -53,7 +53,9 @@ CFG=$WORK/swimmer_two.yaml
 } >"$CFG"
 CHECKED=$(rospack find pgmorl_evolution)/scripts/launch_checked.sh
 ARGS=(problem:=swimmer_v2 "config:=$CFG" profile:=two seed:=0 record:=false markers:=false num_learners:=1)
-start() {  # start LOG CMD...: in its own process group (kill reaches every child), pid in pids[-1]
+# start LOG CMD...: in a session of its own, whose id is the pid in pids[-1]; `timeout` moves itself
+# into a process group of its own, so the whole run is reached by session (pkill -s), not by group
+start() {
   local log=$1
   shift
   setsid -w "$@" >"$log" 2>&1 &
@@ -78,7 +80,7 @@ mb=$(master_of "$WORK/b.log")
 echo "two_runs: A's master $ma, B's master $mb; killing A's process group after $((SECONDS - t0)) s"
 [[ -n "$ma" && -n "$mb" ]] || fail "a run did not say which master it has"
 [[ "$ma" != "$mb" ]] || fail "both runs were given the master $ma"
-kill -KILL -- "-$a_pid"
+pkill -KILL -s "$a_pid"
 wait "$b_pid"
 rc=$?
 [[ $rc -eq 0 ]] || fail "run B failed (exit $rc) after run A was killed"
