@@ -2,30 +2,46 @@
 """Report of an experiment: our Table 1, learning curves and fronts, from the run folders of
 pgmorl_experiment (scripts/experiment.sh).
 
-    scripts/pgmorl_report.py ROOT [ROOT...] [-o DIR] [--seed N] [--profile paper]
+    scripts/pgmorl_report.py ROOT [ROOT...] [-o DIR] [--seed N] [--profile paper] [--mix-versions]
 
 ROOT holds results.csv and the run folders <problem>_<profile>/<algorithm>/<seed>/ (each with
 curve.csv and policies/manifest.csv). With several ROOTs (e.g. runs of two settings), each problem
 and algorithm is taken whole from the first ROOT that has runs of it, so seeds of different
-settings are never averaged together; the tables then name the ROOT of every row. Writes to DIR
-(default: the first ROOT's report/):
+settings are never averaged together; the tables then name the ROOT of every row.
+
+results.csv has one row per finished run. Its last column, code_version, names the code that made
+the run: the git commit (40 hex digits, "-dirty" appended when tracked files differed), "unknown"
+for a run made before the runner recorded it, or "A+B" for a run started by code A and resumed by
+code B. A table of the older header without that column is read as well, every row "unknown".
+Every table row names the code versions it averages (commits shortened to 10 hex digits, "unknown
+(no provenance)"). Runs of different code versions are not averaged together: the report stops
+with exit status 2 and names the problem, algorithm and versions, unless --mix-versions is given;
+then the row is averaged and marked "mixed" with every version and its number of runs. "unknown" is
+a version of its own, so old runs are never silently pooled with recorded ones.
+
+Writes to DIR (default: the first ROOT's report/):
   table1.md           mean +- std over seeds of HV and sparsity per problem and algorithm, the
                       paper's Table 1 figure beside ours and the ratio; also expected utility,
-                      cardinality, env steps and wall time
+                      cardinality, env steps, wall time and the code versions
   density.md          per problem and algorithm: the range of sparsity over seeds, whether the
                       paper's figure lies inside it, and how much of each archive's sparsity its
                       few largest gaps make (sparsity is a sum of squared gaps, so a handful of
                       wide ones at the front's ends can outweigh hundreds of narrow ones)
-  curves_<p>.png      HV and sparsity per generation, mean with a +-1 std band over seeds
-  fronts_<p>.png      final fronts of all algorithms for one seed (--seed, or the problem's first
-                      seed when it has no run of that one; 3 objectives: 3-D scatter and a
-                      barycentric view of the min-max normalised objectives)
-Exit status 2 with a message when ROOT has no results.csv or the CSV is malformed.
+  curves_<p>.png      HV and sparsity per generation (the paper's Fig. 4), mean with a +-1 std
+                      band over seeds, the paper's Table 1 means as dashed lines in each
+                      algorithm's colour
+  fronts_<p>.png      final fronts of all algorithms for one seed (the paper's Figs. 9 and 10;
+                      --seed, or the problem's first seed when it has no run of that one;
+                      3 objectives: 3-D scatter and a barycentric view of the min-max normalised
+                      objectives); each legend entry gives that run's HV against the paper's mean
+Exit status 2 with a message when ROOT has no results.csv, the CSV is malformed, or a row would
+average runs of different code versions without --mix-versions.
 """
 import argparse
 import csv
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -57,6 +73,12 @@ COLOURS = {"pgmorl": "tab:red", "ra": "tab:blue", "pfa": "tab:green", "moead": "
            "random": "tab:orange", "meta": "tab:gray"}
 
 
+# A code_version is one or more versions joined with '+' (started by the first, resumed by the others),
+# each a 40-hex commit, possibly "-dirty", or "unknown" for code that recorded nothing.
+VERSION_PART = re.compile(r"^(unknown|[0-9a-f]{40}(-dirty)?)$")
+UNKNOWN = "unknown"
+
+
 def fail(msg):
     sys.stderr.write("pgmorl_report: %s\n" % msg)
     sys.exit(2)
@@ -71,7 +93,16 @@ def read_results(path):
         need = {"problem", "algorithm", "seed", "profile", "hypervolume", "sparsity"}
         if not reader.fieldnames or not need.issubset(reader.fieldnames):
             fail("%s: header lacks %s" % (path, ", ".join(sorted(need - set(reader.fieldnames or [])))))
+        versioned = "code_version" in reader.fieldnames
         for n, r in enumerate(reader, start=2):
+            if None in r:  # e.g. rows of the current layout appended under the older header
+                fail("%s line %d: %d fields, the header has %d" % (
+                    path, n, len(reader.fieldnames) + len(r[None]), len(reader.fieldnames)))
+            if not versioned:
+                r["code_version"] = UNKNOWN  # the older header: runs made before provenance was recorded
+            elif not r["code_version"] or not all(VERSION_PART.match(v) for v in r["code_version"].split("+")):
+                fail("%s line %d: code_version '%s' is not a 40-hex commit (optionally -dirty) or 'unknown', "
+                     "or several joined with '+'" % (path, n, r["code_version"] or ""))
             try:
                 for k in ("hypervolume", "sparsity", "expected_utility", "wall_seconds"):
                     r[k] = float(r[k])
@@ -120,6 +151,47 @@ def groups(rows, profile):
                 yield p, a, sel
 
 
+def short_version(v):
+    """A code_version as the tables show it: commits cut to 10 hex digits, '-dirty' and '+' kept."""
+    if v == UNKNOWN:
+        return "unknown (no provenance)"
+    return "+".join(p if p == UNKNOWN else p[:10] + ("-dirty" if p.endswith("-dirty") else "") for p in v.split("+"))
+
+
+def version_counts(sel):
+    """{code_version: number of runs} of a row's runs."""
+    counts = {}
+    for r in sel:
+        counts[r["code_version"]] = counts.get(r["code_version"], 0) + 1
+    return counts
+
+
+def versions_cell(sel):
+    """The 'code version' cell: the one version of a row's runs, or 'mixed: ...' with every version and
+    its number of runs (only reachable with --mix-versions)."""
+    counts = version_counts(sel)
+    if len(counts) == 1:
+        return short_version(next(iter(counts)))
+    return "mixed: " + ", ".join("%s (%d)" % (short_version(v), n) for v, n in sorted(counts.items()))
+
+
+def check_versions(rows, profile):
+    """Fails naming every problem and algorithm whose runs come from different code versions: their mean
+    would mix the effects of two programs into one figure."""
+    bad = []
+    for p, a, sel in groups(rows, profile):
+        if len(version_counts(sel)) > 1:
+            seeds = {}
+            for r in sel:
+                seeds.setdefault(r["code_version"], []).append(r["seed"])
+            bad.append("%s %s: %s" % (p, a, ", ".join(
+                "%s (seed%s %s)" % (short_version(v), "s" if len(s) > 1 else "", ", ".join(str(x) for x in sorted(s)))
+                for v, s in sorted(seeds.items()))))
+    if bad:
+        fail("runs of different code versions would be averaged together (pass --mix-versions to average them "
+             "anyway; the rows are then marked mixed):\n  " + "\n  ".join(bad))
+
+
 def runs_column(sel, several):
     """The ' runs from |' cell of a row when the report merges several roots, else nothing."""
     return " %s |" % sel[0]["_root"] if several else ""
@@ -132,7 +204,8 @@ def header(names, columns, several):
 
 def table(rows, profile, several=False):
     out = header("| problem | algorithm | seeds | HV ours (mean ± std) | HV paper | ours/paper | sparsity ours (mean ± std) "
-                 "| sparsity paper | ours/paper | expected utility | cardinality | env steps | wall [min] |", 13, several)
+                 "| sparsity paper | ours/paper | expected utility | cardinality | env steps | wall [min] | code version |", 14,
+                 several)
     for p, a, sel in groups(rows, profile):
         hv, hv_s = mean_std([r["hypervolume"] for r in sel])
         sp, sp_s = mean_std([r["sparsity"] for r in sel])
@@ -145,9 +218,9 @@ def table(rows, profile, several=False):
         psp = fmt(paper[1]) if paper else "-"
         rhv = "%.3f" % (hv / paper[0]) if paper else "-"
         rsp = "%.2f" % (sp / paper[1]) if paper else "-"
-        out.append("| %s | %s | %d | %s ± %s | %s | %s | %s ± %s | %s | %s | %s | %.0f | %s | %.0f |" % (
+        out.append("| %s | %s | %d | %s ± %s | %s | %s | %s ± %s | %s | %s | %s | %.0f | %s | %.0f | %s |" % (
             p, a, len(sel), fmt(hv), fmt(hv_s), phv, rhv, fmt(sp), fmt(sp_s), psp, rsp, fmt(eu), card,
-            fmt(steps), wall) + runs_column(sel, several))
+            fmt(steps), wall, versions_cell(sel)) + runs_column(sel, several))
     return "\n".join(out) + "\n"
 
 
@@ -170,7 +243,7 @@ def run_dir(r, profile):
 
 def density(rows, profile, k=3, several=False):
     out = header("| problem | algorithm | seeds | sparsity min | median | max | paper | paper inside [min, max] "
-                 "| share of the %d largest gaps per objective (mean over seeds) |" % k, 9, several)
+                 "| share of the %d largest gaps per objective (mean over seeds) | code version |" % k, 10, several)
     for p, a, sel in groups(rows, profile):
         sp = np.array([r["sparsity"] for r in sel])
         shares = []
@@ -181,16 +254,17 @@ def density(rows, profile, k=3, several=False):
         shares = [x for x in shares if not math.isnan(x)]
         paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
         inside = "-" if not paper else ("yes" if sp.min() <= paper[1] <= sp.max() else "no")
-        out.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s |" % (
+        out.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s |" % (
             p, a, len(sel), fmt(sp.min()), fmt(float(np.median(sp))), fmt(sp.max()),
             fmt(paper[1]) if paper else "-", inside,
-            ("%.2f (%d)" % (float(np.mean(shares)), len(shares))) if shares else "-") + runs_column(sel, several))
+            ("%.2f (%d)" % (float(np.mean(shares)), len(shares))) if shares else "-",
+            versions_cell(sel)) + runs_column(sel, several))
     return "\n".join(out) + "\n"
 
 
 def save(fig, outdir, kind, problem):
     name = os.path.join(outdir, "%s_%s.png" % (kind, problem))
-    fig.savefig(name, dpi=90)
+    fig.savefig(name, dpi=90, bbox_inches="tight")  # keeps a legend beside the panels inside the image
     plt.close(fig)
     return name
 
@@ -204,7 +278,7 @@ def read_curve(path):
 def curves(rows, profile, outdir):
     made = []
     for p in PROBLEMS:
-        fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+        fig, ax = plt.subplots(1, 2, figsize=(14, 4.5))
         any_curve = False
         for a in ALGORITHMS:
             sel = select(rows, profile, p, a)
@@ -220,11 +294,18 @@ def curves(rows, profile, outdir):
             n = min(len(c) for c in cs)
             stack = np.stack([c[:n] for c in cs])  # seeds x stages x 2
             g = np.arange(n)
+            mixed = " mixed versions" if len(version_counts(sel)) > 1 else ""
+            paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
             for k, title in enumerate(["hypervolume", "sparsity"]):
                 m = stack[:, :, k].mean(axis=0)
                 s = stack[:, :, k].std(axis=0, ddof=1) if len(cs) > 1 else np.zeros(n)
-                ax[k].plot(g, m, color=COLOURS[a], label="%s (%d seed%s)" % (a, len(cs), "s" if len(cs) > 1 else ""))
+                of = "" if len(cs) == len(sel) else " of %d" % len(sel)  # runs collected without their curve
+                ax[k].plot(g, m, color=COLOURS[a],
+                           label="%s (%d%s seed%s%s)" % (a, len(cs), of, "s" if len(cs) > 1 or of else "", mixed))
                 ax[k].fill_between(g, m - s, m + s, color=COLOURS[a], alpha=0.2)
+                if paper:  # the paper gives final means only (Table 1): a level to reach, not a curve
+                    ax[k].axhline(paper[k], color=COLOURS[a], ls="--", lw=1.0,
+                                  label="%s, paper's mean: HV %s, sparsity %s" % (a, fmt(paper[0]), fmt(paper[1])))
                 ax[k].set_title(title)
                 ax[k].set_xlabel("generation (0 = after warm-up)")
             any_curve = True
@@ -232,9 +313,11 @@ def curves(rows, profile, outdir):
             plt.close(fig)
             continue
         ax[1].set_yscale("log")
-        ax[0].legend(fontsize=8)
+        # one legend beside both panels (they share the algorithms), so that it hides no curve
+        handles, labels = ax[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="center right", fontsize=8)
         fig.suptitle("%s (%s profile): mean ± 1 std over seeds" % (p, profile))
-        fig.tight_layout()
+        fig.tight_layout(rect=(0, 0, 0.79, 1))
         made.append(save(fig, outdir, "curves", p))
     return made
 
@@ -258,6 +341,7 @@ def fronts(rows, profile, seed, outdir):
         if not seeds:
             continue
         shown = seed if seed in seeds else seeds[0]  # a problem without that seed is drawn at its first seed
+        labels = {}
         for a in ALGORITHMS:
             sel = select(rows, profile, p, a, shown)
             path = os.path.join(run_dir(sel[0], profile), "policies", "manifest.csv") if sel else ""
@@ -265,14 +349,18 @@ def fronts(rows, profile, seed, outdir):
                 names, pts = read_front(path)
                 if len(pts):
                     data[a] = pts
+                    paper = PAPER.get(p, {}).get(a) if profile == "paper" else None
+                    hv = sel[0]["hypervolume"]
+                    labels[a] = "%s (%d): HV %s%s" % (a, len(pts), fmt(hv), (", %.2f of the paper's mean %s" % (
+                        hv / paper[0], fmt(paper[0]))) if paper else "")
         if not data:
             continue
         m = next(iter(data.values())).shape[1]
         if m == 2:
-            fig, ax = plt.subplots(figsize=(6, 5))
+            fig, ax = plt.subplots(figsize=(7, 5.5))
             for a, pts in data.items():
                 o = np.argsort(pts[:, 0])
-                ax.plot(pts[o, 0], pts[o, 1], "o-", ms=3, lw=0.8, color=COLOURS[a], label="%s (%d)" % (a, len(pts)))
+                ax.plot(pts[o, 0], pts[o, 1], "o-", ms=3, lw=0.8, color=COLOURS[a], label=labels[a])
             ax.set_xlabel(names[0])
             ax.set_ylabel(names[1])
             ax.legend(fontsize=8)
@@ -284,7 +372,7 @@ def fronts(rows, profile, seed, outdir):
             lo, hi = allp.min(axis=0), allp.max(axis=0)
             corners = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, math.sqrt(3) / 2]])
             for a, pts in data.items():
-                ax3.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=3, color=COLOURS[a], label="%s (%d)" % (a, len(pts)))
+                ax3.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=3, color=COLOURS[a], label=labels[a])
                 z = (pts[:, :3] - lo[:3]) / np.where(hi[:3] > lo[:3], hi[:3] - lo[:3], 1.0)
                 s = z.sum(axis=1, keepdims=True)
                 b = np.where(s > 0, z / np.where(s > 0, s, 1.0), 1.0 / 3)
@@ -312,6 +400,8 @@ def main():
     ap.add_argument("-o", "--out", default=None)
     ap.add_argument("--seed", type=int, default=0, help="seed whose fronts are drawn (default 0)")
     ap.add_argument("--profile", default="paper")
+    ap.add_argument("--mix-versions", action="store_true",
+                    help="average runs of different code versions (such rows are marked mixed)")
     args = ap.parse_args()
     for root in args.roots:
         if not os.path.isdir(root):
@@ -319,12 +409,16 @@ def main():
     if len(set(os.path.realpath(r) for r in args.roots)) < len(args.roots):
         fail("a ROOT is named twice")
     out = args.out or os.path.join(args.roots[0], "report")
-    os.makedirs(out, exist_ok=True)
     rows = merge([(root, read_results(os.path.join(root, "results.csv"))) for root in args.roots])
+    if not args.mix_versions:
+        check_versions(rows, args.profile)  # before anything is written: a refused report leaves DIR as it was
+    os.makedirs(out, exist_ok=True)
     several = len(args.roots) > 1
     with open(os.path.join(out, "table1.md"), "w") as f:
         f.write("Our Table 1 (%s profile): mean ± sample std over seeds; the paper's Table 1 means beside ours. "
-                "HV with the origin as reference point.\n\n" % args.profile)
+                "HV with the origin as reference point. Code version: the commit of the code that made the runs "
+                "(10 hex digits; 'unknown (no provenance)' for runs made before the runner recorded it).\n\n"
+                % args.profile)
         f.write(table(rows, args.profile, several))
     with open(os.path.join(out, "density.md"), "w") as f:
         f.write("Density (%s profile): sparsity over seeds (lower is denser) and the share of each final archive's "
