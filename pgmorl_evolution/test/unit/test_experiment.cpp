@@ -242,15 +242,35 @@ TEST(LearningCurve, StageFilesInIterationOrder) {
   EXPECT_EQ(first, "0,40,400,1,1,0");
 }
 
+#if defined(PGMORL_REPORT_SCRIPT) || defined(PGMORL_COLLECT_SCRIPT)
+namespace {
+// The results table's two layouts, spelled out rather than taken from resultHeader(): the report and
+// the collector must read both, whichever one the runner writes now.
+const std::string kOldHeader =
+    "problem,algorithm,seed,profile,env_steps,wall_seconds,archive_size,hypervolume,sparsity,expected_utility,"
+    "cardinality,failed_tasks";
+const std::string kNewHeader = kOldHeader + ",code_version";
+// two commits of 40 hex digits, and their 10-digit forms as the report shows them
+const std::string kCommitA = "0123456789abcdef0123456789abcdef01234567";
+const std::string kCommitB = "fedcba9876543210fedcba9876543210fedcba98";
+const std::string kShortA = "0123456789", kShortB = "fedcba9876";
+}  // namespace
+#endif
+
 #ifdef PGMORL_REPORT_SCRIPT
+namespace {
+pgmorl::test_support::CommandResult report(const std::string& args) {
+  return pgmorl::test_support::runCommand(std::string("/usr/bin/python3 ") + PGMORL_REPORT_SCRIPT + " " + args);
+}
+}  // namespace
+
 TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   // two seeds of PGMORL on Swimmer: HV 2e4 and 3e4 -> mean 2.5e4, sample std 7071; sparsity 10 and
   // 20 -> 15 +- 7.07; against the paper's 2.57e4 / 9.9 the ratios are 0.973 and 1.52
   const std::string root = tempDir("report");
-  writeFile(root + "/results.csv",
-            resultHeader() + "\n" +
-                "swimmer_v2,pgmorl,0,paper,100,60,2,20000,10,100,2,0\n"
-                "swimmer_v2,pgmorl,1,paper,100,60,2,30000,20,110,2,0\n");
+  writeFile(root + "/results.csv", kOldHeader + "\n" +
+                                       "swimmer_v2,pgmorl,0,paper,100,60,2,20000,10,100,2,0\n"
+                                       "swimmer_v2,pgmorl,1,paper,100,60,2,30000,20,110,2,0\n");
   for (int s : {0, 1}) {
     const std::string d = root + "/swimmer_v2_paper/pgmorl/" + std::to_string(s);
     writeFile(d + "/curve.csv", "stage,iterations,env_steps,points,hypervolume,sparsity\n0,40,10,1,100,5\n1,50,20,2,200,4\n");
@@ -265,11 +285,15 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   EXPECT_NE(t.find("| swimmer_v2 | pgmorl | 2 | 2.5e+04 ± 7.07e+03 | 2.57e+04 | 0.973 | 15 ± 7.07 | 9.9 | 1.52 |"),
             std::string::npos)
       << t;
+  // the older header has no code_version: its runs are shown as made by unknown code (expected utility
+  // (100 + 110) / 2, cardinality 2, 100 env steps, 60 s = 1 min)
+  EXPECT_NE(t.find("| 1.52 | 105 | 2 | 100 | 1 | unknown (no provenance) |"), std::string::npos) << t;
   // density.md: sparsity 10 and 20 over the two seeds, the paper's 9.9 outside that range; the 3
   // largest gaps per objective make all of seed 0's sparsity (two points, one gap of 2 per
   // objective) and 102 of seed 1's 104 per objective (gaps 1, 1, 1, 1, 10): mean (1 + 0.981) / 2
   const std::string d = readFile(root + "/report/density.md");
-  EXPECT_NE(d.find("| swimmer_v2 | pgmorl | 2 | 10 | 15 | 20 | 9.9 | no | 0.99 (2) |"), std::string::npos)
+  EXPECT_NE(d.find("| swimmer_v2 | pgmorl | 2 | 10 | 15 | 20 | 9.9 | no | 0.99 (2) | unknown (no provenance) |"),
+            std::string::npos)
       << d;
   EXPECT_TRUE(fs::file_size(root + "/report/curves_swimmer_v2.png") > 1000);
   EXPECT_TRUE(fs::file_size(root + "/report/fronts_swimmer_v2.png") > 1000);
@@ -284,7 +308,7 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   // root, comes from there (HV 23300 / 2.33e4 = 1.000)
   const std::string first = tempDir("report_first");
   // a problem with seed 2 only still gets its fronts drawn, at that seed
-  writeFile(first + "/results.csv", resultHeader() + "\n" + "swimmer_v2,pgmorl,0,paper,100,60,2,25700,9.9,100,2,0\n" +
+  writeFile(first + "/results.csv", kOldHeader + "\n" + "swimmer_v2,pgmorl,0,paper,100,60,2,25700,9.9,100,2,0\n" +
                                         "hopper_v2,pgmorl,2,paper,100,60,2,1000,1,10,2,0\n" +
                                         "hopper_v3,pgmorl,1,paper,100,60,3,1000,1,10,3,0\n");
   writeFile(first + "/hopper_v3_paper/pgmorl/1/policies/manifest.csv",
@@ -296,7 +320,7 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
             "stage,iterations,env_steps,points,hypervolume,sparsity\n0,40,10,1,100,5\n");
   writeFile(first + "/swimmer_v2_paper/pgmorl/0/policies/manifest.csv",
             "policy_id,obj_Speed,obj_Energy,w1,w2,generation,file\n1,1,3,1,0,0,a\n2,3,1,0,1,1,b\n");
-  writeFile(root + "/results.csv", resultHeader() + "\n" +
+  writeFile(root + "/results.csv", kOldHeader + "\n" +
                                        "swimmer_v2,pgmorl,0,paper,100,60,2,20000,10,100,2,0\n"
                                        "swimmer_v2,pgmorl,1,paper,100,60,2,30000,20,110,2,0\n"
                                        "swimmer_v2,ra,0,paper,100,60,2,23300,44.3,100,2,0\n");
@@ -324,6 +348,88 @@ TEST(Report, TableCurvesAndFrontsFromRunFolders) {
   EXPECT_EQ(twice.status, 2);
   EXPECT_NE(twice.output.find("named twice"), std::string::npos) << twice.output;
 }
+
+TEST(Report, CodeVersionsAreNamedAndNeverAveragedTogetherUnasked) {
+  // the current header: Swimmer's two seeds come from one commit; Hopper-v2's seeds from two (one of them
+  // dirty); Hopper-v3's one run was started by A and resumed by B; HalfCheetah RA has a run without
+  // provenance and one with, which are two versions as well
+  const std::string root = tempDir("report_versions");
+  std::string table = kNewHeader + "\n";
+  for (const std::string& row : {"swimmer_v2,pgmorl,0,paper,100,60,2,20000,10,100,2,0," + kCommitA,
+                                 "swimmer_v2,pgmorl,1,paper,100,60,2,30000,20,110,2,0," + kCommitA,
+                                 "hopper_v2,pgmorl,0,paper,100,60,2,1000,1,10,2,0," + kCommitA,
+                                 "hopper_v2,pgmorl,1,paper,100,60,2,3000,3,10,2,0," + kCommitB + "-dirty",
+                                 "hopper_v3,pgmorl,0,paper,100,60,3,1000,1,10,3,0," + kCommitA + "+" + kCommitB,
+                                 std::string("half_cheetah_v2,ra,0,paper,100,60,2,5000,5,10,2,0,unknown"),
+                                 "half_cheetah_v2,ra,1,paper,100,60,2,7000,7,10,2,0," + kCommitA})
+    table += row + "\n";
+  writeFile(root + "/results.csv", table);
+  for (int s : {0, 1})
+    writeFile(root + "/swimmer_v2_paper/pgmorl/" + std::to_string(s) + "/curve.csv",
+              "stage,iterations,env_steps,points,hypervolume,sparsity\n0,40,10,1,100,5\n1,50,20,2,200,4\n");
+  const std::string out = root + "/out";
+
+  // refused: exit 2, both mixed rows named with their versions and seeds, nothing written
+  const auto refused = report(root + " -o " + out);
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("different code versions"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("--mix-versions"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("hopper_v2 pgmorl: " + kShortA + " (seed 0), " + kShortB + "-dirty (seed 1)"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_NE(refused.output.find("half_cheetah_v2 ra: " + kShortA + " (seed 1), unknown (no provenance) (seed 0)"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_EQ(refused.output.find("swimmer_v2 pgmorl:"), std::string::npos) << refused.output;  // one version
+  EXPECT_FALSE(fs::exists(out));
+
+  // --mix-versions: averaged (Hopper-v2 HV (1000 + 3000) / 2 = 2000, sample std 1414) and marked mixed
+  const auto mixed = report(root + " -o " + out + " --mix-versions");
+  ASSERT_EQ(mixed.status, 0) << mixed.output;
+  const std::string t = readFile(out + "/table1.md");
+  EXPECT_NE(t.find("| swimmer_v2 | pgmorl | 2 | 2.5e+04 ± 7.07e+03 |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| 1.52 | 105 | 2 | 100 | 1 | " + kShortA + " |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| hopper_v2 | pgmorl | 2 | 2e+03 ± 1.41e+03 |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| mixed: " + kShortA + " (1), " + kShortB + "-dirty (1) |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| mixed: " + kShortA + " (1), unknown (no provenance) (1) |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| " + kShortA + "+" + kShortB + " |"), std::string::npos) << t;  // the resumed run
+  // commits are shown at 10 digits
+  EXPECT_EQ(t.find(kCommitA), std::string::npos) << t;
+  const std::string d = readFile(out + "/density.md");
+  EXPECT_NE(d.find("| hopper_v2 | pgmorl | 2 | 1 | 2 | 3 | 5e+03 | no | - | mixed: " + kShortA + " (1), " + kShortB +
+                   "-dirty (1) |"),
+            std::string::npos)
+      << d;
+  EXPECT_TRUE(fs::file_size(out + "/curves_swimmer_v2.png") > 1000);
+
+  // an older-header root and a current-header root side by side: every row has one version, so no refusal
+  const std::string older = tempDir("report_versions_old");
+  writeFile(older + "/results.csv", kOldHeader + "\n" + "walker2d_v2,pgmorl,0,paper,100,60,2,1000,1,10,2,0\n");
+  const std::string current = tempDir("report_versions_new");
+  writeFile(current + "/results.csv",
+            kNewHeader + "\n" + "walker2d_v2,ra,0,paper,100,60,2,1000,1,10,2,0," + kCommitB + "\n");
+  const auto both = report(older + " " + current + " -o " + out);
+  ASSERT_EQ(both.status, 0) << both.output;
+  const std::string b = readFile(out + "/table1.md");
+  EXPECT_NE(b.find("| unknown (no provenance) | " + older + " |"), std::string::npos) << b;
+  EXPECT_NE(b.find("| " + kShortB + " | " + current + " |"), std::string::npos) << b;
+
+  // a code_version that is no commit, and a row of the current header lacking the column, are named
+  writeFile(current + "/results.csv", kNewHeader + "\n" + "walker2d_v2,ra,0,paper,100,60,2,1000,1,10,2,0,abc\n");
+  auto bad = report(current);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("line 2: code_version 'abc' is not a 40-hex commit"), std::string::npos) << bad.output;
+  writeFile(current + "/results.csv", kNewHeader + "\n" + "walker2d_v2,ra,0,paper,100,60,2,1000,1,10,2,0\n");
+  bad = report(current);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("line 2: code_version ''"), std::string::npos) << bad.output;
+  // a row of the current layout under the older header is not read as one of unknown code
+  writeFile(current + "/results.csv",
+            kOldHeader + "\n" + "walker2d_v2,ra,0,paper,100,60,2,1000,1,10,2,0," + kCommitB + "\n");
+  bad = report(current);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("line 2: 13 fields, the header has 12"), std::string::npos) << bad.output;
+}
 #endif
 
 #ifdef PGMORL_COLLECT_SCRIPT
@@ -344,7 +450,9 @@ pgmorl::test_support::CommandResult collect(const std::string& args) {
 
 TEST(Collect, MergesRowsIntoAnExistingTableAndCopiesOnlyText) {
   const std::string root = tempDir("collect_root"), dest = tempDir("collect_dest");
-  const std::string h = resultHeader() + "\n";
+  // both tables in the older layout: the merged table gets the current header, every row code version
+  // "unknown"
+  const std::string h = kOldHeader + "\n", n = kNewHeader + "\n";
   // DEST already holds two runs from another machine; ROOT has a newer result for one of them
   writeFile(dest + "/results.csv", h + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0\n" +
                                        "hopper_v3,pgmorl,2,paper,1,1,1,200,1,1,1,0\n");
@@ -374,9 +482,9 @@ TEST(Collect, MergesRowsIntoAnExistingTableAndCopiesOnlyText) {
   // two named runs: DEST keeps its other row, the newer hopper_v3 row replaces the old one, moead stays out
   r = collect(root + " " + dest + " hopper_v3/pgmorl/2 half_cheetah_v2/ra/1");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(readFile(dest + "/results.csv"), h + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0\n" +
-                                                  "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0\n" +
-                                                  "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0\n");
+  EXPECT_EQ(readFile(dest + "/results.csv"), n + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0,unknown\n" +
+                                                 "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0,unknown\n" +
+                                                 "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0,unknown\n");
   EXPECT_EQ(readFile(dest + "/hopper_v3_paper/pgmorl/2/run_summary.txt"), "summary new\n");
   EXPECT_TRUE(fs::exists(dest + "/half_cheetah_v2_paper/ra/1/curve.csv"));
   EXPECT_TRUE(fs::exists(dest + "/half_cheetah_v2_paper/ra/1/policies/manifest.csv"));
@@ -386,10 +494,10 @@ TEST(Collect, MergesRowsIntoAnExistingTableAndCopiesOnlyText) {
   // no names: every finished run, and collecting again adds no duplicate row
   ASSERT_EQ(collect(root + " " + dest).status, 0);
   ASSERT_EQ(collect(root + " " + dest).status, 0);
-  EXPECT_EQ(readFile(dest + "/results.csv"), h + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0\n" +
-                                                  "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0\n" +
-                                                  "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0\n" +
-                                                  "half_cheetah_v2,moead,1,paper,1,1,1,500,1,1,1,0\n");
+  EXPECT_EQ(readFile(dest + "/results.csv"), n + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0,unknown\n" +
+                                                 "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0,unknown\n" +
+                                                 "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0,unknown\n" +
+                                                 "half_cheetah_v2,moead,1,paper,1,1,1,500,1,1,1,0,unknown\n");
 
   // a table of another layout is not merged into
   const std::string other = tempDir("collect_other");
@@ -398,6 +506,62 @@ TEST(Collect, MergesRowsIntoAnExistingTableAndCopiesOnlyText) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("another header"), std::string::npos) << r.output;
   EXPECT_EQ(readFile(other + "/results.csv"), "problem,algorithm,seed\nx,y,0\n");
+}
+
+TEST(Collect, MergesTheOlderHeaderWithTheCurrentOneAndCopiesProvenance) {
+  const std::string root = tempDir("collect_prov_root"), dest = tempDir("collect_prov_dest");
+  const std::string n = kNewHeader + "\n";
+  // DEST in the older layout (runs made before provenance), ROOT in the current one: a newer hopper_v3
+  // run, and a HalfCheetah run started by A and resumed by B with uncommitted changes
+  writeFile(dest + "/results.csv", kOldHeader + "\n" + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0\n" +
+                                       "hopper_v3,pgmorl,2,paper,1,1,1,200,1,1,1,0\n");
+  writeFile(root + "/results.csv", n + "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0," + kCommitA + "\n" +
+                                       "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0," + kCommitA + "+" + kCommitB +
+                                       "-dirty\n");
+  writeRun(root, "hopper_v3_paper/pgmorl/2", "a");
+  writeRun(root, "half_cheetah_v2_paper/ra/1", "ab");
+  const std::string prov =
+      "code_version: " + kCommitA + "\ncommit: " + kCommitA + "\ndirty: false\nbuild_type: Release\n";
+  writeFile(root + "/hopper_v3_paper/pgmorl/2/provenance.txt", prov);
+  writeFile(root + "/hopper_v3_paper/pgmorl/2/config.yaml", "problem: hopper_v3\nseed: 2\n");
+  auto r = collect(root + " " + dest);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(readFile(dest + "/results.csv"), n + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0,unknown\n" +
+                                                 "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0," + kCommitA + "\n" +
+                                                 "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0," + kCommitA + "+" +
+                                                 kCommitB + "-dirty\n");
+  EXPECT_EQ(readFile(dest + "/hopper_v3_paper/pgmorl/2/provenance.txt"), prov);
+  EXPECT_EQ(readFile(dest + "/hopper_v3_paper/pgmorl/2/config.yaml"), "problem: hopper_v3\nseed: 2\n");
+  EXPECT_FALSE(fs::exists(dest + "/half_cheetah_v2_paper/ra/1/provenance.txt"));  // it had none to copy
+
+  // the reverse: an older-header ROOT into the current-header DEST; its row comes in as "unknown"
+  const std::string old_root = tempDir("collect_prov_old");
+  writeFile(old_root + "/results.csv", kOldHeader + "\n" + "walker2d_v2,pgmorl,0,paper,1,1,1,500,1,1,1,0\n");
+  writeRun(old_root, "walker2d_v2_paper/pgmorl/0", "w");
+  r = collect(old_root + " " + dest + " walker2d_v2/pgmorl/0");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string merged = readFile(dest + "/results.csv");
+  EXPECT_EQ(merged, n + "swimmer_v2,pgmorl,0,paper,1,1,1,100,1,1,1,0,unknown\n" +
+                        "hopper_v3,pgmorl,2,paper,1,1,1,300,1,1,1,0," + kCommitA + "\n" +
+                        "half_cheetah_v2,ra,1,paper,1,1,1,400,1,1,1,0," + kCommitA + "+" + kCommitB + "-dirty\n" +
+                        "walker2d_v2,pgmorl,0,paper,1,1,1,500,1,1,1,0,unknown\n");
+
+  // a row whose field count does not fit its header is refused, DEST unchanged
+  writeFile(old_root + "/results.csv", n + "walker2d_v2,pgmorl,0,paper,1,1,1,500,1,1,1,0\n");
+  r = collect(old_root + " " + dest);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("line 2 has 12 fields, its header 13"), std::string::npos) << r.output;
+  EXPECT_EQ(readFile(dest + "/results.csv"), merged);
+
+#ifdef PGMORL_REPORT_SCRIPT
+  // the report reads the merged table: one version per row, each named
+  const auto rep = report(dest);
+  ASSERT_EQ(rep.status, 0) << rep.output;
+  const std::string t = readFile(dest + "/report/table1.md");
+  EXPECT_NE(t.find("| " + kShortA + "+" + kShortB + "-dirty |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| " + kShortA + " |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| unknown (no provenance) |"), std::string::npos) << t;
+#endif
 }
 #endif
 
