@@ -7,6 +7,21 @@
 # sets every node's parameters on the master before it starts the nodes, and they stay there after.
 # Usage: params_per_run.sh DEVEL_SETUP_BASH
 set -uo pipefail
+# roslaunch starts every node in a session of its own (setsid), so neither a process group nor a
+# session reaches a whole run: kill_tree freezes a process and all its descendants, then kills them
+descendants() {
+  local c
+  for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do
+    echo "$c"
+    descendants "$c"
+  done
+}
+kill_tree() {  # kill_tree SIGNAL PID
+  local all
+  all="$2 $(descendants "$2")"
+  [[ $1 == KILL ]] && kill -STOP $all 2>/dev/null
+  kill "-$1" $all 2>/dev/null
+}
 fail() {
   echo "FAILED: $*"
   exit 1
@@ -24,7 +39,7 @@ export ROS_MASTER_URI=http://127.0.0.1:$PORT
 master=""
 cleanup() {
   local rc=$?
-  [[ -n $master ]] && pkill -INT -s "$master" 2>/dev/null && sleep 1 && pkill -KILL -s "$master" 2>/dev/null
+  [[ -n $master ]] && kill_tree KILL "$master"
   [[ $rc -ne 0 ]] && tail -n 30 "$WORK"/*.log 2>/dev/null
   rm -rf "$WORK"
   exit "$rc"

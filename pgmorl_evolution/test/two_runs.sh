@@ -11,6 +11,21 @@
 # byte-identical: same seed, same settings, nothing shared.
 # Usage: two_runs.sh DEVEL_SETUP_BASH   (ctest passes the workspace's devel/setup.bash)
 set -uo pipefail
+# roslaunch starts every node in a session of its own (setsid), so neither a process group nor a
+# session reaches a whole run: kill_tree freezes a process and all its descendants, then kills them
+descendants() {
+  local c
+  for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do
+    echo "$c"
+    descendants "$c"
+  done
+}
+kill_tree() {  # kill_tree SIGNAL PID
+  local all
+  all="$2 $(descendants "$2")"
+  [[ $1 == KILL ]] && kill -STOP $all 2>/dev/null
+  kill "-$1" $all 2>/dev/null
+}
 fail() {
   echo "FAILED: $*"
   exit 1
@@ -29,9 +44,7 @@ pids=()
 cleanup() {
   local rc=$?
   trap - EXIT INT TERM
-  for p in "${pids[@]}"; do pkill -INT -s "$p" 2>/dev/null; done
-  sleep 1
-  for p in "${pids[@]}"; do pkill -KILL -s "$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do kill_tree KILL "$p"; done
   if [[ $rc -ne 0 ]]; then
     for f in "$WORK"/*.log; do
       [[ -f $f ]] || continue
@@ -53,8 +66,7 @@ CFG=$WORK/swimmer_two.yaml
 } >"$CFG"
 CHECKED=$(rospack find pgmorl_evolution)/scripts/launch_checked.sh
 ARGS=(problem:=swimmer_v2 "config:=$CFG" profile:=two seed:=0 record:=false markers:=false num_learners:=1)
-# start LOG CMD...: in a session of its own, whose id is the pid in pids[-1]; `timeout` moves itself
-# into a process group of its own, so the whole run is reached by session (pkill -s), not by group
+# start LOG CMD...: in the background, its pid in pids[-1] (kill_tree reaches the whole run)
 start() {
   local log=$1
   shift
@@ -80,7 +92,7 @@ mb=$(master_of "$WORK/b.log")
 echo "two_runs: A's master $ma, B's master $mb; killing A's process group after $((SECONDS - t0)) s"
 [[ -n "$ma" && -n "$mb" ]] || fail "a run did not say which master it has"
 [[ "$ma" != "$mb" ]] || fail "both runs were given the master $ma"
-pkill -KILL -s "$a_pid"
+kill_tree KILL "$a_pid"
 wait "$b_pid"
 rc=$?
 [[ $rc -eq 0 ]] || fail "run B failed (exit $rc) after run A was killed"
