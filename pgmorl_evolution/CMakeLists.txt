@@ -59,6 +59,18 @@ install(TARGETS pgmorl_evolution_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
+# pgmorl_evolution_local: learners in the evolution's own process (MOPG on MuJoCo envs of the
+# registry, as learner_node trains a goal); pgmorl_run_local: a whole run in one process, no ROS
+add_library(pgmorl_evolution_local src/local/local_learner.cpp)
+target_link_libraries(pgmorl_evolution_local PUBLIC pgmorl_evolution_core ${pgmorl_sim_LIBRARIES}
+  ${pgmorl_learner_LIBRARIES})
+add_executable(pgmorl_run_local src/run_local_main.cpp)
+target_link_libraries(pgmorl_run_local pgmorl_evolution_local)
+install(TARGETS pgmorl_evolution_local pgmorl_run_local
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 if(CATKIN_ENABLE_TESTING)
   # every test/unit/test_*.cpp is one ROS-free gtest linked to pgmorl_evolution_core
   file(GLOB PGMORL_EVOLUTION_UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
@@ -74,6 +86,12 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(evo_test_experiment PRIVATE
       PGMORL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/pgmorl_report.py"
       PGMORL_COLLECT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/collect_results.sh")
+  endif()
+  # whole runs through RunLoop with in-process learners: brute-force archive, resume, failover, joining
+  pgmorl_add_gtest(evo_test_run_loop test/local/test_run_loop.cpp LIBS pgmorl_evolution_local)
+  if(TARGET evo_test_run_loop)
+    target_compile_definitions(evo_test_run_loop PRIVATE PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
+    set_tests_properties(_ctest_pgmorl_evolution_gtest_evo_test_run_loop PROPERTIES TIMEOUT 600)
   endif()
   if(TARGET evo_test_policy_set)
     target_compile_definitions(evo_test_policy_set PRIVATE FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
@@ -93,6 +111,8 @@ endif()
 # pgmorl_ros (root) and pgmorl_envs (pgmorl_sim) come with ${catkin_LIBRARIES}.
 # pgmorl_evolution_ros: the converter between the evolution's core types and pgmorl_msgs
 add_library(pgmorl_evolution_ros src/ros/conversions.cpp)
+# the Task action's client as the LearnerPool sees it (evolution_node's transport)
+target_sources(pgmorl_evolution_ros PRIVATE src/ros/action_learner.cpp)
 target_link_libraries(pgmorl_evolution_ros PUBLIC pgmorl_evolution_core ${catkin_LIBRARIES})
 add_dependencies(pgmorl_evolution_ros ${catkin_EXPORTED_TARGETS})
 install(TARGETS pgmorl_evolution_ros

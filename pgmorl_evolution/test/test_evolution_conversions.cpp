@@ -9,7 +9,9 @@
 #include <stdexcept>
 
 #include <pgmorl/hypervolume.h>
+#include <pgmorl/ros/conversions.h>
 #include <pgmorl_evolution/front_report.h>
+#include <pgmorl_evolution/pick.h>
 #include <pgmorl_evolution/ros/conversions.h>
 #include <pgmorl_evolution/schedule.h>
 #include <pgmorl_evolution/config.h>
@@ -218,6 +220,90 @@ TEST(EvolutionConversions, FrontReportsOfTheRunAndTheirRoundTrip)
     toMsg(*r, msg);
     expectSame(fromMsg(msg), *r);
     expectSame(fromMsg(throughWire(msg)), *r);
+  }
+}
+
+// ~pick's request and answer: the defaults the service documents, and an answer of the run's own
+// archive whose every field (the policy state bit for bit) survives the wire.
+TEST(EvolutionConversions, PickRequestAndAnswer)
+{
+  pgmorl_msgs::PickPolicy::Request req;
+  req.weight = { 0.25, 0.75 };
+  req.normalized = true;
+  req.blend_across = true;
+  PickRequest q = fromMsg(throughWire(req));
+  EXPECT_EQ(q.weight, req.weight);
+  EXPECT_TRUE(q.objectives.empty());
+  EXPECT_TRUE(q.normalized);
+  EXPECT_FALSE(q.interpolate);
+  EXPECT_TRUE(q.blend_across);
+  EXPECT_EQ(q.tolerance, 0.05);  // "0 = 0.05"
+  req.tolerance = 0.2;
+  req.objectives = { 1.5, -2.0 };
+  req.interpolate = true;
+  q = fromMsg(req);
+  EXPECT_EQ(q.tolerance, 0.2);
+  EXPECT_EQ(q.objectives, req.objectives);
+  EXPECT_TRUE(q.interpolate);
+
+  const auto& run = fixture().run;
+  PickArchive archive(kProblem, 2);
+  archive.update(run);
+  PickRequest by_weight;
+  by_weight.weight = { 0.5, 0.5 };
+  const PickResult r = archive.pick(by_weight);
+  ASSERT_TRUE(r.success) << r.message;
+  // the answer is the archived policy of largest utility, the weighted sum of the min-max
+  // normalised objectives (brute force over the archive; the first of equals)
+  const auto& entries = run.evolution().archive().entries();
+  double lo[2] = { 1e300, 1e300 }, hi[2] = { -1e300, -1e300 };
+  for (const auto& e : entries)
+    for (int i = 0; i < 2; ++i)
+      lo[i] = std::min(lo[i], e.objectives[i]), hi[i] = std::max(hi[i], e.objectives[i]);
+  int64_t best = -1;
+  double best_u = -1e300;
+  for (const auto& e : entries)
+  {
+    double u = 0.0;
+    for (int i = 0; i < 2; ++i)
+      u += 0.5 * (e.objectives[i] - lo[i]) / (hi[i] > lo[i] ? hi[i] - lo[i] : 1.0);
+    if (u > best_u)
+      best_u = u, best = e.id;
+  }
+  EXPECT_EQ(r.policy_id, best);
+  pgmorl_msgs::PickPolicy::Response res;
+  toMsg(r, res);
+  const pgmorl_msgs::PickPolicy::Response back = throughWire(res);
+  EXPECT_TRUE(back.success);
+  EXPECT_EQ(back.message, r.message);
+  EXPECT_EQ(back.policy_id, static_cast<uint64_t>(best));
+  EXPECT_TRUE(sameBits(back.objectives, r.objectives));
+  EXPECT_TRUE(sameBits(back.weight, run.policy(best).weight));
+  EXPECT_EQ(back.generation, r.generation);
+  EXPECT_EQ(back.score, r.score);
+  EXPECT_EQ(back.interpolated, r.interpolated);
+  EXPECT_EQ(back.num_families, static_cast<uint32_t>(r.num_families));
+  const pgmorl::PolicyState st = pgmorl::fromMsg(back.policy);
+  const pgmorl::PolicyState& want = run.policy(best).state;
+  EXPECT_EQ(st.actor, want.actor);
+  EXPECT_EQ(st.critic, want.critic);
+  EXPECT_EQ(st.adam_step, want.adam_step);
+
+  // an interpolated answer: corners, coefficients and families element by element
+  PickRequest blend = by_weight;
+  blend.interpolate = true;
+  const PickResult b = archive.pick(blend);
+  if (b.success && b.interpolated)
+  {
+    toMsg(b, res);
+    const auto bb = throughWire(res);
+    ASSERT_EQ(bb.corner_ids.size(), b.corner_ids.size());
+    for (std::size_t i = 0; i < b.corner_ids.size(); ++i)
+      EXPECT_EQ(bb.corner_ids[i], static_cast<uint64_t>(b.corner_ids[i]));
+    EXPECT_TRUE(sameBits(bb.coefficients, b.coefficients));
+    EXPECT_EQ(std::vector<int>(bb.corner_families.begin(), bb.corner_families.end()), b.corner_families);
+    EXPECT_EQ(bb.between_families, b.between_families);
+    EXPECT_TRUE(bb.interpolated);
   }
 }
 

@@ -124,4 +124,91 @@ FrontReport fromMsg(const pgmorl_msgs::ParetoFront& in)
   r.reference_point = in.reference_point;
   return r;
 }
+
+PickRequest fromMsg(const pgmorl_msgs::PickPolicy::Request& in)
+{
+  PickRequest q;
+  q.objectives = in.objectives;
+  q.weight = in.weight;
+  q.normalized = in.normalized;
+  q.interpolate = in.interpolate;
+  q.blend_across = in.blend_across;
+  if (in.tolerance != 0.0)
+    q.tolerance = in.tolerance;
+  return q;
+}
+
+void toMsg(const PickResult& in, pgmorl_msgs::PickPolicy::Response& out)
+{
+  out.success = in.success;
+  out.message = in.message;
+  out.policy_id = static_cast<uint64_t>(in.policy_id);
+  out.objectives = in.objectives;
+  out.weight = in.weight;
+  out.generation = in.generation;
+  out.score = in.score;
+  pgmorl::toMsg(in.policy, out.policy);
+  out.interpolated = in.interpolated;
+  out.between_families = in.between_families;
+  out.corner_ids.assign(in.corner_ids.begin(), in.corner_ids.end());
+  out.coefficients = in.coefficients;
+  out.corner_families.assign(in.corner_families.begin(), in.corner_families.end());
+  out.num_families = static_cast<uint32_t>(in.num_families);
+}
+
+ConfigValue fromXmlRpc(XmlRpc::XmlRpcValue& v)
+{
+  using T = ConfigValue::Type;
+  ConfigValue c;
+  switch (v.getType())
+  {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      c.type = T::kBool;
+      c.b = static_cast<bool>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeInt:
+      c.type = T::kInt;
+      c.i = static_cast<int>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      c.type = T::kDouble;
+      c.d = static_cast<double>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeString:
+      c.type = T::kString;
+      c.s = static_cast<std::string>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      c.type = T::kMap;
+      for (auto& kv : v)
+        c.map.emplace_back(kv.first, fromXmlRpc(kv.second));
+      break;
+    case XmlRpc::XmlRpcValue::TypeArray:
+      c.type = T::kList;
+      for (int i = 0; i < v.size(); ++i)
+        c.list.push_back(fromXmlRpc(v[i]));
+      break;
+    default:
+      c.type = T::kString;
+      c.s = v.toXml();
+  }
+  return c;
+}
+
+void toMsg(const Run& run, const StageReport& r, pgmorl_msgs::GenerationStats& out)
+{
+  out.generation = r.stage;
+  out.num_generations = static_cast<uint32_t>(run.settings().evo.schedule.numGenerations());
+  out.total_env_steps = run.envSteps();
+  out.budget_env_steps = run.budgetEnvSteps();
+  out.population_size = static_cast<uint32_t>(run.evolution().population().size());
+  out.archive_size = static_cast<uint32_t>(run.evolution().archive().size());
+  out.num_tasks = r.num_tasks;
+  out.hypervolume = r.archive.hypervolume;
+  out.sparsity = r.archive.sparsity;
+  out.rl_seconds = r.rl_seconds;
+  out.selection_seconds = r.selection_seconds;
+  out.elapsed_seconds = r.elapsed_seconds;
+  out.eta_seconds = r.eta_seconds;
+}
 }  // namespace pgmorl_evolution

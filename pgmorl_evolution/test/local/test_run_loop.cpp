@@ -1,0 +1,437 @@
+// Whole runs through RunLoop with in-process learners (LocalLearner: real MOPG on real MuJoCo
+// MO-Swimmer-v2 envs), no roscore: the written archive against a brute-force non-dominated set of
+// every evaluated snapshot, the env steps against the schedule's count, the hypervolume recomputed;
+// a run stopped after a stage and resumed from its checkpoint by a fresh loop writes the same bytes
+// as the uninterrupted run; a learner that dies mid-task (and one whose task throws) loses its task
+// to another and the run ends with the same files; a learner that joins mid-run takes tasks.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pgmorl_evolution/checkpoint.h"
+#include "pgmorl_evolution/config.h"
+#include "pgmorl_evolution/local_learner.h"
+#include "pgmorl_evolution/node_params.h"
+#include "pgmorl_evolution/output.h"
+#include "pgmorl_evolution/run_loop.h"
+
+namespace fs = std::filesystem;
+using namespace pgmorl_evolution;
+
+namespace {
+
+constexpr int kSteps = 256, kEnvs = 2, kWarmup = 4, kUpdate = 2, kTotal = 10;  // 3 generations of 2
+
+// The shipped MO-Swimmer-v2 config with a profile small enough for a unit test: 10 iterations of
+// 256 x 2 env steps per task (warm-up 4, then 3 generations of 2).
+ProblemConfig tinyConfig() {
+  ProblemConfig c = loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml");
+  BudgetProfile b;
+  b.env_steps_per_task = static_cast<double>(kTotal) * kSteps * kEnvs;
+  b.warmup_iterations = kWarmup;
+  b.update_iterations = kUpdate;
+  b.steps_per_env = kSteps;
+  b.num_envs = kEnvs;
+  c.profiles["tiny"] = b;
+  return c;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("pgmorl_run_loop_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  return d;
+}
+
+NodeParams params(const fs::path& dir, int learners, bool resume = false) {
+  NodeSettings s;
+  s.profile = "tiny";
+  s.seed = 5;
+  s.output_dir = dir.string();
+  s.resume = resume;
+  s.lost_timeout = 0.3;  // a dead in-process learner is noticed at once
+  s.server_timeout = 60.0;
+  for (int k = 0; k < learners; ++k) s.learners.push_back("local_" + std::to_string(k));
+  return makeNodeParams(tinyConfig(), s);
+}
+
+// A LocalLearner whose successful results are recorded as the pool takes them (every snapshot's
+// objectives, the env steps), the pool's thread only.
+struct Evaluated {
+  pgmorl::Front training;  // snapshots of the training tasks (iterations > 0)
+  uint64_t env_steps = 0;
+  int results = 0;
+};
+class Recorded : public LearnerClient {
+ public:
+  Recorded(std::unique_ptr<LocalLearner> inner, Evaluated& out) : inner_(std::move(inner)), out_(out) {}
+  std::string name() const override { return inner_->name(); }
+  bool connected() override { return inner_->connected(); }
+  void send(const Task& t) override {
+    training_ = t.iterations > 0;
+    inner_->send(t);
+  }
+  TaskPoll poll() override {
+    TaskPoll p = inner_->poll();
+    if (p.state == TaskPoll::State::kSucceeded) {
+      ++out_.results;
+      out_.env_steps += p.result->env_steps;
+      if (training_) out_.training.insert(out_.training.end(), p.result->objectives.begin(), p.result->objectives.end());
+    }
+    return p;
+  }
+  uint64_t heard() override { return inner_->heard(); }
+  void reset() override { inner_->reset(); }
+  LocalLearner& inner() { return *inner_; }
+
+ private:
+  std::unique_ptr<LocalLearner> inner_;
+  Evaluated& out_;
+  bool training_ = false;
+};
+
+struct Logged {
+  std::vector<std::string> lines;
+  std::vector<StageReport> stages;
+  bool has(const std::string& s) const {
+    return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(s) != std::string::npos; });
+  }
+  int count(const std::string& s) const {
+    return static_cast<int>(
+        std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(s) != std::string::npos; }));
+  }
+};
+
+RunLoopObserver observer(Logged& log) {
+  RunLoopObserver o;
+  o.log = [&log](RunLoopObserver::Level, const std::string& l) { log.lines.push_back(l); };
+  o.stage = [&log](const Run&, const StageReport& r) { log.stages.push_back(r); };
+  return o;
+}
+
+// A pool of `n` recorded LocalLearners whose goals come from `loop`.
+std::unique_ptr<LearnerPool> pool(RunLoop& loop, int n, Evaluated& ev, std::vector<Recorded*>* out = nullptr) {
+  std::vector<std::unique_ptr<LearnerClient>> clients;
+  for (const auto& name : loop.params().learners) {
+    if (static_cast<int>(clients.size()) == n) break;
+    auto l = std::make_unique<LocalLearner>(name, loop.params().problem, [&loop](const Task& t) { return loop.goal(t); });
+    auto r = std::make_unique<Recorded>(std::move(l), ev);
+    if (out) out->push_back(r.get());
+    clients.push_back(std::move(r));
+  }
+  return std::make_unique<LearnerPool>(std::move(clients), poolSettings(loop.params()));
+}
+
+struct Finished {
+  fs::path dir;
+  Logged log;
+  Evaluated ev;
+  pgmorl::Front archive;
+  uint64_t env_steps = 0;
+  int lost = 0;
+};
+
+// The uninterrupted run on two learners, once for every test that compares with it.
+const Finished& reference() {
+  static const Finished f = [] {
+    Finished r;
+    r.dir = scratch("reference");
+    RunLoop loop(params(r.dir, 2), observer(r.log), "test");
+    auto p = pool(loop, 2, r.ev);
+    loop.runAll(*p);
+    r.archive = loop.run().evolution().archive().objectives();
+    r.env_steps = loop.run().envSteps();
+    return r;
+  }();
+  return f;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Every file under `dir`, relative.
+std::set<std::string> files(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out.insert(fs::relative(e.path(), dir).string());
+  return out;
+}
+
+// run_summary.txt without the lines that record how the run went rather than what it found.
+std::string summaryWithout(const fs::path& p, const std::set<std::string>& keys) {
+  std::istringstream in(slurp(p));
+  std::string line, out;
+  while (std::getline(in, line))
+    if (!keys.count(line.substr(0, line.find(' ')))) out += line + "\n";
+  return out;
+}
+
+// The two run folders hold the same results: every file byte for byte, but the records of time
+// (timing.csv, the lock file), the checkpoint compared with its wall clock zeroed, and run_summary
+// without its wall time and learner losses.
+void expectSameRun(const fs::path& a, const fs::path& b) {
+  const std::set<std::string> fa = files(a), fb = files(b);
+  EXPECT_EQ(fa, fb);
+  int compared = 0;
+  for (const std::string& f : fa) {
+    if (!fb.count(f) || f == "timing.csv" || f == ".lock") continue;
+    if (f == "checkpoint.bin") {
+      Checkpoint ca = loadCheckpoint((a / f).string()), cb = loadCheckpoint((b / f).string());
+      ca.elapsed_seconds = cb.elapsed_seconds = 0.0;
+      const fs::path ta = a.parent_path() / "ck_a.bin", tb = b.parent_path() / "ck_b.bin";
+      saveCheckpoint(ca, ta.string());
+      saveCheckpoint(cb, tb.string());
+      EXPECT_EQ(slurp(ta), slurp(tb)) << "checkpoint.bin differs beyond its wall clock";
+    } else if (f == "run_summary.txt") {
+      EXPECT_EQ(summaryWithout(a / f, {"wall_seconds", "lost_learners"}),
+                summaryWithout(b / f, {"wall_seconds", "lost_learners"}));
+    } else {
+      EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << f << " differs";
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+}
+
+bool dominates(const pgmorl::Objectives& q, const pgmorl::Objectives& p) {
+  bool strict = false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (q[i] < p[i]) return false;
+    strict = strict || q[i] > p[i];
+  }
+  return strict;
+}
+
+// The archive's rule by brute force: the points with no negative objective that no other such
+// point dominates, as a sorted set.
+std::set<pgmorl::Objectives> nondominated(const pgmorl::Front& all) {
+  pgmorl::Front ok;
+  for (const auto& p : all)
+    if (std::none_of(p.begin(), p.end(), [](double v) { return v < 0.0; })) ok.push_back(p);
+  std::set<pgmorl::Objectives> out;
+  for (const auto& p : ok)
+    if (std::none_of(ok.begin(), ok.end(), [&](const pgmorl::Objectives& q) { return dominates(q, p); }))
+      out.insert(p);
+  return out;
+}
+
+// Hypervolume of two objectives above the origin: the area under the staircase of the points.
+double hypervolume2(std::vector<pgmorl::Objectives> pts) {
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a[0] > b[0]; });
+  double area = 0.0, y = 0.0;
+  for (const auto& p : pts) {
+    if (p[1] > y) {
+      area += p[0] * (p[1] - y);
+      y = p[1];
+    }
+  }
+  return area;
+}
+
+// manifest.csv: the objectives of every row (the columns obj_*), and the files it names.
+pgmorl::Front manifestObjectives(const fs::path& dir, std::vector<std::string>* policy_files) {
+  std::istringstream in(slurp(dir / "policies" / "manifest.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::istringstream h(line);
+    std::string c;
+    while (std::getline(h, c, ',')) header.push_back(c);
+  }
+  pgmorl::Front out;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::string c;
+    pgmorl::Objectives o;
+    for (std::size_t k = 0; std::getline(r, c, ','); ++k) {
+      if (k < header.size() && header[k].rfind("obj_", 0) == 0) o.push_back(std::stod(c));
+      if (k < header.size() && header[k] == "file" && policy_files) policy_files->push_back(c);
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(RunLoopLocal, WholeRunAgainstBruteForce) {
+  const Finished& r = reference();
+  // the archive is the non-dominated set of every snapshot the learners evaluated
+  const std::set<pgmorl::Objectives> truth = nondominated(r.ev.training);
+  ASSERT_FALSE(truth.empty());
+  EXPECT_EQ(std::set<pgmorl::Objectives>(r.archive.begin(), r.archive.end()), truth);
+  std::vector<std::string> policy_files;
+  const pgmorl::Front manifest = manifestObjectives(r.dir, &policy_files);
+  ASSERT_EQ(manifest.size(), r.archive.size());
+  // the text round trip of the manifest loses nothing a brute-force comparison needs at 1e-9
+  for (const auto& m : manifest) {
+    const bool found = std::any_of(truth.begin(), truth.end(), [&](const pgmorl::Objectives& t) {
+      return std::abs(t[0] - m[0]) <= 1e-9 * std::max(1.0, std::abs(t[0])) &&
+             std::abs(t[1] - m[1]) <= 1e-9 * std::max(1.0, std::abs(t[1]));
+    });
+    EXPECT_TRUE(found) << "manifest row " << m[0] << ", " << m[1] << " is not a non-dominated snapshot";
+  }
+  for (const auto& f : policy_files) EXPECT_TRUE(fs::is_regular_file(r.dir / "policies" / f)) << f;
+  // env steps: 6 tasks (the warm-up grid of two objectives at step 0.2) x 10 iterations x 256 x 2,
+  // as the schedule's stages add up and as the learners counted them
+  const uint64_t hand = 6ull * kTotal * kSteps * kEnvs;
+  EXPECT_EQ(r.env_steps, hand);
+  EXPECT_EQ(r.ev.env_steps, hand);
+  EXPECT_EQ(6ull * (kWarmup + 3 * kUpdate) * kSteps * kEnvs, hand);
+  // results: 6 root evaluations, then 6 tasks in each of the 4 stages, each taken once
+  EXPECT_EQ(r.ev.results, 6 + 4 * 6);
+  // the hypervolume the loop reported for the last stage, recomputed by the staircase
+  ASSERT_EQ(r.log.stages.size(), 4u);
+  const double hv = hypervolume2(std::vector<pgmorl::Objectives>(truth.begin(), truth.end()));
+  EXPECT_NEAR(r.log.stages.back().archive.hypervolume, hv, 1e-9 * hv);
+  for (std::size_t s = 0; s < r.log.stages.size(); ++s) EXPECT_EQ(r.log.stages[s].stage, s);
+  // the stage folders of the reference's layout: one per stage end, by iterations done
+  for (int it : {kWarmup, kWarmup + kUpdate, kWarmup + 2 * kUpdate, kTotal})
+    EXPECT_TRUE(fs::is_regular_file(r.dir / std::to_string(it) / "ep" / "objs.txt")) << it;
+  EXPECT_TRUE(fs::is_regular_file(r.dir / "run_summary.txt"));
+  // progress inside the stages: one line per result, and the last line says where the results are
+  EXPECT_EQ(r.log.count(" done ("), 6 + 4 * 6);
+  EXPECT_TRUE(r.log.has("stage 0: root evaluation 0 done (1 of 6)")) << r.log.lines.front();
+  EXPECT_TRUE(r.log.has("of 6), env steps "));
+  EXPECT_NE(r.log.lines.back().find("test: finished in"), std::string::npos) << r.log.lines.back();
+  EXPECT_NE(r.log.lines.back().find("output in " + r.dir.string()), std::string::npos) << r.log.lines.back();
+}
+
+TEST(RunLoopLocal, ResumedFromACheckpointWritesTheSameFiles) {
+  const Finished& ref = reference();
+  const fs::path dir = scratch("resumed");
+  {
+    // stopped after the warm-up and generation 1 (stages 0 and 1)
+    Logged log;
+    Evaluated ev;
+    RunLoop loop(params(dir, 2), observer(log), "test");
+    auto p = pool(loop, 2, ev);
+    loop.open();
+    loop.lockOutput();
+    loop.start(*p);
+    ASSERT_TRUE(loop.step());
+    ASSERT_TRUE(loop.step());
+    EXPECT_FALSE(loop.done());
+    EXPECT_FALSE(fs::exists(dir / "run_summary.txt"));
+  }
+  Logged log;
+  Evaluated ev;
+  RunLoop loop(params(dir, 2, true), observer(log), "test");
+  auto p = pool(loop, 2, ev);
+  loop.open();
+  EXPECT_TRUE(loop.resumed());
+  loop.lockOutput();
+  loop.start(*p);
+  EXPECT_EQ(loop.nextStage(), 2u);
+  EXPECT_TRUE(log.has("test: resumed from " + (dir / "checkpoint.bin").string() + " after stage 1"));
+  int stages = 0;
+  while (loop.step()) ++stages;
+  EXPECT_EQ(stages, 2);
+  loop.finish();
+  EXPECT_EQ(ev.results, 2 * 6);  // only the stages after the checkpoint ran again
+  expectSameRun(ref.dir, dir);
+}
+
+TEST(RunLoopLocal, LearnerDyingMidTaskLosesItsTaskToAnother) {
+  const Finished& ref = reference();
+  const fs::path dir = scratch("failover");
+  Logged log;
+  Evaluated ev;
+  std::vector<Recorded*> learners;
+  RunLoop loop(params(dir, 2), observer(log), "test");
+  auto p = pool(loop, 2, ev, &learners);
+  // learner 0 dies before iteration 2 of its first warm-up task; learner 1's first generation task
+  // throws before its first iteration (a failure: the task is retried)
+  bool thrown = false;
+  learners[0]->inner().setIterationHook([](LocalLearner& self, const pgmorl_learner::LearnerTask& t, uint32_t i) {
+    if (t.iterations == kWarmup && i == 2) self.kill();
+  });
+  learners[1]->inner().setIterationHook([&thrown](LocalLearner&, const pgmorl_learner::LearnerTask& t, uint32_t i) {
+    if (!thrown && t.iterations == kUpdate && i == 1) {
+      thrown = true;
+      throw std::runtime_error("simulated failure");
+    }
+  });
+  loop.runAll(*p);
+  EXPECT_TRUE(thrown);
+  EXPECT_FALSE(learners[0]->connected());
+  EXPECT_EQ(p->lostLearners(), 1);
+  EXPECT_TRUE(log.has("test: learner local_0 lost")) << log.lines.size();
+  EXPECT_TRUE(log.has("simulated failure"));
+  EXPECT_TRUE(log.has("retrying"));
+  EXPECT_EQ(loop.run().failedTasks(), 0);
+  expectSameRun(ref.dir, dir);
+  EXPECT_NE(slurp(dir / "run_summary.txt").find("lost_learners 1"), std::string::npos);
+}
+
+TEST(RunLoopLocal, LearnerJoiningMidRunTakesTasks) {
+  const Finished& ref = reference();
+  const fs::path dir = scratch("joined");
+  Logged log;
+  Evaluated ev;
+  RunLoop loop(params(dir, 2), observer(log), "test");
+  auto p = pool(loop, 1, ev);
+  // the second learner joins once the first generation has started
+  LocalLearner* joined = nullptr;
+  p->onMembership(
+      [&](LearnerPool& members) {
+        if (joined || loop.nextStage() < 1 || !loop.run().evolution().iterationsDone()) return;
+        auto l = std::make_unique<LocalLearner>("local_1", loop.params().problem,
+                                                [&loop](const Task& t) { return loop.goal(t); });
+        joined = l.get();
+        members.add(std::make_unique<Recorded>(std::move(l), ev));
+      },
+      0.0);
+  loop.runAll(*p);
+  ASSERT_NE(joined, nullptr);
+  EXPECT_EQ(p->size(), 2u);
+  EXPECT_EQ(p->joinedLearners(), 1);
+  EXPECT_GT(joined->tasksSent(), 0);
+  EXPECT_TRUE(log.has("test: learner local_1 joined (2 learners)"));
+  expectSameRun(ref.dir, dir);
+}
+
+// A learner refuses a goal of another problem, as learner_node does, with the reason.
+TEST(RunLoopLocal, LocalLearnerRefusesAnotherProblemsGoal) {
+  Logged log;
+  RunLoop loop(params(scratch("unused"), 1), observer(log), "test");
+  const pgmorl_learner::LearnerTask ok = [&] {
+    pgmorl_evolution::Run run(runSettings(loop.params()));
+    const std::vector<Task> roots = run.rootTasks(5);
+    return learnerTask(run, loop.params(), roots[0], 0, 0);
+  }();
+  EXPECT_EQ(localTaskError(ok, "MO-Swimmer-v2"), "");
+  EXPECT_EQ(ok.task_id, 0u);
+  EXPECT_EQ(ok.problem, "MO-Swimmer-v2");
+  EXPECT_EQ(ok.config.total_iterations, kTotal);
+  const std::string why = localTaskError(ok, "MO-Hopper-v3");
+  EXPECT_NE(why.find("goal is for problem MO-Swimmer-v2 but this learner trains MO-Hopper-v3"), std::string::npos)
+      << why;
+  pgmorl_learner::LearnerTask late = ok;
+  late.global_iteration_offset = kTotal;
+  late.iterations = 1;
+  late.snapshot_iterations = {1};
+  EXPECT_NE(localTaskError(late, "MO-Swimmer-v2").find("more than total_iterations 10"), std::string::npos);
+  EXPECT_THROW(LocalLearner("x", "MO-No-Such-v0", [&loop](const Task& t) { return loop.goal(t); }),
+               std::invalid_argument);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  const int rc = RUN_ALL_TESTS();
+  fs::remove_all(fs::temp_directory_path() / ("pgmorl_run_loop_" + std::to_string(::getpid())));
+  return rc;
+}
