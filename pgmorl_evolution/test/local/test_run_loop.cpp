@@ -304,8 +304,10 @@ TEST(RunLoopLocal, WholeRunAgainstBruteForce) {
   EXPECT_TRUE(fs::is_regular_file(r.dir / "run_summary.txt"));
   // progress inside the stages: one line per result, and the last line says where the results are
   EXPECT_EQ(r.log.count(" done ("), 6 + 4 * 6);
-  EXPECT_TRUE(r.log.has("stage 0: root evaluation 0 done (1 of 6)")) << r.log.lines.front();
-  EXPECT_TRUE(r.log.has("of 6), env steps "));
+  EXPECT_EQ(r.log.count("test: stage 0: root evaluation "), 6);
+  EXPECT_EQ(r.log.count(" done (6 of 6), env steps "), 5);  // the roots and each of the 4 stages
+  EXPECT_TRUE(r.log.has("done (6 of 6), env steps " + std::to_string(6ull * kTotal * kSteps * kEnvs) + "/" +
+                        std::to_string(6ull * kTotal * kSteps * kEnvs) + ", stage "));
   EXPECT_NE(r.log.lines.back().find("test: finished in"), std::string::npos) << r.log.lines.back();
   EXPECT_NE(r.log.lines.back().find("output in " + r.dir.string()), std::string::npos) << r.log.lines.back();
 }
