@@ -114,7 +114,7 @@ endif()
 # pgmorl_evolution_ros: the converter between the evolution's core types and pgmorl_msgs
 add_library(pgmorl_evolution_ros src/ros/conversions.cpp)
 # the Task action's client as the LearnerPool sees it (evolution_node's transport)
-target_sources(pgmorl_evolution_ros PRIVATE src/ros/action_learner.cpp)
+target_sources(pgmorl_evolution_ros PRIVATE src/ros/action_learner.cpp src/ros/node_parameters.cpp)
 target_link_libraries(pgmorl_evolution_ros PUBLIC pgmorl_evolution_core ${catkin_LIBRARIES})
 add_dependencies(pgmorl_evolution_ros ${catkin_EXPORTED_TARGETS})
 install(TARGETS pgmorl_evolution_ros
@@ -201,6 +201,10 @@ if(CATKIN_ENABLE_TESTING)
   add_test(NAME evolution_params_per_run
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/params_per_run.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
   set_tests_properties(evolution_params_per_run PROPERTIES TIMEOUT 300)
+  # a run whose master is killed ends with an error naming it, and resumes from its checkpoint
+  add_test(NAME evolution_master_gone
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/master_gone.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
+  set_tests_properties(evolution_master_gone PROPERTIES TIMEOUT 900)
   # learners on another "host" (a network namespace joined by a veth pair) join a running evolution,
   # one joins mid-run, all of them are killed; the archive equals the one-host run's. Needs root
   # (ctest reports it skipped, exit 77, where namespaces cannot be made).

@@ -25,6 +25,7 @@
   <arg name="record" default="true"/>
   <arg name="resume" default="false"/>             <!-- true: continue from <output_dir>/checkpoint.bin (same seed/config) -->
   <arg name="overwrite" default="false"/>          <!-- true: start afresh over an earlier run in output_dir -->
+  <arg name="resume_other_code" default="false"/>  <!-- true: a resume by another code version than the run's goes on -->
   <arg name="markers" default="true"/>             <!-- publish /pgmorl/pareto_front_markers for RViz (front_markers) -->
   <arg name="meta_settings" default="{}"/>         <!-- algorithm:=meta: META's settings as YAML, e.g. "{meta_batch: 10, fast_batch: 10}" (docs/META.md) -->
   <arg name="wait_subscribers" default="$(eval (1 if record else 0) + (1 if markers else 0))"/>  <!-- front subscribers awaited before training -->
@@ -57,6 +58,7 @@
     <param name="discover" value="$(arg discover)"/>
     <param name="resume" value="$(arg resume)"/>
     <param name="overwrite" value="$(arg overwrite)"/>
+    <param name="resume_other_code" value="$(arg resume_other_code)"/>
   </node>
 
   <!-- META: the same learners do its meta-batch tasks and adaptations; its budget is the PGMORL

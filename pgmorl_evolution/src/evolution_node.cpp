@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -22,84 +23,13 @@
 #include <pgmorl_evolution/pick.h>
 #include <pgmorl_evolution/ros/action_learner.h>
 #include <pgmorl_evolution/ros/conversions.h>
+#include <pgmorl_evolution/ros/node_parameters.h>
+#include <pgmorl_evolution/provenance.h>
 #include <pgmorl_evolution/run_loop.h>
 
 namespace
 {
 using pgmorl_evolution::NodeParams;
-
-// Reads one parameter of the private namespace (pgmorl::readParam: missing required key or wrong
-// type -> std::invalid_argument naming the full key).
-template <typename T>
-bool readParam(const ros::NodeHandle& pnh, const std::string& key, T& out, bool required)
-{
-  return pgmorl::readParam(pnh, key, out, required, "evolution_node", " (is the problem config loaded?)");
-}
-
-// All parameters; throws std::invalid_argument naming the first bad key. The problem config
-// (config/<problem>.yaml, loaded into the private namespace by the launch file) is read by the
-// same strict loader as the files themselves; the node's own keys are the others allowed there.
-NodeParams readParameters(const ros::NodeHandle& pnh)
-{
-  std::string config_file, config_problem;
-  readParam(pnh, "config_file", config_file, false);
-  readParam(pnh, "config_problem", config_problem, false);
-  XmlRpc::XmlRpcValue tree;
-  if (!ros::param::get(pnh.getNamespace(), tree) || tree.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-    throw std::invalid_argument("evolution_node: no parameters under " + pnh.getNamespace() +
-                                " (is the problem config loaded?)");
-  pgmorl_evolution::ConfigValue root = pgmorl_evolution::fromXmlRpc(tree);
-  pgmorl_evolution::ConfigSource source{ "evolution_node: parameters of " + pnh.getNamespace() +
-                                             (config_file.empty() ? "" : " (config " + config_file + ")"),
-                                         pnh.getNamespace() + "/" };
-  // Without a loaded config, the node reads ~config_file, or the config of ~config_problem that its
-  // package provides (run.launch without config:=), with the same strict loader.
-  if (!root.find("problem"))
-  {
-    if (config_file.empty() && config_problem.empty())
-      throw std::invalid_argument("evolution_node: no problem config: load one into " + pnh.getNamespace() +
-                                  ", or set ~config_file or ~config_problem");
-    if (config_file.empty())
-      config_file = pgmorl_evolution::problemConfigPath(config_problem);
-    const pgmorl_evolution::ConfigValue file = pgmorl_evolution::readYamlFile(config_file);
-    if (file.type != pgmorl_evolution::ConfigValue::Type::kMap)
-      throw std::invalid_argument(config_file + ": expected a map of settings at the top, got " + file.typeName());
-    root.map.insert(root.map.begin(), file.map.begin(), file.map.end());
-    source = { config_file, "" };
-  }
-  const pgmorl_evolution::ProblemConfig config =
-      pgmorl_evolution::parseProblemConfig(root, source, pgmorl_evolution::nodeParamKeys());
-  if (!config_problem.empty())
-    pgmorl_evolution::checkConfigProblem(config, source.name, config_problem);
-  pgmorl_evolution::NodeSettings s;
-  readParam(pnh, "algorithm", s.algorithm, false);
-  readParam(pnh, "seed", s.seed, false);
-  readParam(pnh, "profile", s.profile, false);
-  int num_tasks = 0;
-  if (readParam(pnh, "num_tasks", num_tasks, false))
-    s.num_tasks = num_tasks;
-  readParam(pnh, "output_dir", s.output_dir, true);
-  readParam(pnh, "discover", s.discover, false);
-  readParam(pnh, "discover_namespace", s.discover_namespace, false);
-  readParam(pnh, "discover_interval", s.discover_interval, false);
-  readParam(pnh, "learners", s.learners, !s.discover);
-  readParam(pnh, "server_timeout", s.server_timeout, false);
-  readParam(pnh, "wait_subscribers", s.wait_subscribers, false);
-  readParam(pnh, "linger", s.linger, false);
-  readParam(pnh, "resume", s.resume, false);
-  readParam(pnh, "overwrite", s.overwrite, false);
-  readParam(pnh, "heartbeat_timeout", s.heartbeat_timeout, false);
-  readParam(pnh, "lost_timeout", s.lost_timeout, false);
-  readParam(pnh, "task_attempts", s.task_attempts, false);
-  try
-  {
-    return pgmorl_evolution::makeNodeParams(config, s);
-  }
-  catch (const pgmorl_evolution::BadNodeParam& e)
-  {
-    throw std::invalid_argument("evolution_node: parameter " + pnh.resolveName(e.key) + " " + e.why());
-  }
-}
 
 void logLine(pgmorl_evolution::RunLoopObserver::Level level, const std::string& line)
 {
@@ -138,9 +68,20 @@ public:
     connectLearners();
     loop_.lockOutput();  // parameters and learners are fine: the recorder may start now
     waitForSubscribers();
-    loop_.start(*pool_);
-    while (!loop_.done() && ros::ok())
-      loop_.step();
+    try
+    {
+      loop_.start(*pool_);
+      while (!loop_.done() && keepGoing())
+        loop_.step();
+    }
+    catch (const std::runtime_error&)
+    {
+      if (master_lost_)
+        throw std::runtime_error(masterGone());
+      throw;
+    }
+    if (master_lost_)
+      throw std::runtime_error(masterGone());
     if (!ros::ok())
       throw std::runtime_error("evolution_node: shut down before the run finished (stage " +
                                std::to_string(loop_.nextStage()) + ")");
@@ -154,8 +95,29 @@ private:
     pgmorl_evolution::RunLoopObserver o;
     o.log = logLine;
     o.stage = [this](const pgmorl_evolution::Run& run, const pgmorl_evolution::StageReport& r) { publish(run, r); };
-    o.keep_going = [] { return ros::ok(); };
+    o.keep_going = [this] { return keepGoing(); };
     return o;
+  }
+
+  // ros::ok() and, every 2 s, whether the master still answers: a run whose master went away (killed,
+  // its host gone) stops with an error instead of waiting on it.
+  bool keepGoing()
+  {
+    if (!ros::ok() || master_lost_)
+      return false;
+    const ros::WallTime now = ros::WallTime::now();
+    if ((now - last_master_check_).toSec() >= 2.0)
+    {
+      last_master_check_ = now;
+      master_lost_ = !ros::master::check();
+    }
+    return !master_lost_;
+  }
+
+  std::string masterGone() const
+  {
+    return "evolution_node: the ROS master at " + ros::master::getURI() + " is gone; the run stops at stage " +
+           std::to_string(loop_.nextStage()) + " (its last checkpoint stays: resume:=true continues it)";
   }
 
   std::unique_ptr<pgmorl_evolution::ActionLearner> makeLearner(const std::string& name)
@@ -271,6 +233,8 @@ private:
   pgmorl_evolution::PickArchive pick_;  // the pick service's copy of the archive (updated after every stage)
   ros::ServiceServer pick_srv_;
   ros::Publisher front_pub_, pop_pub_, stats_pub_;
+  bool master_lost_ = false;
+  ros::WallTime last_master_check_ = ros::WallTime::now();
 };
 }  // namespace
 
@@ -284,8 +248,12 @@ int main(int argc, char** argv)
   ros::NodeHandle pnh("~");
   try
   {
-    const NodeParams p = readParameters(pnh);
+    pgmorl_evolution::RunRecord record;
+    const NodeParams p = pgmorl_evolution::readNodeParameters(pnh, &record);
+    // a master call that cannot reach the master fails after this long instead of retrying forever
+    ros::master::setRetryTimeout(ros::WallDuration(10.0));
     EvolutionNode node(nh, pnh, p);  // Evolution's own checks (RA/PFA sizes, ...) throw here
+    node.loop().record(std::move(record));
     node.loop().open();                     // a bad checkpoint stops here, before anything is written
     ros::AsyncSpinner spinner(1);    // the ~pick service
     spinner.start();

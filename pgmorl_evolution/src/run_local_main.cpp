@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
   try {
     // the config of the problem as its package ships it (an unknown problem: the registry's names)
     const std::string path = pgmorl_evolution::problemConfigPath(a.problem);
-    const pgmorl_evolution::ProblemConfig config = pgmorl_evolution::loadProblemConfig(path);
+    const pgmorl_evolution::ConfigValue root = pgmorl_evolution::readYamlFile(path);
+    const pgmorl_evolution::ProblemConfig config = pgmorl_evolution::parseProblemConfig(root, {path, ""});
     pgmorl_evolution::checkConfigProblem(config, path, a.problem);
     pgmorl_evolution::NodeSettings s;
     s.algorithm = a.algorithm;
@@ -141,6 +142,7 @@ int main(int argc, char** argv) {
           << (level == L::kWarn ? "[WARN] " : level == L::kError ? "[ERROR] " : "") << line << std::endl;
     };
     pgmorl_evolution::RunLoop loop(p, obs, "pgmorl_run_local");
+    loop.record(pgmorl_evolution::runRecord(root, p, pgmorl_evolution::nodeParamKeys(), false));
     loop.open();  // a bad checkpoint or an earlier run stops here, nothing written
     std::vector<std::unique_ptr<pgmorl_evolution::LearnerClient>> clients;
     for (const auto& name : p.learners)

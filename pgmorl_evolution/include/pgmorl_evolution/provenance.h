@@ -8,7 +8,13 @@
 //   <dir>/config.yaml      the configuration the run was started with (toYaml of the loaded tree)
 // ROS-free.
 #include <map>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "pgmorl_evolution/config.h"
+#include "pgmorl_evolution/node_params.h"
 
 namespace pgmorl_evolution {
 
@@ -22,5 +28,20 @@ void noteResumeProvenance(const std::string& dir, const std::string& config_yaml
 // The key/value lines of <dir>/provenance.txt (the last value of a repeated key wins, except
 // resumed_by, whose values are joined with spaces); empty when the folder has none.
 std::map<std::string, std::string> readProvenance(const std::string& dir);
+
+// What a run records of how it was started: its settings for the checkpoint (Run::recordSettings),
+// the configuration as loaded for config.yaml, and the code version.
+struct RunRecord {
+  std::vector<std::pair<std::string, std::string>> settings;
+  std::string config_yaml;
+  std::string code_version;
+  bool allow_other_code = false;  // a resume by other code goes on (resume_other_code)
+};
+// The record of a run whose loaded configuration tree is `root` (a config file, or a node's private
+// parameters with the config in them) and whose checked parameters are `p`: every key of the tree
+// but the operational ones (`operational`: output folder, learners, timeouts, resume, ...), plus
+// the algorithm, seed, profile and task count as the run uses them; the code version of this build.
+RunRecord runRecord(const ConfigValue& root, const NodeParams& p, const std::set<std::string>& operational,
+                    bool allow_other_code);
 
 }  // namespace pgmorl_evolution

@@ -21,6 +21,7 @@
 #include "pgmorl_evolution/learner_pool.h"
 #include "pgmorl_evolution/node_params.h"
 #include "pgmorl_evolution/output.h"
+#include "pgmorl_evolution/provenance.h"
 #include "pgmorl_evolution/run.h"
 #include "pgmorl_evolution/timing.h"
 #include "pgmorl_learner/task.h"
@@ -65,6 +66,10 @@ class RunLoop {
   // std::invalid_argument as Run does.
   RunLoop(NodeParams params, RunLoopObserver observer, std::string name = "evolution_node");
 
+  // How the run was started (settings, configuration as loaded, code version): recorded in every
+  // checkpoint and required of a resume, and written to the run folder (provenance.txt, config.yaml)
+  // by lockOutput(). Call before open(); without it a run records nothing of the kind.
+  void record(RunRecord r);
   // With resume: loads and checks the checkpoint (nothing else happens yet); without, refuses to
   // replace an earlier run unless overwrite. Throws std::invalid_argument / std::runtime_error naming
   // the file and the problem; nothing is written.
@@ -118,6 +123,7 @@ class RunLoop {
   uint32_t goal_stage_ = 0;       // stage and global iteration offset of the goals being sent
   int goal_offset_ = 0;
   std::optional<OutputDirLock> lock_;
+  std::optional<RunRecord> record_;
   double last_hv_ = 0.0;
   bool timing_warned_ = false;
   Clock::time_point t_start_ = Clock::now();

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -70,6 +71,23 @@ void noteResumeProvenance(const std::string& dir, const std::string& config_yaml
   std::ostringstream os;
   os << in.rdbuf() << "resumed_by: " << mine << "\n";
   writeWhole(provenancePath(dir), os.str());
+}
+
+RunRecord runRecord(const ConfigValue& root, const NodeParams& p, const std::set<std::string>& operational,
+                    bool allow_other_code) {
+  RunRecord r;
+  std::set<std::string> skip = operational;
+  for (const char* k : {"algorithm", "seed", "profile", "num_tasks"}) skip.insert(k);
+  r.settings = flattenConfig(root, skip);
+  r.settings.emplace_back("algorithm", "'" + p.algorithm_name + "'");
+  r.settings.emplace_back("seed", std::to_string(p.seed));
+  r.settings.emplace_back("profile", "'" + p.profile + "'");
+  r.settings.emplace_back("num_tasks", std::to_string(p.evo.num_tasks));
+  std::sort(r.settings.begin(), r.settings.end());
+  r.config_yaml = toYaml(root);
+  r.code_version = pgmorl::buildInfo().codeVersion();
+  r.allow_other_code = allow_other_code;
+  return r;
 }
 
 std::map<std::string, std::string> readProvenance(const std::string& dir) {

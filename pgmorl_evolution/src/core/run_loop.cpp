@@ -72,6 +72,11 @@ pgmorl_learner::LearnerTask RunLoop::goal(const Task& t) const {
   return learnerTask(run_, p_, t, goal_stage_, goal_offset_);
 }
 
+void RunLoop::record(RunRecord r) {
+  run_.recordSettings(r.settings, r.code_version, r.allow_other_code);
+  record_ = std::move(r);
+}
+
 void RunLoop::open() {
   std::optional<Checkpoint> c;
   try {
@@ -90,12 +95,18 @@ void RunLoop::open() {
   }
   resumed_ = true;
   resumed_elapsed_ = c->elapsed_seconds;
+  if (!run_.resumeNote().empty()) log(RunLoopObserver::Level::kWarn, "resume: " + run_.resumeNote());
 }
 
 void RunLoop::lockOutput() {
   try {
     makeDirs(p_.output_dir);
     lock_.emplace(p_.output_dir);
+    // what made the folder, written once the folder is this run's
+    if (record_ && resumed_)
+      noteResumeProvenance(p_.output_dir, record_->config_yaml);
+    else if (record_)
+      writeProvenance(p_.output_dir, record_->config_yaml);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(name_ + ": " + e.what());
   }
