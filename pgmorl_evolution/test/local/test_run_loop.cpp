@@ -22,6 +22,8 @@
 #include "pgmorl_evolution/local_learner.h"
 #include "pgmorl_evolution/node_params.h"
 #include "pgmorl_evolution/output.h"
+#include "pgmorl_evolution/provenance.h"
+#include "pgmorl/build_info.h"
 #include "pgmorl_evolution/run_loop.h"
 
 namespace fs = std::filesystem;
@@ -345,6 +347,66 @@ TEST(RunLoopLocal, ResumedFromACheckpointWritesTheSameFiles) {
   loop.finish();
   EXPECT_EQ(ev.results, 2 * 6);  // only the stages after the checkpoint ran again
   expectSameRun(ref.dir, dir);
+}
+
+// A recorded run: its folder says what made it (provenance.txt against the build record and
+// /proc/cpuinfo, config.yaml reading back to the same settings), its checkpoint refuses a resume with
+// an edited learner setting naming it, and the same settings resume.
+TEST(RunLoopLocal, RecordedRunHasProvenanceAndResumesOnlyWithItsSettings) {
+  const fs::path dir = scratch("recorded");
+  const ConfigValue root = parseYaml("problem: MO-Swimmer-v2\nlearner: {lr: 3.0e-4, gamma: 0.995}\n", "t");
+  {
+    Logged log;
+    Evaluated ev;
+    RunLoop loop(params(dir, 2), observer(log), "test");
+    loop.record(runRecord(root, loop.params(), nodeParamKeys(), false));
+    auto p = pool(loop, 2, ev);
+    loop.open();
+    loop.lockOutput();
+    loop.start(*p);
+    ASSERT_TRUE(loop.step());
+  }
+  const auto prov = readProvenance(dir.string());
+  EXPECT_EQ(prov.at("code_version"), pgmorl::buildInfo().codeVersion());
+  EXPECT_EQ(prov.at("commit"), pgmorl::buildInfo().commit);
+  EXPECT_EQ(prov.at("cxx_flags"), pgmorl::buildInfo().cxx_flags);
+  EXPECT_EQ(prov.at("cpu"), pgmorl::cpuModel());
+  EXPECT_EQ(prov.count("resumed_by"), 0u);
+  EXPECT_EQ(flattenConfig(readYamlFile((dir / "config.yaml").string())), flattenConfig(root));
+  const Checkpoint c = loadCheckpoint((dir / "checkpoint.bin").string());
+  EXPECT_EQ(c.code_version, pgmorl::buildInfo().codeVersion());
+  const auto lr = std::find_if(c.settings.begin(), c.settings.end(), [](const auto& kv) { return kv.first == "learner/lr"; });
+  ASSERT_NE(lr, c.settings.end());
+  EXPECT_EQ(std::stod(lr->second), 3.0e-4);
+
+  ConfigValue edited = parseYaml("problem: MO-Swimmer-v2\nlearner: {lr: 1.0e-4, gamma: 0.995}\n", "t");
+  {
+    Logged log;
+    RunLoop loop(params(dir, 2, true), observer(log), "test");
+    loop.record(runRecord(edited, loop.params(), nodeParamKeys(), false));
+    try {
+      loop.open();
+      ADD_FAILURE() << "a resume with another lr was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("learner/lr: checkpoint 0.00029999999999999997, this run 0.0001"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  Logged log;
+  Evaluated ev;
+  RunLoop loop(params(dir, 2, true), observer(log), "test");
+  loop.record(runRecord(root, loop.params(), nodeParamKeys(), false));
+  auto p = pool(loop, 2, ev);
+  loop.open();
+  EXPECT_TRUE(loop.resumed());
+  loop.lockOutput();
+  loop.start(*p);
+  while (loop.step()) {
+  }
+  loop.finish();
+  EXPECT_TRUE(fs::exists(dir / "run_summary.txt"));
+  EXPECT_EQ(readProvenance(dir.string()).count("resumed_by"), 0u);  // the same code resumed it
 }
 
 TEST(RunLoopLocal, LearnerDyingMidTaskLosesItsTaskToAnother) {
