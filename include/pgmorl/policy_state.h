@@ -31,7 +31,8 @@ struct PolicyState {
   // both sizes when any array does not fit `shape`, or a value is not finite.
   void validate() const;
   // Binary, versioned, bit-exact file round trip: "PGMOPST\0", version 1 (uint32), then one
-  // record of writePolicyState(). Throw std::runtime_error naming the path on I/O failure and
+  // record of writePolicyState(). save() writes the file whole and renames it into place
+  // (pgmorl::writeFileAtomic: complete or absent). Throw std::runtime_error naming the path on I/O failure and
   // std::invalid_argument("PolicyState::load: <path>: <field> ...") on a malformed or
   // wrong-version file (readPolicyState() has the checks); bytes after the record are refused too.
   void save(const std::string& path) const;

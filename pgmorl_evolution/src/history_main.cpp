@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl_evolution/checkpoint.h"
 #include "pgmorl_evolution/evolution.h"
 #include "pgmorl_evolution/prediction.h"
@@ -48,12 +49,11 @@ void makeDir(const std::string& dir) {
     throw std::runtime_error("cannot create folder " + dir + ": " + std::strerror(errno));
 }
 
-std::ofstream openOut(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  f << std::setprecision(17);
-  return f;
-}
+// A report file: formatted in memory and written whole by commit() (pgmorl::writeFileAtomic), so a
+// full disk leaves no truncated report under its name.
+struct OutFile : pgmorl::AtomicFile {
+  explicit OutFile(const std::string& path) : pgmorl::AtomicFile(path) { *this << std::setprecision(17); }
+};
 
 void row(std::ostream& o, const std::vector<double>& v) {
   for (double x : v) o << ',' << x;
@@ -116,7 +116,7 @@ void writeStage(const std::string& dir, const Evolution& evo, const std::vector<
   makeDir(dir);
   const int m = evo.config().obj_dim;
   {
-    auto f = openOut(dir + "/graph.csv");
+    OutFile f(dir + "/graph.csv");
     f << "node,parent" << header("w_", m) << header("f_", m) << '\n';
     const auto& nodes = evo.graph().nodes();
     for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -125,27 +125,30 @@ void writeStage(const std::string& dir, const Evolution& evo, const std::vector<
       row(f, nodes[i].objectives);
       f << '\n';
     }
+    f.commit();
   }
   {
-    auto f = openOut(dir + "/population.csv");
+    OutFile f(dir + "/population.csv");
     f << "policy_id,node" << header("f_", m) << '\n';
     for (const auto& mem : evo.population()) {
       f << mem.policy_id << ',' << mem.node;
       row(f, mem.objectives);
       f << '\n';
     }
+    f.commit();
   }
   {
-    auto f = openOut(dir + "/archive.csv");
+    OutFile f(dir + "/archive.csv");
     f << "policy_id" << header("f_", m) << '\n';
     for (const auto& e : evo.archive().entries()) {
       f << e.id;
       row(f, e.objectives);
       f << '\n';
     }
+    f.commit();
   }
   {
-    auto f = openOut(dir + "/tasks.csv");
+    OutFile f(dir + "/tasks.csv");
     f << "index,parent_policy,parent_node,iterations" << header("w_", m) << header("p_", m) << '\n';
     for (const auto& t : tasks) {
       f << t.index << ',' << t.parent_policy << ',' << t.parent_node << ',' << t.iterations;
@@ -156,10 +159,11 @@ void writeStage(const std::string& dir, const Evolution& evo, const std::vector<
         for (int j = 0; j < m; ++j) f << ',';
       f << '\n';
     }
+    f.commit();
   }
   const auto& cfg = evo.config();
   if (cfg.algorithm == pgmorl_evolution::Algorithm::kPgmorl && !tasks.empty()) {
-    auto f = openOut(dir + "/candidates.csv");
+    OutFile f(dir + "/candidates.csv");
     f << "member,node,status" << header("w_", m) << header("p_", m) << '\n';
     const auto& pop = evo.population();
     for (const auto& c : drawn.candidates) {
@@ -169,6 +173,7 @@ void writeStage(const std::string& dir, const Evolution& evo, const std::vector<
       row(f, c.prediction);
       f << '\n';
     }
+    f.commit();
   }
 }
 
@@ -202,14 +207,15 @@ int main(int argc, char** argv) {
     evo.setSelector(recorder);
     makeDir(out);
     {
-      auto f = openOut(out + "/run.txt");
+      OutFile f(out + "/run.txt");
       const auto& id = c.identity;
       f << "problem " << id.problem << "\nalgorithm " << id.algorithm << "\nseed " << id.seed << "\nobj_dim "
         << id.obj_dim << "\nnum_tasks " << id.num_tasks << "\ndelta_weight " << id.delta_weight << "\nsparsity_alpha " << id.sparsity_alpha
         << "\nnum_weight_candidates " << id.num_weight_candidates << "\npbuffer_num " << id.pbuffer_num
         << "\npbuffer_size " << id.pbuffer_size << "\nstages " << c.stages.size() << '\n';
+      f.commit();
     }
-    auto summary = openOut(out + "/stages.csv");
+    OutFile summary(out + "/stages.csv");
     summary << "stage,archive,population,candidates,raising_predictions,tasks\n";
     std::vector<std::size_t> stalled;
     std::vector<Task> tasks = evo.start(c.root_ids, c.root_objectives);
@@ -225,7 +231,7 @@ int main(int argc, char** argv) {
       summary << ',' << tasks.size() << '\n';
       if (rep.raising_predictions == 0 && !tasks.empty()) stalled.push_back(s);
     }
-    summary.close();
+    summary.commit();
     // The snapshots alone fix the archive; the chosen tasks fix the graph's weights. A run made with
     // other selection settings (e.g. the other prediction fit) gives its population members other
     // producing weights than the checkpoint stored for them.

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/analysis/continuous_front.h"
 #include "pgmorl/analysis/families.h"
 #include "pgmorl_sim/env.h"
@@ -86,8 +87,7 @@ std::string problemFromSummary(const fs::path& run) {
 }
 
 void writeFront(const std::string& path, const Archive& a, const ContinuousFront& front) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
+  pgmorl::AtomicFile f(path);  // every report file is written whole: complete or absent
   f << "kind,family,measure,v0,v1,v2\n";
   f.precision(10);
   for (const auto* set : {&front.intraElements(), &front.interElements()})
@@ -97,6 +97,7 @@ void writeFront(const std::string& path, const Archive& a, const ContinuousFront
         f << ',' << (k < e.vertices.size() ? std::to_string(a.manifest.entries[e.vertices[k]].policy_id) : "");
       f << '\n';
     }
+  f.commit();
 }
 
 }  // namespace
@@ -227,7 +228,7 @@ int main(int argc, char** argv) {
                 front.intraElements().size(), front.interElements().size(), m == 2 ? "segments" : "triangles",
                 out.c_str());
 
-    std::ofstream summary(fs::path(out) / "summary.txt");
+    pgmorl::AtomicFile summary((fs::path(out) / "summary.txt").string());
     summary.precision(10);
     summary << "manifest " << archive.manifest.path << "\npolicies " << n << "\nobjectives " << m << "\nmethod "
             << fo.method << "\nperplexity " << fo.tsne.perplexity << "\nlearning_rate " << fo.tsne.learning_rate
@@ -236,7 +237,7 @@ int main(int argc, char** argv) {
             << front.interElements().size() << "\n";
 
     if (compare) {
-      std::ofstream mc(fs::path(out) / "methods.csv");
+      pgmorl::AtomicFile mc((fs::path(out) / "methods.csv").string());
       mc << "method,policy_id,family,embed_x,embed_y,ari_vs_tsne\n";
       mc.precision(10);
       FamilyOptions t = fo;
@@ -258,10 +259,11 @@ int main(int argc, char** argv) {
           std::printf("  %-7s skipped: %s\n", meth, e.what());
         }
       }
+      mc.commit();
     }
 
     if (study) {
-      std::ofstream sc(fs::path(out) / "study.csv");
+      pgmorl::AtomicFile sc((fs::path(out) / "study.csv").string());
       sc << "parameter,value,ari_vs_default,kl,seconds,note\n";
       std::printf("t-SNE parameter study (k = %d, ARI against the default families):\n", fam.k);
       for (const StudyRow& r : tsneParameterStudy(params, fo, fam.k)) {
@@ -272,6 +274,7 @@ int main(int argc, char** argv) {
         else
           std::printf("  %-13s %6g skipped: %s\n", r.parameter.c_str(), r.value, r.note.c_str());
       }
+      sc.commit();
     }
 
     if (accuracy) {
@@ -285,7 +288,7 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i < n; ++i) floor_sum += relativeError(eval(archive.policies[i]), objectives[i]);
       const AccuracyReport rep =
           measureAccuracy(front, archive.policies, intra, inter, fo.seed, eval, threads, blend);
-      std::ofstream tc(fs::path(out) / "table4.csv");
+      pgmorl::AtomicFile tc((fs::path(out) / "table4.csv").string());
       tc.precision(10);
       tc << "kind,family,policy_ids,coefficients";
       for (int k = 0; k < m; ++k) tc << ",target_" << k;
@@ -301,6 +304,7 @@ int main(int argc, char** argv) {
         for (double v : s.evaluated) tc << ',' << v;
         tc << ',' << s.error << '\n';
       }
+      tc.commit();
       const auto paper = kPaperTable4.find(problem);
       std::printf("Table 4 (%s, relative error ||F - T|| / ||T||, %s blend, %d episode(s), seed %llu, %.1f s):\n",
                   problem.c_str(), blend == BlendMode::kPlain ? "plain" : "folded-normaliser", episodes,
@@ -321,7 +325,7 @@ int main(int argc, char** argv) {
               << "\ninter_samples " << rep.count_inter << "\ninter_mean_relative_error " << rep.mean_inter
               << "\narchive_reevaluation_error " << floor_sum / n << "\naccuracy_seconds " << rep.seconds << "\n";
     }
-    summary.close();
+    summary.commit();
 
     if (plot) {
       const std::string cmd = std::string("/usr/bin/python3 '") + PGMORL_ANALYSIS_PLOT + "' '" + out + "' '" +

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/network.h"
 
 namespace pgmorl::analysis {
@@ -94,13 +95,12 @@ void writeFamilies(const std::string& path, const pgmorl::Manifest& m, const Fam
   if (r.family.size() != m.entries.size())
     throw std::invalid_argument("writeFamilies: " + std::to_string(r.family.size()) + " labels for " +
                                 std::to_string(m.entries.size()) + " policies");
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
+  pgmorl::AtomicFile f(path);  // written whole: complete or absent
   f << "policy_id,family,embed_x,embed_y\n";
   f.precision(10);
   for (size_t i = 0; i < m.entries.size(); ++i)
     f << m.entries[i].policy_id << ',' << r.family[i] << ',' << r.embedding(i, 0) << ',' << r.embedding(i, 1) << '\n';
-  if (!f) throw std::runtime_error("cannot write " + path);
+  f.commit();
 }
 
 std::vector<int> readFamilies(const std::string& path, const pgmorl::Manifest& m) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/network.h"
 
 namespace pgmorl {
@@ -144,10 +145,7 @@ std::string actorToOnnx(const ActorPolicy& p, const std::string& graph_name) {
 
 void writeOnnx(const ActorPolicy& policy, const std::string& path) {
   const std::string bytes = actorToOnnx(policy);
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!f) throw std::runtime_error("writing " + path + " failed");
+  writeFileAtomic(path, bytes);  // complete or absent, never a truncated model
 }
 
 }  // namespace pgmorl

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/rng.h"
 
 namespace pgmorl {
@@ -256,12 +257,16 @@ PolicyState readPolicyState(std::istream& in, const std::string& where) {
 }
 
 void PolicyState::save(const std::string& path) const {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("PolicyState::save: cannot open " + path);
+  // written whole and renamed into place: a policy file is complete or absent, never truncated
+  pgmorl::AtomicFile f(path);
   f.write(kMagic, sizeof kMagic);
   writePod(f, kVersion);
   writePolicyState(f, *this);
-  if (!f) throw std::runtime_error("PolicyState::save: write failed for " + path);
+  try {
+    f.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("PolicyState::save: ") + e.what());
+  }
 }
 
 PolicyState PolicyState::load(const std::string& path) {

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "pgmorl/atomic_file.h"
+
 namespace pgmorl_evolution {
 namespace {
 
@@ -292,19 +294,12 @@ void saveCheckpoint(const Checkpoint& c, const std::string& path) {
   const uint64_t sum = fnv1a(w.buf().data(), w.buf().size());
   w.pod(sum);
 
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("saveCheckpoint: cannot create " + tmp);
-  const bool ok = std::fwrite(w.buf().data(), 1, w.buf().size(), f) == w.buf().size() && std::fflush(f) == 0 &&
-                  ::fsync(fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("saveCheckpoint: write error on " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("saveCheckpoint: cannot rename " + tmp + " to " + path);
+  // written to <path>.tmp, fsync'ed and renamed: a kill or a full disk at any moment leaves the
+  // previous checkpoint or the new one, complete
+  try {
+    pgmorl::writeFileAtomic(path, w.buf());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("saveCheckpoint: ") + e.what());
   }
 }
 

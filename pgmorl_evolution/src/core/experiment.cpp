@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/front_io.h"
 #include "pgmorl/hypervolume.h"
 #include "pgmorl_evolution/evolution.h"
@@ -390,11 +391,11 @@ bool appendResult(const std::string& csv, const ResultRow& r) {
       if (line.rfind(key, 0) == 0) return false;
     }
   }
-  std::ofstream f(csv, std::ios::app);
-  if (!f) throw std::runtime_error("cannot append to " + csv);
-  if (!exists || fs::file_size(csv) == 0) f << resultHeader() << '\n';
-  f << resultLine(r) << '\n';
-  if (!f) throw std::runtime_error("write error on " + csv);
+  // the row is appended by rewriting the table whole (pgmorl::appendFileAtomic): a full disk or a
+  // kill leaves the earlier rows, never a half row
+  std::error_code ec;
+  const bool empty = !exists || fs::file_size(csv, ec) == 0;
+  pgmorl::appendFileAtomic(csv, (empty ? resultHeader() + "\n" : std::string()) + resultLine(r) + "\n");
   return true;
 }
 
@@ -425,16 +426,14 @@ std::vector<CurvePoint> learningCurve(const std::string& dir, uint64_t env_steps
 }
 
 void writeLearningCurve(const std::string& dir, const std::vector<CurvePoint>& curve) {
-  const std::string path = dir + "/curve.csv";
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
+  pgmorl::AtomicFile f(dir + "/curve.csv");  // written whole: complete or absent
   f.precision(10);
   f << "stage,iterations,env_steps,points,hypervolume,sparsity\n";
   for (std::size_t i = 0; i < curve.size(); ++i) {
     f << i << ',' << curve[i].iterations << ',' << curve[i].env_steps << ',' << curve[i].points << ','
       << curve[i].hypervolume << ',' << curve[i].sparsity << '\n';
   }
-  if (!f) throw std::runtime_error("write error on " + path);
+  f.commit();
 }
 
 }  // namespace pgmorl_evolution

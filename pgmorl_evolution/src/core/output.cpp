@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/front_io.h"
 #include "pgmorl/hypervolume.h"
 
@@ -19,24 +19,27 @@ namespace pgmorl_evolution {
 
 namespace {
 
-std::ofstream openOut(const std::filesystem::path& p) {
+// Every stage file is formatted in memory and written whole (pgmorl::writeFileAtomic): a full disk
+// or a kill leaves the previous stage's file or none, never a truncated one.
+void makeParent(const std::filesystem::path& p) {
   std::error_code ec;
   std::filesystem::create_directories(p.parent_path(), ec);
   if (ec) throw std::runtime_error("writeStageFiles: cannot create " + p.parent_path().string() + ": " + ec.message());
-  std::ofstream out(p);
-  if (!out) throw std::runtime_error("writeStageFiles: cannot write " + p.string());
-  return out;
 }
 
-void closeChecked(std::ofstream& out, const std::filesystem::path& p) {
-  out.close();
-  if (!out) throw std::runtime_error("writeStageFiles: write failed for " + p.string());
+void commit(pgmorl::AtomicFile& out) {
+  try {
+    out.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("writeStageFiles: ") + e.what());
+  }
 }
 
 void writeFrontFile(const std::filesystem::path& p, const pgmorl::Front& f) {
-  std::ofstream out = openOut(p);
+  makeParent(p);
+  pgmorl::AtomicFile out(p.string());
   pgmorl::writeFront(out, f, 6);
-  closeChecked(out, p);
+  commit(out);
 }
 
 std::string joined(const std::vector<double>& v) {
@@ -59,14 +62,15 @@ std::string writeStageFiles(const std::string& root, const Evolution& evo) {
   writeFrontFile(dir / "population" / "objs.txt", pop);
   {
     const auto p = dir / "population" / "optgraph.txt";
-    std::ofstream out = openOut(p);
+    makeParent(p);
+    pgmorl::AtomicFile out(p.string());
     out << evo.graph().size() << '\n';
     for (const GraphNode& n : evo.graph().nodes()) {
       out << joined(n.weight) << ';' << joined(n.objectives) << ';' << n.parent << '\n';
     }
     out << evo.population().size() << '\n';
     for (const Member& m : evo.population()) out << m.node << '\n';
-    closeChecked(out, p);
+    commit(out);
   }
   pgmorl::Front elites, weights, predictions;
   for (const Task& t : evo.tasks()) {
@@ -130,33 +134,27 @@ std::optional<Checkpoint> openRunDir(const std::string& dir, bool resume, bool o
 }
 
 void writeRunSummary(const std::string& path, const Run& run, const RunSummaryInfo& info) {
-  const std::string tmp = path + ".tmp";
   const RunSettings& s = run.settings();
-  {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    const pgmorl::Front af = run.evolution().archive().objectives();
-    f.precision(17);
-    f << "problem " << s.problem << "\n"
-      << "algorithm " << algorithmName(s.evo.algorithm) << "\n"
-      << "seed " << s.evo.seed << "\n"
-      << "profile " << info.profile << "\n"
-      << "num_tasks " << s.evo.num_tasks << "\n"
-      << "env_steps " << run.envSteps() << "\n"
-      << "budget_env_steps " << run.budgetEnvSteps() << "\n"
-      << "selected_env_steps " << run.selectedEnvSteps() << "\n"
-      << "env_steps_per_iteration " << run.envStepsPerIteration() << "\n"
-      << "wall_seconds " << info.wall_seconds << "\n"
-      << "stages " << run.stagesDone() << "\n"
-      << "archive_size " << af.size() << "\n"
-      << "hypervolume " << pgmorl::hypervolume(af) << "\n"
-      << "sparsity " << pgmorl::sparsity(af) << "\n"
-      << "failed_tasks " << run.failedTasks() << "\n"
-      << "lost_learners " << info.lost_learners << "\n";
-    if (!f) throw std::runtime_error("write error on " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  pgmorl::AtomicFile f(path);
+  const pgmorl::Front af = run.evolution().archive().objectives();
+  f.precision(17);
+  f << "problem " << s.problem << "\n"
+    << "algorithm " << algorithmName(s.evo.algorithm) << "\n"
+    << "seed " << s.evo.seed << "\n"
+    << "profile " << info.profile << "\n"
+    << "num_tasks " << s.evo.num_tasks << "\n"
+    << "env_steps " << run.envSteps() << "\n"
+    << "budget_env_steps " << run.budgetEnvSteps() << "\n"
+    << "selected_env_steps " << run.selectedEnvSteps() << "\n"
+    << "env_steps_per_iteration " << run.envStepsPerIteration() << "\n"
+    << "wall_seconds " << info.wall_seconds << "\n"
+    << "stages " << run.stagesDone() << "\n"
+    << "archive_size " << af.size() << "\n"
+    << "hypervolume " << pgmorl::hypervolume(af) << "\n"
+    << "sparsity " << pgmorl::sparsity(af) << "\n"
+    << "failed_tasks " << run.failedTasks() << "\n"
+    << "lost_learners " << info.lost_learners << "\n";
+  f.commit();  // one rename: the summary is complete or absent
 }
 
 }  // namespace pgmorl_evolution

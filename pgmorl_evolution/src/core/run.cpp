@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/weights.h"
 
 namespace pgmorl_evolution {
@@ -235,9 +236,9 @@ void Run::savePolicies(const std::string& dir) const {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("Run::savePolicies: cannot create " + dir + ": " + ec.message());
-  const std::string manifest = dir + "/manifest.csv", manifest_tmp = manifest + ".tmp";
-  std::ofstream mf(manifest_tmp);
-  if (!mf) throw std::runtime_error("Run::savePolicies: cannot write " + manifest_tmp);
+  // Each policy file, then the manifest, is written whole and renamed into place
+  // (pgmorl::writeFileAtomic); the manifest comes last, so every file it names is complete.
+  pgmorl::AtomicFile mf(dir + "/manifest.csv");
   mf << "policy_id";
   for (std::string n : s_.objective_names) {  // "Running Speed" -> obj_Running_Speed
     for (char& ch : n) ch = ch == ' ' ? '_' : ch;
@@ -246,22 +247,19 @@ void Run::savePolicies(const std::string& dir) const {
   for (int k = 0; k < s_.evo.obj_dim; ++k) mf << ",w" << k + 1;
   mf << ",generation,file\n";
   mf.precision(17);
-  for (const auto& e : evo_.archive().entries()) {
-    const StoredPolicy& rec = policy(e.id);
-    const std::string file = std::to_string(e.id) + ".policy", path = dir + "/" + file;
-    rec.state.save(path + ".tmp");
-    if (std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
-      throw std::runtime_error("Run::savePolicies: cannot rename " + path + ".tmp");
+  try {
+    for (const auto& e : evo_.archive().entries()) {
+      const StoredPolicy& rec = policy(e.id);
+      const std::string file = std::to_string(e.id) + ".policy";
+      rec.state.save(dir + "/" + file);
+      mf << e.id;
+      for (double f : e.objectives) mf << "," << f;
+      for (double w : rec.weight) mf << "," << w;
+      mf << "," << rec.generation << "," << file << "\n";
     }
-    mf << e.id;
-    for (double f : e.objectives) mf << "," << f;
-    for (double w : rec.weight) mf << "," << w;
-    mf << "," << rec.generation << "," << file << "\n";
-  }
-  mf.close();
-  if (!mf) throw std::runtime_error("Run::savePolicies: write error on " + manifest_tmp);
-  if (std::rename(manifest_tmp.c_str(), manifest.c_str()) != 0) {
-    throw std::runtime_error("Run::savePolicies: cannot rename " + manifest_tmp + " to " + manifest);
+    mf.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("Run::savePolicies: ") + e.what());
   }
 }
 

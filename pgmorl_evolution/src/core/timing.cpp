@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pgmorl/atomic_file.h"
+
 namespace pgmorl_evolution {
 
 namespace {
@@ -32,8 +34,9 @@ void appendStageTiming(const std::string& path, const StageTiming& s) {
     std::ifstream in(path);
     fresh = !in.good() || in.peek() == std::ifstream::traits_type::eof();
   }
-  std::ofstream out(path, std::ios::app);
-  if (!out) throw std::runtime_error("appendStageTiming: cannot open " + path + " for appending");
+  // the stage's rows are appended by rewriting the file whole (pgmorl::appendFileAtomic): a full disk
+  // or a kill leaves the previous stages' rows, never a half row
+  std::ostringstream out;
   out.precision(9);
   if (fresh) out << kHeader << '\n';
   for (const auto& r : s.tasks) {
@@ -46,8 +49,11 @@ void appendStageTiming(const std::string& path, const StageTiming& s) {
         << ',' << t.update << ',' << t.eval << ',' << t.sim_eval << ',' << t.feedback << ',' << t.eval_steps << ','
         << t.wide_rollouts << '\n';
   }
-  out.flush();
-  if (!out) throw std::runtime_error("appendStageTiming: write to " + path + " failed");
+  try {
+    pgmorl::appendFileAtomic(path, out.str());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("appendStageTiming: ") + e.what());
+  }
 }
 
 std::vector<StageTiming> readStageTimings(const std::string& path) {
