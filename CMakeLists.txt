@@ -118,4 +118,14 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_plot_bag PRIVATE PGMORL_PLOT_BAG="${PROJECT_SOURCE_DIR}/scripts/pgmorl_plot_bag.py")
     add_dependencies(test_plot_bag ${catkin_EXPORTED_TARGETS})
   endif()
+  # durability of a whole run, through scripts/run.sh on the built workspace: a run whose folder is a
+  # tmpfs too small for it ends naming the file and leaves no truncated file and no run_summary.txt;
+  # a run SIGKILLed (the whole graph) at seeded random moments and resumed ends byte-identical to an
+  # uninterrupted one. Exit 77 (skipped, with a message) where a tmpfs cannot be mounted.
+  add_test(NAME durable_full_disk
+    COMMAND bash ${PROJECT_SOURCE_DIR}/test/durable/full_disk.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
+  set_tests_properties(durable_full_disk PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  add_test(NAME durable_kill_resume
+    COMMAND bash ${PROJECT_SOURCE_DIR}/test/durable/kill_resume.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
+  set_tests_properties(durable_kill_resume PROPERTIES TIMEOUT 900)
 endif()
