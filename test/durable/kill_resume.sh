@@ -3,15 +3,15 @@
 # through scripts/run.sh, as a user starts it, on this test's own master:
 #   1. uninterrupted, in ref/: its wall time D; run.sh's last line says the run finished and where,
 #      and roslaunch's "REQUIRED process [evolution_node-N] has died!" is not printed;
-#   2. in kill/: 3 times, the whole graph (run.sh, launch_checked, roslaunch, its master, learners,
+#   2. in kill_0/: 3 times, the whole graph (run.sh, launch_checked, roslaunch, its master, learners,
 #      sim_nodes, evolution_node, rosbag, front_markers: the process tree this test started) is
-#      SIGKILLed at moments drawn uniformly in (0, D) on the run's timeline (seeded:
-#      PGMORL_KILL_SEED, default 20261224; the moments are printed). After each kill that left a checkpoint, a plain
-#      `scripts/run.sh` into the folder must refuse (exit 2) with the resume:=true and overwrite:=true
-#      commands and change nothing; then `run.sh ... resume:=true` continues (a kill before the first
-#      checkpoint: a plain run.sh starts afresh);
+#      SIGKILLed at a moment drawn uniformly over the attempt's expected duration (seeded:
+#      PGMORL_KILL_SEED, default 20261224; fractions and seconds are printed). After each kill that
+#      left a checkpoint, a plain `scripts/run.sh` into the folder must refuse (exit 2) with the
+#      resume:=true and overwrite:=true commands and change nothing; then `run.sh ... resume:=true`
+#      continues (after a kill before the first checkpoint a plain run.sh starts afresh);
 #   3. the last attempt runs to its end.
-# Checked: the final archive of kill/ (every policy file, manifest.csv) and every stage folder are
+# Checked: the final archive of kill_0/ (every policy file, manifest.csv) and every stage folder are
 # byte-identical to ref/'s (diff -r, so a stale temporary would fail too), run_summary.txt agrees
 # except for the wall time, and every attempt's run.sh ends with its own last line.
 set -uo pipefail
@@ -54,23 +54,31 @@ n_ref=$(find "$WORK/ref/policies" -name '*.policy' | wc -l)
 printf 'kill_resume: uninterrupted run: %.1f s, %d archived policies, %d stages\n' "$D" "$n_ref" \
   "$(find "$WORK/ref" -maxdepth 1 -regex '.*/[0-9]+' | wc -l)"
 
+# when the uninterrupted run's node started and finished each stage (s after run.sh started), from
+# the stamps of its log lines (ROS wall time)
+stamp_of() { sed 's/\x1b\[[0-9;]*m//g' "$1" | grep -m 1 -E "$2" | sed -E 's/^\[ INFO\] \[([0-9.]+)\].*/\1/'; }
+S=$(echo "$(stamp_of "$WORK/ref.log" 'evolution_node: MO-Hopper-v3, ') - $t0" | bc)
+T=()
+for ((k = 0; ; ++k)); do
+  st=$(stamp_of "$WORK/ref.log" "evolution_node: generation $k/")
+  [[ -n $st ]] || break
+  T+=("$(echo "$st - $t0" | bc)")
+done
+((${#T[@]} > 1)) || fail "no generation lines with stamps in the uninterrupted run's log"
+printf 'kill_resume: start-up %.1f s; stages ended at %s s\n' "$S" "$(printf '%.1f ' "${T[@]}")"
+
 # ---- 2. killed and resumed ----
-K=$WORK/kill
+# Each kill's moment is uniform over the attempt's expected duration: the whole run for a fresh
+# start, the start-up plus the uninterrupted run's time after the checkpointed stage for a resume
+# (seeded fractions, printed with the seconds). Should an attempt still end before its moment (the
+# machine got faster), that folder's run is checked like the others and the remaining kills go to a
+# fresh folder, so that all kills land in a run.
 RANDOM=$seed
-# the kill moments: uniform in (0, D) on the run's own timeline (the time its attempts have run, one
-# after another), sorted; as every resume repeats the start-up and the unfinished stage, the
-# interrupted run is behind the uninterrupted one at each moment, so every kill lands in the run
-moments=$(for ((i = 0; i < kills; ++i)); do
-  # 30 random bits scaled to the run's duration
-  echo "scale=3; (($RANDOM * 32768 + $RANDOM) + 0.5) / 1073741824 * $D" | bc
-done | sort -n)
-moments=($moments)
-echo "kill_resume: seed $seed, kill moments on the run's timeline (s): ${moments[*]}"
 fingerprint() { (cd "$K" && find . -type f -printf '%p %s %T@\n' | sort); }
 attempt=0
-start_attempt() {  # start_attempt LOG: run.sh into kill/, resuming when an unfinished run is there
+start_attempt() {  # start_attempt LOG: run.sh into $K, resuming when an unfinished run is there
   local args=("output_dir:=$K")
-  if [[ -f $K/checkpoint.bin ]]; then
+  if [[ -f $K/checkpoint.bin && ! -f $K/run_summary.txt ]]; then
     # the rule of run.sh: a plain run into a folder with an unfinished run changes nothing
     local before after rc
     before=$(fingerprint)
@@ -90,34 +98,73 @@ start_attempt() {  # start_attempt LOG: run.sh into kill/, resuming when an unfi
   pid=$!
   started+=("$pid")
 }
-timeline=0  # seconds the attempts have run so far
+# the last stage this folder's attempts logged (its checkpoint is written before the line), -1: none
+last_stage() { cat "$WORK"/attempt_*_"$folder".log 2>/dev/null | grep -oE 'evolution_node: generation [0-9]+/' |
+  grep -oE '[0-9]+' | sort -n | tail -n 1; }
+stage_stats() { grep -c "evolution_node: generation" "$1"; }
+check_folder() {  # check_folder DIR: the finished run in DIR is byte-identical to ref/
+  local s
+  [[ -f $1/run_summary.txt ]] || fail "$1: the resumed run wrote no run_summary.txt"
+  diff -r "$WORK/ref/policies" "$1/policies" >"$WORK/diff.log" 2>&1 ||
+    fail "$1: the archive differs from the uninterrupted run's: $(head -n 5 "$WORK/diff.log")"
+  stages_ref=$(cd "$WORK/ref" && find . -maxdepth 1 -regex '\./[0-9]+' | sort)
+  local stages_k
+  stages_k=$(cd "$1" && find . -maxdepth 1 -regex '\./[0-9]+' | sort)
+  [[ $stages_ref == "$stages_k" ]] || fail "$1: stage folders differ: ref $(echo $stages_ref), resumed $(echo $stages_k)"
+  for s in $stages_ref; do
+    diff -r "$WORK/ref/$s" "$1/$s" >"$WORK/diff.log" 2>&1 ||
+      fail "$1: stage folder $s differs from the uninterrupted run's: $(head -n 5 "$WORK/diff.log")"
+  done
+  diff <(grep -v '^wall_seconds ' "$WORK/ref/run_summary.txt") <(grep -v '^wall_seconds ' "$1/run_summary.txt") \
+    >"$WORK/diff.log" || fail "$1: run_summary.txt differs beyond the wall time: $(cat "$WORK/diff.log")"
+  folders_checked=$((folders_checked + 1))
+}
 refusals=0
 killed=0
-for ((i = 0; i < kills; ++i)); do
-  log=$WORK/attempt_$attempt.log
+folder=0
+folders_checked=0
+K=$WORK/kill_$folder
+while ((killed < kills)); do
+  log=$WORK/attempt_${attempt}_$folder.log
+  k=$(last_stage)
+  if [[ -z $k ]]; then expected=$D; else expected=$(echo "$S + $D - ${T[k]:-$D}" | bc); fi
+  fraction=$(echo "scale=6; (($RANDOM * 32768 + $RANDOM) + 0.5) / 1073741824" | bc)
+  moment=$(echo "$fraction * $expected" | bc)
   start_attempt "$log"
   t_start=$(date +%s.%N)
-  deadline=$(echo "$t_start + ${moments[i]} - $timeline" | bc)
+  deadline=$(echo "$t_start + $moment" | bc)
   while kill -0 "$pid" 2>/dev/null && (($(echo "$(date +%s.%N) < $deadline" | bc))); do sleep 0.05; done
   ran=$(echo "$(date +%s.%N) - $t_start" | bc)
-  timeline=$(echo "$timeline + $ran" | bc)
   if ! kill -0 "$pid" 2>/dev/null; then
     wait "$pid"
-    echo "kill_resume: attempt $attempt ended by itself (exit $?) before the moment ${moments[i]} s; no more kills"
-    break
+    rc=$?
+    printf 'kill_resume: attempt %d ended by itself (exit %d) before its moment %.2f s; the next kill goes to a fresh folder\n' \
+      "$attempt" "$rc" "$moment"
+    [[ $rc -eq 0 ]] || fail "attempt $attempt failed (exit $rc)"
+    check_last_line "$log" "$K"
+    check_folder "$K"
+    folder=$((folder + 1))
+    K=$WORK/kill_$folder
+  else
+    n=$(kill_tree "$pid")
+    wait "$pid" 2>/dev/null
+    killed=$((killed + 1))
+    printf 'kill_resume: attempt %d: SIGKILLed %d processes at %.2f s = %.3f of its expected %.1f s (%d stage(s) logged in this attempt; checkpoint %s)\n' \
+      "$attempt" "$n" "$ran" "$fraction" "$expected" "$(stage_stats "$log")" \
+      "$([[ -f $K/checkpoint.bin ]] && echo present || echo absent)"
+    if [[ -f $K/run_summary.txt ]]; then
+      # killed while it shut down after its end: that run is finished; the next kill needs a new one
+      echo "kill_resume: the run in $(basename "$K") had finished (run_summary.txt); the next attempt goes to a fresh folder"
+      check_folder "$K"
+      folder=$((folder + 1))
+      K=$WORK/kill_$folder
+    fi
   fi
-  n=$(kill_tree "$pid")
-  wait "$pid" 2>/dev/null
-  killed=$((killed + 1))
-  printf 'kill_resume: attempt %d: SIGKILLed %d processes %.2f s after its start (timeline %.2f s; %d stage(s) logged in this attempt; checkpoint %s)\n' \
-    "$attempt" "$n" "$ran" "$timeline" "$(grep -c "evolution_node: generation" "$log")" \
-    "$([[ -f $K/checkpoint.bin ]] && echo present || echo absent)"
   attempt=$((attempt + 1))
 done
-((killed == kills)) || fail "only $killed of $kills kills landed in the run"
 
 # ---- 3. to the end ----
-log=$WORK/attempt_$attempt.log
+log=$WORK/attempt_${attempt}_$folder.log
 start_attempt "$log"
 wait "$pid"
 rc=$?
@@ -126,17 +173,7 @@ check_last_line "$log" "$K"
 echo "kill_resume: attempt $attempt ran to its end; $refusals plain run.sh refused to replace the unfinished run"
 
 # ---- checks ----
-[[ -f $K/run_summary.txt ]] || fail "the resumed run wrote no run_summary.txt"
-diff -r "$WORK/ref/policies" "$K/policies" >"$WORK/diff.log" 2>&1 ||
-  fail "the archive differs from the uninterrupted run's: $(head -n 5 "$WORK/diff.log")"
-stages_ref=$(cd "$WORK/ref" && find . -maxdepth 1 -regex '\./[0-9]+' | sort)
-stages_k=$(cd "$K" && find . -maxdepth 1 -regex '\./[0-9]+' | sort)
-[[ $stages_ref == "$stages_k" ]] || fail "stage folders differ: ref $(echo $stages_ref), resumed $(echo $stages_k)"
-for s in $stages_ref; do
-  diff -r "$WORK/ref/$s" "$K/$s" >"$WORK/diff.log" 2>&1 ||
-    fail "stage folder $s differs from the uninterrupted run's: $(head -n 5 "$WORK/diff.log")"
-done
-diff <(grep -v '^wall_seconds ' "$WORK/ref/run_summary.txt") <(grep -v '^wall_seconds ' "$K/run_summary.txt") \
-  >"$WORK/diff.log" || fail "run_summary.txt differs beyond the wall time: $(cat "$WORK/diff.log")"
+check_folder "$K"
 echo "kill_resume: PASSED: after $kills kills the archive ($n_ref policies + manifest), the $(echo "$stages_ref" | wc -w)" \
-  "stage folders and run_summary.txt (but its wall time) are byte-identical to the uninterrupted run's"
+  "stage folders and run_summary.txt (but its wall time) of $folders_checked resumed run(s) are byte-identical to the" \
+  "uninterrupted run's"
