@@ -6,7 +6,7 @@
 # ~/pgmorl_runs/hopper_v3_<profile>/<algorithm>/<seed>/ unless output_dir:=... is given.
 # The run folder decides what a plain `scripts/run.sh` does there:
 #   empty or new          the run starts;
-#   a finished run        (run_summary.txt) it is replaced by a fresh run, as before;
+#   a finished run        (run_summary.txt) it is replaced by a fresh run;
 #   an unfinished run     (a checkpoint but no run_summary.txt: the run was stopped or killed) nothing
 #                         is started or changed: the script says how to continue it (resume:=true) or
 #                         to start over (overwrite:=true) and exits 2;
@@ -16,6 +16,11 @@
 # refused its arguments or failed (the last lines say how to resume when a checkpoint is there), 2 for
 # a folder refused as above.
 set -euo pipefail
+if [[ " $* " == *" --help "* || " $* " == *" -h "* ]]; then
+  # this header is the usage
+  sed -n '2,/^set -euo pipefail/p' "${BASH_SOURCE[0]}" | sed '$d' | sed -E 's/^# ?//'
+  exit 0
+fi
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 
 # the run folder, as run.launch computes it
