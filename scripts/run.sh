@@ -58,7 +58,7 @@ if [[ " $* " != *" resume:="* && " $* " != *" overwrite:="* ]]; then
     exit 2
   fi
   # a finished run there (or only stage files of a run killed before its first checkpoint) is
-  # replaced, as the main job always did (evolution_node alone refuses that without overwrite:=true)
+  # replaced: a rerun of the main job is a new run (evolution_node alone refuses that without overwrite:=true)
   if [[ -f $out/run_summary.txt ]]; then
     echo "run.sh: $out holds a finished run; it is replaced by this one (output_dir:=DIR keeps it)"
   fi
