@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/front_io.h"
 #include "pgmorl/hypervolume.h"
 #include "pgmorl_evolution/evolution.h"
@@ -482,17 +483,8 @@ bool appendResult(const std::string& csv, const ResultRow& r) {
   std::string text = header + "\n";
   for (const auto& row : rows) text += row + "\n";
   if (text == before) return false;
-  const std::string tmp = csv + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write " + csv + " (" + tmp + ": " + std::strerror(errno) + ")");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
-                  fsync(fileno(f)) == 0;
-  const int err = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed || std::rename(tmp.c_str(), csv.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("write error on " + csv + " (" + std::strerror(ok ? errno : err) + "); it is unchanged");
-  }
+  // written whole under a temporary name and renamed: a full disk or a kill leaves the earlier table
+  pgmorl::writeFileAtomic(csv, text);
   return true;
 }
 
@@ -523,16 +515,14 @@ std::vector<CurvePoint> learningCurve(const std::string& dir, uint64_t env_steps
 }
 
 void writeLearningCurve(const std::string& dir, const std::vector<CurvePoint>& curve) {
-  const std::string path = dir + "/curve.csv";
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
+  pgmorl::AtomicFile f(dir + "/curve.csv");  // written whole: complete or absent
   f.precision(10);
   f << "stage,iterations,env_steps,points,hypervolume,sparsity\n";
   for (std::size_t i = 0; i < curve.size(); ++i) {
     f << i << ',' << curve[i].iterations << ',' << curve[i].env_steps << ',' << curve[i].points << ','
       << curve[i].hypervolume << ',' << curve[i].sparsity << '\n';
   }
-  if (!f) throw std::runtime_error("write error on " + path);
+  f.commit();
 }
 
 }  // namespace pgmorl_evolution
