@@ -166,6 +166,11 @@ if(CATKIN_ENABLE_TESTING)
                                                     PGMORL_CONFIG_DIR="${PGMORL_CONFIG_DIR}")
   add_dependencies(test_meta_node meta_node)
   pgmorl_depend_on(test_meta_node learner_node sim_node)
+  # a learner stopped (SIGSTOP) mid-task in a META run: lost within the hang deadline, the run completes
+  add_rostest_gtest(test_meta_hang test/meta_hang.test test/test_meta_hang.cpp)
+  target_link_libraries(test_meta_hang pgmorl_evolution_core ${catkin_LIBRARIES})
+  add_dependencies(test_meta_hang meta_node)
+  pgmorl_depend_on(test_meta_hang learner_node)
   # a sim_node killed and restarted mid-run: the learner reconnects and the run completes
   add_rostest_gtest(test_evolution_sim_restart test/evolution_sim_restart.test test/test_evolution_sim_restart.cpp)
   target_link_libraries(test_evolution_sim_restart ${catkin_LIBRARIES})
