@@ -1,5 +1,5 @@
 #pragma once
-// Hypervolume and sparsity of a set of objective vectors (implementation_facts §7). Objectives
+// Hypervolume and sparsity of a set of objective vectors. Objectives
 // are MAXIMISED; the hypervolume is the Lebesgue measure of the union of the boxes [ref, p] over
 // the points p that are strictly better than the reference point in EVERY objective (any other
 // point contributes nothing). ROS-free, no shared state: thread-safe on distinct arguments.

@@ -1,6 +1,6 @@
 #pragma once
-// Pareto dominance, non-dominated filtering and the external Pareto archive (EP) of PGMORL
-// (implementation_facts §8). All objectives are MAXIMISED. ROS-free; no shared state, so every
+// Pareto dominance, non-dominated filtering and the external Pareto archive (EP) of PGMORL.
+// All objectives are MAXIMISED. ROS-free; no shared state, so every
 // function is thread-safe on distinct arguments.
 #include <cstddef>
 #include <cstdint>
@@ -33,7 +33,7 @@ struct ArchiveEntry {
   int64_t id = -1;        // caller-defined policy id (-1 if none given)
 };
 
-// External Pareto archive EP (§8): the non-dominated, non-negative subset of every point ever
+// External Pareto archive EP: the non-dominated, non-negative subset of every point ever
 // offered, exact duplicates kept, sorted by objective 1 ascending (ties: older entries first,
 // then offer order). Not thread-safe.
 class ParetoArchive {
@@ -60,7 +60,7 @@ class ParetoArchive {
   std::vector<ArchiveEntry> entries_;
 };
 
-// Incremental "virtual archive" insertion of the 3-objective task selection (§8), on a front
+// Incremental "virtual archive" insertion of the 3-objective task selection, on a front
 // kept in archive order. If p has a negative objective nothing changes. Otherwise p is rejected
 // when some existing q has q >= p - tol in all objectives and q > p + tol in at least one
 // (tested before removals); the existing points that p weakly dominates are removed in any case;
@@ -69,7 +69,7 @@ class ParetoArchive {
 // mismatch.
 bool virtualArchiveInsert(Front& front, const Objectives& p, double tol = 1e-5);
 
-// The 2-objective virtual insertion of the task selection (§6): front <- non-dominated,
+// The 2-objective virtual insertion of the task selection: front <- non-dominated,
 // non-negative subset of (front U {p}), sorted by objective 1 ascending (stable). Returns true
 // if p is in the result.
 bool archiveInsert(Front& front, const Objectives& p);

@@ -1,5 +1,5 @@
 #pragma once
-// Performance buffer of the population update (implementation_facts §8, supplement B): the
+// Performance buffer of the population update (the paper's supplement B): the
 // objective space is split into P_num direction buckets; each bucket keeps the P_size policies
 // farthest from the reference point. Not thread-safe.
 #include <cstddef>

@@ -1,5 +1,5 @@
 #pragma once
-// Evenly spaced weight grids on the probability simplex (implementation_facts §4). ROS-free,
+// Evenly spaced weight grids on the probability simplex. ROS-free,
 // pure functions.
 #include <cstddef>
 #include <string>

@@ -1,5 +1,5 @@
 // Hypervolume (2-D sweep, 3-D dimension sweep, WFG for m >= 4, grid-counting reference) and
-// sparsity (implementation_facts §7). Internally points are shifted by the reference point and
+// sparsity. Internally points are shifted by the reference point and
 // stored flat (n x m row-major); only points strictly above the reference in every objective
 // are kept, so every algorithm below works on strictly positive coordinates.
 #include "pgmorl/hypervolume.h"

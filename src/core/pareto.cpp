@@ -1,4 +1,4 @@
-// Pareto dominance, non-dominated filtering and the external archive (implementation_facts §8).
+// Pareto dominance, non-dominated filtering and the external archive.
 #include "pgmorl/pareto.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Performance buffer of the population update (implementation_facts §8, supplement B).
+// Performance buffer of the population update (the paper's supplement B).
 #include "pgmorl/performance_buffer.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Simplex weight grid of the warm-up stage (implementation_facts §4).
+// Simplex weight grid of the warm-up stage.
 #include "pgmorl/weights.h"
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // Dominance, non-dominated filtering, the external archive and the virtual-archive insertion
-// (implementation_facts §8) against brute force and hand-made cases.
+// against brute force and hand-made cases.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Performance buffer (implementation_facts §8, supplement B) on hand-made cases, with bucket
+// Performance buffer (the paper's supplement B) on hand-made cases, with bucket
 // indices checked against a second formula (atan2 / brute-force smallest angle).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The warm-up weight grid against the weights listed in implementation_facts §4 (exact doubles).
+// The warm-up weight grid against the weights of the authors' implementation (exact doubles).
 #include <gtest/gtest.h>
 
 #include <cmath>

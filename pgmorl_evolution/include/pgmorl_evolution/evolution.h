@@ -1,6 +1,6 @@
 #pragma once
 // One PGMORL run as a state machine the caller drives stage by stage (Algorithm 4 of the
-// supplement; implementation_facts §4-§9): warm-up tasks, then after each stage the caller
+// supplement): warm-up tasks, then after each stage the caller
 // reports every task's per-iteration snapshots and receives the next tasks. Policies are opaque
 // ids owned by the caller (the node maps them to policy states). ROS-free; not thread-safe.
 #include <cstdint>

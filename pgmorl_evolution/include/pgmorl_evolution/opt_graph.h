@@ -1,5 +1,5 @@
 #pragma once
-// Optimisation graph (RL history tree) of PGMORL (implementation_facts §5): one node per policy
+// Optimisation graph (RL history tree) of PGMORL: one node per policy
 // snapshot with the weight that produced it, its objectives, its parent and dF. Not thread-safe.
 #include <vector>
 

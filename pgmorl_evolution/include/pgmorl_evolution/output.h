@@ -1,5 +1,5 @@
 #pragma once
-// A run's output folder: the reference's per-stage text output (implementation_facts §11.1), so its
+// A run's output folder: the reference's per-stage text output, so its
 // plotting scripts read our runs (<root>/<I>/ with I = cumulative PPO iterations at the end of the
 // stage); the folder's lock, the check that a fresh run does not replace another, and the run
 // summary that marks a finished run.

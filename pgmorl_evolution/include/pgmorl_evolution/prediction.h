@@ -1,5 +1,5 @@
 #pragma once
-// Prediction model of PGMORL (implementation_facts §5): per objective k, the improvement dF_k
+// Prediction model of PGMORL: per objective k, the improvement dF_k
 // of a policy trained with weight w is modelled as f_k(w_k) = A tanh(a (w_k - b) / 2) + c, fitted
 // on the RL history of the policy's neighbourhood with importance-weighted soft-l1 residuals.
 // ROS-free; functions are thread-safe on distinct arguments.
@@ -17,7 +17,7 @@ struct HyperbolicParams {
   double operator()(double x) const;  // f(x)
 };
 
-// Box bounds of the fit (§5): A in [0, clip(max y - min y, 1, 500)], a in [0.1, 20],
+// Box bounds of the fit: A in [0, clip(max y - min y, 1, 500)], a in [0.1, 20],
 // b in [-5, 5], c in [-500, 500].
 struct FitBounds {
   double lo[4] = {0.0, 0.1, -5.0, -500.0};

@@ -1,5 +1,5 @@
 #pragma once
-// Task selection of PGMORL (implementation_facts §6) and the baselines' rules (§9). A task is
+// Task selection of PGMORL and the baselines' rules. A task is
 // (population member or previous task's policy, weight summing to 1). ROS-free; functions are
 // thread-safe on distinct arguments.
 #include <cstdint>

@@ -1,4 +1,4 @@
-// PGMORL run state machine (supplement Algorithm 4; implementation_facts §4-§9).
+// PGMORL run state machine (supplement Algorithm 4).
 #include "pgmorl_evolution/evolution.h"
 
 #include <cmath>

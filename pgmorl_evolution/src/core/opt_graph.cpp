@@ -1,4 +1,4 @@
-// Optimisation graph (implementation_facts §5).
+// Optimisation graph.
 #include "pgmorl_evolution/opt_graph.h"
 
 #include <cmath>

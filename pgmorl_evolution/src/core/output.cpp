@@ -1,4 +1,4 @@
-// Reference-compatible per-stage text output (implementation_facts §11.1).
+// Reference-compatible per-stage text output.
 #include "pgmorl_evolution/output.h"
 
 #include <fcntl.h>

@@ -1,4 +1,4 @@
-// Prediction model fit (implementation_facts §5) with NLopt.
+// Prediction model fit with NLopt.
 #include "pgmorl_evolution/prediction.h"
 
 #include <nlopt.hpp>

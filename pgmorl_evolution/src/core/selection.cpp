@@ -1,5 +1,5 @@
-// Candidate weights, prediction-guided greedy selection (implementation_facts §6) and the
-// baselines' task rules (§9).
+// Candidate weights, prediction-guided greedy selection and the
+// baselines' task rules.
 #include "pgmorl_evolution/selection.h"
 
 #include <algorithm>
@@ -292,7 +292,7 @@ struct ScoreScratch {
   long contributions = 0;
 };
 
-// Classifies inserting p (finite) into the front by the reference's rule (§6, §8).
+// Classifies inserting p (finite) into the front by the reference's rule.
 Effect classify(const FastFront& f, const double* p, std::vector<uint32_t>& removed) {
   const std::size_t m = f.m;
   removed.clear();

@@ -1,6 +1,6 @@
 // The run state machine end to end on a synthetic learner whose policies move towards the
 // point of a known concave front (a sphere octant of radius 10) that maximises w . F, for every
-// algorithm, m = 2 and 3; plus the stage bookkeeping of §4 and bad reports.
+// algorithm, m = 2 and 3; plus the stage bookkeeping and bad reports.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The reference's per-stage text layout (§11.1) written from a real Evolution state and read
+// The reference's per-stage text layout written from a real Evolution state and read
 // back with the front parser; the output folder's creation, its lock (held against a second
 // holder, released with its owner) and the fresh-or-resume check.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Optimisation graph and prediction model (implementation_facts §5): the fit recovers known
+// Optimisation graph and prediction model: the fit recovers known
 // parameters from noisy data, its cost equals an independent soft-l1 evaluation, its gradient
 // matches finite differences, and the relaxation terminates on degenerate data.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-// Candidate weights, greedy HV - alpha S selection (implementation_facts §6) and the baselines'
-// task rules (§9) on constructed cases with hand-computed answers.
+// Candidate weights, greedy HV - alpha S selection and the baselines'
+// task rules on constructed cases with hand-computed answers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
