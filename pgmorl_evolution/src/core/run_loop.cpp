@@ -329,8 +329,17 @@ void RunLoop::logPoolEvent(const PoolEvent& e) const {
                            e.message.c_str(), e.task, e.stage));
       break;
     case Kind::kRetry:
-      log(L::kWarn, format("task %d of stage %u failed on learner %s (attempt %d of %d), retrying: %s", e.task,
-                           e.stage, e.learner.c_str(), e.attempt, p_.task_attempts, e.message.c_str()));
+      if (e.counted)
+        log(L::kWarn, format("task %d of stage %u failed on learner %s (attempt %d of %d), retrying: %s", e.task,
+                             e.stage, e.learner.c_str(), e.attempt, p_.task_attempts, e.message.c_str()));
+      else
+        log(L::kWarn, format("task %d of stage %u failed on learner %s, which has been failing (not counted against "
+                             "the task), retrying: %s",
+                             e.task, e.stage, e.learner.c_str(), e.message.c_str()));
+      break;
+    case Kind::kSetAside:
+      log(L::kError, format("learner %s is set aside after %d tasks failed in a row; last: %s", e.learner.c_str(),
+                            e.attempt, e.message.c_str()));
       break;
     case Kind::kDropped:
       log(L::kError, format("task %d of stage %u failed %d times, the run goes on without it: %s", e.task, e.stage,
