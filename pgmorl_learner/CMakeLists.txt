@@ -5,7 +5,7 @@ project(pgmorl_learner)
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pgmorl_mopg pgmorl_meta_core
+  LIBRARIES pgmorl_mopg pgmorl_meta_core pgmorl_learner_goals
   CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 include_directories(include ${catkin_INCLUDE_DIRS})
 
@@ -60,16 +60,24 @@ endif()
 
 # ---- learner_node: node targets and rostests ----
 # pgmorl_ros (root) and pgmorl_sim_ros (pgmorl_sim) come with ${catkin_LIBRARIES}.
-add_library(pgmorl_learner_server src/learner_server.cpp)
+# pgmorl_learner_goals: the checks of the node's parameters and of every goal (goal_validation.h),
+# without a node; exported, so that the evolution's tests ask what a learner would refuse.
+add_library(pgmorl_learner_goals src/learner_goal_validation.cpp)
+target_include_directories(pgmorl_learner_goals PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(pgmorl_learner_goals PUBLIC pgmorl_mopg pgmorl_meta_core ${catkin_LIBRARIES})
+add_dependencies(pgmorl_learner_goals ${catkin_EXPORTED_TARGETS})
+# the node's parts, one file each: sim_node client, MOPG task, META task, action server shell
+add_library(pgmorl_learner_server src/sim_client.cpp src/learner_server_mopg.cpp src/learner_server_meta.cpp
+  src/learner_server.cpp)
 target_include_directories(pgmorl_learner_server PUBLIC include src ${catkin_INCLUDE_DIRS})
-target_link_libraries(pgmorl_learner_server PUBLIC pgmorl_mopg pgmorl_meta_core ${catkin_LIBRARIES})
+target_link_libraries(pgmorl_learner_server PUBLIC pgmorl_learner_goals pgmorl_mopg pgmorl_meta_core ${catkin_LIBRARIES})
 add_dependencies(pgmorl_learner_server ${catkin_EXPORTED_TARGETS})
 add_executable(learner_node src/learner_node.cpp)
 target_link_libraries(learner_node PRIVATE pgmorl_learner_server)
 add_executable(bench_learner_node bench/bench_learner_node.cpp)
 target_link_libraries(bench_learner_node PRIVATE ${catkin_LIBRARIES})
 add_dependencies(bench_learner_node ${catkin_EXPORTED_TARGETS})
-install(TARGETS pgmorl_learner_server learner_node bench_learner_node
+install(TARGETS pgmorl_learner_goals pgmorl_learner_server learner_node bench_learner_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -81,6 +89,8 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET test_learner_conversions)
     add_dependencies(test_learner_conversions ${catkin_EXPORTED_TARGETS})
   endif()
+  # the result and the sim_node's evaluation answer through their converters, hand-built good and bad
+  pgmorl_add_gtest(test_learner_boundary test/test_learner_boundary.cpp LIBS pgmorl_learner_goals ${catkin_LIBRARIES})
   add_rostest_gtest(test_learner_node test/learner_node.test test/test_learner_node.cpp)
   target_link_libraries(test_learner_node pgmorl_learner_server ${catkin_LIBRARIES})
   add_dependencies(test_learner_node learner_node)

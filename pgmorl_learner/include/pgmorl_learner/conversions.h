@@ -1,11 +1,13 @@
 #pragma once
-// Converters of the pgmorl_msgs/Task action: LearnerTask <-> its goal, and one iteration's
-// IterationReport -> its Snapshot and feedback (and the feedback back). Header-only, like
+// Converters of the pgmorl_msgs/Task action: LearnerTask <-> its goal, TaskOutcome <-> its result,
+// and one iteration's IterationReport -> its Snapshot and feedback (and the feedback back). Header-only, like
 // config_msg.h: the sender (evolution_node) and the receiver (learner_node) share them.
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_learner/config_msg.h>
@@ -51,6 +53,108 @@ inline LearnerTask fromMsg(const pgmorl_msgs::TaskGoal& g)
   return t;
 }
 
+namespace detail
+{
+// A Snapshot's episode lengths travel as float64: each must be a whole number of steps.
+inline std::vector<uint32_t> episodeLengths(const std::vector<double>& in, const std::string& field)
+{
+  std::vector<uint32_t> out;
+  out.reserve(in.size());
+  for (size_t k = 0; k < in.size(); ++k)
+  {
+    const double len = in[k];
+    if (!(len >= 0.0 && len <= 4294967295.0) || std::floor(len) != len)
+      throw std::invalid_argument("pgmorl_learner::fromMsg: " + field + "[" + std::to_string(k) + "] is " +
+                                  std::to_string(len) + ", expected a whole number of steps");
+    out.push_back(static_cast<uint32_t>(len));
+  }
+  return out;
+}
+}  // namespace detail
+
+// Every MOPG field of the result (task_id, success, message, snapshots with their policy states,
+// env_steps, timing); the META fields are left as they are.
+inline void toMsg(const TaskOutcome& o, pgmorl_msgs::TaskResult& r)
+{
+  r.task_id = o.task_id;
+  r.success = o.success;
+  r.message = o.message;
+  r.snapshots.clear();
+  r.snapshots.reserve(o.snapshots.size());
+  for (const TaskSnapshot& s : o.snapshots)
+  {
+    pgmorl_msgs::Snapshot m;
+    m.iteration = s.iteration;
+    m.global_iteration = s.global_iteration;
+    m.objectives = s.objectives;
+    m.episode_lengths.assign(s.episode_lengths.begin(), s.episode_lengths.end());
+    pgmorl::toMsg(s.policy, m.policy);
+    r.snapshots.push_back(std::move(m));
+  }
+  r.env_steps = o.env_steps;
+  const TaskTimes& t = o.timing;
+  pgmorl_msgs::TaskTiming& m = r.timing;
+  m.wall_seconds = t.wall;
+  m.setup_seconds = t.setup;
+  m.rollout_seconds = t.rollout;
+  m.sim_rollout_seconds = t.sim_rollout;
+  m.physics_seconds = t.physics;
+  m.policy_seconds = t.policy;
+  m.update_seconds = t.update;
+  m.eval_seconds = t.eval;
+  m.sim_eval_seconds = t.sim_eval;
+  m.feedback_seconds = t.feedback;
+  m.eval_steps = t.eval_steps;
+  m.wide_rollouts = t.wide_rollouts;
+}
+
+// A result that carries its status only (a goal refused or cancelled before it started, and the
+// header of a META result, whose own fields meta_msg.h's toResult adds).
+inline pgmorl_msgs::TaskResult statusResult(uint64_t task_id, bool success, const std::string& message)
+{
+  TaskOutcome o;
+  o.task_id = task_id;
+  o.success = success;
+  o.message = message;
+  pgmorl_msgs::TaskResult r;
+  toMsg(o, r);
+  return r;
+}
+
+// Rebuilds an MOPG result. Every snapshot's policy state is checked as every policy message is
+// (pgmorl::fromMsg: std::invalid_argument naming the field); a snapshot's objectives must have
+// the policy's obj_dim values and its episode lengths be whole numbers of steps, else
+// std::invalid_argument("pgmorl_learner::fromMsg: TaskResult.snapshots[i]...").
+inline TaskOutcome fromMsg(const pgmorl_msgs::TaskResult& r)
+{
+  TaskOutcome o;
+  o.task_id = r.task_id;
+  o.success = r.success;
+  o.message = r.message;
+  for (size_t i = 0; i < r.snapshots.size(); ++i)
+  {
+    const pgmorl_msgs::Snapshot& m = r.snapshots[i];
+    const std::string at = "TaskResult.snapshots[" + std::to_string(i) + "]";
+    TaskSnapshot s;
+    s.iteration = m.iteration;
+    s.global_iteration = m.global_iteration;
+    s.policy = pgmorl::fromMsg(m.policy);
+    if (m.objectives.size() != static_cast<size_t>(s.policy.shape.obj_dim))
+      throw std::invalid_argument("pgmorl_learner::fromMsg: " + at + ".objectives has " +
+                                  std::to_string(m.objectives.size()) + " values, expected the policy's obj_dim " +
+                                  std::to_string(s.policy.shape.obj_dim));
+    s.objectives = m.objectives;
+    s.episode_lengths = detail::episodeLengths(m.episode_lengths, at + ".episode_lengths");
+    o.snapshots.push_back(std::move(s));
+  }
+  o.env_steps = r.env_steps;
+  const pgmorl_msgs::TaskTiming& m = r.timing;
+  o.timing = {m.wall_seconds,   m.setup_seconds,  m.rollout_seconds, m.sim_rollout_seconds, m.physics_seconds,
+              m.policy_seconds, m.update_seconds, m.eval_seconds,    m.sim_eval_seconds,    m.feedback_seconds,
+              m.eval_steps,     m.wide_rollouts};
+  return o;
+}
+
 // The snapshot after `iteration` (1-based within the task) without its policy: the caller adds the
 // state where it is wanted (pgmorl::toMsg(learner.state(), out.policy)).
 inline void toMsg(const IterationReport& r, uint32_t iteration, pgmorl_msgs::Snapshot& out)
@@ -83,16 +187,7 @@ inline IterationReport fromMsg(const pgmorl_msgs::TaskFeedback& in)
   IterationReport r;
   r.global_iteration = in.snapshot.global_iteration;
   r.objectives = in.snapshot.objectives;
-  r.eval_lengths.reserve(in.snapshot.episode_lengths.size());
-  for (size_t k = 0; k < in.snapshot.episode_lengths.size(); ++k)
-  {
-    const double len = in.snapshot.episode_lengths[k];
-    if (!(len >= 0.0 && len <= 4294967295.0) || std::floor(len) != len)
-      throw std::invalid_argument("pgmorl_learner::fromMsg: TaskFeedback.snapshot.episode_lengths[" +
-                                  std::to_string(k) + "] is " + std::to_string(len) +
-                                  ", expected a whole number of steps");
-    r.eval_lengths.push_back(static_cast<uint32_t>(len));
-  }
+  r.eval_lengths = detail::episodeLengths(in.snapshot.episode_lengths, "TaskFeedback.snapshot.episode_lengths");
   r.policy_loss = in.policy_loss;
   r.value_loss = in.value_loss;
   r.approx_kl = in.approx_kl;
