@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include <pgmorl/limits.h>
 #include <pgmorl/ros/conversions.h>
 #include <pgmorl_sim/conversions.h>
 #include <pgmorl_sim/free_cores.h>
@@ -283,12 +284,15 @@ bool SimServer::rollout(pgmorl_msgs::Rollout::Request& req, pgmorl_msgs::Rollout
     sessions_.erase(req.session_id, SessionEnd::closed, now);
     return answer(res, "");
   }
-  if (req.num_envs < 1 || req.num_envs > static_cast<uint32_t>(params_.max_envs))
-    return answer(res, str("num_envs is ", req.num_envs, ", expected 1..", params_.max_envs));
-  if (req.steps_per_env < 1)
+  // lower bounds from the shared table (pgmorl/limits.h); the upper ones are this node's
+  // ~max_envs and ~max_steps, whose defaults are the table's
+  if (req.num_envs < pgmorl::limits::kNumEnvs.min || req.num_envs > static_cast<uint32_t>(params_.max_envs))
+    return answer(res, str("num_envs is ", req.num_envs, ", expected ", pgmorl::limits::kNumEnvs.min, "..",
+                           params_.max_envs));
+  if (req.steps_per_env < pgmorl::limits::kStepsPerEnv.min)
     return answer(res, "steps_per_env is 0, expected >= 1 (0 only with close_session)");
   const uint64_t total = static_cast<uint64_t>(req.num_envs) * req.steps_per_env;
-  if (total > static_cast<uint64_t>(params_.max_steps))
+  if (total < pgmorl::limits::kBatchSteps.min || total > static_cast<uint64_t>(params_.max_steps))
     return answer(res, str("num_envs * steps_per_env is ", req.num_envs, " * ", req.steps_per_env, " = ", total,
                            " steps, the limit is ", params_.max_steps));
   pgmorl::ActorPolicy policy;
@@ -385,8 +389,10 @@ bool SimServer::evaluate(pgmorl_msgs::Evaluate::Request& req, pgmorl_msgs::Evalu
   std::string why = checkProblem(req.problem, info_.name);
   if (!why.empty())
     return answer(res, why);
-  if (req.num_episodes < 1 || req.num_episodes > static_cast<uint32_t>(params_.max_episodes))
-    return answer(res, str("num_episodes is ", req.num_episodes, ", expected 1..", params_.max_episodes));
+  // the table's eval_episodes (a task's config.eval_episodes) up to this node's ~max_episodes
+  if (req.num_episodes < pgmorl::limits::kEvalEpisodes.min || req.num_episodes > static_cast<uint32_t>(params_.max_episodes))
+    return answer(res, str("num_episodes is ", req.num_episodes, ", expected ", pgmorl::limits::kEvalEpisodes.min,
+                           "..", params_.max_episodes));
   pgmorl::ActorPolicy policy;
   why = takePolicy(req.policy, policy);
   if (!why.empty())
