@@ -73,8 +73,11 @@ struct BadNodeParam : std::invalid_argument {
 const std::set<std::string>& nodeParamKeys();
 
 // The problem config (already parsed by the strict loader) with the node's settings: the
-// profile's sizes, the algorithm, seed and num_tasks override, and every range checked. Throws
-// BadNodeParam naming the first bad key, std::invalid_argument from the config for an unknown profile.
+// profile's sizes, the algorithm, seed and num_tasks override, and every range checked; the
+// learner settings a task carries (profile sizes applied, T_total from the schedule) also against
+// the shared table of limits (pgmorl/limits.h), which the learner_nodes and sim_nodes check with
+// their default limits (BadNodeParam "learner/<key>"). Throws BadNodeParam naming the first bad
+// key, std::invalid_argument from the config for an unknown profile.
 NodeParams makeNodeParams(const ProblemConfig& config, const NodeSettings& s);
 
 // The Run's settings: the problem's network shape and objective names from the registry, the

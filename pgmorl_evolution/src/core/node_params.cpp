@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "pgmorl/limits.h"
+#include "pgmorl_learner/config_limits.h"
 #include "pgmorl_sim/env.h"
 
 namespace pgmorl_evolution {
@@ -12,6 +14,25 @@ namespace {
 
 bool inRange(double x, double lo, double hi) { return x >= lo && x <= hi; }
 bool positiveUpTo(double x, double hi) { return x > 0.0 && x <= hi; }
+
+// where a value the config does not hold itself comes from
+std::string limitOrigin(const std::string& key) {
+  if (key == pgmorl::limits::kBatchSteps.name) return "steps_per_env x num_envs of one rollout; ";
+  if (key == pgmorl::limits::kTotalIterations.name)
+    return "T_total = env_steps_per_task / (steps_per_env x num_envs); ";
+  return "";
+}
+
+// The learner settings a task carries against the shared table (pgmorl/limits.h): what the
+// learner_nodes and sim_nodes refuse with their default limits. BadNodeParam "learner/<key>".
+void checkTaskLimits(const pgmorl_learner::MopgConfig& c, const std::string& profile,
+                     const std::vector<const pgmorl::Limit*>& skip) {
+  std::string key;
+  const std::string why = pgmorl_learner::checkConfigLimits(c, "", &key, skip);
+  if (!why.empty())
+    bad("learner/" + key, why.substr(key.size() + 1) + " (with profile '" + profile + "'; " + limitOrigin(key) +
+                              "the learner_nodes and sim_nodes refuse it)");
+}
 }  // namespace
 
 const std::set<std::string>& nodeParamKeys() {
@@ -37,12 +58,23 @@ NodeParams makeNodeParams(const ProblemConfig& config, const NodeSettings& s) {
 
   // budget profile: the config's evolution and learner settings with the profile's sizes
   p.profile = s.profile;
+  // the sizes first (the schedule is built from them), then T_total, which the schedule gives
+  const auto profile = config.profiles.find(p.profile);
+  if (profile != config.profiles.end()) {
+    pgmorl_learner::MopgConfig sized = config.learner;
+    if (profile->second.steps_per_env > 0) sized.steps_per_env = profile->second.steps_per_env;
+    if (profile->second.num_envs > 0) sized.num_envs = profile->second.num_envs;
+    checkTaskLimits(sized, p.profile, {&pgmorl::limits::kTotalIterations});
+  }
   const RunConfig run = config.run(p.profile);
   p.evo = run.evolution;
   p.evo.algorithm = alg;
   p.evo.seed = p.seed;
   p.learner = run.learner;
   p.env_steps_per_task = run.budget.env_steps_per_task;
+  // every setting a task carries, against the table the learners and sim_nodes check (their
+  // default limits): refused here, before the run starts, not by the first learner it reaches
+  checkTaskLimits(p.learner, p.profile, {});
   if (s.num_tasks) {
     if (*s.num_tasks < 1 || *s.num_tasks > kMaxTasks)
       bad("num_tasks", "must be in 1.." + std::to_string(kMaxTasks) + ", got " + std::to_string(*s.num_tasks));

@@ -1,15 +1,25 @@
 // evolution_node's settings without a roscore: a shipped config with the node's settings gives the
 // values the config file and the profile say (read back from the file by a second loader call, and
 // by hand for the overrides), and every out-of-range or conflicting setting is refused with the
-// key's name.
+// key's name. The shared table of limits (pgmorl/limits.h): for each entry, a value just outside is
+// refused by makeNodeParams, by a learner's goal check and (where it applies) by a real SimServer,
+// each naming the key, and the value at the bound is accepted by all three.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
+#include <vector>
 
+#include "pgmorl/limits.h"
+#include "pgmorl/policy_state.h"
+#include "pgmorl/ros/conversions.h"
 #include "pgmorl_evolution/config.h"
 #include "pgmorl_evolution/node_params.h"
+#include "pgmorl_learner/conversions.h"
+#include "pgmorl_learner/goal_validation.h"
+#include "pgmorl_sim/sim_server.h"
 
 using namespace pgmorl_evolution;
 
@@ -24,7 +34,168 @@ NodeSettings good() {
   return s;
 }
 
+// A run whose task settings all lie inside the table: Hopper-v3's config, `T` x `E` steps per
+// iteration from the learner section (no profile override) and `iterations` iterations per task.
+// Returns the settings a task of it carries (total_iterations = T_total).
+pgmorl_learner::MopgConfig sizeRun(ProblemConfig& c, int T, int E, double iterations = 100) {
+  BudgetProfile& b = c.profiles.at("paper");
+  b.steps_per_env = 0;
+  b.num_envs = 0;
+  b.env_steps_per_task = iterations * T * E;
+  c.learner.steps_per_env = T;
+  c.learner.num_envs = E;
+  // a batch of fewer steps than minibatches is refused by every side: keep them apart
+  if (static_cast<int64_t>(T) * E >= 1 && static_cast<int64_t>(T) * E < c.learner.minibatches)
+    c.learner.minibatches = T * E;
+  pgmorl_learner::MopgConfig task = c.learner;
+  task.total_iterations = static_cast<int>(iterations);
+  return task;
+}
+
+// The run `c` with the table's entry `key` set to `v`, the other settings kept consistent with it
+// (a batch that holds the minibatches, sizes the product allows); the task's settings it gives.
+pgmorl_learner::MopgConfig withSetting(ProblemConfig& c, const std::string& key, double v) {
+  pgmorl_learner::MopgConfig& l = c.learner;
+  const int n = static_cast<int>(v);
+  if (key == "num_envs") return sizeRun(c, 512, n);
+  if (key == "steps_per_env") return sizeRun(c, n, 1);
+  if (key == "batch_steps") return sizeRun(c, n / 2, 2);  // even values only
+  if (key == "total_iterations") return sizeRun(c, 512, 4, v);
+  pgmorl_learner::MopgConfig task = sizeRun(c, 8192, 4);  // 32768 steps: room for every minibatch count
+  double* real = key == "lr"                ? &l.lr
+                 : key == "lr_decay_ratio"  ? &l.lr_decay_ratio
+                 : key == "gamma"           ? &l.gamma
+                 : key == "gae_lambda"      ? &l.gae_lambda
+                 : key == "clip_coef"       ? &l.clip_coef
+                 : key == "value_loss_coef" ? &l.value_loss_coef
+                 : key == "entropy_coef"    ? &l.entropy_coef
+                 : key == "max_grad_norm"   ? &l.max_grad_norm
+                 : key == "reward_clip"     ? &l.reward_clip
+                 : key == "adam_beta1"      ? &l.adam_beta1
+                 : key == "adam_beta2"      ? &l.adam_beta2
+                 : key == "adam_eps"        ? &l.adam_eps
+                                            : nullptr;
+  int* count = key == "minibatches" ? &l.minibatches : key == "epochs" ? &l.epochs
+               : key == "eval_episodes"                                 ? &l.eval_episodes
+                                                                       : nullptr;
+  if (real) *real = v;
+  else if (count) *count = n;
+  else ADD_FAILURE() << "the test does not know how to set " << key;
+  const int iterations = task.total_iterations;
+  task = l;
+  task.total_iterations = iterations;
+  return task;
+}
+
+// A learner's verdict on a one-iteration task of Hopper-v3 with settings `cfg` (default limits).
+std::string learnerVerdict(const pgmorl_learner::MopgConfig& cfg) {
+  pgmorl_learner::LearnerTask t;
+  t.problem = "MO-Hopper-v3";
+  t.policy = pgmorl::PolicyState::fresh(pgmorl::NetShape{11, 3, 3, 64}, 1);
+  t.weight = {0.2, 0.3, 0.5};
+  t.iterations = 1;
+  t.config = cfg;
+  pgmorl_msgs::TaskGoal g;
+  pgmorl_learner::toMsg(t, g);
+  return pgmorl_learner::validateGoal(g, pgmorl_sim::problemInfo("MO-Hopper-v3"));
+}
+
+// A sim_node's verdict (a SimServer with its default limits) on the rollout or evaluation the
+// task's settings ask for; "" when accepted. Only for the entries it checks.
+std::string simVerdict(pgmorl_sim::SimServer& sim, const std::string& key, const pgmorl_learner::MopgConfig& cfg) {
+  const pgmorl::PolicyState policy = pgmorl::PolicyState::fresh(pgmorl::NetShape{11, 3, 3, 64}, 2);
+  if (key == "eval_episodes") {
+    pgmorl_msgs::Evaluate::Request rq;
+    pgmorl_msgs::Evaluate::Response rs;
+    rq.problem = "MO-Hopper-v3";
+    pgmorl::toMsg(pgmorl::ActorPolicy(policy), rq.policy);
+    rq.num_episodes = static_cast<uint32_t>(cfg.eval_episodes);
+    sim.evaluate(rq, rs);
+    return rs.success ? "" : rs.message;
+  }
+  pgmorl_msgs::Rollout::Request rq;
+  pgmorl_msgs::Rollout::Response rs;
+  rq.problem = "MO-Hopper-v3";
+  pgmorl::toMsg(pgmorl::ActorPolicy(policy), rq.policy);
+  rq.num_envs = static_cast<uint32_t>(cfg.num_envs);
+  rq.steps_per_env = static_cast<uint32_t>(cfg.steps_per_env);
+  sim.rollout(rq, rs);
+  if (!rs.success) return rs.message;
+  pgmorl_msgs::Rollout::Request close;  // close-only: steps_per_env 0
+  pgmorl_msgs::Rollout::Response closed;
+  close.problem = rq.problem;
+  close.session_id = rs.session_id;
+  close.close_session = true;
+  sim.rollout(close, closed);
+  EXPECT_TRUE(closed.success) << closed.message;
+  return "";
+}
+
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
 }  // namespace
+
+TEST(NodeParams, RunsOutsideTheSharedLimitsAreRefusedByAllThreeNodes) {
+  pgmorl_sim::SimServerParams sp;
+  sp.problem = "MO-Hopper-v3";
+  sp.num_threads = 1;
+  pgmorl_sim::SimServer sim(sp);
+  // what the sim_node checks, and under which words (its requests name the fields their own way)
+  const std::map<std::string, std::string> sim_words = {
+      {"num_envs", "num_envs"}, {"steps_per_env", "steps_per_env"}, {"batch_steps", "steps_per_env"},
+      {"eval_episodes", "num_episodes"}};
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const pgmorl::Limit& l : pgmorl::limits::kAll) {
+    const std::string key = l.name;
+    SCOPED_TRACE(key);
+    // the values at the bounds (the nearest inside for an open one) and just outside them
+    const double low = l.min_open ? std::nextafter(l.min, inf) : l.min;
+    const double high = l.max_open ? std::nextafter(l.max, -inf) : l.max;
+    std::vector<double> inside = {low, high}, outside = {l.min_open ? l.min : (l.integer ? l.min - 1 : std::nextafter(l.min, -inf)),
+                                                         l.max_open ? l.max : (l.integer ? l.max + 1 : std::nextafter(l.max, inf))};
+    if (key == "batch_steps") {  // a product: its lowest value is 1 x 1; above, the next even one
+      inside = {high};
+      outside = {l.max + 2};
+    }
+    if (key == "total_iterations")  // a budget of less than one iteration is the schedule's error
+      outside = {l.max + 1};
+    const auto simWord = sim_words.find(key);
+    for (double v : inside) {
+      SCOPED_TRACE("at the bound " + std::to_string(v));
+      ProblemConfig c = hopper();
+      const pgmorl_learner::MopgConfig task = withSetting(c, key, v);
+      NodeParams p;
+      EXPECT_NO_THROW(p = makeNodeParams(c, good()));
+      EXPECT_EQ(p.learner.total_iterations, task.total_iterations);
+      EXPECT_EQ(learnerVerdict(task), "");
+      if (simWord != sim_words.end()) {
+        EXPECT_EQ(simVerdict(sim, key, task), "");
+      }
+    }
+    for (double v : outside) {
+      SCOPED_TRACE("just outside " + std::to_string(v));
+      ProblemConfig c = hopper();
+      const pgmorl_learner::MopgConfig task = withSetting(c, key, v);
+      try {
+        makeNodeParams(c, good());
+        ADD_FAILURE() << "evolution_node accepted " << key << " = " << v;
+      } catch (const BadNodeParam& e) {
+        EXPECT_EQ(e.key, "learner/" + key);
+        EXPECT_TRUE(has(e.why(), pgmorl::formatRange(l))) << e.what();
+      }
+      const std::string learner = learnerVerdict(task);
+      EXPECT_TRUE(has(learner, key)) << learner;
+      if (simWord != sim_words.end()) {
+        const std::string why = simVerdict(sim, key, task);
+        EXPECT_TRUE(has(why, simWord->second)) << why;
+      }
+    }
+  }
+  // the sim_node's default limits are the table's
+  EXPECT_EQ(sp.max_envs, pgmorl::limits::kNumEnvs.max);
+  EXPECT_EQ(sp.max_steps, pgmorl::limits::kBatchSteps.max);
+  EXPECT_EQ(sp.max_episodes, pgmorl::limits::kEvalEpisodes.max);
+}
 
 TEST(NodeParams, ValuesComeFromTheConfigTheProfileAndTheOverrides) {
   const ProblemConfig c = hopper();
