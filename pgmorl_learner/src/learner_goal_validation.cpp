@@ -10,6 +10,7 @@
 #include <iterator>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include <pgmorl/weights.h>
 #include <pgmorl_learner/config_limits.h>
@@ -26,6 +27,10 @@ using detail::str;
 
 namespace
 {
+// Table entries this node checks against its own parameters (~max_envs, ~max_iterations), whose
+// defaults are the table's values.
+const std::vector<const pgmorl::Limit*> kOwnLimits = {&pgmorl::limits::kNumEnvs, &pgmorl::limits::kTotalIterations};
+
 // Physical memory of this machine [MiB]; 0 if unknown.
 uint64_t physicalMib()
 {
@@ -160,7 +165,7 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
   catch (const std::exception& e)
   {
     // the table names the key where MopgConfig's words do not (its Adam betas share one sentence)
-    const std::string table = checkConfigLimits(cfg, "config.");
+    const std::string table = checkConfigLimits(cfg, "config.", nullptr, kOwnLimits);
     return table.empty() ? str("config: ", e.what()) : str("config: ", e.what(), " (", table, ")");
   }
   for (uint32_t s : goal.snapshot_iterations)
@@ -199,11 +204,9 @@ std::string validateGoal(const pgmorl_msgs::TaskGoal& goal, const pgmorl_sim::Pr
     return str("the result's ", snapshots, " snapshots of ", snapshot_bytes, " bytes need ", mib(result_bytes),
                " MiB, more than ~max_result_mib ", limits.max_result_mib);
   // last, the shared table (pgmorl/limits.h): what the evolution_node checked before its run
-  // started, and what a sim_node with its default limits would refuse at the first call. num_envs
-  // and total_iterations were checked above against ~max_envs and ~max_iterations (the table's
-  // values unless this node was started with others).
-  const std::string table = checkConfigLimits(cfg, "config.", nullptr,
-                                              {&pgmorl::limits::kNumEnvs, &pgmorl::limits::kTotalIterations});
+  // started, and what a sim_node with its default limits would refuse at the first call (num_envs
+  // and total_iterations were checked above, against this node's own limits)
+  const std::string table = checkConfigLimits(cfg, "config.", nullptr, kOwnLimits);
   if (!table.empty())
     return table;
   if (task != nullptr)
