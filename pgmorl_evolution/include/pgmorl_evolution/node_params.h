@@ -32,6 +32,9 @@ struct NodeSettings {
   double heartbeat_timeout = 600.0;
   double lost_timeout = 5.0;
   int task_attempts = 3;
+  int learner_failures = 3;
+  double hang_factor = 4.0;
+  double hang_floor = 30.0;
   bool discover = false;
   std::string discover_namespace = "/";
   double discover_interval = 1.0;
@@ -55,6 +58,9 @@ struct NodeParams {
   double heartbeat_timeout = 600.0;    // a running task with no feedback for this long is lost [s]
   double lost_timeout = 5.0;           // a learner whose action server is gone this long is lost [s]
   int task_attempts = 3;               // tries of a task whose learner reports failure before it is dropped [-]
+  int learner_failures = 3;            // losses / failed tasks in a row that set a learner aside [-]
+  double hang_factor = 4.0;            // a silent learner is lost after this many times the slowest gap seen [-]
+  double hang_floor = 30.0;            // ... but never sooner than this [s]
   bool discover = false;               // learners found in the master's registry join and leave the run
   std::string discover_namespace = "/";  // only Task servers under this namespace are discovered
   double discover_interval = 1.0;      // how often the master is asked [s]

@@ -39,7 +39,7 @@ const std::set<std::string>& nodeParamKeys() {
   static const std::set<std::string> keys = {
       "algorithm", "seed",      "num_tasks",         "profile",      "output_dir",    "learners",   "server_timeout",
       "linger",    "resume",    "overwrite",         "wait_subscribers", "heartbeat_timeout", "lost_timeout",
-      "task_attempts", "config_file", "config_problem", "discover", "discover_namespace", "discover_interval"};
+      "task_attempts", "learner_failures", "hang_factor", "hang_floor", "config_file", "config_problem", "discover", "discover_namespace", "discover_interval"};
   return keys;
 }
 
@@ -112,6 +112,15 @@ NodeParams makeNodeParams(const ProblemConfig& config, const NodeSettings& s) {
   if (s.task_attempts < 1 || s.task_attempts > 100)
     bad("task_attempts", "must be in 1..100, got " + std::to_string(s.task_attempts));
   p.task_attempts = s.task_attempts;
+  if (s.learner_failures < 1 || s.learner_failures > 1000)
+    bad("learner_failures", "must be in 1..1000, got " + std::to_string(s.learner_failures));
+  p.learner_failures = s.learner_failures;
+  if (!(s.hang_factor >= 1.0 && s.hang_factor <= 1e6))
+    bad("hang_factor", "must be in [1, 1e6], got " + std::to_string(s.hang_factor));
+  p.hang_factor = s.hang_factor;
+  if (!(s.hang_floor > 0.0 && s.hang_floor <= 1e6))
+    bad("hang_floor", "must be in (0, 1e6] s, got " + std::to_string(s.hang_floor));
+  p.hang_floor = s.hang_floor;
   return p;
 }
 

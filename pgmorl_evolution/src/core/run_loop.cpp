@@ -51,6 +51,9 @@ pgmorl_learner::LearnerTask learnerTask(const Run& run, const NodeParams& p, con
 PoolSettings poolSettings(const NodeParams& p) {
   PoolSettings ps;
   ps.task_attempts = p.task_attempts;
+  ps.learner_failures = p.learner_failures;
+  ps.hang_factor = p.hang_factor;
+  ps.hang_floor = p.hang_floor;
   ps.heartbeat_timeout = p.heartbeat_timeout;
   ps.lost_timeout = p.lost_timeout;
   ps.server_timeout = p.server_timeout;

@@ -88,6 +88,9 @@ NodeParams readNodeParameters(const ros::NodeHandle& pnh, RunRecord* record)
   readParam(pnh, "heartbeat_timeout", s.heartbeat_timeout, false);
   readParam(pnh, "lost_timeout", s.lost_timeout, false);
   readParam(pnh, "task_attempts", s.task_attempts, false);
+  readParam(pnh, "learner_failures", s.learner_failures, false);
+  readParam(pnh, "hang_factor", s.hang_factor, false);
+  readParam(pnh, "hang_floor", s.hang_floor, false);
   bool resume_other_code = false;
   readParam(pnh, "resume_other_code", resume_other_code, false);
   NodeParams p;

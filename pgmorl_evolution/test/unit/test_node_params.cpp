@@ -268,6 +268,9 @@ TEST(NodeParams, BadSettingsNameTheirKey) {
       {[](NodeSettings& s) { s.lost_timeout = 2e6; }, "lost_timeout", "(0, 1e6]"},
       {[](NodeSettings& s) { s.task_attempts = 0; }, "task_attempts", "1..100, got 0"},
       {[](NodeSettings& s) { s.task_attempts = 101; }, "task_attempts", "got 101"},
+      {[](NodeSettings& s) { s.learner_failures = 0; }, "learner_failures", "1..1000, got 0"},
+      {[](NodeSettings& s) { s.hang_factor = 0.5; }, "hang_factor", "must be in [1, 1e6]"},
+      {[](NodeSettings& s) { s.hang_floor = 0.0; }, "hang_floor", "must be in (0, 1e6] s"},
       {[](NodeSettings& s) { s.discover_interval = 0.0; }, "discover_interval", "(0, 3600]"},
       {[](NodeSettings& s) { s.discover_interval = 3600.5; }, "discover_interval", "(0, 3600]"},
       {[nan](NodeSettings& s) { s.discover_interval = nan; }, "discover_interval", "(0, 3600]"},
@@ -305,6 +308,9 @@ TEST(NodeParams, BadSettingsNameTheirKey) {
   s.wait_subscribers = 1000;
   s.server_timeout = s.heartbeat_timeout = s.lost_timeout = 1e6;
   s.task_attempts = 100;
+  s.learner_failures = 1000;
+  s.hang_factor = 1.0;
+  s.hang_floor = 1e6;
   s.learners.assign(4096, "/l");
   EXPECT_NO_THROW(makeNodeParams(c, s));
   // an unknown profile is the config's error
