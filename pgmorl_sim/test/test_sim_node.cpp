@@ -50,11 +50,11 @@ Srv callOk(const std::string& name, Srv srv)
 {
   // These tests are about the server's answers; a call that fails in roscpp's transport (seen once
   // in ~15 runs on a loaded machine: one fresh connection refused between two that worked) is tried
-  // once more before it counts.
+  // once more, when the service answers a probe connection again, before it counts.
   ros::ServiceClient c = ros::NodeHandle().serviceClient<Srv>(kNode + name);
   if (!c.call(srv))
   {
-    ros::Duration(0.2).sleep();
+    EXPECT_TRUE(c.waitForExistence(ros::Duration(30.0))) << name << ": the service no longer accepts connections";
     EXPECT_TRUE(c.call(srv)) << name << ": the ROS call itself failed twice";
   }
   return srv;

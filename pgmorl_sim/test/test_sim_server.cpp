@@ -1,6 +1,6 @@
 // SimServer without a ROS master: parameter validation, the single-env session limit, the
 // rollout/evaluate answers against the library, that no bad request throws, and the session
-// lifecycle (close, idle expiry, reclaiming at the limit) on the real clock with short timeouts.
+// lifecycle (close, idle expiry, reclaiming at the limit) on the real clock with timeouts of seconds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -233,10 +233,6 @@ pgmorl_msgs::SimInfo::Response infoOf(pgmorl_sim::SimServer& server)
   return rs;
 }
 
-void sleepFor(double seconds)
-{
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-}
 }  // namespace
 
 // With adaptive_threads the rollout may step on more threads (cores free now); the trajectory is the
@@ -344,35 +340,92 @@ TEST(SimServer, CloseFreesSessionsOfBothKinds)
   EXPECT_EQ(counts.closed, 2u);
 }
 
+namespace
+{
+using Clock = pgmorl_sim::SessionClock;
+
+double secondsFrom(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// The interval in which the server read its clock during a call: it lies between the readings
+// taken just before and just after the call. The timeout tests decide each expected outcome from
+// these bounds alone (a session freed must have been unused for the timeout by the latest reading,
+// one kept must have been unused for less by the earliest), so a slow or preempted test thread
+// makes them wait longer, never fail.
+struct Span
+{
+  Clock::time_point from, to;
+};
+
+template <typename F>
+Span timed(F f)
+{
+  Span s;
+  s.from = Clock::now();
+  f();
+  s.to = Clock::now();
+  return s;
+}
+}  // namespace
+
 TEST(SimServer, IdleSessionsExpireAndUsedOnesStay)
 {
+  const double timeout = 2.0;
   auto p = hopperParams();
-  p.session_idle_timeout = 1.0;
+  p.session_idle_timeout = timeout;
   p.session_reclaim_idle = 1.0;
   pgmorl_sim::SimServer server(p);
-  const uint32_t idle = openSingle(server);
+  uint32_t idle = 0;
+  const Span opened = timed([&] { idle = openSingle(server); });
+  ASSERT_NE(idle, 0u);
   pgmorl_msgs::Rollout::Request rq = hopperRollout(0, 2, 5);
   pgmorl_msgs::Rollout::Response rs;
-  ASSERT_TRUE(server.rollout(rq, rs));
+  bool answered = false;
+  Span last = timed([&] { answered = server.rollout(rq, rs); });
+  ASSERT_TRUE(answered);
   ASSERT_TRUE(rs.success) << rs.message;
   const uint32_t busy = rs.session_id;
   rq.session_id = busy;
-  // 1.6 s of rollouts 0.1 s apart: longer than the timeout in total, never that long between calls
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.6)
+  // rollouts of the busy session back to back (each request expires what is idle) until the idle
+  // session is gone: longer than the timeout in total, far shorter between two calls
+  bool freed = false;
+  for (const Clock::time_point give_up = Clock::now() + std::chrono::seconds(60); !freed;)
   {
-    sleepFor(0.1);
-    ASSERT_TRUE(server.rollout(rq, rs));
-    ASSERT_TRUE(rs.success) << rs.message;
+    ASSERT_LT(Clock::now(), give_up) << "the idle session was never freed";
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const Span call = timed([&] { answered = server.rollout(rq, rs); });
+    ASSERT_TRUE(answered);
+    ASSERT_TRUE(rs.success) << "the busy session, last used " << secondsFrom(last.from, call.to)
+                            << " s before at most: " << rs.message;
+    last = call;
+    freed = server.numSessions() == 1u;
+    if (freed)  // not before it was unused for the timeout
+      EXPECT_GE(secondsFrom(opened.from, call.to), timeout);
+    else  // not later than that
+      ASSERT_LT(secondsFrom(opened.to, call.from), timeout) << "the idle session outlived its timeout";
   }
   EXPECT_EQ(server.numSessions(), 1u);  // the idle one is gone, the used one stays
   pgmorl_msgs::SimStep::Response sr = stepOnce(server, idle);
   EXPECT_FALSE(sr.success);
   EXPECT_TRUE(has(sr.message, "unknown session " + std::to_string(idle) + " (freed")) << sr.message;
-  EXPECT_TRUE(has(sr.message, "idle timeout 1.0 s")) << sr.message;
-  // expireIdle frees without any request naming a session
-  sleepFor(1.1);
-  EXPECT_EQ(server.expireIdle(), 1u);
+  EXPECT_TRUE(has(sr.message, "idle timeout 2.0 s")) << sr.message;
+  // expireIdle frees without any request naming a session: polled until it frees the busy one
+  for (const Clock::time_point give_up = Clock::now() + std::chrono::seconds(60);;)
+  {
+    ASSERT_LT(Clock::now(), give_up) << "expireIdle never freed the session";
+    std::size_t n = 0;
+    const Span call = timed([&] { n = server.expireIdle(); });
+    if (n == 1u)
+    {
+      EXPECT_GE(secondsFrom(last.from, call.to), timeout) << "freed before its timeout";
+      break;
+    }
+    ASSERT_EQ(n, 0u);
+    ASSERT_LT(secondsFrom(last.to, call.from), timeout) << "expireIdle kept a session past its timeout";
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   EXPECT_EQ(server.numSessions(), 0u);
   const pgmorl_msgs::SimInfo::Response info = infoOf(server);
   EXPECT_EQ(info.open_sessions, 0u);
@@ -380,7 +433,7 @@ TEST(SimServer, IdleSessionsExpireAndUsedOnesStay)
   EXPECT_EQ(info.sessions_expired, 2u);
   EXPECT_EQ(info.sessions_reclaimed, 0u);
   EXPECT_EQ(info.max_sessions, 2u);
-  EXPECT_EQ(info.session_idle_timeout, 1.0);
+  EXPECT_EQ(info.session_idle_timeout, timeout);
   EXPECT_EQ(info.session_reclaim_idle, 1.0);
 }
 
@@ -388,26 +441,41 @@ TEST(SimServer, AFullTableRecoversByReclaimingIdleSessions)
 {
   // the reported failure: 32 resets whose client never closes them; later requests were refused
   // until the node restarted. Now they are refused only while every session is in recent use.
+  const double reclaim = 5.0;
   auto p = hopperParams();
   p.max_sessions = 32;
-  p.session_idle_timeout = 30.0;
-  p.session_reclaim_idle = 0.5;
+  p.session_idle_timeout = 600.0;  // none expires while the test runs, however slowly
+  p.session_reclaim_idle = reclaim;
   pgmorl_sim::SimServer server(p);
   std::vector<uint32_t> leaked;
-  for (int i = 0; i < 32; ++i)
-    leaked.push_back(openSingle(server));
+  const Span opening = timed([&] {
+    for (int i = 0; i < 32; ++i)
+      leaked.push_back(openSingle(server));
+  });
   ASSERT_EQ(server.numSessions(), 32u);
   std::string message;
-  EXPECT_EQ(openSingle(server, &message), 0u);
-  EXPECT_TRUE(has(message, "too many sessions: 32 open, the limit is 32")) << message;
-  EXPECT_TRUE(has(message, "session " + std::to_string(leaked[0]))) << message;
   pgmorl_msgs::Rollout::Request rq = hopperRollout(0, 1, 5);
   pgmorl_msgs::Rollout::Response rs;
-  ASSERT_TRUE(server.rollout(rq, rs));
+  uint32_t refused = 1;
+  bool answered = false;
+  const Span full = timed([&] {
+    refused = openSingle(server, &message);
+    answered = server.rollout(rq, rs);
+  });
+  ASSERT_TRUE(answered);
+  // refusals are owed only while the oldest session is younger than the reclaim age; the opening
+  // of 32 sessions takes well under a second even on a loaded machine, the age is 5 s
+  std::printf("32 resets and two refused requests in %.3f s\n", secondsFrom(opening.from, full.to));
+  ASSERT_LT(secondsFrom(opening.from, full.to), reclaim) << "32 resets took longer than the reclaim age";
+  EXPECT_EQ(refused, 0u);
+  EXPECT_TRUE(has(message, "too many sessions: 32 open, the limit is 32")) << message;
+  EXPECT_TRUE(has(message, "session " + std::to_string(leaked[0]))) << message;
   EXPECT_FALSE(rs.success);
   EXPECT_TRUE(has(rs.message, "too many sessions")) << rs.message;
-  // the 32nd stays in use; the others have been idle for the reclaim age
-  sleepFor(0.6);
+  // the 32nd stays in use; the others have been idle for the reclaim age once it has passed since
+  // the last of them was opened (sleep_until never returns early)
+  std::this_thread::sleep_until(opening.to + std::chrono::duration_cast<Clock::duration>(
+                                                 std::chrono::duration<double>(reclaim + 0.05)));
   EXPECT_TRUE(stepOnce(server, leaked[31]).success);
   ASSERT_TRUE(server.rollout(rq, rs));
   ASSERT_TRUE(rs.success) << rs.message;
