@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <signal.h>
+#include <std_msgs/Empty.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -40,6 +41,8 @@ void onMarkers(const visualization_msgs::MarkerArray::ConstPtr& msg) {
   got.push_back(*msg);
 }
 
+void onGate(const std_msgs::Empty::ConstPtr&) {}
+
 pgmorl_msgs::ParetoFront front(uint32_t generation, const std::vector<std::vector<double>>& obj) {
   pgmorl_msgs::ParetoFront f;
   f.generation = generation;
@@ -65,9 +68,14 @@ TEST(Replay, BagThroughReplayLaunch) {
   char dir[] = "/tmp/pgmorl_replay_XXXXXX";
   ASSERT_NE(mkdtemp(dir), nullptr);
   const std::string path = std::string(dir) + "/run.bag";
+  // A topic of the bag that only this test subscribes to, and only once front_markers' markers
+  // reach it: with wait_for_subscribers rosbag play starts no sooner, so neither front is published
+  // before this test can receive its markers, however long the graph takes to connect.
+  const std::string gate = "/test_replay/gate";
   {
     rosbag::Bag bag;
     bag.open(path, rosbag::bagmode::Write);
+    bag.write(gate, ros::Time(999.0), std_msgs::Empty());
     auto f0 = front(0, g0), f1 = front(1, g1);
     f0.header.stamp = ros::Time(1000.0);
     f1.header.stamp = ros::Time(1000.5);
@@ -83,16 +91,18 @@ TEST(Replay, BagThroughReplayLaunch) {
   if (pid == 0) {
     setpgid(0, 0);
     const std::string arg = "bag:=" + path;
-    // the bag plays only once front_markers subscribes (no race with its start-up under load), then
-    // 1 s for this test's subscription to front_markers' markers to connect
+    // the bag plays only once front_markers and this test's gate subscribe (no race with start-up)
     execlp("roslaunch", "roslaunch", "pgmorl", "replay.launch", arg.c_str(), "scale:=1.0", "delay:=1.0",
            "wait_for_subscribers:=true", static_cast<char*>(nullptr));
     std::perror("execlp roslaunch");
     _exit(127);
   }
+  ros::Subscriber gate_sub;
   bool done = false;
-  for (int i = 0; i < 3000 && !done; ++i) {  // 30 s
-    ros::Duration(0.01).sleep();
+  for (int i = 0; i < 6000 && !done; ++i) {  // 60 s, a bound on a hang only
+    ros::WallDuration(0.01).sleep();
+    if (!gate_sub && sub.getNumPublishers() > 0)
+      gate_sub = nh.subscribe(gate, 1, onGate);
     std::lock_guard<std::mutex> lk(mu);
     for (const auto& a : got)
       for (const auto& mk : a.markers)
@@ -101,7 +111,7 @@ TEST(Replay, BagThroughReplayLaunch) {
   kill(-pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
-  ASSERT_TRUE(done) << "markers of the second front did not arrive within 30 s";
+  ASSERT_TRUE(done) << "markers of the second front did not arrive within 60 s";
 
   std::lock_guard<std::mutex> lk(mu);
   // front 0 then front 1, in bag order, each with the bag's objectives (scale 1)
@@ -152,7 +162,18 @@ TEST(Replay, KilledRecorderBagIsRecovered) {
     sent.push_back(f);
     ros::Duration(0.2).sleep();
   }
-  ros::Duration(1.5).sleep();  // let the recorder write what it received
+  // the recorder has written at least the first front's chunk once the file holds its 4 KiB header
+  // and more than two fronts (chunks are written in order, and each is one front and ~100 bytes of
+  // records); waiting for that, not for a guessed delay
+  const uint64_t front_bytes = ros::serialization::serializationLength(sent[0]);
+  const std::string active = bag_path + ".active";
+  bool written = false;
+  for (int i = 0; i < 6000 && !written; ++i) {  // 60 s, a bound on a hang only
+    struct stat grown;
+    written = stat(active.c_str(), &grown) == 0 && static_cast<uint64_t>(grown.st_size) >= 4096 + 2 * front_bytes;
+    if (!written) ros::WallDuration(0.01).sleep();
+  }
+  ASSERT_TRUE(written) << active << " did not grow past two fronts";
   ASSERT_EQ(kill(-pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
