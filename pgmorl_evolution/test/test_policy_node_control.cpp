@@ -18,6 +18,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -65,6 +66,8 @@ struct Graph {
   }
 };
 
+// Polls cond() until it holds; `seconds` only bounds a hang (the deadlines below are far above the
+// time the graph needs, so a slow machine waits longer instead of failing).
 bool waitFor(const std::function<bool()>& cond, double seconds) {
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
   while (ros::WallTime::now() < end) {
@@ -147,13 +150,13 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
   Child launch({"roslaunch", "pgmorl", "control.launch", "problem:=MO-HalfCheetah-v2", "run:=" + kRun, "weight:=1,0",
                 "real_time_factor:=2", "markers:=true"},
                log);
-  ASSERT_TRUE(waitFor([&] { return g.steps() >= 80 && g.current().policy_id == 315; }, 60.0)) << readText(log);
+  ASSERT_TRUE(waitFor([&] { return g.steps() >= 80 && g.current().policy_id == 315; }, 120.0)) << readText(log);
   const pgmorl_msgs::ActivePolicy fast = g.current();
   EXPECT_EQ(fast.objectives_kind, "archived");
   EXPECT_EQ(fast.request, (std::vector<double>{1.0, 0.0}));
   // RViz: the fastest policy sits at the speed end of the normalised front (x 2 m, up 0) beside the robot (y 2 m)
   geometry_msgs::Point p;
-  ASSERT_TRUE(waitFor([&] { return activePoint(&p) && std::abs(p.x - 2.0) < 1e-9; }, 5.0));
+  ASSERT_TRUE(waitFor([&] { return activePoint(&p) && std::abs(p.x - 2.0) < 1e-9; }, 30.0));
   EXPECT_NEAR(p.y, 2.0, 1e-9);
   EXPECT_NEAR(p.z, 0.0, 1e-9);
 
@@ -161,13 +164,13 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
   const size_t before = g.steps();
   ASSERT_EQ(sh("rosrun dynamic_reconfigure dynparam set /policy_node \"{weight_0: 0.0, weight_1: 1.0}\" "
                ">> /tmp/pgmorl_control_dynparam.log 2>&1"), 0);
-  ASSERT_TRUE(waitFor([&] { return g.current().policy_id == 361; }, 10.0));
+  ASSERT_TRUE(waitFor([&] { return g.current().policy_id == 361; }, 30.0));
   const pgmorl_msgs::ActivePolicy slow = g.current();
   EXPECT_EQ(slow.request, (std::vector<double>{0.0, 1.0}));
-  ASSERT_TRUE(waitFor([&] { return activePoint(&p) && std::abs(p.z - 2.0) < 1e-9; }, 5.0));  // energy end, up
+  ASSERT_TRUE(waitFor([&] { return activePoint(&p) && std::abs(p.z - 2.0) < 1e-9; }, 30.0));  // energy end, up
   EXPECT_NEAR(p.x, 0.0, 1e-9);
   const size_t switched = std::max<size_t>(before, slow.step);
-  ASSERT_TRUE(waitFor([&] { return g.steps() >= switched + 100; }, 30.0));
+  ASSERT_TRUE(waitFor([&] { return g.steps() >= switched + 100; }, 60.0));
   // the speed policy's last 60 steps before the request against steps 20..100 after the switch
   const double speed_a = mean(g, before - 60, before, 0), energy_a = mean(g, before - 60, before, 1);
   const double speed_b = mean(g, switched + 20, switched + 100, 0), energy_b = mean(g, switched + 20, switched + 100, 1);
@@ -206,9 +209,9 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
   ASSERT_TRUE(set.call(call));
   EXPECT_TRUE(call.response.success) << call.response.message;
   EXPECT_EQ(call.response.active.policy_id, 315u);
-  ASSERT_TRUE(waitFor([&] { return g.current().policy_id == 315; }, 5.0));
+  ASSERT_TRUE(waitFor([&] { return g.current().policy_id == 315; }, 30.0));
   const size_t back = g.steps();
-  ASSERT_TRUE(waitFor([&] { return g.steps() >= back + 40; }, 10.0));
+  ASSERT_TRUE(waitFor([&] { return g.steps() >= back + 40; }, 30.0));
   {
     std::lock_guard<std::mutex> l(g.mu);
     EXPECT_EQ(g.missed, 0u) << "policy_node missed control steps around the service's switch";
@@ -232,29 +235,38 @@ TEST(PolicyNodeControl, SwitchingTheWeightLiveChangesTheTradeOff) {
   // all-zero weight through dynamic_reconfigure
   EXPECT_EQ(sh("rosrun dynamic_reconfigure dynparam set /policy_node \"{weight_0: 0.0, weight_1: 0.0}\" "
                ">> /tmp/pgmorl_control_dynparam.log 2>&1"), 0);
-  EXPECT_TRUE(waitFor([&] { return g.errorContains("dynamic_reconfigure weight refused"); }, 5.0));
+  EXPECT_TRUE(waitFor([&] { return g.errorContains("dynamic_reconfigure weight refused"); }, 30.0));
   EXPECT_EQ(g.current().policy_id, 315u);
 
   // bad joint states on the robot's topic
   ros::Publisher js = nh.advertise<sensor_msgs::JointState>("/robot/joint_states", 10);
-  ASSERT_TRUE(waitFor([&] { return js.getNumSubscribers() > 0; }, 5.0));
+  ASSERT_TRUE(waitFor([&] { return js.getNumSubscribers() > 0; }, 30.0));
   sensor_msgs::JointState short_js;
   short_js.name = {"rootz"};
   short_js.position = {0.0};
   short_js.velocity = {0.0};
-  js.publish(short_js);
-  EXPECT_TRUE(waitFor([&] { return g.errorContains("joint state has 1 names"); }, 5.0));
+  // Each bad joint state is sent again until its own error line shows up: policy_node's queue holds
+  // one observation (the robot's next one may replace a bad one before it is read), and the refusal's
+  // error log is throttled to one a second (a repeat within it is refused in silence). The test
+  // waits for the log line itself, not for a guessed delay.
+  auto sendUntilLogged = [&](const sensor_msgs::JointState& m, const std::string& says) {
+    return waitFor(
+        [&] {
+          js.publish(m);
+          return waitFor([&] { return g.errorContains(says); }, 0.2);
+        },
+        60.0);
+  };
+  EXPECT_TRUE(sendUntilLogged(short_js, "joint state has 1 names"));
   sensor_msgs::JointState named;
   for (int i = 0; i < 9; ++i) {
     named.name.push_back("j" + std::to_string(i));
     named.position.push_back(0.0);
     named.velocity.push_back(0.0);
   }
-  ros::WallDuration(1.1).sleep();  // the error log is throttled to one a second
-  js.publish(named);
-  EXPECT_TRUE(waitFor([&] { return g.errorContains("names a joint 'j0'"); }, 5.0));
+  EXPECT_TRUE(sendUntilLogged(named, "names a joint 'j0'"));  // a second after the first, by the throttle
   const size_t now = g.steps();
-  EXPECT_TRUE(waitFor([&] { return g.steps() >= now + 40; }, 10.0)) << "the robot is no longer driven";
+  EXPECT_TRUE(waitFor([&] { return g.steps() >= now + 40; }, 30.0)) << "the robot is no longer driven";
   EXPECT_EQ(g.current().policy_id, 315u);
   EXPECT_GT(mean(g, now, now + 40, 0), 2.0) << "the speed policy drives";
   {

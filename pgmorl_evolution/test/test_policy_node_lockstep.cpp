@@ -205,10 +205,14 @@ TEST(PolicyNodeLockstep, StampGapsAreReportedAsMissedSteps) {
   Child node({POLICY_NODE_BIN, "__name:=policy_gap", "_problem:=" + kCheetah, "_run:=" FIXTURE_DIR "/half_cheetah_quick",
               "_robot_namespace:=" + ns},
              log);
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(30.0);
-  while (ros::WallTime::now() < end && (js.getNumSubscribers() == 0 || cmd.getNumPublishers() == 0))
+  // every deadline below only bounds a hang: each wait ends on its event, far sooner
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(60.0);
+  while (ros::WallTime::now() < end &&
+         (js.getNumSubscribers() == 0 || cmd.getNumPublishers() == 0 || ms.getNumPublishers() == 0))
     ros::WallDuration(0.01).sleep();
   ASSERT_GT(js.getNumSubscribers(), 0u) << policy_node_test::readText(log);
+  ASSERT_GT(cmd.getNumPublishers(), 0u) << policy_node_test::readText(log);
+  ASSERT_GT(ms.getNumPublishers(), 0u) << policy_node_test::readText(log);
   auto env = pgmorl_sim::makeEnv(kCheetah);
   const pgmorl_sim::RobotLayout l = pgmorl_sim::robotLayout(env->info(), env->model());
   std::vector<double> obs(env->info().obs_dim);
@@ -222,16 +226,30 @@ TEST(PolicyNodeLockstep, StampGapsAreReportedAsMissedSteps) {
     pgmorl_sim::readJoints(l, env->data(), m.position, m.velocity);
     js.publish(m);
     ++sent;
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(5.0);
-    while (ros::WallTime::now() < until) {  // one at a time: the node's queue holds one observation
+    // one at a time: the node's queue holds one observation, so the next is sent only once this
+    // one's command is back
+    bool answered = false;
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(30.0);
+    while (!answered && ros::WallTime::now() < until) {
       {
         std::lock_guard<std::mutex> lk(mu);
-        if (commands >= sent) break;
+        answered = commands >= sent;
       }
-      ros::WallDuration(0.005).sleep();
+      if (!answered) ros::WallDuration(0.005).sleep();
     }
+    ASSERT_TRUE(answered) << "no command for the observation of step " << k << "; "
+                          << policy_node_test::readText(log);
   }
-  ros::WallDuration(0.3).sleep();
+  // the count is latched and published after the command of the last gap: wait for it to reach 5,
+  // then the exact values (a count past 5, or a seventh command, fails below)
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (ros::WallTime::now() < until) {
+    {
+      std::lock_guard<std::mutex> lk(mu);
+      if (missed >= 5u) break;
+    }
+    ros::WallDuration(0.005).sleep();
+  }
   std::lock_guard<std::mutex> lk(mu);
   EXPECT_EQ(commands, 6);
   EXPECT_EQ(missed, 5u);
