@@ -6,14 +6,13 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <chrono>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 
 #include <pgmorl_msgs/ParetoFront.h>
 #include <pgmorl_msgs/TaskActionFeedback.h>
@@ -48,6 +47,7 @@ TEST(EvolutionSimRestart, LearnerReconnectsAndRunCompletes)
   std::atomic<pid_t> sim{ startSim() };
   ASSERT_GT(sim.load(), 0);
   std::atomic<bool> killed{ false };
+  std::atomic<bool> noticed{ false };  // the learner reported a failed call to the killed sim_node
 
   auto fb_sub = nh.subscribe<pgmorl_msgs::TaskActionFeedback>(
       "/learner_0/task/feedback", 10, [&](const pgmorl_msgs::TaskActionFeedbackConstPtr&) {
@@ -62,6 +62,12 @@ TEST(EvolutionSimRestart, LearnerReconnectsAndRunCompletes)
         std::lock_guard<std::mutex> l(mtx);
         results.push_back(m->result.message);
       });
+  auto log_sub = nh.subscribe<rosgraph_msgs::Log>("/rosout", 100, [&](const rosgraph_msgs::LogConstPtr& m) {
+    // a warning of the learner naming the killed node's services, after the kill
+    if (killed && m->name == "/learner_0" && m->level >= rosgraph_msgs::Log::WARN &&
+        m->msg.find("/sim_0/") != std::string::npos)
+      noticed = true;
+  });
   ASSERT_TRUE(waitFor([&] { return fb_sub.getNumPublishers() > 0 && res_sub.getNumPublishers() > 0; }, 60.0));
   auto front_sub = nh.subscribe<pgmorl_msgs::ParetoFront>("/pgmorl/pareto_front", 10,
                                                           [&](const pgmorl_msgs::ParetoFrontConstPtr& m) {
@@ -72,7 +78,9 @@ TEST(EvolutionSimRestart, LearnerReconnectsAndRunCompletes)
   int st = 0;
   waitpid(sim.load(), &st, 0);
   EXPECT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  // started again once the learner has found it gone (its next call failed and it now waits for the
+  // service to reappear), so the run goes through a real outage and not a restart it never sees
+  ASSERT_TRUE(waitFor([&] { return noticed.load(); }, 120.0)) << "the learner did not report the failed call";
   sim = startSim();  // the restarted sim_node
   const bool done = waitFor(
       [&] {
