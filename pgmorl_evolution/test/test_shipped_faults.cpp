@@ -8,13 +8,11 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -110,6 +108,19 @@ bool waitInsideTask(const std::string& learner, double seconds)
   return pgmorl::test_support::waitFor([&] { return inside.load(); }, seconds, /*spin=*/true);
 }
 
+// whether a line of `text` holds both `a` and `b`, a before b
+bool hasLine(const std::string& text, const std::string& a, const std::string& b)
+{
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+  {
+    const auto at = line.find(a);
+    if (at != std::string::npos && line.find(b, at + a.size()) != std::string::npos)
+      return true;
+  }
+  return false;
+}
+
 // run_summary.txt as the experiment runner reads it; empty when the run did not finish
 std::map<std::string, std::string> summary(const std::string& dir)
 {
@@ -134,7 +145,11 @@ TEST(ShippedFaults, KilledLearnerAndSimNodeAreRestartedAndTheRunCompletes)
   ASSERT_GT(learner, 0);
   ASSERT_GT(sim, 0);
   ASSERT_EQ(::kill(learner, SIGKILL), 0);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  // the second fault once roslaunch has seen the first (its "process has died" line for the
+  // learner), so that the two are handled one after the other
+  ASSERT_TRUE(pgmorl::test_support::waitFor([&] { return hasLine(slurp(s.log), "[learner_1-", "process has died"); },
+                                            120.0))
+      << slurp(s.log);
   ASSERT_EQ(::kill(sim, SIGKILL), 0);
   const int rc = waitExit(s, 400.0);
   const std::string log = slurp(s.log);
@@ -158,7 +173,8 @@ TEST(ShippedFaults, KilledEvolutionNodeMakesRunShFail)
 {
   const Started s = startRun("evolution_killed");
   ASSERT_TRUE(waitTraining(s)) << slurp(s.log);
-  std::this_thread::sleep_for(std::chrono::seconds(2));
+  // killed mid-run: once a learner works on one of its tasks
+  ASSERT_TRUE(waitInsideTask("/learner_0", 120.0)) << slurp(s.log);
   const int evo = nodePid("/evolution_node");
   ASSERT_GT(evo, 0);
   ASSERT_EQ(::kill(evo, SIGKILL), 0);
