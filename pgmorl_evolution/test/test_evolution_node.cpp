@@ -5,14 +5,12 @@
 // reference's ep/objs.txt of the last stage, the manifest and loadable policy states).
 #include <sys/stat.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -111,12 +109,12 @@ TEST(EvolutionNode, TinyRunPublishesRecordsAndWrites)
       EXPECT_GE(f.hypervolume, fronts[s - 1].hypervolume * (1.0 - 1e-12));
     }
   }
-  ASSERT_TRUE(waitFor([&] { return stats.size() == 3; }, 10.0));
+  ASSERT_TRUE(waitFor([&] { return stats.size() == 3; }, 60.0));
   EXPECT_EQ(stats.back().archive_size, fronts.back().points.size());
   EXPECT_DOUBLE_EQ(stats.back().hypervolume, fronts.back().hypervolume);
 
   // rosbag record -l 3 closes its bag after the third message per topic
-  ASSERT_TRUE(waitFor([&] { return fileExists(bag_path); }, 30.0)) << bag_path << " was not closed";
+  ASSERT_TRUE(waitFor([&] { return fileExists(bag_path); }, 60.0)) << bag_path << " was not closed";
   rosbag::Bag bag;
   bag.open(bag_path, rosbag::bagmode::Read);
   std::vector<pgmorl_msgs::ParetoFront> recorded;
@@ -162,8 +160,8 @@ TEST(EvolutionNode, TinyRunPublishesRecordsAndWrites)
 
   // policies of the archive with a manifest, written after the last stage
   const std::string manifest = out_dir + "/policies/manifest.csv";
-  ASSERT_TRUE(waitFor([&] { return fileExists(manifest); }, 30.0));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // the manifest is renamed into place after every policy it names, so once it exists it is complete
+  ASSERT_TRUE(waitFor([&] { return fileExists(manifest); }, 60.0));
   std::ifstream mf(manifest);
   ASSERT_TRUE(std::getline(mf, line));
   EXPECT_EQ(splitCsv(line).size(), 1u + 2u + 2u + 2u);

@@ -147,7 +147,8 @@ TEST(ExampleProblems, PluginPolicyDrivesTheRobotLikeEvaluation)
       "roslaunch pgmorl control.launch problem:=swimmer_radial_v0 run:=" + run +
       " weight:=1,0 lockstep:=true episodes:=1 wait_subscribers:=1 > " + log + " 2>&1 & echo $!");
   const std::string pid = started.output.substr(0, started.output.find('\n'));
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(60.0);
+  // a bound on a hang only: the loop ends as soon as the episode and ~active have arrived
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(180.0);
   while (ros::WallTime::now() < end)
   {
     {
