@@ -6,31 +6,9 @@
 # resume:=true on a new master finishes the run.
 # Usage: master_gone.sh DEVEL_SETUP_BASH
 set -uo pipefail
-# roslaunch starts every node in a session of its own (setsid), so neither a process group nor a
-# session reaches a whole run: kill_tree freezes a process and all its descendants, then kills them
-descendants() {
-  local c
-  for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do
-    echo "$c"
-    descendants "$c"
-  done
-}
-kill_tree() {  # kill_tree SIGNAL PID
-  local all
-  all="$2 $(descendants "$2")"
-  [[ $1 == KILL ]] && kill -STOP $all 2>/dev/null
-  kill "-$1" $all 2>/dev/null
-}
-fail() {
-  echo "FAILED: $*"
-  exit 1
-}
-[[ $# -eq 1 && -f "$1" ]] || { echo "usage: $(basename "$0") DEVEL_SETUP_BASH"; exit 2; }
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
-set +u
-# shellcheck disable=SC1090
-source "$1"
-set -u
+# shellcheck source=graph_test_lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/graph_test_lib.sh"
+source_workspace master_gone.sh "${1:-}"
 WORK=$(mktemp -d /tmp/pgmorl_master_gone.XXXXXX)
 export ROS_HOME=$WORK/ros_home ROS_LOG_DIR=$WORK/ros_log ROS_IP=127.0.0.1
 PORT=$((20000 + ($$ * 13) % 20000))
@@ -45,10 +23,7 @@ cleanup() {
 }
 trap cleanup EXIT
 CFG=$WORK/swimmer_gone.yaml
-{
-  cat "$(rospack find pgmorl)/config/swimmer_v2.yaml"
-  echo "profile_gone: {env_steps_per_task: 45056, warmup_iterations: 2, update_iterations: 2, steps_per_env: 1024, num_envs: 2}"
-} >"$CFG"
+tiny_config "$CFG" gone
 CHECKED=$(rospack find pgmorl_evolution)/scripts/launch_checked.sh
 ARGS=(problem:=swimmer_v2 "config:=$CFG" profile:=gone seed:=0 record:=false markers:=false num_learners:=1
   "output_dir:=$WORK/run")

@@ -7,31 +7,9 @@
 # sets every node's parameters on the master before it starts the nodes, and they stay there after.
 # Usage: params_per_run.sh DEVEL_SETUP_BASH
 set -uo pipefail
-# roslaunch starts every node in a session of its own (setsid), so neither a process group nor a
-# session reaches a whole run: kill_tree freezes a process and all its descendants, then kills them
-descendants() {
-  local c
-  for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do
-    echo "$c"
-    descendants "$c"
-  done
-}
-kill_tree() {  # kill_tree SIGNAL PID
-  local all
-  all="$2 $(descendants "$2")"
-  [[ $1 == KILL ]] && kill -STOP $all 2>/dev/null
-  kill "-$1" $all 2>/dev/null
-}
-fail() {
-  echo "FAILED: $*"
-  exit 1
-}
-[[ $# -eq 1 && -f "$1" ]] || { echo "usage: $(basename "$0") DEVEL_SETUP_BASH"; exit 2; }
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
-set +u
-# shellcheck disable=SC1090
-source "$1"
-set -u
+# shellcheck source=graph_test_lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/graph_test_lib.sh"
+source_workspace params_per_run.sh "${1:-}"
 WORK=$(mktemp -d /tmp/pgmorl_params.XXXXXX)
 export ROS_HOME=$WORK/ros_home ROS_LOG_DIR=$WORK/ros_log ROS_IP=127.0.0.1
 PORT=$((20000 + ($$ * 7) % 20000))

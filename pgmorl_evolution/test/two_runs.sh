@@ -3,7 +3,7 @@
 # workspace's default environment, ROS_MASTER_URI the stock http://localhost:11311): each gets a
 # master of its own on a free port, so neither run's nodes meet the other's.
 #   1. Runs A and B (the same tiny MO-Swimmer-v2 run, seed 0, different output folders) start at once.
-#   2. Once A has checkpointed a stage, A's whole process group is SIGKILLed (its roslaunch, its
+#   2. Once A has checkpointed a stage, A's whole process tree is SIGKILLed (its roslaunch, its
 #      master, its nodes): B must go on and finish.
 #   3. A is resumed (resume:=true) and finishes.
 # Checked: the two runs named different masters, B finished (exit 0, run_summary.txt) while A was
@@ -11,32 +11,10 @@
 # byte-identical: same seed, same settings, nothing shared.
 # Usage: two_runs.sh DEVEL_SETUP_BASH   (ctest passes the workspace's devel/setup.bash)
 set -uo pipefail
-# roslaunch starts every node in a session of its own (setsid), so neither a process group nor a
-# session reaches a whole run: kill_tree freezes a process and all its descendants, then kills them
-descendants() {
-  local c
-  for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do
-    echo "$c"
-    descendants "$c"
-  done
-}
-kill_tree() {  # kill_tree SIGNAL PID
-  local all
-  all="$2 $(descendants "$2")"
-  [[ $1 == KILL ]] && kill -STOP $all 2>/dev/null
-  kill "-$1" $all 2>/dev/null
-}
-fail() {
-  echo "FAILED: $*"
-  exit 1
-}
-[[ $# -eq 1 && -f "$1" ]] || { echo "usage: $(basename "$0") DEVEL_SETUP_BASH"; exit 2; }
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+# shellcheck source=graph_test_lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/graph_test_lib.sh"
 unset ROS_MASTER_URI ROS_IP ROS_HOSTNAME
-set +u  # catkin's setup files read unset variables
-# shellcheck disable=SC1090
-source "$1"
-set -u
+source_workspace two_runs.sh "${1:-}"
 [[ "$ROS_MASTER_URI" == http://localhost:11311 ]] || fail "setup.bash gave ROS_MASTER_URI=$ROS_MASTER_URI"
 WORK=$(mktemp -d /tmp/pgmorl_two_runs.XXXXXX)
 export ROS_HOME=$WORK/ros_home ROS_LOG_DIR=$WORK/ros_log
@@ -60,10 +38,7 @@ trap 'exit 130' INT TERM
 
 # the tiny run: 22 iterations of 1024 x 2 env steps per task, 6 tasks, one learner each (2 cores)
 CFG=$WORK/swimmer_two.yaml
-{
-  cat "$(rospack find pgmorl)/config/swimmer_v2.yaml"
-  echo "profile_two: {env_steps_per_task: 45056, warmup_iterations: 2, update_iterations: 2, steps_per_env: 1024, num_envs: 2}"
-} >"$CFG"
+tiny_config "$CFG" two
 CHECKED=$(rospack find pgmorl_evolution)/scripts/launch_checked.sh
 ARGS=(problem:=swimmer_v2 "config:=$CFG" profile:=two seed:=0 record:=false markers:=false num_learners:=1)
 # start LOG CMD...: in the background, its pid in pids[-1] (kill_tree reaches the whole run)
