@@ -80,13 +80,15 @@ std::string runLaunch(const std::string& problem, const std::string& algorithm, 
   EXPECT_EQ(kv.at("env_steps"), kv.at("selected_env_steps")) << problem;
   EXPECT_LE(std::stoull(kv.at("env_steps")), std::stoull(kv.at("budget_env_steps"))) << problem;
   EXPECT_EQ(kv.at("failed_tasks"), "0");
-  // a fresh Humanoid's energy objective is negative: after this tiny warm-up nothing is in the first
-  // quadrant yet, the population is empty and the run ends after the warm-up
-  if (problem != "humanoid_v2")
-  {
-    EXPECT_GT(std::atoi(kv.at("archive_size").c_str()), 0) << problem;
-    EXPECT_EQ(std::stoi(kv.at("stages")), 3) << problem;  // warm-up + 2 generations
-  }
+  // Humanoid's and Ant's objectives can be negative for a fresh policy (energy; a velocity term larger
+  // than the alive bonus): whether anything is in the first quadrant after this tiny warm-up depends on
+  // the last bits of the arithmetic. With an empty archive the population is empty and the run ends
+  // after the warm-up; otherwise it runs its 2 generations. The other problems' objectives are
+  // positive by construction, so their archive is never empty.
+  const int archived = std::atoi(kv.at("archive_size").c_str());
+  if (problem != "humanoid_v2" && problem != "ant_v2")
+    EXPECT_GT(archived, 0) << problem;
+  EXPECT_EQ(std::stoi(kv.at("stages")), archived > 0 ? 3 : 1) << problem << " (archive " << archived << ")";
   return out;
 }
 }  // namespace

@@ -323,10 +323,10 @@ TEST(NodeParams, TheNodeKeysAreTheOnlyOthersAllowed) {
   const auto& k = nodeParamKeys();
   for (const char* key : {"algorithm", "seed", "num_tasks", "profile", "output_dir", "learners", "server_timeout",
                           "linger", "resume", "overwrite", "wait_subscribers", "heartbeat_timeout", "lost_timeout",
-                          "task_attempts", "config_file", "config_problem", "discover", "discover_namespace",
-                          "discover_interval"})
+                          "task_attempts", "learner_failures", "hang_factor", "hang_floor", "config_file",
+                          "config_problem", "discover", "discover_namespace", "discover_interval"})
     EXPECT_EQ(k.count(key), 1u) << key;
-  EXPECT_EQ(k.size(), 19u);
+  EXPECT_EQ(k.size(), 22u);
 }
 
 int main(int argc, char** argv) {
