@@ -1,6 +1,6 @@
 <launch>
   <!-- One PGMORL run of any problem: roslaunch pgmorl_evolution run.launch problem:=hopper_v3
-       [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random|meta] [seed:=0] [num_tasks:=N] [num_learners:=2]
+       [profile:=quick|paper] [algorithm:=pgmorl|ra|pfa|moead|random|pgmorl_plus|meta] [seed:=0] [num_tasks:=N] [num_learners:=2]
        [in_process:=false] [output_dir:=...] [record:=true] [markers:=true] [resume:=false] [overwrite:=false]
        [config:=FILE] [discover:=true]. The per-problem launch files (<problem>.launch) include this one.
        Starts a sim_node per learner (unless in_process), num_learners learner_nodes (0..8),
@@ -14,7 +14,7 @@
        file name, which the simulator's registry resolves). -->
   <arg name="problem"/>                            <!-- any registered problem (rosrun pgmorl_sim pgmorl_problems), e.g. hopper_v3 -->
   <arg name="config" default=""/>                  <!-- empty: config/<problem>.yaml of the problem's own package -->
-  <arg name="algorithm" default="pgmorl"/>         <!-- pgmorl | ra | pfa | moead | random | meta -->
+  <arg name="algorithm" default="pgmorl"/>         <!-- pgmorl | ra | pfa | moead | random | pgmorl_plus | meta -->
   <arg name="seed" default="0"/>
   <arg name="num_tasks" default=""/>               <!-- empty: the config's evolution/num_tasks -->
   <arg name="profile" default="quick"/>            <!-- quick | paper (Table 2) -->

@@ -162,7 +162,7 @@ void writeStage(const std::string& dir, const Evolution& evo, const std::vector<
     f.commit();
   }
   const auto& cfg = evo.config();
-  if (cfg.algorithm == pgmorl_evolution::Algorithm::kPgmorl && !tasks.empty()) {
+  if (pgmorl_evolution::predictionGuided(cfg.algorithm) && !tasks.empty()) {
     OutFile f(dir + "/candidates.csv");
     f << "member,node,status" << header("w_", m) << header("p_", m) << '\n';
     const auto& pop = evo.population();

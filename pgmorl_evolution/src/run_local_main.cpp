@@ -20,10 +20,11 @@
 namespace {
 
 const char* kUsage =
-    "usage: pgmorl_run_local --problem NAME --output DIR [--profile NAME] [--seed N] [--algorithm NAME]\n"
+    "usage: pgmorl_run_local --problem NAME --output DIR [--config FILE] [--profile NAME] [--seed N] [--algorithm NAME]\n"
     "                        [--num-tasks N] [--learners N] [--threads N] [--resume] [--overwrite] [--quiet]\n"
     "  --problem NAME    registry name or config file name (e.g. MO-Swimmer-v2, swimmer_v2)\n"
     "  --output DIR      run folder (the same files as evolution_node's output_dir)\n"
+    "  --config FILE     run settings instead of the problem's shipped config (as config:= of the launch files)\n"
     "  --profile NAME    budget profile of the config (profile_<NAME>; default quick)\n"
     "  --seed N          run seed (default 0)\n"
     "  --algorithm NAME  pgmorl or a baseline the config allows (default pgmorl)\n"
@@ -53,7 +54,7 @@ int toInt(const std::string& flag, const std::string& v, int lo, int hi) {
 }
 
 struct Args {
-  std::string problem, output, profile = "quick", algorithm = "pgmorl";
+  std::string problem, output, config, profile = "quick", algorithm = "pgmorl";
   int seed = 0, learners = 1, threads = 1;
   std::optional<int> num_tasks;
   bool resume = false, overwrite = false, quiet = false;
@@ -71,6 +72,8 @@ Args parse(int argc, char** argv) {
       a.problem = value();
     else if (f == "--output")
       a.output = value();
+    else if (f == "--config")
+      a.config = value();
     else if (f == "--profile")
       a.profile = value();
     else if (f == "--algorithm")
@@ -113,8 +116,9 @@ int main(int argc, char** argv) {
   }
   using L = pgmorl_evolution::RunLoopObserver::Level;
   try {
-    // the config of the problem as its package ships it (an unknown problem: the registry's names)
-    const std::string path = pgmorl_evolution::problemConfigPath(a.problem);
+    // the config of the problem as its package ships it (an unknown problem: the registry's names),
+    // or the user's file, which must be of the same problem
+    const std::string path = a.config.empty() ? pgmorl_evolution::problemConfigPath(a.problem) : a.config;
     const pgmorl_evolution::ConfigValue root = pgmorl_evolution::readYamlFile(path);
     const pgmorl_evolution::ProblemConfig config = pgmorl_evolution::parseProblemConfig(root, {path, ""});
     pgmorl_evolution::checkConfigProblem(config, path, a.problem);

@@ -10,6 +10,9 @@
 //   profile_<name>: {...}   -> BudgetProfile (env_steps_per_task, warmup_iterations,
 //                              update_iterations; optional steps_per_env, num_envs that replace the
 //                              learner's for this profile)
+//   pgmorl_plus: {learner: {...}}  optional: learner settings that replace those of `learner:` for
+//                              algorithm pgmorl_plus only (any learner key, each optional); the
+//                              other algorithms, and their runs' identity, ignore the section
 // The keys, types, ranges and defaults are declared once in pgmorl/settings.h; the reader checks
 // each value against its declared range, then the rules across settings (the weight grid's size,
 // min_weight < max_weight, each profile's schedule and learner sizes).
@@ -100,15 +103,21 @@ struct RunConfig {
   pgmorl_learner::MopgConfig learner;   // sizes of the profile, total_iterations = T_total
 };
 
+// The top-level section of the pgmorl_plus algorithm's own settings.
+constexpr const char* kPgmorlPlusSection = "pgmorl_plus";
+
 struct ProblemConfig {
   std::string problem;                           // registry name
   EvolutionConfig evolution;                     // obj_dim from the registry; no schedule yet
   pgmorl_learner::MopgConfig learner;            // total_iterations unset (1)
+  pgmorl_learner::MopgConfig plus_learner;       // `learner` with pgmorl_plus/learner's values in place
   std::map<std::string, BudgetProfile> profiles; // by <name> of profile_<name>
   ConfigSource source;
 
-  // The run of `profile`; throws ConfigError naming profile_<name> when it is missing.
-  RunConfig run(const std::string& profile) const;
+  // The learner settings the tasks of `algorithm` carry (before a profile's sizes).
+  const pgmorl_learner::MopgConfig& learnerOf(Algorithm algorithm) const;
+  // The run of `profile` for `algorithm`; throws ConfigError naming profile_<name> when it is missing.
+  RunConfig run(const std::string& profile, Algorithm algorithm = Algorithm::kPgmorl) const;
 };
 
 // Checks and converts a whole config. Top-level keys outside the config's own (problem,

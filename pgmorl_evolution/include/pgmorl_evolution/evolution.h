@@ -19,11 +19,16 @@
 
 namespace pgmorl_evolution {
 
-enum class Algorithm { kPgmorl, kRa, kPfa, kMoead, kRandom };
-// "pgmorl" (or "prediction-guided"), "ra", "pfa", "moead", "random"; throws
+// kPgmorlPlus: the beyond-the-paper algorithm (docs/BEYOND.md). It selects tasks by PGMORL's rules
+// and trains them with the learner settings of the config's optional `pgmorl_plus:` section in place
+// of the paper's, so that `pgmorl` itself stays the paper's algorithm.
+enum class Algorithm { kPgmorl, kRa, kPfa, kMoead, kRandom, kPgmorlPlus };
+// "pgmorl" (or "prediction-guided"), "ra", "pfa", "moead", "random", "pgmorl_plus"; throws
 // std::invalid_argument naming an unknown one.
 Algorithm parseAlgorithm(const std::string& name);
 std::string algorithmName(Algorithm a);
+// The algorithms whose tasks carry a prediction (PGMORL's prediction-guided selection).
+bool predictionGuided(Algorithm a);
 
 struct EvolutionConfig {
   int obj_dim = 2;                 // m

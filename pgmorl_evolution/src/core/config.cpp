@@ -317,11 +317,8 @@ void readEvolution(Section& s, EvolutionConfig& e) {
            "= '" + fit + "' is unknown (" + E::prediction_fit.options + ")");
 }
 
-void readLearner(Section& s, pgmorl_learner::MopgConfig& c) {
-  s.allow({PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_KEY)});
-#define PGMORL_CONFIG_READ(name, type, ...) c.name = static_cast<type>(s.declared(pgmorl::limits::name));
-  PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_READ)
-#undef PGMORL_CONFIG_READ
+// MopgConfig::validate's verdict as a message on the section's key it names.
+void validateLearner(Section& s, pgmorl_learner::MopgConfig& c) {
   c.total_iterations = 1;
   try {
     c.validate();
@@ -335,6 +332,24 @@ void readLearner(Section& s, pgmorl_learner::MopgConfig& c) {
     if (at) s.fail(first, at, why.substr(first.size() + 1));
     s.fail("", nullptr, why);
   }
+}
+
+void readLearner(Section& s, pgmorl_learner::MopgConfig& c) {
+  s.allow({PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_KEY)});
+#define PGMORL_CONFIG_READ(name, type, ...) c.name = static_cast<type>(s.declared(pgmorl::limits::name));
+  PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_READ)
+#undef PGMORL_CONFIG_READ
+  validateLearner(s, c);
+}
+
+// Learner settings that replace some of `c`'s: any learner key, each optional, each in its range.
+void readLearnerOverrides(Section& s, pgmorl_learner::MopgConfig& c) {
+  s.allow({PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_KEY)});
+#define PGMORL_CONFIG_READ(name, type, ...) \
+  if (const ConfigValue* v = s.optional(#name)) c.name = static_cast<type>(s.declared(pgmorl::limits::name, *v));
+  PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_READ)
+#undef PGMORL_CONFIG_READ
+  validateLearner(s, c);
 }
 
 #undef PGMORL_CONFIG_KEY
@@ -369,7 +384,7 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
   std::set<std::string> others = other_keys;
   for (const auto& kv : root.map)
     if (kv.first.rfind("profile_", 0) == 0 && kv.first.size() > 8) others.insert(kv.first);
-  top.allow({"problem", "evolution", "learner"}, others);
+  top.allow({"problem", "evolution", "learner", kPgmorlPlusSection}, others);
   c.problem = top.text("problem");
   try {
     c.evolution.obj_dim = pgmorl_sim::describe(c.problem).obj_dim;
@@ -384,12 +399,22 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
     Section s(top.map("learner"), source, "learner/");
     readLearner(s, c.learner);
   }
+  // the beyond-the-paper algorithm's own settings (optional): without them it trains like PGMORL
+  c.plus_learner = c.learner;
+  if (top.optional(kPgmorlPlusSection)) {
+    Section plus(top.map(kPgmorlPlusSection), source, std::string(kPgmorlPlusSection) + "/");
+    plus.allow({"learner"});
+    if (plus.optional("learner")) {
+      Section s(plus.map("learner"), source, plus.path() + "learner/");
+      readLearnerOverrides(s, c.plus_learner);
+    }
+  }
   for (const auto& kv : root.map) {
     if (kv.first.rfind("profile_", 0) != 0 || kv.first.size() == 8) continue;
     const std::string name = kv.first.substr(8);
     Section s(top.map(kv.first), source, kv.first + "/");
     BudgetProfile b = readProfile(s);
-    // the profile must give a schedule
+    // the profile must give a schedule, and learner sizes that work for every algorithm
     const pgmorl_learner::MopgConfig sized = b.sized(c.learner);
     const int T = sized.steps_per_env;
     const int E = sized.num_envs;
@@ -402,6 +427,7 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
     }
     try {
       sized.validate();
+      b.sized(c.plus_learner).validate();
     } catch (const std::exception& e) {
       top.fail(kv.first, &kv.second, std::string("gives learner sizes that do not work: ") + e.what());
     }
@@ -409,6 +435,10 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
   }
   if (c.profiles.empty()) top.fail("profile_<name>", nullptr, "is missing: the config has no budget profile");
   return c;
+}
+
+const pgmorl_learner::MopgConfig& ProblemConfig::learnerOf(Algorithm algorithm) const {
+  return algorithm == Algorithm::kPgmorlPlus ? plus_learner : learner;
 }
 
 pgmorl_learner::MopgConfig BudgetProfile::sized(const pgmorl_learner::MopgConfig& learner) const {
@@ -450,7 +480,7 @@ void checkConfigProblem(const ProblemConfig& config, const std::string& source, 
                       " (problem:=" + problem + ")");
 }
 
-RunConfig ProblemConfig::run(const std::string& profile) const {
+RunConfig ProblemConfig::run(const std::string& profile, Algorithm algorithm) const {
   const auto it = profiles.find(profile);
   if (it == profiles.end()) {
     std::string known;
@@ -463,7 +493,7 @@ RunConfig ProblemConfig::run(const std::string& profile) const {
   r.profile = profile;
   r.budget = it->second;
   r.evolution = evolution;
-  r.learner = r.budget.sized(learner);
+  r.learner = r.budget.sized(learnerOf(algorithm));
   r.evolution.schedule = makeSchedule(r.budget.env_steps_per_task, r.learner.steps_per_env, r.learner.num_envs,
                                       r.budget.warmup_iterations, r.budget.update_iterations);
   r.learner.total_iterations = r.evolution.schedule.total_iters;

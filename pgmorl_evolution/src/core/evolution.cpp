@@ -15,8 +15,9 @@ Algorithm parseAlgorithm(const std::string& name) {
   if (name == "pfa") return Algorithm::kPfa;
   if (name == "moead") return Algorithm::kMoead;
   if (name == "random") return Algorithm::kRandom;
+  if (name == "pgmorl_plus") return Algorithm::kPgmorlPlus;
   throw std::invalid_argument("parseAlgorithm: unknown algorithm '" + name +
-                              "' (pgmorl, ra, pfa, moead, random)");
+                              "' (pgmorl, ra, pfa, moead, random, pgmorl_plus)");
 }
 
 std::string algorithmName(Algorithm a) {
@@ -26,9 +27,12 @@ std::string algorithmName(Algorithm a) {
     case Algorithm::kPfa: return "pfa";
     case Algorithm::kMoead: return "moead";
     case Algorithm::kRandom: return "random";
+    case Algorithm::kPgmorlPlus: return "pgmorl_plus";
   }
   return "?";
 }
+
+bool predictionGuided(Algorithm a) { return a == Algorithm::kPgmorl || a == Algorithm::kPgmorlPlus; }
 
 Evolution::Evolution(const EvolutionConfig& cfg)
     : cfg_(cfg),

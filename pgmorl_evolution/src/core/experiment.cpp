@@ -208,7 +208,7 @@ Plan parsePlan(const std::string& text, const std::string& file) {
             if (!meta) alg = parseAlgorithm(a);
           } catch (const std::exception&) {
             throw PlanError(where(file, e["algorithms"]) + ": unknown algorithm '" + a +
-                            "' (pgmorl | ra | pfa | moead | random | meta)");
+                            "' (pgmorl | ra | pfa | moead | random | pgmorl_plus | meta)");
           }
           if (!meta && alg == Algorithm::kPfa && m != 2) {
             throw PlanError(where(file, e["algorithms"]) + ": pfa needs 2 objectives, " + launchName(reg) + " has " +

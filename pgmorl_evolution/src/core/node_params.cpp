@@ -51,7 +51,7 @@ NodeParams makeNodeParams(const ProblemConfig& config, const NodeSettings& s) {
   try {
     alg = parseAlgorithm(s.algorithm);
   } catch (const std::exception&) {
-    bad("algorithm", "= '" + s.algorithm + "' is unknown (pgmorl|ra|pfa|moead|random)");
+    bad("algorithm", "= '" + s.algorithm + "' is unknown (pgmorl|ra|pfa|moead|random|pgmorl_plus)");
   }
   if (s.seed < 0) bad("seed", "must be >= 0, got " + std::to_string(s.seed));
   p.seed = static_cast<uint64_t>(s.seed);
@@ -61,9 +61,9 @@ NodeParams makeNodeParams(const ProblemConfig& config, const NodeSettings& s) {
   // the sizes first (the schedule is built from them), then T_total, which the schedule gives
   const auto profile = config.profiles.find(p.profile);
   if (profile != config.profiles.end()) {
-    checkTaskLimits(profile->second.sized(config.learner), p.profile, {&pgmorl::limits::total_iterations});
+    checkTaskLimits(profile->second.sized(config.learnerOf(alg)), p.profile, {&pgmorl::limits::total_iterations});
   }
-  const RunConfig run = config.run(p.profile);
+  const RunConfig run = config.run(p.profile, alg);
   p.evo = run.evolution;
   p.evo.algorithm = alg;
   p.evo.seed = p.seed;

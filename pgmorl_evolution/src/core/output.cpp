@@ -80,7 +80,7 @@ std::string writeStageFiles(const std::string& root, const Evolution& evo) {
   }
   writeFrontFile(dir / "elites" / "elites.txt", elites);
   writeFrontFile(dir / "elites" / "weights.txt", weights);
-  if (evo.config().algorithm == Algorithm::kPgmorl) writeFrontFile(dir / "elites" / "predictions.txt", predictions);
+  if (predictionGuided(evo.config().algorithm)) writeFrontFile(dir / "elites" / "predictions.txt", predictions);
   writeFrontFile(dir / "elites" / "offsprings.txt", evo.lastSnapshots());
   return dir.string();
 }

@@ -78,6 +78,9 @@ RunRecord runRecord(const ConfigValue& root, const NodeParams& p, const std::set
   RunRecord r;
   std::set<std::string> skip = operational;
   for (const char* k : {"algorithm", "seed", "profile", "num_tasks"}) skip.insert(k);
+  // the pgmorl_plus section is part of that algorithm's settings only: a run of the others keeps its
+  // identity (and resumes its checkpoints) whether the config has the section or not
+  if (p.evo.algorithm != Algorithm::kPgmorlPlus) skip.insert(kPgmorlPlusSection);
   r.settings = flattenConfig(root, skip);
   r.settings.emplace_back("algorithm", "'" + p.algorithm_name + "'");
   r.settings.emplace_back("seed", std::to_string(p.seed));

@@ -105,8 +105,8 @@ class RandomSelector : public Selector {
 // selection over the predicted improvements of the archive.
 class PgmorlSelector : public Selector {
  public:
-  explicit PgmorlSelector(bool reference) : reference_(reference) {}
-  Algorithm algorithm() const override { return Algorithm::kPgmorl; }
+  PgmorlSelector(bool reference, Algorithm a) : reference_(reference), algorithm_(a) {}
+  Algorithm algorithm() const override { return algorithm_; }
 
   std::vector<Task> select(const SelectionInput& in, std::mt19937_64& rng, SelectionReport& report) const override {
     if (emptyPopulation(in, report)) return {};
@@ -175,13 +175,15 @@ class PgmorlSelector : public Selector {
 
  private:
   bool reference_;  // greedySelectReference instead of greedySelect
+  Algorithm algorithm_;
 };
 
 }  // namespace
 
 std::shared_ptr<const Selector> makeSelector(Algorithm a) {
   switch (a) {
-    case Algorithm::kPgmorl: return std::make_shared<PgmorlSelector>(false);
+    case Algorithm::kPgmorl:
+    case Algorithm::kPgmorlPlus: return std::make_shared<PgmorlSelector>(false, a);
     case Algorithm::kRa: return std::make_shared<RaSelector>();
     case Algorithm::kPfa: return std::make_shared<PfaSelector>();
     case Algorithm::kMoead: return std::make_shared<MoeadSelector>();
@@ -190,6 +192,6 @@ std::shared_ptr<const Selector> makeSelector(Algorithm a) {
   throw std::invalid_argument("makeSelector: unknown algorithm " + std::to_string(static_cast<int>(a)));
 }
 
-std::shared_ptr<const Selector> makeReferencePgmorlSelector() { return std::make_shared<PgmorlSelector>(true); }
+std::shared_ptr<const Selector> makeReferencePgmorlSelector() { return std::make_shared<PgmorlSelector>(true, Algorithm::kPgmorl); }
 
 }  // namespace pgmorl_evolution

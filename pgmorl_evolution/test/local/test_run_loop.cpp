@@ -339,6 +339,74 @@ TEST(RunLoopLocal, ShippedQuickProfileAgainstBruteForce) {
   EXPECT_TRUE(fs::is_regular_file(dir / "run_summary.txt"));
 }
 
+// pgmorl_plus selects by PGMORL's rules: without learner settings of its own its run is the
+// PGMORL run, file for file (run_summary and the checkpoint name the algorithm), and with them its
+// tasks carry them and its results differ.
+TEST(RunLoopLocal, PgmorlPlusIsPgmorlWithItsOwnLearnerSettings) {
+  const Finished& ref = reference();
+  const auto plusParams = [](const fs::path& dir, bool own) {
+    ProblemConfig c = tinyConfig();
+    if (own) {
+      c.plus_learner = c.learner;
+      c.plus_learner.gamma = 0.9999;
+    } else {
+      c.plus_learner = c.learner;
+    }
+    NodeSettings s;
+    s.profile = "tiny";
+    s.seed = 5;
+    s.algorithm = "pgmorl_plus";
+    s.output_dir = dir.string();
+    s.server_timeout = 60.0;
+    for (int k = 0; k < 2; ++k) s.learners.push_back("local_" + std::to_string(k));
+    return makeNodeParams(c, s);
+  };
+  const fs::path same = scratch("plus_same");
+  {
+    Logged log;
+    Evaluated ev;
+    RunLoop loop(plusParams(same, false), observer(log), "test");
+    auto p = pool(loop, 2, ev);
+    loop.runAll(*p);
+    EXPECT_EQ(loop.run().evolution().config().algorithm, Algorithm::kPgmorlPlus);
+  }
+  const std::set<std::string> fa = files(ref.dir), fb = files(same);
+  EXPECT_EQ(fa, fb);
+  int compared = 0;
+  for (const std::string& f : fa) {
+    if (!fb.count(f) || f == "timing.csv" || f == ".lock" || f == "checkpoint.bin") continue;
+    if (f == "run_summary.txt") {
+      const std::set<std::string> skip = {"wall_seconds", "lost_learners", "algorithm"};
+      EXPECT_EQ(summaryWithout(ref.dir / f, skip), summaryWithout(same / f, skip));
+      EXPECT_NE(slurp(same / f).find("algorithm pgmorl_plus\n"), std::string::npos);
+    } else {
+      EXPECT_TRUE(slurp(ref.dir / f) == slurp(same / f)) << f << " differs";
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+  EXPECT_TRUE(fs::exists(same / std::to_string(kWarmup) / "elites" / "predictions.txt"));
+
+  // its own settings: every goal carries them, and the run finds other policies
+  const fs::path own = scratch("plus_own");
+  Logged log;
+  Evaluated ev;
+  RunLoop loop(plusParams(own, true), observer(log), "test");
+  auto p = pool(loop, 2, ev);
+  loop.open();
+  loop.lockOutput();
+  loop.start(*p);
+  ASSERT_TRUE(loop.step());  // the warm-up stage: the first generation's tasks are chosen
+  ASSERT_FALSE(loop.run().evolution().tasks().empty());
+  const auto goal = loop.goal(loop.run().evolution().tasks().front());
+  EXPECT_DOUBLE_EQ(goal.config.gamma, 0.9999);
+  EXPECT_DOUBLE_EQ(goal.config.lr, tinyConfig().learner.lr);
+  while (loop.step()) {
+  }
+  loop.finish();
+  EXPECT_NE(loop.run().evolution().archive().objectives(), ref.archive);
+}
+
 TEST(RunLoopLocal, ResumedFromACheckpointWritesTheSameFiles) {
   const Finished& ref = reference();
   const fs::path dir = scratch("resumed");

@@ -397,3 +397,56 @@ int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+// Every declared learner setting as "name=value;" (total_iterations too), to compare two configs whole.
+std::string learnerText(const pgmorl_learner::MopgConfig& c) {
+  std::ostringstream o;
+  o.precision(17);
+#define PGMORL_TEST_TEXT(name, ...) o << #name << '=' << c.name << ';';
+  PGMORL_LEARNER_SETTINGS(PGMORL_TEST_TEXT)
+#undef PGMORL_TEST_TEXT
+  o << "total_iterations=" << c.total_iterations;
+  return o.str();
+}
+
+// The pgmorl_plus section: learner settings that replace the learner's for that algorithm only.
+TEST(Config, PgmorlPlusLearnerSettingsReplaceTheLearnersForThatAlgorithmOnly) {
+  using pgmorl_evolution::Algorithm;
+  const std::string base = slurp(kDir + "/half_cheetah_v2.yaml");
+  ASSERT_EQ(base.find("pgmorl_plus:"), std::string::npos) << "the test needs a config without the section";
+  const std::string path =
+      writeTemp(base + "pgmorl_plus:\n  learner:\n    gamma: 0.999\n    epochs: 5\n", "plus");
+  const auto c = loadProblemConfig(path);
+  const auto plain = loadProblemConfig(kDir + "/half_cheetah_v2.yaml");
+  // the named settings change, every other one is the learner section's
+  EXPECT_DOUBLE_EQ(c.plus_learner.gamma, 0.999);
+  EXPECT_EQ(c.plus_learner.epochs, 5);
+  EXPECT_DOUBLE_EQ(c.learner.gamma, plain.learner.gamma);
+  EXPECT_EQ(c.learner.epochs, plain.learner.epochs);
+  auto back = c.plus_learner;
+  back.gamma = c.learner.gamma;
+  back.epochs = c.learner.epochs;
+  EXPECT_EQ(learnerText(back), learnerText(c.learner));
+  // what a run of each algorithm carries, with the profile's sizes and T_total
+  const auto plus_run = c.run("paper", Algorithm::kPgmorlPlus);
+  const auto pgmorl_run = c.run("paper", Algorithm::kPgmorl);
+  EXPECT_DOUBLE_EQ(plus_run.learner.gamma, 0.999);
+  EXPECT_DOUBLE_EQ(pgmorl_run.learner.gamma, plain.learner.gamma);
+  EXPECT_EQ(learnerText(pgmorl_run.learner), learnerText(plain.run("paper").learner));
+  EXPECT_EQ(plus_run.learner.total_iterations, pgmorl_run.learner.total_iterations);
+  // without the section the algorithm trains with the learner section
+  EXPECT_EQ(learnerText(plain.plus_learner), learnerText(plain.learner));
+  std::remove(path.c_str());
+  // its keys are the learner's, in the learner's ranges, and the section holds learner settings only
+  expectRefused(base + "pgmorl_plus:\n  learner:\n    gama: 0.999\n", "plus_key",
+                {"pgmorl_plus/learner/gama", "not a known key", "did you mean gamma"});
+  expectRefused(base + "pgmorl_plus:\n  learner:\n    gamma: 1.5\n", "plus_range", {"pgmorl_plus/learner/gamma", "(0, 1]"});
+  expectRefused(base + "pgmorl_plus:\n  learner:\n    epochs: 2.5\n", "plus_type",
+                {"pgmorl_plus/learner/epochs", "wrong type", "an integer"});
+  expectRefused(base + "pgmorl_plus:\n  evolution:\n    num_tasks: 6\n", "plus_section",
+                {"pgmorl_plus/evolution", "not a known key", "known: learner"});
+  expectRefused(base + "pgmorl_plus: [1]\n", "plus_list", {"pgmorl_plus", "expected a map"});
+  // the rules across settings hold for its learner too: 4 x 4 steps hold fewer than 32 minibatches
+  expectRefused(base + "pgmorl_plus:\n  learner:\n    steps_per_env: 4\n", "plus_rule",
+                {"pgmorl_plus/learner", "smaller than minibatches 32"});
+}

@@ -17,6 +17,7 @@
 #include "pgmorl/ros/conversions.h"
 #include "pgmorl_evolution/config.h"
 #include "pgmorl_evolution/node_params.h"
+#include "pgmorl_evolution/provenance.h"
 #include "pgmorl_learner/conversions.h"
 #include "pgmorl_learner/goal_validation.h"
 #include "pgmorl_sim/sim_server.h"
@@ -239,6 +240,44 @@ TEST(NodeParams, ValuesComeFromTheConfigTheProfileAndTheOverrides) {
   EXPECT_EQ(rs.steps_per_env, 512);
   EXPECT_EQ(rs.objective_names.size(), 3u);
   EXPECT_EQ(p.evo.obj_dim, 3);
+}
+
+// algorithm:=pgmorl_plus trains with the config's pgmorl_plus/learner settings; the other algorithms
+// neither use them nor count them in their run's identity (the checkpoint's settings).
+TEST(NodeParams, PgmorlPlusCarriesItsOwnLearnerSettingsAndOnlyItsRunsRecordThem) {
+  const ConfigValue plain = readYamlFile(std::string(PGMORL_CONFIG_DIR) + "/hopper_v3.yaml");
+  ConfigValue with = plain;
+  with.map.emplace_back("pgmorl_plus", parseYaml("learner: {gamma: 0.999, lr: 1.0e-4}", "plus"));
+  const ProblemConfig c = parseProblemConfig(with, {"with", ""});
+  NodeSettings s = good();
+  s.profile = "quick";
+  s.algorithm = "pgmorl_plus";
+  const NodeParams plus = makeNodeParams(c, s);
+  EXPECT_EQ(plus.evo.algorithm, Algorithm::kPgmorlPlus);
+  EXPECT_EQ(plus.algorithm_name, "pgmorl_plus");
+  EXPECT_DOUBLE_EQ(plus.learner.gamma, 0.999);
+  EXPECT_DOUBLE_EQ(plus.learner.lr, 1.0e-4);
+  EXPECT_EQ(plus.learner.steps_per_env, 512);  // the profile's sizes still apply
+  s.algorithm = "pgmorl";
+  const NodeParams pg = makeNodeParams(c, s);
+  EXPECT_DOUBLE_EQ(pg.learner.gamma, c.learner.gamma);
+  EXPECT_DOUBLE_EQ(pg.learner.lr, c.learner.lr);
+  EXPECT_NE(c.learner.gamma, 0.999);
+  // identity: a pgmorl run of the config with the section is the run of the config without it
+  const auto key = [](const RunRecord& r, const std::string& k) {
+    for (const auto& kv : r.settings)
+      if (kv.first == k) return kv.second;
+    return std::string("(absent)");
+  };
+  const RunRecord pg_with = runRecord(with, pg, nodeParamKeys(), false);
+  const RunRecord pg_plain = runRecord(plain, makeNodeParams(parseProblemConfig(plain, {"plain", ""}), s), nodeParamKeys(), false);
+  EXPECT_EQ(pg_with.settings, pg_plain.settings);
+  EXPECT_EQ(key(pg_with, "pgmorl_plus/learner/gamma"), "(absent)");
+  // while a pgmorl_plus run's identity holds its settings and its algorithm
+  const RunRecord plus_rec = runRecord(with, plus, nodeParamKeys(), false);
+  EXPECT_EQ(std::stod(key(plus_rec, "pgmorl_plus/learner/gamma")), 0.999);
+  EXPECT_EQ(key(plus_rec, "algorithm"), "'pgmorl_plus'");
+  EXPECT_NE(plus_rec.settings, pg_with.settings);
 }
 
 TEST(NodeParams, BadSettingsNameTheirKey) {
