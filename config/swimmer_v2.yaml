@@ -39,3 +39,6 @@ learner:                     # pgmorl_learner::MopgConfig, sent to the learners 
   epochs: 10                 # PPO epochs per iteration
   minibatches: 32            # minibatches per epoch
   eval_episodes: 1           # deterministic evaluation episodes per snapshot (and per warm-up root)
+pgmorl_plus:                 # algorithm:=pgmorl_plus only (docs/BEYOND.md); the other algorithms ignore this section
+  learner:                   # settings that replace learner/'s, the rest is learner/'s
+    gamma: 0.9999            # a nearly undiscounted return: PPO at 0.995 settles on a slow stroke in some seeds

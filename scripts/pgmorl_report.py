@@ -68,9 +68,9 @@ PAPER = {
                   "random": (3.36e10, 0.27e3), "meta": (2.15e10, 12.48e3)},
 }
 PROBLEMS = ["half_cheetah_v2", "hopper_v2", "swimmer_v2", "ant_v2", "walker2d_v2", "humanoid_v2", "hopper_v3"]
-ALGORITHMS = ["pgmorl", "ra", "pfa", "moead", "random", "meta"]
-COLOURS = {"pgmorl": "tab:red", "ra": "tab:blue", "pfa": "tab:green", "moead": "tab:purple",
-           "random": "tab:orange", "meta": "tab:gray"}
+ALGORITHMS = ["pgmorl", "pgmorl_plus", "ra", "pfa", "moead", "random", "meta"]
+COLOURS = {"pgmorl": "tab:red", "pgmorl_plus": "tab:brown", "ra": "tab:blue", "pfa": "tab:green",
+           "moead": "tab:purple", "random": "tab:orange", "meta": "tab:gray"}
 
 
 # A code_version is one or more versions joined with '+' (started by the first, resumed by the others),

@@ -112,10 +112,17 @@ TEST(AllLaunchFiles, TheRunLaunchFileTakesTheProblem)
   runLaunch("hopper_v2", "pgmorl", "MO-Hopper-v2", "_generic", true);
 }
 
-TEST(AllLaunchFiles, EveryBaselineRunsAtNodeLevel)
+TEST(AllLaunchFiles, EveryOtherAlgorithmRunsAtNodeLevel)
 {
-  for (const char* a : { "ra", "pfa", "moead", "random" })
+  // the baselines, and pgmorl_plus with the shipped swimmer config's pgmorl_plus section
+  for (const char* a : { "ra", "pfa", "moead", "random", "pgmorl_plus" })
     runLaunch("swimmer_v2", a, "MO-Swimmer-v2");
+  // its run folder keeps the config whose pgmorl_plus section its tasks were trained with
+  const std::string cfg = g_tmp + "/swimmer_v2_pgmorl_plus/config.yaml";
+  std::ifstream in(cfg);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("pgmorl_plus:"), std::string::npos) << cfg;
 }
 
 TEST(PickBinary, AnswersFromTheOutputFolderAlone)

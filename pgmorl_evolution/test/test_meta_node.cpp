@@ -71,7 +71,9 @@ TEST(MetaNode, TinyRunThroughTheGraphPublishesAndEqualsTheInProcessRun)
   for (size_t i = 0; i < pts.size(); ++i)
   {
     if (i > 0)
+    {
       EXPECT_LE(pts[i - 1][0], pts[i][0]) << "not in objective-1 order";
+    }
     for (size_t j = 0; j < pts.size(); ++j)
       EXPECT_FALSE(dominates(pts[i], pts[j])) << i << " dominates " << j;
   }
