@@ -118,6 +118,15 @@ int launch(const Plan& plan, const PlannedRun& run, bool resume, const std::stri
       if (!ended) kill(-pid, SIGKILL);
     });
   }
+  // the plan's niceness for every process of the launch, nodes started later included (applyNice:
+  // each node is in a session, and so a scheduling group, of its own)
+  std::thread keeper([&] {
+    while (!ended) {
+      applyNice(pid, plan.nice);
+      for (int p : descendantProcesses(pid)) applyNice(p, plan.nice);
+      for (int i = 0; i < 25 && !ended; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  });
   std::ofstream log(run.dir + "/launch.log", std::ios::app);
   FILE* in = fdopen(fds[0], "r");
   char buf[8192];
@@ -150,6 +159,7 @@ int launch(const Plan& plan, const PlannedRun& run, bool resume, const std::stri
   }
   ended = true;
   if (watchdog.joinable()) watchdog.join();
+  keeper.join();
   *timed_out = expired;
   g_child = 0;
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;

@@ -42,6 +42,17 @@ struct Plan {
   std::vector<PlannedRun> runs;  // in execution order
 };
 
+// Every process descending from `root` (children, their children, ...; `root` itself not included), from
+// the parent links in /proc. roslaunch starts each node in a session of its own, so the process group of
+// a launch does not hold its nodes; this does.
+std::vector<int> descendantProcesses(int root);
+// Puts `pid` at niceness `nice`: its own priority and, where the kernel groups processes by session for
+// scheduling (autogroup, /proc/<pid>/autogroup), its session's group too. With autogroups a process's
+// nice value only orders it against the processes of its own session, and roslaunch gives every node a
+// session of its own: without the group's nice a niced run's nodes take as much of the CPU as anything
+// else. False when neither could be set (the process has ended, or no permission).
+bool applyNice(int pid, int nice);
+
 // Parses a plan (YAML):
 //   output_root: ~/pgmorl_runs        # required; "~/" is the home folder
 //   profile: paper                    # default for every entry (quick | paper)

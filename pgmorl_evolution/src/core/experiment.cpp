@@ -15,6 +15,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -32,6 +33,63 @@
 namespace fs = std::filesystem;
 
 namespace pgmorl_evolution {
+
+std::vector<int> descendantProcesses(int root) {
+  // parent of every process: /proc/<pid>/stat is "pid (comm) state ppid ...", comm may hold spaces
+  // and parentheses, so the fields are read after the last ')'
+  std::map<int, std::vector<int>> children;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || !std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isdigit(c); }))
+      continue;
+    std::ifstream in(e.path() / "stat");
+    std::string stat;
+    if (!std::getline(in, stat)) continue;
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    std::string state;
+    int ppid = 0;
+    if (rest >> state >> ppid) children[ppid].push_back(std::stoi(name));
+  }
+  std::vector<int> out, todo = {root};
+  std::set<int> seen = {root};
+  while (!todo.empty()) {
+    const int p = todo.back();
+    todo.pop_back();
+    for (int c : children[p])
+      if (seen.insert(c).second) {
+        out.push_back(c);
+        todo.push_back(c);
+      }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool applyNice(int pid, int nice) {
+  bool any = false;
+  errno = 0;
+  if (getpriority(PRIO_PROCESS, static_cast<id_t>(pid)) != nice || errno != 0)
+    any = setpriority(PRIO_PROCESS, static_cast<id_t>(pid), nice) == 0;
+  else
+    any = true;
+  const std::string group = "/proc/" + std::to_string(pid) + "/autogroup";
+  std::ifstream current(group);
+  std::string line;
+  if (std::getline(current, line)) {
+    // "/autogroup-123 nice 0": write only when it differs, so an unchanged group costs a read
+    const auto at = line.rfind("nice ");
+    if (at == std::string::npos || std::atoi(line.c_str() + at + 5) != nice) {
+      std::ofstream w(group);
+      w << nice;
+      w.flush();
+      any = any || static_cast<bool>(w);
+    }
+  }
+  return any;
+}
 
 std::string launchName(const std::string& registry_name) { return pgmorl_sim::fileName(registry_name); }
 

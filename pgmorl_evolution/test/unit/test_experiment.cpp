@@ -2,12 +2,20 @@
 // table, and the summary metrics against hand computation.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "pgmorl/hypervolume.h"
 #include "pgmorl/test_support/run_command.h"
@@ -702,4 +710,53 @@ TEST(Collect, MergesTheOlderHeaderWithTheCurrentOneAndCopiesProvenance) {
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+// The runner's niceness reaches every process of a launch: a grandchild in a session of its own (as
+// roslaunch starts its nodes) is found from the parent links and gets the nice value, and its
+// scheduling group too where the kernel has autogroups.
+TEST(Nice, ReachesADescendantInItsOwnSession) {
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const pid_t grandchild = fork();
+    if (grandchild == 0) {
+      setsid();
+      const char ok = 'x';
+      if (write(ready[1], &ok, 1) != 1) _exit(1);
+      pause();
+      _exit(0);
+    }
+    pause();
+    _exit(0);
+  }
+  char got = 0;
+  ASSERT_EQ(read(ready[0], &got, 1), 1);
+  const std::vector<int> d = pgmorl_evolution::descendantProcesses(child);
+  ASSERT_EQ(d.size(), 1u);
+  const int gc = d[0];
+  EXPECT_EQ(getsid(gc), gc);  // its own session, not the child's
+  EXPECT_NE(getsid(gc), getsid(child));
+  // the processes of this test are not descendants of the child
+  EXPECT_EQ(std::count(d.begin(), d.end(), static_cast<int>(getpid())), 0);
+  EXPECT_TRUE(pgmorl_evolution::applyNice(gc, 13));
+  errno = 0;
+  EXPECT_EQ(getpriority(PRIO_PROCESS, static_cast<id_t>(gc)), 13);
+  std::ifstream group("/proc/" + std::to_string(gc) + "/autogroup");
+  std::string line;
+  if (std::getline(group, line)) {
+    EXPECT_NE(line.find("nice 13"), std::string::npos) << line;
+  } else {
+    std::cout << "no /proc/<pid>/autogroup on this kernel: the priority alone is checked\n";
+  }
+  // a process that has ended is reported, not an error
+  kill(gc, SIGKILL);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  for (int i = 0; i < 100 && kill(gc, 0) == 0; ++i) usleep(10000);
+  EXPECT_TRUE(pgmorl_evolution::descendantProcesses(child).empty());
+  close(ready[0]);
+  close(ready[1]);
 }
