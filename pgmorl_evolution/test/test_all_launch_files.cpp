@@ -119,10 +119,7 @@ TEST(AllLaunchFiles, EveryOtherAlgorithmRunsAtNodeLevel)
     runLaunch("swimmer_v2", a, "MO-Swimmer-v2");
   // its run folder keeps the config whose pgmorl_plus section its tasks were trained with
   const std::string cfg = g_tmp + "/swimmer_v2_pgmorl_plus/config.yaml";
-  std::ifstream in(cfg);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  EXPECT_NE(ss.str().find("pgmorl_plus:"), std::string::npos) << cfg;
+  EXPECT_NE(slurp(cfg).find("pgmorl_plus:"), std::string::npos) << cfg;
 }
 
 TEST(PickBinary, AnswersFromTheOutputFolderAlone)

@@ -27,6 +27,8 @@ enum class Algorithm { kPgmorl, kRa, kPfa, kMoead, kRandom, kPgmorlPlus };
 // std::invalid_argument naming an unknown one.
 Algorithm parseAlgorithm(const std::string& name);
 std::string algorithmName(Algorithm a);
+// Every algorithm's name, in the enum's order, joined by `separator` (for messages that list them).
+std::string algorithmNames(const std::string& separator);
 // The algorithms whose tasks carry a prediction (PGMORL's prediction-guided selection).
 bool predictionGuided(Algorithm a);
 

@@ -334,19 +334,13 @@ void validateLearner(Section& s, pgmorl_learner::MopgConfig& c) {
   }
 }
 
-void readLearner(Section& s, pgmorl_learner::MopgConfig& c) {
+// The learner settings of a section, each in its declared range: every key when `every_key` (the
+// learner section), else only those the section names, which replace `c`'s (pgmorl_plus/learner).
+void readLearner(Section& s, pgmorl_learner::MopgConfig& c, bool every_key = true) {
   s.allow({PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_KEY)});
-#define PGMORL_CONFIG_READ(name, type, ...) c.name = static_cast<type>(s.declared(pgmorl::limits::name));
-  PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_READ)
-#undef PGMORL_CONFIG_READ
-  validateLearner(s, c);
-}
-
-// Learner settings that replace some of `c`'s: any learner key, each optional, each in its range.
-void readLearnerOverrides(Section& s, pgmorl_learner::MopgConfig& c) {
-  s.allow({PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_KEY)});
-#define PGMORL_CONFIG_READ(name, type, ...) \
-  if (const ConfigValue* v = s.optional(#name)) c.name = static_cast<type>(s.declared(pgmorl::limits::name, *v));
+#define PGMORL_CONFIG_READ(name, type, ...)                                   \
+  if (const ConfigValue* v = every_key ? &s.need(#name) : s.optional(#name)) \
+    c.name = static_cast<type>(s.declared(pgmorl::limits::name, *v));
   PGMORL_LEARNER_SETTINGS(PGMORL_CONFIG_READ)
 #undef PGMORL_CONFIG_READ
   validateLearner(s, c);
@@ -406,7 +400,7 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
     plus.allow({"learner"});
     if (plus.optional("learner")) {
       Section s(plus.map("learner"), source, plus.path() + "learner/");
-      readLearnerOverrides(s, c.plus_learner);
+      readLearner(s, c.plus_learner, false);
     }
   }
   for (const auto& kv : root.map) {

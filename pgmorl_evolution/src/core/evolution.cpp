@@ -16,8 +16,7 @@ Algorithm parseAlgorithm(const std::string& name) {
   if (name == "moead") return Algorithm::kMoead;
   if (name == "random") return Algorithm::kRandom;
   if (name == "pgmorl_plus") return Algorithm::kPgmorlPlus;
-  throw std::invalid_argument("parseAlgorithm: unknown algorithm '" + name +
-                              "' (pgmorl, ra, pfa, moead, random, pgmorl_plus)");
+  throw std::invalid_argument("parseAlgorithm: unknown algorithm '" + name + "' (" + algorithmNames(", ") + ")");
 }
 
 std::string algorithmName(Algorithm a) {
@@ -30,6 +29,14 @@ std::string algorithmName(Algorithm a) {
     case Algorithm::kPgmorlPlus: return "pgmorl_plus";
   }
   return "?";
+}
+
+std::string algorithmNames(const std::string& separator) {
+  std::string out;
+  for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kRa, Algorithm::kPfa, Algorithm::kMoead, Algorithm::kRandom,
+                      Algorithm::kPgmorlPlus})
+    out += (out.empty() ? "" : separator) + algorithmName(a);
+  return out;
 }
 
 bool predictionGuided(Algorithm a) { return a == Algorithm::kPgmorl || a == Algorithm::kPgmorlPlus; }

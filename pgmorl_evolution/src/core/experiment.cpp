@@ -53,15 +53,16 @@ std::vector<int> descendantProcesses(int root) {
     int ppid = 0;
     if (rest >> state >> ppid) children[ppid].push_back(std::stoi(name));
   }
-  std::vector<int> out, todo = {root};
+  // depth first from root; `seen` guards against a pid reused while /proc was read
+  std::vector<int> out, pending = {root};
   std::set<int> seen = {root};
-  while (!todo.empty()) {
-    const int p = todo.back();
-    todo.pop_back();
+  while (!pending.empty()) {
+    const int p = pending.back();
+    pending.pop_back();
     for (int c : children[p])
       if (seen.insert(c).second) {
         out.push_back(c);
-        todo.push_back(c);
+        pending.push_back(c);
       }
   }
   std::sort(out.begin(), out.end());
@@ -69,12 +70,7 @@ std::vector<int> descendantProcesses(int root) {
 }
 
 bool applyNice(int pid, int nice) {
-  bool any = false;
-  errno = 0;
-  if (getpriority(PRIO_PROCESS, static_cast<id_t>(pid)) != nice || errno != 0)
-    any = setpriority(PRIO_PROCESS, static_cast<id_t>(pid), nice) == 0;
-  else
-    any = true;
+  bool any = setpriority(PRIO_PROCESS, static_cast<id_t>(pid), nice) == 0;
   const std::string group = "/proc/" + std::to_string(pid) + "/autogroup";
   std::ifstream current(group);
   std::string line;
@@ -265,8 +261,8 @@ Plan parsePlan(const std::string& text, const std::string& file) {
           try {
             if (!meta) alg = parseAlgorithm(a);
           } catch (const std::exception&) {
-            throw PlanError(where(file, e["algorithms"]) + ": unknown algorithm '" + a +
-                            "' (pgmorl | ra | pfa | moead | random | pgmorl_plus | meta)");
+            throw PlanError(where(file, e["algorithms"]) + ": unknown algorithm '" + a + "' (" +
+                            algorithmNames(" | ") + " | meta)");
           }
           if (!meta && alg == Algorithm::kPfa && m != 2) {
             throw PlanError(where(file, e["algorithms"]) + ": pfa needs 2 objectives, " + launchName(reg) + " has " +

@@ -51,7 +51,7 @@ NodeParams makeNodeParams(const ProblemConfig& config, const NodeSettings& s) {
   try {
     alg = parseAlgorithm(s.algorithm);
   } catch (const std::exception&) {
-    bad("algorithm", "= '" + s.algorithm + "' is unknown (pgmorl|ra|pfa|moead|random|pgmorl_plus)");
+    bad("algorithm", "= '" + s.algorithm + "' is unknown (" + algorithmNames("|") + ")");
   }
   if (s.seed < 0) bad("seed", "must be >= 0, got " + std::to_string(s.seed));
   p.seed = static_cast<uint64_t>(s.seed);

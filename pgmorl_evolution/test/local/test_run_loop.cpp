@@ -182,14 +182,18 @@ std::string summaryWithout(const fs::path& p, const std::set<std::string>& keys)
 
 // The two run folders hold the same results: every file byte for byte, but the records of time
 // (timing.csv, the lock file), the checkpoint compared with its wall clock zeroed, and run_summary
-// without its wall time and learner losses.
-void expectSameRun(const fs::path& a, const fs::path& b) {
+// without its wall time and learner losses. Runs of two algorithms (`same_algorithm` false) also
+// leave out run_summary's algorithm line and the checkpoint, which names the algorithm.
+void expectSameRun(const fs::path& a, const fs::path& b, bool same_algorithm = true) {
   const std::set<std::string> fa = files(a), fb = files(b);
   EXPECT_EQ(fa, fb);
+  std::set<std::string> summary_skip = {"wall_seconds", "lost_learners"};
+  if (!same_algorithm) summary_skip.insert("algorithm");
   int compared = 0;
   for (const std::string& f : fa) {
     if (!fb.count(f) || f == "timing.csv" || f == ".lock") continue;
     if (f == "checkpoint.bin") {
+      if (!same_algorithm) continue;
       Checkpoint ca = loadCheckpoint((a / f).string()), cb = loadCheckpoint((b / f).string());
       ca.elapsed_seconds = cb.elapsed_seconds = 0.0;
       const fs::path ta = a.parent_path() / "ck_a.bin", tb = b.parent_path() / "ck_b.bin";
@@ -197,8 +201,7 @@ void expectSameRun(const fs::path& a, const fs::path& b) {
       saveCheckpoint(cb, tb.string());
       EXPECT_EQ(slurp(ta), slurp(tb)) << "checkpoint.bin differs beyond its wall clock";
     } else if (f == "run_summary.txt") {
-      EXPECT_EQ(summaryWithout(a / f, {"wall_seconds", "lost_learners"}),
-                summaryWithout(b / f, {"wall_seconds", "lost_learners"}));
+      EXPECT_EQ(summaryWithout(a / f, summary_skip), summaryWithout(b / f, summary_skip));
     } else {
       EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << f << " differs";
     }
@@ -346,12 +349,8 @@ TEST(RunLoopLocal, PgmorlPlusIsPgmorlWithItsOwnLearnerSettings) {
   const Finished& ref = reference();
   const auto plusParams = [](const fs::path& dir, bool own) {
     ProblemConfig c = tinyConfig();
-    if (own) {
-      c.plus_learner = c.learner;
-      c.plus_learner.gamma = 0.9999;
-    } else {
-      c.plus_learner = c.learner;
-    }
+    c.plus_learner = c.learner;
+    if (own) c.plus_learner.gamma = 0.9999;
     NodeSettings s;
     s.profile = "tiny";
     s.seed = 5;
@@ -370,21 +369,8 @@ TEST(RunLoopLocal, PgmorlPlusIsPgmorlWithItsOwnLearnerSettings) {
     loop.runAll(*p);
     EXPECT_EQ(loop.run().evolution().config().algorithm, Algorithm::kPgmorlPlus);
   }
-  const std::set<std::string> fa = files(ref.dir), fb = files(same);
-  EXPECT_EQ(fa, fb);
-  int compared = 0;
-  for (const std::string& f : fa) {
-    if (!fb.count(f) || f == "timing.csv" || f == ".lock" || f == "checkpoint.bin") continue;
-    if (f == "run_summary.txt") {
-      const std::set<std::string> skip = {"wall_seconds", "lost_learners", "algorithm"};
-      EXPECT_EQ(summaryWithout(ref.dir / f, skip), summaryWithout(same / f, skip));
-      EXPECT_NE(slurp(same / f).find("algorithm pgmorl_plus\n"), std::string::npos);
-    } else {
-      EXPECT_TRUE(slurp(ref.dir / f) == slurp(same / f)) << f << " differs";
-    }
-    ++compared;
-  }
-  EXPECT_GT(compared, 10);
+  expectSameRun(ref.dir, same, false);
+  EXPECT_NE(slurp(same / "run_summary.txt").find("algorithm pgmorl_plus\n"), std::string::npos);
   EXPECT_TRUE(fs::exists(same / std::to_string(kWarmup) / "elites" / "predictions.txt"));
 
   // its own settings: every goal carries them, and the run finds other policies
