@@ -21,6 +21,7 @@
 // Errors are ConfigError: the file (and line) or parameter namespace, the full key and why.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -101,6 +102,8 @@ struct RunConfig {
   BudgetProfile budget;
   EvolutionConfig evolution;            // schedule filled, algorithm and seed left to the caller
   pgmorl_learner::MopgConfig learner;   // sizes of the profile, total_iterations = T_total
+  // what the warm-up stage's tasks carry when the algorithm has warm-up settings of its own (else `learner`)
+  std::optional<pgmorl_learner::MopgConfig> warmup_learner;
 };
 
 // The top-level section of the pgmorl_plus algorithm's own settings.
@@ -111,11 +114,16 @@ struct ProblemConfig {
   EvolutionConfig evolution;                     // obj_dim from the registry; no schedule yet
   pgmorl_learner::MopgConfig learner;            // total_iterations unset (1)
   pgmorl_learner::MopgConfig plus_learner;       // `learner` with pgmorl_plus/learner's values in place
+  // `plus_learner` with pgmorl_plus/warmup_learner's values in place, when that section is given
+  std::optional<pgmorl_learner::MopgConfig> plus_warmup_learner;
   std::map<std::string, BudgetProfile> profiles; // by <name> of profile_<name>
   ConfigSource source;
 
   // The learner settings the tasks of `algorithm` carry (before a profile's sizes).
   const pgmorl_learner::MopgConfig& learnerOf(Algorithm algorithm) const;
+  // Those of its warm-up stage (stage 0) when they differ from learnerOf's: pgmorl_plus with a
+  // warmup_learner section; nullptr otherwise.
+  const pgmorl_learner::MopgConfig* warmupLearnerOf(Algorithm algorithm) const;
   // The run of `profile` for `algorithm`; throws ConfigError naming profile_<name> when it is missing.
   RunConfig run(const std::string& profile, Algorithm algorithm = Algorithm::kPgmorl) const;
 };

@@ -50,6 +50,8 @@ struct NodeParams {
   std::vector<std::string> learners;   // action namespaces of the learner_nodes
   double env_steps_per_task = 0;       // per-task budget [env steps]
   pgmorl_learner::MopgConfig learner;  // the learner section with the profile's sizes, sent with every task
+  // sent instead with the warm-up stage's tasks, when the algorithm has warm-up settings of its own
+  std::optional<pgmorl_learner::MopgConfig> warmup_learner;
   double server_timeout = 60.0;        // wait for each learner's action server [s]
   int wait_subscribers = 0;            // front subscribers to wait for before starting [-]
   double linger = 2.0;                 // stay up after the last publication [s]

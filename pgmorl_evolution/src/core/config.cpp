@@ -397,10 +397,20 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
   c.plus_learner = c.learner;
   if (top.optional(kPgmorlPlusSection)) {
     Section plus(top.map(kPgmorlPlusSection), source, std::string(kPgmorlPlusSection) + "/");
-    plus.allow({"learner"});
+    plus.allow({"learner", "warmup_learner"});
     if (plus.optional("learner")) {
       Section s(plus.map("learner"), source, plus.path() + "learner/");
       readLearner(s, c.plus_learner, false);
+    }
+    if (plus.optional("warmup_learner")) {
+      c.plus_warmup_learner = c.plus_learner;
+      Section s(plus.map("warmup_learner"), source, plus.path() + "warmup_learner/");
+      // the schedule and the step count of every stage come from one rollout size, so the warm-up
+      // may change how it learns but not how many steps an iteration takes
+      for (const char* key : {"steps_per_env", "num_envs"})
+        if (const ConfigValue* v = s.optional(key))
+          s.fail(key, v, "cannot differ in the warm-up: the run's schedule is built from one rollout size");
+      readLearner(s, *c.plus_warmup_learner, false);
     }
   }
   for (const auto& kv : root.map) {
@@ -422,6 +432,7 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
     try {
       sized.validate();
       b.sized(c.plus_learner).validate();
+      if (c.plus_warmup_learner) b.sized(*c.plus_warmup_learner).validate();
     } catch (const std::exception& e) {
       top.fail(kv.first, &kv.second, std::string("gives learner sizes that do not work: ") + e.what());
     }
@@ -433,6 +444,10 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
 
 const pgmorl_learner::MopgConfig& ProblemConfig::learnerOf(Algorithm algorithm) const {
   return algorithm == Algorithm::kPgmorlPlus ? plus_learner : learner;
+}
+
+const pgmorl_learner::MopgConfig* ProblemConfig::warmupLearnerOf(Algorithm algorithm) const {
+  return algorithm == Algorithm::kPgmorlPlus && plus_warmup_learner ? &*plus_warmup_learner : nullptr;
 }
 
 pgmorl_learner::MopgConfig BudgetProfile::sized(const pgmorl_learner::MopgConfig& learner) const {
@@ -491,6 +506,10 @@ RunConfig ProblemConfig::run(const std::string& profile, Algorithm algorithm) co
   r.evolution.schedule = makeSchedule(r.budget.env_steps_per_task, r.learner.steps_per_env, r.learner.num_envs,
                                       r.budget.warmup_iterations, r.budget.update_iterations);
   r.learner.total_iterations = r.evolution.schedule.total_iters;
+  if (const pgmorl_learner::MopgConfig* w = warmupLearnerOf(algorithm)) {
+    r.warmup_learner = r.budget.sized(*w);
+    r.warmup_learner->total_iterations = r.learner.total_iterations;
+  }
   return r;
 }
 

@@ -72,6 +72,8 @@ NodeParams makeNodeParams(const ProblemConfig& config, const NodeSettings& s) {
   // every setting a task carries, against the table the learners and sim_nodes check (their
   // default limits): refused here, before the run starts, not by the first learner it reaches
   checkTaskLimits(p.learner, p.profile, {});
+  p.warmup_learner = run.warmup_learner;
+  if (p.warmup_learner) checkTaskLimits(*p.warmup_learner, p.profile, {});
   if (s.num_tasks) {
     if (*s.num_tasks < 1 || *s.num_tasks > kMaxTasks)
       bad("num_tasks", "must be in 1.." + std::to_string(kMaxTasks) + ", got " + std::to_string(*s.num_tasks));

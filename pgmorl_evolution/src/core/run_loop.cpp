@@ -42,7 +42,7 @@ pgmorl_learner::LearnerTask learnerTask(const Run& run, const NodeParams& p, con
   task.seed = p.seed;
   for (int i = 1; i <= t.iterations; ++i) task.snapshot_iterations.push_back(static_cast<uint32_t>(i));
   task.feedback_policy = false;
-  task.config = p.learner;
+  task.config = stage == 0 && p.warmup_learner ? *p.warmup_learner : p.learner;
   task.config.total_iterations = p.evo.schedule.total_iters;
   task.problem = p.problem;
   return task;
