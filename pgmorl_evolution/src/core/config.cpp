@@ -405,11 +405,14 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
     if (plus.optional("warmup_learner")) {
       c.plus_warmup_learner = c.plus_learner;
       Section s(plus.map("warmup_learner"), source, plus.path() + "warmup_learner/");
-      // the schedule and the step count of every stage come from one rollout size, so the warm-up
-      // may change how it learns but not how many steps an iteration takes
+      // the schedule and the step count of every stage come from one rollout size, and every policy
+      // of a run is evaluated alike, so the warm-up may change how it learns but not how many steps an
+      // iteration takes or how a policy is evaluated
       for (const char* key : {"steps_per_env", "num_envs"})
         if (const ConfigValue* v = s.optional(key))
           s.fail(key, v, "cannot differ in the warm-up: the run's schedule is built from one rollout size");
+      if (const ConfigValue* v = s.optional("eval_episodes"))
+        s.fail("eval_episodes", v, "cannot differ in the warm-up: every policy of a run is evaluated alike");
       readLearner(s, *c.plus_warmup_learner, false);
     }
   }

@@ -393,6 +393,60 @@ TEST(RunLoopLocal, PgmorlPlusIsPgmorlWithItsOwnLearnerSettings) {
   EXPECT_NE(loop.run().evolution().archive().objectives(), ref.archive);
 }
 
+// pgmorl_plus/warmup_learner: the warm-up stage's goals carry those settings, every later goal the
+// algorithm's learner settings, and the run differs from PGMORL's from its warm-up on.
+TEST(RunLoopLocal, PgmorlPlusWarmupSettingsGoWithTheWarmupGoalsOnly) {
+  const Finished& ref = reference();
+  ProblemConfig c = tinyConfig();
+  c.plus_learner = c.learner;
+  c.plus_warmup_learner = c.learner;
+  c.plus_warmup_learner->gamma = 0.9999;
+  NodeSettings s;
+  s.profile = "tiny";
+  s.seed = 5;
+  s.algorithm = "pgmorl_plus";
+  s.output_dir = scratch("plus_warmup").string();
+  s.server_timeout = 60.0;
+  for (int k = 0; k < 2; ++k) s.learners.push_back("local_" + std::to_string(k));
+  const NodeParams params = makeNodeParams(c, s);
+  ASSERT_TRUE(params.warmup_learner.has_value());
+  {
+    pgmorl_evolution::Run run(runSettings(params));
+    for (const Task& root : run.rootTasks(5)) {
+      const auto goal = learnerTask(run, params, root, 0, 0);
+      EXPECT_DOUBLE_EQ(goal.config.gamma, 0.9999);
+      EXPECT_DOUBLE_EQ(goal.config.lr, c.learner.lr);
+      EXPECT_EQ(goal.config.total_iterations, kTotal);
+    }
+  }
+  Logged log;
+  Evaluated ev;
+  RunLoop loop(params, observer(log), "test");
+  auto p = pool(loop, 2, ev);
+  loop.open();
+  loop.lockOutput();
+  loop.start(*p);
+  ASSERT_TRUE(loop.step());  // the warm-up stage done: the first generation's tasks are chosen
+  ASSERT_FALSE(loop.run().evolution().tasks().empty());
+  for (const Task& t : loop.run().evolution().tasks()) {
+    const auto goal = learnerTask(loop.run(), params, t, 1, kWarmup);
+    EXPECT_DOUBLE_EQ(goal.config.gamma, c.learner.gamma);
+#define PGMORL_TEST_SAME(name, ...) EXPECT_EQ(goal.config.name, params.learner.name) << #name;
+    PGMORL_LEARNER_SETTINGS(PGMORL_TEST_SAME)
+#undef PGMORL_TEST_SAME
+  }
+  // the warm-up policies already differ from PGMORL's (same seed, other discount)
+  EXPECT_NE(slurp(fs::path(s.output_dir) / std::to_string(kWarmup) / "ep" / "objs.txt"),
+            slurp(ref.dir / std::to_string(kWarmup) / "ep" / "objs.txt"));
+  while (loop.step()) {
+  }
+  loop.finish();
+  EXPECT_NE(loop.run().evolution().archive().objectives(), ref.archive);
+  // pgmorl ignores the warm-up settings: the same config run as pgmorl is the reference run
+  s.algorithm = "pgmorl";
+  EXPECT_FALSE(makeNodeParams(c, s).warmup_learner.has_value());
+}
+
 TEST(RunLoopLocal, ResumedFromACheckpointWritesTheSameFiles) {
   const Finished& ref = reference();
   const fs::path dir = scratch("resumed");

@@ -450,3 +450,53 @@ TEST(Config, PgmorlPlusLearnerSettingsReplaceTheLearnersForThatAlgorithmOnly) {
   expectRefused(base + "pgmorl_plus:\n  learner:\n    steps_per_env: 4\n", "plus_rule",
                 {"pgmorl_plus/learner", "smaller than minibatches 32"});
 }
+
+// pgmorl_plus/warmup_learner: settings the warm-up stage's tasks carry, on top of pgmorl_plus/learner's.
+TEST(Config, PgmorlPlusWarmupSettingsReplaceThoseOfItsWarmupStageOnly) {
+  using pgmorl_evolution::Algorithm;
+  const std::string base = slurp(kDir + "/half_cheetah_v2.yaml");
+  ASSERT_EQ(base.find("pgmorl_plus:"), std::string::npos) << "the test needs a config without the section";
+  const std::string path = writeTemp(
+      base + "pgmorl_plus:\n  learner:\n    epochs: 5\n  warmup_learner:\n    gamma: 0.9999\n    lr: 1.0e-4\n", "plus_wu");
+  const auto c = loadProblemConfig(path);
+  std::remove(path.c_str());
+  const auto plain = loadProblemConfig(kDir + "/half_cheetah_v2.yaml");
+  ASSERT_TRUE(c.plus_warmup_learner.has_value());
+  // the warm-up's values replace only the keys it names, on top of pgmorl_plus/learner's
+  EXPECT_DOUBLE_EQ(c.plus_warmup_learner->gamma, 0.9999);
+  EXPECT_DOUBLE_EQ(c.plus_warmup_learner->lr, 1.0e-4);
+  EXPECT_EQ(c.plus_warmup_learner->epochs, 5);
+  auto back = *c.plus_warmup_learner;
+  back.gamma = c.plus_learner.gamma;
+  back.lr = c.plus_learner.lr;
+  EXPECT_EQ(learnerText(back), learnerText(c.plus_learner));
+  EXPECT_DOUBLE_EQ(c.plus_learner.gamma, plain.learner.gamma);
+  // only pgmorl_plus has a warm-up of its own; a run's warm-up has the profile's sizes and T_total
+  EXPECT_EQ(c.warmupLearnerOf(Algorithm::kPgmorl), nullptr);
+  EXPECT_EQ(c.warmupLearnerOf(Algorithm::kRandom), nullptr);
+  ASSERT_NE(c.warmupLearnerOf(Algorithm::kPgmorlPlus), nullptr);
+  const auto plus_run = c.run("paper", Algorithm::kPgmorlPlus);
+  ASSERT_TRUE(plus_run.warmup_learner.has_value());
+  EXPECT_DOUBLE_EQ(plus_run.warmup_learner->gamma, 0.9999);
+  EXPECT_DOUBLE_EQ(plus_run.learner.gamma, plain.learner.gamma);
+  EXPECT_EQ(plus_run.warmup_learner->total_iterations, plus_run.learner.total_iterations);
+  EXPECT_EQ(plus_run.warmup_learner->steps_per_env, plus_run.learner.steps_per_env);
+  EXPECT_FALSE(c.run("paper", Algorithm::kPgmorl).warmup_learner.has_value());
+  // without the warm-up section there is none, even with pgmorl_plus/learner
+  EXPECT_FALSE(plain.plus_warmup_learner.has_value());
+  EXPECT_FALSE(plain.run("paper", Algorithm::kPgmorlPlus).warmup_learner.has_value());
+  // its keys are the learner's, in their ranges; the rollout size, which the schedule is built from, stays
+  expectRefused(base + "pgmorl_plus:\n  warmup_learner:\n    gama: 0.9\n", "wu_key",
+                {"pgmorl_plus/warmup_learner/gama", "not a known key", "did you mean gamma"});
+  expectRefused(base + "pgmorl_plus:\n  warmup_learner:\n    gamma: 0\n", "wu_range",
+                {"pgmorl_plus/warmup_learner/gamma", "(0, 1]"});
+  expectRefused(base + "pgmorl_plus:\n  warmup_learner:\n    steps_per_env: 1024\n", "wu_steps",
+                {"pgmorl_plus/warmup_learner/steps_per_env", "cannot differ in the warm-up"});
+  expectRefused(base + "pgmorl_plus:\n  warmup_learner:\n    num_envs: 8\n", "wu_envs",
+                {"pgmorl_plus/warmup_learner/num_envs", "cannot differ in the warm-up"});
+  expectRefused(base + "pgmorl_plus:\n  warmup_learner:\n    eval_episodes: 3\n", "wu_eval",
+                {"pgmorl_plus/warmup_learner/eval_episodes", "evaluated alike"});
+  expectRefused(base + "pgmorl_plus:\n  warmup_learner: 3\n", "wu_scalar", {"pgmorl_plus/warmup_learner", "expected a map"});
+  expectRefused(base + "pgmorl_plus:\n  warmup:\n    gamma: 0.9\n", "wu_section",
+                {"pgmorl_plus/warmup", "not a known key", "known: learner, warmup_learner"});
+}
