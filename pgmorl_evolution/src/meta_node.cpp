@@ -227,6 +227,9 @@ int run(ros::NodeHandle& nh, const NodeParams& p)
   waitForLearners(pool, p.pool.server_timeout);
   if (folder.prepare())
     ROS_WARN("meta_node: overwrite:=true: the earlier run in %s is replaced", p.output_dir.c_str());
+  // the code, build, machine and settings that make this run, before it computes anything
+  pgmorl_evolution::recordMetaProvenance(
+      p.output_dir, pgmorl_evolution::metaConfigYaml(pgmorl_evolution::readYamlFile(p.config_file), p.meta), p.resume);
   const auto tw = Clock::now();
   while (ros::ok() && static_cast<int>(front_pub.getNumSubscribers()) < p.wait_subscribers && secondsSince(tw) < 30.0)
     ros::WallDuration(0.05).sleep();

@@ -2,7 +2,7 @@
 // algorithm:=meta: sim_nodes, learners doing the tasks, meta_node doing the outer update). Checks
 // the latched front (problem, algorithm, mutually non-dominated non-negative points in objective-1
 // order, hypervolume and sparsity equal to a recomputation), that it is the front of the output
-// folder (manifest, front.txt, run_summary.txt, loadable policies) and that the in-process run of
+// folder (manifest, front.txt, run_summary.txt, loadable policies, provenance.txt and config.yaml) and that the in-process run of
 // the same settings and seed writes the same adapted policies, front and meta-policy. Then the
 // meta_node binary, run as a child process against this test's master, refuses bad parameters
 // (exit 1, a message naming the key or file, nothing written).
@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
+#include <pgmorl/build_info.h>
 #include <pgmorl/hypervolume.h>
 #include <pgmorl/pareto.h>
 #include <pgmorl/policy_pick.h>
@@ -95,6 +96,14 @@ TEST(MetaNode, TinyRunThroughTheGraphPublishesAndEqualsTheInProcessRun)
   EXPECT_NE(summary.find("env_steps 1600\n"), std::string::npos) << summary;
   EXPECT_NE(summary.find("archive_size " + std::to_string(m.points.size()) + "\n"), std::string::npos) << summary;
   EXPECT_TRUE(fs::exists(out_dir + "/meta_checkpoint/state.txt"));
+  // what made the run: the code (as every run folder records it) and the settings it ran with
+  const std::string prov = readFile(out_dir + "/provenance.txt");
+  EXPECT_NE(prov.find("code_version: " + pgmorl::buildInfo().codeVersion() + "\n"), std::string::npos) << prov;
+  const std::string config = readFile(out_dir + "/config.yaml");
+  for (const char* line : { "problem: 'MO-Swimmer-v2'\n", "meta:\n", "  problem: 'MO-Swimmer-v2'\n", "  seed: 3\n",
+                            "  env_steps: 1600\n", "  meta_batch: 3\n", "  fast_batch: 2\n", "  rollout_steps: 50\n",
+                            "  adapt_weights: 4\n" })
+    EXPECT_NE(config.find(line), std::string::npos) << line << " not in\n" << config;
 
   // the in-process run of the same settings (the node's config: eval_episodes 1 of swimmer_v2.yaml)
   pgmorl_learner::MetaConfig cfg;

@@ -82,4 +82,12 @@ std::string metaSummaryText(const FrontReport& front, const pgmorl_learner::Meta
 // sees the whole file or none. std::runtime_error naming the path on an I/O failure.
 void writeMetaSummary(const std::string& dir, const std::string& text);
 
+// What a META run folder records of how it was made (provenance.txt and config.yaml, provenance.h):
+// the problem's config tree as loaded and, under `meta`, every setting the run used
+// (MetaConfig::identity: the budget, batch sizes and step sizes after the fit to the budget).
+std::string metaConfigYaml(const ConfigValue& config_root, const pgmorl_learner::MetaConfig& m);
+// Writes both files when a run starts; for a resumed run, notes a resume by other code (or writes
+// them when the folder has none).
+void recordMetaProvenance(const std::string& dir, const std::string& config_yaml, bool resume);
+
 }  // namespace pgmorl_evolution

@@ -10,6 +10,7 @@
 
 #include "pgmorl/hypervolume.h"
 #include "pgmorl/pareto.h"
+#include "pgmorl_evolution/provenance.h"
 
 namespace pgmorl_evolution {
 
@@ -159,6 +160,30 @@ void writeMetaSummary(const std::string& dir, const std::string& text) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     throw std::runtime_error("cannot rename " + tmp + " to " + path);
   }
+}
+
+std::string metaConfigYaml(const ConfigValue& config_root, const pgmorl_learner::MetaConfig& m) {
+  // identity() is "key=value" pairs separated by spaces; read back as YAML they keep their types
+  std::istringstream pairs(m.identity());
+  std::string text = "meta:\n", pair;
+  while (pairs >> pair) {
+    const auto eq = pair.find('=');
+    if (eq == std::string::npos) throw std::logic_error("metaConfigYaml: '" + pair + "' is not key=value");
+    text += "  " + pair.substr(0, eq) + ": " + pair.substr(eq + 1) + "\n";
+  }
+  const ConfigValue meta = parseYaml(text, "META settings");
+  ConfigValue root = config_root;
+  if (root.type != ConfigValue::Type::kMap) throw std::invalid_argument("metaConfigYaml: the config is not a map");
+  if (root.find("meta")) throw std::invalid_argument("metaConfigYaml: the config already has a 'meta' entry");
+  root.map.push_back(meta.map.front());
+  return toYaml(root);
+}
+
+void recordMetaProvenance(const std::string& dir, const std::string& config_yaml, bool resume) {
+  if (resume)
+    noteResumeProvenance(dir, config_yaml);
+  else
+    writeProvenance(dir, config_yaml);
 }
 
 }  // namespace pgmorl_evolution

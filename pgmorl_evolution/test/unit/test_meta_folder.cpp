@@ -12,7 +12,9 @@
 #include <sstream>
 
 #include "pgmorl_evolution/config.h"
+#include "pgmorl/build_info.h"
 #include "pgmorl_evolution/meta_run.h"
+#include "pgmorl_evolution/provenance.h"
 #include "pgmorl_learner/meta.h"
 #include "pgmorl_sim/env.h"
 
@@ -183,6 +185,67 @@ TEST(MetaRunConfig, BudgetOfTheRunConfigAndUnknownParameters) {
 // What meta_node runs at default settings (metaConfigOf, then fitMetaToBudget with nothing fixed) for
 // every shipped config: the paper profiles exactly as before the fit existed (the committed
 // paper-budget META runs stay reproducible), the quick ones fitted to at least 10 meta-iterations.
+// A META run folder records what made it, as the other algorithms' folders do: the code, build and
+// machine (provenance.txt) and the config as loaded with every META setting of the run (config.yaml).
+TEST(MetaRunProvenance, TheFolderRecordsTheCodeAndEverySettingOfTheRun) {
+  const std::string path = std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml";
+  const ConfigValue root = readYamlFile(path);
+  pgmorl_learner::MetaConfig m = metaConfigOf(loadProblemConfig(path).run("quick"));
+  m.seed = 7;
+  m.rollout_steps = 100;
+  m = pgmorl_learner::fitMetaToBudget(m, {}, nullptr);
+  const std::string yaml = metaConfigYaml(root, m);
+  // the config part is the file's tree, the meta part every setting of identity() with its type
+  const ConfigValue back = parseYaml(yaml, "config.yaml");
+  ConfigValue without = back;
+  without.map.pop_back();
+  EXPECT_EQ(flattenConfig(without), flattenConfig(root));
+  const ConfigValue* meta = back.find("meta");
+  ASSERT_NE(meta, nullptr);
+  ASSERT_EQ(meta->type, ConfigValue::Type::kMap);
+  EXPECT_EQ(meta->find("problem")->s, "MO-Swimmer-v2");
+  EXPECT_EQ(meta->find("seed")->i, 7);
+  EXPECT_EQ(meta->find("rollout_steps")->i, 100);
+  EXPECT_EQ(meta->find("meta_batch")->i, m.meta_batch);
+  EXPECT_EQ(meta->find("fast_batch")->i, m.fast_batch);
+  EXPECT_EQ(static_cast<uint64_t>(meta->find("env_steps")->i), m.env_steps);
+  EXPECT_DOUBLE_EQ(meta->find("fast_lr")->d, m.fast_lr);
+  std::string rebuilt;
+  for (const auto& kv : meta->map) {
+    rebuilt += (rebuilt.empty() ? "" : " ") + kv.first + "=";
+    std::ostringstream o;
+    o.precision(17);
+    if (kv.second.type == ConfigValue::Type::kDouble) o << kv.second.d; else if (kv.second.type == ConfigValue::Type::kInt) o << kv.second.i;
+    else if (kv.second.type == ConfigValue::Type::kBool) o << kv.second.b; else o << kv.second.s;
+    rebuilt += o.str();
+  }
+  EXPECT_EQ(rebuilt, m.identity());
+  ConfigValue clash = root;
+  clash.map.push_back({"meta", ConfigValue{}});
+  EXPECT_NE(errorOf<std::invalid_argument>([&] { metaConfigYaml(clash, m); }).find("already has a 'meta' entry"),
+            std::string::npos);
+
+  // a new run writes both files; the same code resuming it leaves them as they are
+  const std::string dir = tmpDir("provenance");
+  fs::create_directories(dir);
+  recordMetaProvenance(dir, yaml, false);
+  EXPECT_EQ(readFile(dir + "/config.yaml"), yaml);
+  const auto prov = readProvenance(dir);
+  ASSERT_TRUE(prov.count("code_version"));
+  EXPECT_EQ(prov.at("code_version"), pgmorl::buildInfo().codeVersion());
+  EXPECT_EQ(prov.at("commit"), pgmorl::buildInfo().commit);
+  EXPECT_EQ(prov.count("resumed_by"), 0u);
+  const std::string before = readFile(dir + "/provenance.txt");
+  recordMetaProvenance(dir, yaml, true);
+  EXPECT_EQ(readFile(dir + "/provenance.txt"), before);
+  // a resumed run of a folder made before folders recorded provenance gets both files
+  const std::string old = tmpDir("provenance_old");
+  fs::create_directories(old);
+  recordMetaProvenance(old, yaml, true);
+  EXPECT_EQ(readFile(old + "/config.yaml"), yaml);
+  EXPECT_EQ(readProvenance(old).at("code_version"), pgmorl::buildInfo().codeVersion());
+}
+
 TEST(MetaRunConfig, DefaultsOfThePaperProfilesAreUnchangedAndTheQuickOnesFit) {
   const char* problems[] = {"swimmer_v2",  "half_cheetah_v2", "hopper_v2",  "hopper_v3",
                             "walker2d_v2", "ant_v2",          "humanoid_v2"};
