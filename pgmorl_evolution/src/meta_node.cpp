@@ -24,6 +24,7 @@
 #include <pgmorl/ros/params.h>
 #include <pgmorl_evolution/config.h>
 #include <pgmorl_evolution/meta_run.h>
+#include <pgmorl_evolution/provenance.h>
 #include <pgmorl_evolution/ros/conversions.h>
 #include <pgmorl_evolution/ros/meta_learner.h>
 #include <pgmorl_learner/meta.h>
@@ -228,7 +229,7 @@ int run(ros::NodeHandle& nh, const NodeParams& p)
   if (folder.prepare())
     ROS_WARN("meta_node: overwrite:=true: the earlier run in %s is replaced", p.output_dir.c_str());
   // the code, build, machine and settings that make this run, before it computes anything
-  pgmorl_evolution::recordMetaProvenance(
+  pgmorl_evolution::recordProvenance(
       p.output_dir, pgmorl_evolution::metaConfigYaml(pgmorl_evolution::readYamlFile(p.config_file), p.meta), p.resume);
   const auto tw = Clock::now();
   while (ros::ok() && static_cast<int>(front_pub.getNumSubscribers()) < p.wait_subscribers && secondsSince(tw) < 30.0)

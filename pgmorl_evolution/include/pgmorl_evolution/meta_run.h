@@ -85,9 +85,7 @@ void writeMetaSummary(const std::string& dir, const std::string& text);
 // What a META run folder records of how it was made (provenance.txt and config.yaml, provenance.h):
 // the problem's config tree as loaded and, under `meta`, every setting the run used
 // (MetaConfig::identity: the budget, batch sizes and step sizes after the fit to the budget).
+// The folder gets it through recordProvenance (provenance.h), as evolution_node's runs do.
 std::string metaConfigYaml(const ConfigValue& config_root, const pgmorl_learner::MetaConfig& m);
-// Writes both files when a run starts; for a resumed run, notes a resume by other code (or writes
-// them when the folder has none).
-void recordMetaProvenance(const std::string& dir, const std::string& config_yaml, bool resume);
 
 }  // namespace pgmorl_evolution

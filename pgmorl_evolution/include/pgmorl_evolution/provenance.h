@@ -25,6 +25,9 @@ void writeProvenance(const std::string& dir, const std::string& config_yaml);
 // not the one that started the run; writes both files when the folder has none (a run started
 // before folders recorded provenance).
 void noteResumeProvenance(const std::string& dir, const std::string& config_yaml);
+// What a run records when it takes its folder: writeProvenance for a new run, noteResumeProvenance
+// for a resumed one.
+void recordProvenance(const std::string& dir, const std::string& config_yaml, bool resumed);
 // The key/value lines of <dir>/provenance.txt (the last value of a repeated key wins, except
 // resumed_by, whose values are joined with spaces); empty when the folder has none.
 std::map<std::string, std::string> readProvenance(const std::string& dir);

@@ -10,7 +10,6 @@
 
 #include "pgmorl/hypervolume.h"
 #include "pgmorl/pareto.h"
-#include "pgmorl_evolution/provenance.h"
 
 namespace pgmorl_evolution {
 
@@ -177,13 +176,6 @@ std::string metaConfigYaml(const ConfigValue& config_root, const pgmorl_learner:
   if (root.find("meta")) throw std::invalid_argument("metaConfigYaml: the config already has a 'meta' entry");
   root.map.push_back(meta.map.front());
   return toYaml(root);
-}
-
-void recordMetaProvenance(const std::string& dir, const std::string& config_yaml, bool resume) {
-  if (resume)
-    noteResumeProvenance(dir, config_yaml);
-  else
-    writeProvenance(dir, config_yaml);
 }
 
 }  // namespace pgmorl_evolution

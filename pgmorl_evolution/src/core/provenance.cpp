@@ -59,6 +59,13 @@ void writeProvenance(const std::string& dir, const std::string& config_yaml) {
   writeWhole(provenancePath(dir), provenanceText());
 }
 
+void recordProvenance(const std::string& dir, const std::string& config_yaml, bool resumed) {
+  if (resumed)
+    noteResumeProvenance(dir, config_yaml);
+  else
+    writeProvenance(dir, config_yaml);
+}
+
 void noteResumeProvenance(const std::string& dir, const std::string& config_yaml) {
   const auto kv = readProvenance(dir);
   if (kv.empty()) {

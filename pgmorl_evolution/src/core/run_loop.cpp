@@ -106,10 +106,7 @@ void RunLoop::lockOutput() {
     makeDirs(p_.output_dir);
     lock_.emplace(p_.output_dir);
     // what made the folder, written once the folder is this run's
-    if (record_ && resumed_)
-      noteResumeProvenance(p_.output_dir, record_->config_yaml);
-    else if (record_)
-      writeProvenance(p_.output_dir, record_->config_yaml);
+    if (record_) recordProvenance(p_.output_dir, record_->config_yaml, resumed_);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(name_ + ": " + e.what());
   }

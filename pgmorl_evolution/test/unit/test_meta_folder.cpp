@@ -228,7 +228,7 @@ TEST(MetaRunProvenance, TheFolderRecordsTheCodeAndEverySettingOfTheRun) {
   // a new run writes both files; the same code resuming it leaves them as they are
   const std::string dir = tmpDir("provenance");
   fs::create_directories(dir);
-  recordMetaProvenance(dir, yaml, false);
+  recordProvenance(dir, yaml, false);
   EXPECT_EQ(readFile(dir + "/config.yaml"), yaml);
   const auto prov = readProvenance(dir);
   ASSERT_TRUE(prov.count("code_version"));
@@ -236,12 +236,12 @@ TEST(MetaRunProvenance, TheFolderRecordsTheCodeAndEverySettingOfTheRun) {
   EXPECT_EQ(prov.at("commit"), pgmorl::buildInfo().commit);
   EXPECT_EQ(prov.count("resumed_by"), 0u);
   const std::string before = readFile(dir + "/provenance.txt");
-  recordMetaProvenance(dir, yaml, true);
+  recordProvenance(dir, yaml, true);
   EXPECT_EQ(readFile(dir + "/provenance.txt"), before);
   // a resumed run of a folder made before folders recorded provenance gets both files
   const std::string old = tmpDir("provenance_old");
   fs::create_directories(old);
-  recordMetaProvenance(old, yaml, true);
+  recordProvenance(old, yaml, true);
   EXPECT_EQ(readFile(old + "/config.yaml"), yaml);
   EXPECT_EQ(readProvenance(old).at("code_version"), pgmorl::buildInfo().codeVersion());
 }
