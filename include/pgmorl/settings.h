@@ -88,6 +88,10 @@ constexpr Limit makeLimit(const char* name, double min, double max, Bounds b, bo
   X(warmup_iterations,  int,    1, 1000000, kClosed,  "iterations", "m_w: PPO iterations of the warm-up stage") \
   X(update_iterations,  int,    1, 1000000, kClosed,  "iterations", "m_t: PPO iterations of each generation")
 
+// pgmorl_plus's own settings beside its learner maps (docs/BEYOND.md)
+#define PGMORL_PLUS_SETTINGS(X) \
+  X(warmup_starts, int, 1, 1, 16, kClosed, "policies", "fresh policies per warm-up weight, each trained for m_w iterations; the extra warm-up's env steps are taken from the generations, so the budget is the same")
+
 #define PGMORL_PROFILE_OVERRIDES(X) \
   X(steps_per_env) \
   X(num_envs)
@@ -119,6 +123,9 @@ inline constexpr Choice prediction_fit{
 namespace profile {
 PGMORL_PROFILE_SETTINGS(PGMORL_SETTINGS_LIMIT)
 }  // namespace profile
+namespace plus {
+PGMORL_PLUS_SETTINGS(PGMORL_SETTINGS_LIMIT_D)
+}  // namespace plus
 #undef PGMORL_SETTINGS_LIMIT
 #undef PGMORL_SETTINGS_LIMIT_D
 }  // namespace settings

@@ -67,8 +67,9 @@ std::string header(const char* prefix, int m) {
 
 // The run's configuration from the identity stored in its checkpoint: every selection setting the
 // identity records (obj_dim, sizes, alpha, the schedule) put back over the defaults; the
-// prediction fit is not recorded and comes from the command line.
-EvolutionConfig configOf(const pgmorl_evolution::RunIdentity& id) {
+// prediction fit is not recorded and comes from the command line. The warm-up's starts per weight
+// are the roots per grid weight (pgmorl_plus/warmup_starts).
+EvolutionConfig configOf(const pgmorl_evolution::RunIdentity& id, std::size_t num_roots) {
   EvolutionConfig c;
   c.algorithm = pgmorl_evolution::parseAlgorithm(id.algorithm);
   c.seed = id.seed;
@@ -84,7 +85,9 @@ EvolutionConfig configOf(const pgmorl_evolution::RunIdentity& id) {
   // a budget of exactly total_iters iterations gives back total_iters (floor of an exact product)
   c.schedule = pgmorl_evolution::makeSchedule(
       static_cast<double>(id.total_iters) * id.steps_per_env * id.num_envs, id.steps_per_env, id.num_envs,
-      id.warmup_iters, id.update_iter);
+      id.warmup_iters, id.update_iter,
+      id.num_tasks > 0 && num_roots > static_cast<std::size_t>(id.num_tasks) ? static_cast<int>(num_roots / id.num_tasks)
+                                                                              : 1);
   c.selection_threads = 1;
   return c;
 }
@@ -200,7 +203,7 @@ int main(int argc, char** argv) {
   const std::string out = argv[2];
   try {
     const Checkpoint c = pgmorl_evolution::loadCheckpoint(argv[1]);
-    EvolutionConfig cfg = configOf(c.identity);
+    EvolutionConfig cfg = configOf(c.identity, c.root_ids.size());
     cfg.prediction.fit = fit;
     Evolution evo(cfg);
     auto recorder = std::make_shared<RecordingSelector>(pgmorl_evolution::makeSelector(cfg.algorithm));

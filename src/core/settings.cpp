@@ -37,6 +37,9 @@ std::string settingsMarkdown() {
   row("profile_<name>", limits::name, "the learner's", "optional: replaces learner/" #name " in this profile's runs");
   PGMORL_PROFILE_OVERRIDES(PGMORL_ROW)
 #undef PGMORL_ROW
+#define PGMORL_ROW(name, type, def, ...) row("pgmorl_plus", settings::plus::name, #def, settings::plus::name.doc);
+  PGMORL_PLUS_SETTINGS(PGMORL_ROW)
+#undef PGMORL_ROW
   return os.str();
 }
 

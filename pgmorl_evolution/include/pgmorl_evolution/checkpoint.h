@@ -55,7 +55,7 @@ struct Checkpoint {
   // Empty in a checkpoint of format 1, which recorded only the identity.
   std::vector<std::pair<std::string, std::string>> settings;
   std::string code_version;
-  std::vector<int64_t> root_ids;                        // warm-up roots, grid order
+  std::vector<int64_t> root_ids;                        // warm-up roots, grid order, start by start
   pgmorl::Front root_objectives;                        // their evaluated F
   std::vector<std::vector<std::vector<Snapshot>>> stages;  // [stage][task][iteration] fed to finishStage
   std::vector<CheckpointPolicy> policies;               // states still needed, id order

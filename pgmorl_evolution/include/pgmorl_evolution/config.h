@@ -12,7 +12,9 @@
 //                              learner's for this profile)
 //   pgmorl_plus: {learner: {...}}  optional: learner settings that replace those of `learner:` for
 //                              algorithm pgmorl_plus only (any learner key, each optional); the
-//                              other algorithms, and their runs' identity, ignore the section
+//                              other algorithms, and their runs' identity, ignore the section;
+//                              also warmup_learner: {...} (its warm-up stage's settings) and
+//                              warmup_starts: K (fresh policies per warm-up weight)
 // The keys, types, ranges and defaults are declared once in pgmorl/settings.h; the reader checks
 // each value against its declared range, then the rules across settings (the weight grid's size,
 // min_weight < max_weight, each profile's schedule and learner sizes).
@@ -116,6 +118,7 @@ struct ProblemConfig {
   pgmorl_learner::MopgConfig plus_learner;       // `learner` with pgmorl_plus/learner's values in place
   // `plus_learner` with pgmorl_plus/warmup_learner's values in place, when that section is given
   std::optional<pgmorl_learner::MopgConfig> plus_warmup_learner;
+  int plus_warmup_starts = 1;                    // pgmorl_plus/warmup_starts: fresh policies per warm-up weight
   std::map<std::string, BudgetProfile> profiles; // by <name> of profile_<name>
   ConfigSource source;
 
@@ -124,7 +127,8 @@ struct ProblemConfig {
   // Those of its warm-up stage (stage 0) when they differ from learnerOf's: pgmorl_plus with a
   // warmup_learner section; nullptr otherwise.
   const pgmorl_learner::MopgConfig* warmupLearnerOf(Algorithm algorithm) const;
-  // The run of `profile` for `algorithm`; throws ConfigError naming profile_<name> when it is missing.
+  // The run of `profile` for `algorithm`; throws ConfigError naming profile_<name> when it is missing,
+  // or pgmorl_plus/warmup_starts when pgmorl_plus's warm-up starts do not fit the profile's budget.
   RunConfig run(const std::string& profile, Algorithm algorithm = Algorithm::kPgmorl) const;
 };
 

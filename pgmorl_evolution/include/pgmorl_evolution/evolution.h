@@ -78,8 +78,9 @@ class Evolution {
   // m != 2, RA/PFA with num_tasks != grid size). Selects with makeSelector(cfg.algorithm).
   explicit Evolution(const EvolutionConfig& cfg);
 
-  // Starts the warm-up: root_policies[k] is the fresh policy for grid weight k and
-  // root_objectives[k] its evaluated F (they become graph roots, not archive/population members).
+  // Starts the warm-up: root_policies[k] is the fresh policy for grid weight k mod the grid's size
+  // (schedule.warmup_starts roots per weight, start by start) and root_objectives[k] its evaluated F
+  // (they become graph roots, not archive/population members).
   // Returns the warm-up tasks. Throws std::invalid_argument on size mismatches or if called twice.
   std::vector<Task> start(const std::vector<int64_t>& root_policies, const pgmorl::Front& root_objectives);
 

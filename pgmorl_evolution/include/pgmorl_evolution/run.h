@@ -67,7 +67,8 @@ class Run {
   const RunIdentity& identity() const { return identity_; }
 
   // A fresh run in two steps, so that the roots are evaluated where every snapshot is (by the
-  // learners). rootTasks stores one fresh policy per warm-up grid weight (seed * 1000003 + k) and
+  // learners). rootTasks stores one fresh policy per warm-up grid weight and start (root k:
+  // weight k mod the grid's size, seed * 1000003 + k) and
   // returns one evaluation task per root: iterations 0 (evaluate only), parent_policy its id,
   // weight its grid weight, parent_node -1. startFromRoots takes their results (one objective
   // vector each, as checkResult says) and returns the warm-up tasks; it throws

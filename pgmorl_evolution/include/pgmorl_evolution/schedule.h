@@ -11,18 +11,24 @@ struct Schedule {
   int total_iters = 0;    // T_total = floor(floor(num_env_steps / num_steps) / num_processes)
   int warmup_iters = 0;   // length of the warm-up stage [iterations] (= m_w, capped at T_total)
   int update_iter = 0;    // m_t
+  // fresh policies trained per warm-up weight (1: PGMORL's one). The warm-up's tasks cost
+  // warmup_starts x warmup_iters iterations of the per-task budget, so the generations get the rest.
+  int warmup_starts = 1;
   std::vector<int> generation_lengths;  // evolutionary generations, in order [iterations]
 
   int numGenerations() const { return static_cast<int>(generation_lengths.size()); }
   // Iteration counter at the end of stage s (s = 0 warm-up, s = g + 1 generation g): the
   // reference's output folder names (e.g. 80, 100, ..., 610).
   std::vector<int> stageEnds() const;
+  // Iterations of a task's lineage from a root to the last stage's end (stageEnds().back()): the
+  // learning-rate schedule's T_total. total_iters when warmup_starts is 1.
+  int lineageIters() const;
 };
 
 // Builds the schedule; throws std::invalid_argument on non-positive sizes or a budget that does
-// not cover one iteration.
+// not cover one iteration, or (warmup_starts > 1) one that does not cover the whole warm-up.
 Schedule makeSchedule(double num_env_steps, int num_steps, int num_processes, int warmup_iter,
-                      int update_iter);
+                      int update_iter, int warmup_starts = 1);
 
 // 1-based iterations (counted within a stage of `length` iterations) whose snapshot is an
 // offspring entering the graph and population: update_iter, 2 update_iter, ... <= length.

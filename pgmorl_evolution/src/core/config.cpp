@@ -397,7 +397,9 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
   c.plus_learner = c.learner;
   if (top.optional(kPgmorlPlusSection)) {
     Section plus(top.map(kPgmorlPlusSection), source, std::string(kPgmorlPlusSection) + "/");
-    plus.allow({"learner", "warmup_learner"});
+    plus.allow({"learner", "warmup_learner", "warmup_starts"});
+    if (const ConfigValue* v = plus.optional("warmup_starts"))
+      c.plus_warmup_starts = static_cast<int>(plus.declared(pgmorl::settings::plus::warmup_starts, *v));
     if (plus.optional("learner")) {
       Section s(plus.map("learner"), source, plus.path() + "learner/");
       readLearner(s, c.plus_learner, false);
@@ -506,9 +508,22 @@ RunConfig ProblemConfig::run(const std::string& profile, Algorithm algorithm) co
   r.budget = it->second;
   r.evolution = evolution;
   r.learner = r.budget.sized(learnerOf(algorithm));
-  r.evolution.schedule = makeSchedule(r.budget.env_steps_per_task, r.learner.steps_per_env, r.learner.num_envs,
-                                      r.budget.warmup_iterations, r.budget.update_iterations);
-  r.learner.total_iterations = r.evolution.schedule.total_iters;
+  const int starts = algorithm == Algorithm::kPgmorlPlus ? plus_warmup_starts : 1;
+  try {
+    r.evolution.schedule = makeSchedule(r.budget.env_steps_per_task, r.learner.steps_per_env, r.learner.num_envs,
+                                        r.budget.warmup_iterations, r.budget.update_iterations, starts);
+    if (r.evolution.schedule.generation_lengths.empty() && starts > 1)
+      throw std::invalid_argument("the warm-up's " + std::to_string(starts) + " x " +
+                                  std::to_string(r.evolution.schedule.warmup_iters) +
+                                  " iterations leave no generation of the " +
+                                  std::to_string(r.evolution.schedule.total_iters) + " iterations per task");
+  } catch (const std::invalid_argument& e) {
+    // every profile was checked with one start when the config was read: only several starts fail here
+    throw ConfigError(source.name + ": " + source.key_prefix + kPgmorlPlusSection + "/warmup_starts = " +
+                      std::to_string(starts) + " does not fit the budget of " + source.key_prefix + "profile_" +
+                      profile + ": " + e.what());
+  }
+  r.learner.total_iterations = r.evolution.schedule.lineageIters();
   if (const pgmorl_learner::MopgConfig* w = warmupLearnerOf(algorithm)) {
     r.warmup_learner = r.budget.sized(*w);
     r.warmup_learner->total_iterations = r.learner.total_iterations;

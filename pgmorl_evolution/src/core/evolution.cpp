@@ -67,6 +67,13 @@ Evolution::Evolution(const EvolutionConfig& cfg)
   if (cfg.schedule.total_iters < 1 || cfg.schedule.warmup_iters < 1 || cfg.schedule.update_iter < 1) {
     throw std::invalid_argument("Evolution::Evolution: empty schedule (use makeSchedule)");
   }
+  if (cfg.schedule.warmup_starts > 1 && !predictionGuided(cfg.algorithm)) {
+    // the baselines continue or pick one task per grid weight; several starts per weight are a
+    // choice of the prediction-guided selection, which takes its parents from the population
+    throw std::invalid_argument("Evolution::Evolution: " + std::to_string(cfg.schedule.warmup_starts) +
+                                " warm-up starts per weight need a prediction-guided algorithm, not " +
+                                algorithmName(cfg.algorithm));
+  }
   if (cfg.num_weight_candidates < 2) {
     throw std::invalid_argument("Evolution::Evolution: num_weight_candidates must be >= 2");
   }
@@ -75,11 +82,14 @@ Evolution::Evolution(const EvolutionConfig& cfg)
 std::vector<Task> Evolution::start(const std::vector<int64_t>& root_policies,
                                    const pgmorl::Front& root_objectives) {
   if (started_) throw std::invalid_argument("Evolution::start: already started");
-  if (root_policies.size() != grid_.size() || root_objectives.size() != grid_.size()) {
+  // warmup_starts roots per grid weight, start by start: root k has grid weight k mod grid size
+  const std::size_t num_roots = grid_.size() * static_cast<std::size_t>(cfg_.schedule.warmup_starts);
+  if (root_policies.size() != num_roots || root_objectives.size() != num_roots) {
     throw std::invalid_argument("Evolution::start: " + std::to_string(root_policies.size()) +
                                 " root policies and " + std::to_string(root_objectives.size()) +
                                 " root objective vectors for " + std::to_string(grid_.size()) +
-                                " warm-up weights");
+                                " warm-up weights x " + std::to_string(cfg_.schedule.warmup_starts) +
+                                " start(s)");
   }
   for (std::size_t k = 0; k < root_objectives.size(); ++k) {
     if (static_cast<int>(root_objectives[k].size()) != cfg_.obj_dim) {
@@ -89,12 +99,13 @@ std::vector<Task> Evolution::start(const std::vector<int64_t>& root_policies,
     }
   }
   tasks_.clear();
-  for (std::size_t k = 0; k < grid_.size(); ++k) {
+  for (std::size_t k = 0; k < num_roots; ++k) {
+    const std::vector<double>& w = grid_[k % grid_.size()];
     Task t;
     t.index = static_cast<int>(k);
     t.parent_policy = root_policies[k];
-    t.parent_node = graph_.addNode(grid_[k], root_objectives[k], -1);
-    t.weight = grid_[k];
+    t.parent_node = graph_.addNode(w, root_objectives[k], -1);
+    t.weight = w;
     t.iterations = cfg_.schedule.warmup_iters;
     tasks_.push_back(std::move(t));
   }

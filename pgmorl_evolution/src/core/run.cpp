@@ -45,15 +45,17 @@ std::vector<Task> Run::rootTasks(uint64_t seed) {
   const auto grid = pgmorl::simplexWeightGrid(s_.evo.obj_dim, s_.evo.delta_weight, s_.evo.min_weight,
                                               s_.evo.max_weight);
   std::vector<Task> roots;
-  for (std::size_t k = 0; k < grid.size(); ++k) {
+  // the first start's roots are PGMORL's; each further start adds one fresh policy per weight
+  const std::size_t num_roots = grid.size() * static_cast<std::size_t>(s_.evo.schedule.warmup_starts);
+  for (std::size_t k = 0; k < num_roots; ++k) {
     StoredPolicy rec;
     rec.state = pgmorl::PolicyState::fresh(s_.shape, seed * 1000003ULL + k);
-    rec.weight = grid[k];
+    rec.weight = grid[k % grid.size()];
     const int64_t id = next_id_++;
     Task t;
     t.index = static_cast<int>(k);
     t.parent_policy = id;
-    t.weight = grid[k];
+    t.weight = rec.weight;
     t.iterations = 0;
     roots.push_back(std::move(t));
     policies_[id] = std::move(rec);

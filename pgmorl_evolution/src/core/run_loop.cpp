@@ -1,6 +1,7 @@
 // One run from its settings to its last file, stage by stage (run_loop.h).
 #include "pgmorl_evolution/run_loop.h"
 
+#include <algorithm>
 #include <cstdarg>
 #include <cstdio>
 #include <fstream>
@@ -43,7 +44,8 @@ pgmorl_learner::LearnerTask learnerTask(const Run& run, const NodeParams& p, con
   for (int i = 1; i <= t.iterations; ++i) task.snapshot_iterations.push_back(static_cast<uint32_t>(i));
   task.feedback_policy = false;
   task.config = stage == 0 && p.warmup_learner ? *p.warmup_learner : p.learner;
-  task.config.total_iterations = p.evo.schedule.total_iters;
+  // the learning rate decays over a lineage's iterations (T_total unless the warm-up has several starts)
+  task.config.total_iterations = p.evo.schedule.lineageIters();
   task.problem = p.problem;
   return task;
 }
@@ -118,11 +120,12 @@ void RunLoop::start(LearnerPool& pool) {
   pool_->onEvent([this](const PoolEvent& e) { logPoolEvent(e); });
   t_start_ = Clock::now();
   const auto& sched = p_.evo.schedule;
-  log(L::kInfo, format("%s, %s, seed %lu, profile %s: %d tasks, T_total %d iterations (warm-up %d, %d "
+  const std::string starts = sched.warmup_starts > 1 ? format(" x %d starts", sched.warmup_starts) : std::string();
+  log(L::kInfo, format("%s, %s, seed %lu, profile %s: %d tasks, T_total %d iterations (warm-up %d%s, %d "
                        "generations of %d), %d x %d env steps per iteration, budget %lu env steps, %zu learner(s), "
                        "output %s",
                        p_.problem.c_str(), p_.algorithm_name.c_str(), static_cast<unsigned long>(p_.seed),
-                       p_.profile.c_str(), p_.evo.num_tasks, sched.total_iters, sched.warmup_iters,
+                       p_.profile.c_str(), p_.evo.num_tasks, sched.total_iters, sched.warmup_iters, starts.c_str(),
                        sched.numGenerations(), sched.update_iter, p_.learner.steps_per_env, p_.learner.num_envs,
                        static_cast<unsigned long>(run_.budgetEnvSteps()), pool_->size(), p_.output_dir.c_str()));
   started_ = true;
@@ -302,8 +305,9 @@ void RunLoop::report(uint32_t stage, double rl_s, double sel_s, uint32_t num_tas
   r.archive = archiveReport(run_, stage);
   last_hv_ = r.archive.hypervolume;
   r.elapsed_seconds = secondsSince(t_start_);
-  const int done = run_.evolution().iterationsDone(), total = p_.evo.schedule.total_iters;
-  r.eta_seconds = done > 0 ? r.elapsed_seconds / done * (total - done) : 0.0;
+  // by env steps: a warm-up with several starts takes more of the budget than its iterations say
+  const double done = static_cast<double>(run_.envSteps()), total = static_cast<double>(run_.budgetEnvSteps());
+  r.eta_seconds = done > 0 ? r.elapsed_seconds / done * std::max(0.0, total - done) : 0.0;
   if (obs_.stage) obs_.stage(run_, r);
   log(L::kInfo, format("generation %u/%d%s | env steps %lu/%lu | archive %zu | HV %.6g | sparsity %.6g | "
                        "elapsed %.0f s | ETA %.0f s (RL %.1f s, selection %.2f s)",

@@ -13,16 +13,18 @@ std::vector<int> Schedule::stageEnds() const {
   return ends;
 }
 
+int Schedule::lineageIters() const { return stageEnds().back(); }
+
 Schedule makeSchedule(double num_env_steps, int num_steps, int num_processes, int warmup_iter,
-                      int update_iter) {
+                      int update_iter, int warmup_starts) {
   if (!(num_env_steps > 0) || num_steps <= 0 || num_processes <= 0 || warmup_iter <= 0 ||
-      update_iter <= 0) {
+      update_iter <= 0 || warmup_starts <= 0) {
     throw std::invalid_argument(
-        "makeSchedule: num_env_steps, num_steps, num_processes, warmup_iter and update_iter "
+        "makeSchedule: num_env_steps, num_steps, num_processes, warmup_iter, update_iter and warmup_starts "
         "must all be > 0 (got " +
         std::to_string(num_env_steps) + ", " + std::to_string(num_steps) + ", " +
         std::to_string(num_processes) + ", " + std::to_string(warmup_iter) + ", " +
-        std::to_string(update_iter) + ")");
+        std::to_string(update_iter) + ", " + std::to_string(warmup_starts) + ")");
   }
   Schedule s;
   const double per_process = std::floor(num_env_steps / num_steps);
@@ -34,8 +36,15 @@ Schedule makeSchedule(double num_env_steps, int num_steps, int num_processes, in
                                 ")");
   }
   s.update_iter = update_iter;
+  s.warmup_starts = warmup_starts;
+  if (warmup_starts > 1 && static_cast<long long>(warmup_starts) * warmup_iter > s.total_iters) {
+    throw std::invalid_argument("makeSchedule: a warm-up of " + std::to_string(warmup_starts) + " starts x " +
+                                std::to_string(warmup_iter) + " iterations needs more than the budget's " +
+                                std::to_string(s.total_iters) + " iterations per task");
+  }
   s.warmup_iters = std::min(warmup_iter, s.total_iters);
-  for (int done = s.warmup_iters; done < s.total_iters; done += update_iter) {
+  // the budget in iterations per task: the warm-up takes warmup_starts x warmup_iters of it
+  for (int done = warmup_starts * s.warmup_iters; done < s.total_iters; done += update_iter) {
     s.generation_lengths.push_back(std::min(update_iter, s.total_iters - done));
   }
   return s;

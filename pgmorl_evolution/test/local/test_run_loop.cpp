@@ -447,6 +447,110 @@ TEST(RunLoopLocal, PgmorlPlusWarmupSettingsGoWithTheWarmupGoalsOnly) {
   EXPECT_FALSE(makeNodeParams(c, s).warmup_learner.has_value());
 }
 
+// pgmorl_plus/warmup_starts on real MuJoCo envs: the warm-up trains two fresh policies per weight, the
+// first start's being PGMORL's own warm-up (same roots; both runs with a constant learning rate, whose
+// schedule would otherwise follow the shorter lineage), the generations give up the extra warm-up's
+// iterations so that the env steps are exactly the budget, and a run stopped after its warm-up resumes to
+// the same files.
+TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
+  ProblemConfig c = tinyConfig();
+  c.learner.lr_decay_ratio = 0.0;
+  c.plus_learner = c.learner;
+  c.plus_warmup_starts = 2;
+  NodeSettings s;
+  s.profile = "tiny";
+  s.seed = 5;
+  s.server_timeout = 60.0;
+  s.lost_timeout = 0.3;
+  for (int k = 0; k < 2; ++k) s.learners.push_back("local_" + std::to_string(k));
+  // PGMORL with this config: one start, whatever the section says
+  s.algorithm = "pgmorl";
+  s.output_dir = scratch("starts_pgmorl").string();
+  const NodeParams pg = makeNodeParams(c, s);
+  EXPECT_EQ(pg.evo.schedule.warmup_starts, 1);
+  pgmorl::Front pg_warmup;
+  {
+    Logged log;
+    Evaluated ev;
+    RunLoop loop(pg, observer(log), "test");
+    auto p = pool(loop, 2, ev);
+    loop.open();
+    loop.lockOutput();
+    loop.start(*p);
+    ASSERT_TRUE(loop.step());
+    pg_warmup = loop.run().evolution().lastSnapshots();
+  }
+  ASSERT_EQ(pg_warmup.size(), 6u * kWarmup);
+  // pgmorl_plus: 2 x 4 warm-up iterations of the 10, one generation of 2
+  s.algorithm = "pgmorl_plus";
+  const fs::path whole = scratch("starts_whole");
+  s.output_dir = whole.string();
+  const NodeParams params = makeNodeParams(c, s);
+  EXPECT_EQ(params.evo.schedule.warmup_starts, 2);
+  EXPECT_EQ(params.evo.schedule.generation_lengths, std::vector<int>{kUpdate});
+  EXPECT_EQ(params.evo.schedule.lineageIters(), kTotal - kWarmup);
+  Logged log;
+  Evaluated ev;
+  RunLoop loop(params, observer(log), "test");
+  auto p = pool(loop, 2, ev);
+  loop.open();
+  loop.lockOutput();
+  loop.start(*p);
+  const auto roots = loop.run().evolution().tasks();
+  ASSERT_EQ(roots.size(), 12u);
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    EXPECT_EQ(roots[k].weight, roots[k % 6].weight) << k;
+    EXPECT_EQ(roots[k].iterations, kWarmup);
+    EXPECT_EQ(learnerTask(loop.run(), params, roots[k], 0, 0).config.total_iterations, kTotal - kWarmup);
+  }
+  EXPECT_NE(loop.run().policy(roots[0].parent_policy).state.actor, loop.run().policy(roots[6].parent_policy).state.actor);
+  ASSERT_TRUE(loop.step());
+  EXPECT_TRUE(log.has("(warm-up 4 x 2 starts, 1 generations of 2)"));
+  const pgmorl::Front warmup = loop.run().evolution().lastSnapshots();
+  ASSERT_EQ(warmup.size(), 12u * kWarmup);
+  // the first start is PGMORL's warm-up, snapshot for snapshot; the second is another one
+  EXPECT_EQ(pgmorl::Front(warmup.begin(), warmup.begin() + 6 * kWarmup), pg_warmup);
+  EXPECT_NE(pgmorl::Front(warmup.begin() + 6 * kWarmup, warmup.end()), pg_warmup);
+  ASSERT_EQ(loop.run().evolution().tasks().size(), 6u);  // the generation has num_tasks tasks
+  for (const Task& t : loop.run().evolution().tasks()) EXPECT_EQ(t.iterations, kUpdate);
+  while (loop.step()) {
+  }
+  loop.finish();
+  // every env step of the run: 12 x 4 + 6 x 2 iterations of 256 x 2 steps = the budget of 6 x 10
+  const uint64_t per_it = static_cast<uint64_t>(kSteps) * kEnvs;
+  EXPECT_EQ(loop.run().envSteps(), (12u * kWarmup + 6u * kUpdate) * per_it);
+  EXPECT_EQ(loop.run().envSteps(), loop.run().budgetEnvSteps());
+  EXPECT_EQ(loop.run().selectedEnvSteps(), loop.run().budgetEnvSteps());
+  EXPECT_TRUE(fs::exists(whole / std::to_string(kWarmup) / "ep" / "objs.txt"));
+  EXPECT_TRUE(fs::exists(whole / std::to_string(kTotal - kWarmup) / "ep" / "objs.txt"));
+  // stopped after the warm-up and resumed: the same run
+  const fs::path parts = scratch("starts_resumed");
+  s.output_dir = parts.string();
+  {
+    Logged l1;
+    Evaluated e1;
+    RunLoop first(makeNodeParams(c, s), observer(l1), "test");
+    auto p1 = pool(first, 2, e1);
+    first.open();
+    first.lockOutput();
+    first.start(*p1);
+    ASSERT_TRUE(first.step());
+  }
+  s.resume = true;
+  Logged l2;
+  Evaluated e2;
+  RunLoop second(makeNodeParams(c, s), observer(l2), "test");
+  auto p2 = pool(second, 2, e2);
+  second.open();
+  second.lockOutput();
+  second.start(*p2);
+  while (second.step()) {
+  }
+  second.finish();
+  EXPECT_EQ(e2.results, 6);  // only the generation ran again
+  expectSameRun(whole, parts);
+}
+
 TEST(RunLoopLocal, ResumedFromACheckpointWritesTheSameFiles) {
   const Finished& ref = reference();
   const fs::path dir = scratch("resumed");

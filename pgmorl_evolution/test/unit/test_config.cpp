@@ -498,5 +498,49 @@ TEST(Config, PgmorlPlusWarmupSettingsReplaceThoseOfItsWarmupStageOnly) {
                 {"pgmorl_plus/warmup_learner/eval_episodes", "evaluated alike"});
   expectRefused(base + "pgmorl_plus:\n  warmup_learner: 3\n", "wu_scalar", {"pgmorl_plus/warmup_learner", "expected a map"});
   expectRefused(base + "pgmorl_plus:\n  warmup:\n    gamma: 0.9\n", "wu_section",
-                {"pgmorl_plus/warmup", "not a known key", "known: learner, warmup_learner"});
+                {"pgmorl_plus/warmup", "not a known key", "known: learner, warmup_learner, warmup_starts"});
+}
+
+// pgmorl_plus/warmup_starts: several fresh policies per warm-up weight, for pgmorl_plus only, with the
+// budget kept (the schedule's own arithmetic is test_schedule's); a count out of range, or one whose
+// warm-up leaves a profile no generation, is refused naming the key.
+TEST(Config, PgmorlPlusWarmupStartsShortenItsGenerationsOnly) {
+  using pgmorl_evolution::Algorithm;
+  const std::string base = slurp(kDir + "/half_cheetah_v2.yaml");
+  ASSERT_EQ(base.find("pgmorl_plus:"), std::string::npos) << "the test needs a config without the section";
+  const std::string path = writeTemp(base + "pgmorl_plus:\n  warmup_starts: 2\n", "plus_starts");
+  const auto c = loadProblemConfig(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(c.plus_warmup_starts, 2);
+  EXPECT_EQ(loadProblemConfig(kDir + "/half_cheetah_v2.yaml").plus_warmup_starts, 1);
+  // MO-HalfCheetah-v2's paper budget: T_total 610, m_w 80, m_t 20
+  const auto plus = c.run("paper", Algorithm::kPgmorlPlus);
+  EXPECT_EQ(plus.evolution.schedule.warmup_starts, 2);
+  EXPECT_EQ(plus.evolution.schedule.total_iters, 610);
+  EXPECT_EQ(plus.evolution.schedule.lineageIters(), 530);
+  EXPECT_EQ(plus.learner.total_iterations, 530);  // the learning rate reaches its end with the last stage
+  for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kMoead, Algorithm::kRandom}) {
+    const auto r = c.run("paper", a);
+    EXPECT_EQ(r.evolution.schedule.warmup_starts, 1);
+    EXPECT_EQ(r.evolution.schedule.lineageIters(), 610);
+    EXPECT_EQ(r.learner.total_iterations, 610);
+  }
+  expectRefused(base + "pgmorl_plus:\n  warmup_starts: 0\n", "starts_zero", {"pgmorl_plus/warmup_starts", "1"});
+  expectRefused(base + "pgmorl_plus:\n  warmup_starts: 17\n", "starts_big", {"pgmorl_plus/warmup_starts", "16"});
+  expectRefused(base + "pgmorl_plus:\n  warmup_starts: 1.5\n", "starts_real", {"pgmorl_plus/warmup_starts"});
+  // 7 starts: the paper's 610 iterations hold a warm-up of 7 x 80 and 50 of generations; the quick
+  // profile's 60 (warm-up 30) cannot hold its 7 x 30
+  const std::string tight_path = writeTemp(base + "pgmorl_plus:\n  warmup_starts: 7\n", "plus_tight");
+  const auto tight = loadProblemConfig(tight_path);
+  std::remove(tight_path.c_str());
+  EXPECT_EQ(tight.run("paper", Algorithm::kPgmorlPlus).evolution.schedule.lineageIters(), 130);
+  EXPECT_EQ(tight.run("quick", Algorithm::kPgmorl).evolution.schedule.warmup_starts, 1);
+  try {
+    tight.run("quick", Algorithm::kPgmorlPlus);
+    ADD_FAILURE() << "7 warm-up starts fit the quick budget";
+  } catch (const pgmorl_evolution::ConfigError& e) {
+    const std::string what = e.what();
+    for (const char* want : {"pgmorl_plus/warmup_starts = 7", "profile_quick", "7 starts x 30"})
+      EXPECT_NE(what.find(want), std::string::npos) << what;
+  }
 }

@@ -102,6 +102,39 @@ TEST(Schedule, SmallBudgetsAndBadInput) {
   EXPECT_THROW(makeSchedule(1e6, 2048, 4, 2, 0), std::invalid_argument);
 }
 
+// Several warm-up starts: the warm-up's tasks take starts x m_w iterations of the per-task budget
+// and the generations the rest; a task's lineage (root to the last stage) is m_w shorter per extra start.
+TEST(Schedule, SeveralWarmupStartsTakeTheirStepsFromTheGenerations) {
+  // MO-Swimmer-v2's paper budget: T_total 244, m_w 40, m_t 10
+  const auto one = makeSchedule(2e6, 2048, 4, 40, 10);
+  const auto two = makeSchedule(2e6, 2048, 4, 40, 10, 2);
+  EXPECT_EQ(one.warmup_starts, 1);
+  EXPECT_EQ(one.lineageIters(), 244);
+  EXPECT_EQ(two.warmup_starts, 2);
+  EXPECT_EQ(two.total_iters, 244);
+  EXPECT_EQ(two.warmup_iters, 40);
+  // 244 - 2 x 40 = 164 iterations of generations: 16 of 10 and one of 4
+  ASSERT_EQ(two.numGenerations(), 17);
+  EXPECT_EQ(two.generation_lengths.back(), 4);
+  int sum = 0;
+  for (int len : two.generation_lengths) sum += len;
+  EXPECT_EQ(sum, 164);
+  EXPECT_EQ(two.lineageIters(), 204);
+  EXPECT_EQ(two.stageEnds().front(), 40);
+  EXPECT_EQ(two.stageEnds().back(), 204);
+  // the budget covered exactly: 2 x 40 + 164 = 244 iterations per task
+  EXPECT_EQ(2 * two.warmup_iters + sum, two.total_iters);
+  // a warm-up that fills the budget leaves no generation; one beyond it is refused
+  EXPECT_TRUE(makeSchedule(2048 * 4 * 80, 2048, 4, 40, 10, 2).generation_lengths.empty());
+  try {
+    makeSchedule(2048 * 4 * 79, 2048, 4, 40, 10, 2);
+    ADD_FAILURE() << "a warm-up of 80 iterations in a budget of 79 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2 starts x 40 iterations"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(makeSchedule(1e6, 2048, 4, 2, 1, 0), std::invalid_argument);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
