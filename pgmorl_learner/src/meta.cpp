@@ -393,6 +393,13 @@ MetaConfig fitMetaToBudget(const MetaConfig& cfg, const MetaFixed& fixed, std::s
   return c;
 }
 
+void checkMetaFolder(const std::string& out_dir, bool resume) {
+  if (!resume && !out_dir.empty() &&
+      (fs::exists(out_dir + "/meta_checkpoint/state.txt") || fs::exists(out_dir + "/policies/manifest.csv")))
+    throw std::invalid_argument("runMeta: " + out_dir +
+                                " already holds a META run (checkpoint or manifest): resume it or use another folder");
+}
+
 MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resume,
                    const std::function<void(const std::string&)>& progress, const MetaDispatchFn& dispatch) {
   const MetaPlan plan = planMeta(cfg);
@@ -441,10 +448,7 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
   Checkpoint ck;
   ck.identity = cfg.identity();
   int start = 0;
-  if (!resume && !out_dir.empty() &&
-      (fs::exists(ckpt_dir + "/state.txt") || fs::exists(out_dir + "/policies/manifest.csv")))
-    throw std::invalid_argument("runMeta: " + out_dir +
-                                " already holds a META run (checkpoint or manifest): resume it or use another folder");
+  checkMetaFolder(out_dir, resume);
   if (resume && !ckpt_dir.empty() && fs::exists(ckpt_dir + "/state.txt")) {
     Checkpoint c = loadCheckpoint(ckpt_dir);
     if (c.identity != ck.identity)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 
 #include "pgmorl/hypervolume.h"
 #include "pgmorl/pareto.h"
+#include "pgmorl/provenance.h"
 #include "pgmorl_learner/meta.h"
 
 namespace {
@@ -29,7 +31,8 @@ void usage(FILE* to) {
                "fewer than 10 meta-iterations of them (docs/META.md, \"Small budgets\").\n"
                "--plan prints how the budget is split and exits. Outputs in DIR: policies/manifest.csv and\n"
                "policies/<id>.policy (the front), adapted.csv (every adapted policy), front.txt, meta_log.csv,\n"
-               "meta.policy, meta_checkpoint/ (continued with --resume).\n");
+               "meta.policy, meta_checkpoint/ (continued with --resume), provenance.txt and config.yaml (the code,\n"
+               "build, machine and settings of the run).\n");
 }
 
 struct BadArg : std::invalid_argument {
@@ -144,6 +147,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    // the code, build, machine and settings that make this run, before it computes anything (and
+    // only once the folder is known to be free, or the run in it is resumed)
+    pgmorl_learner::checkMetaFolder(out, resume);
+    std::filesystem::create_directories(out);
+    pgmorl::recordProvenance(out, cfg.settingsYaml(), resume);
     const pgmorl_learner::MetaResult r = pgmorl_learner::runMeta(cfg, out, resume, [](const std::string& s) {
       std::printf("%s\n", s.c_str());
       std::fflush(stdout);

@@ -99,4 +99,16 @@ std::string MetaConfig::identity() const {
   return o.str();  // num_threads is left out: results do not depend on it
 }
 
+std::string MetaConfig::settingsYaml() const {
+  // identity()'s "key=value" pairs, one per line; a value is a name or a number, so it reads back typed
+  std::istringstream pairs(identity());
+  std::string text = "meta:\n", pair;
+  while (pairs >> pair) {
+    const auto eq = pair.find('=');
+    if (eq == std::string::npos) throw std::logic_error("MetaConfig::settingsYaml: '" + pair + "' is not key=value");
+    text += "  " + pair.substr(0, eq) + ": " + pair.substr(eq + 1) + "\n";
+  }
+  return text;
+}
+
 }  // namespace pgmorl_learner

@@ -16,8 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "pgmorl/build_info.h"
 #include "pgmorl/policy_pick.h"
 #include "pgmorl/policy_state.h"
+#include "pgmorl/provenance.h"
 #include "pgmorl_learner/meta.h"
 #include "pgmorl_learner/meta_msg.h"
 #include "pgmorl_sim/rollout.h"
@@ -68,6 +70,13 @@ bool dominatesVec(const std::vector<double>& a, const std::vector<double>& b) {
     if (a[i] > b[i]) strict = true;
   }
   return strict;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
 }
 
 struct Cmd {
@@ -411,10 +420,24 @@ TEST(MetaRun, CommandLine) {
   EXPECT_NE(c.output.find("finished: 3 adapted policies"), std::string::npos) << c.output;
   const pgmorl::Manifest m = pgmorl::readManifest(d.str());
   EXPECT_GE(m.entries.size(), 1u);
+  // the folder says what made it: this build's code and the machine, and every setting after the
+  // budget fit (the command line's values among them)
+  const auto prov = pgmorl::readProvenance(d.str());
+  ASSERT_FALSE(prov.empty()) << "no provenance.txt in " << d.str();
+  EXPECT_EQ(prov.at("code_version"), pgmorl::buildInfo().codeVersion());
+  EXPECT_EQ(prov.at("cpu"), pgmorl::cpuModel());
+  EXPECT_EQ(prov.count("resumed_by"), 0u);
+  const std::string yaml = slurp(d.path / "config.yaml");
+  for (const char* want : {"meta:\n", "  problem: MO-Swimmer-v2\n", "  env_steps: 3000\n", "  seed: 1\n",
+                           "  meta_batch: 2\n", "  fast_batch: 2\n", "  rollout_steps: 50\n", "  adapt_steps: 1\n"})
+    EXPECT_NE(yaml.find(want), std::string::npos) << want << " not in\n" << yaml;
+  const std::string prov_text = slurp(d.path / "provenance.txt");
   c = run("--problem MO-Swimmer-v2 --env-steps 3000 --seed 1 --meta-batch 2 --fast-batch 2 --rollout-steps 50 "
           "--adapt-weights 3 --adapt-steps 1 --out " + d.str());
   EXPECT_EQ(c.status, 2) << c.output;  // the folder holds a run
   EXPECT_NE(c.output.find("already holds a META run"), std::string::npos) << c.output;
+  EXPECT_EQ(slurp(d.path / "provenance.txt"), prov_text);  // the refused run wrote nothing
+  EXPECT_EQ(slurp(d.path / "config.yaml"), yaml);
   for (const auto& a : m.entries)
     for (const auto& b : m.entries) EXPECT_FALSE(dominatesVec(a.objectives, b.objectives));
 }

@@ -162,14 +162,7 @@ void writeMetaSummary(const std::string& dir, const std::string& text) {
 }
 
 std::string metaConfigYaml(const ConfigValue& config_root, const pgmorl_learner::MetaConfig& m) {
-  // identity() is "key=value" pairs separated by spaces; read back as YAML they keep their types
-  std::istringstream pairs(m.identity());
-  std::string text = "meta:\n", pair;
-  while (pairs >> pair) {
-    const auto eq = pair.find('=');
-    if (eq == std::string::npos) throw std::logic_error("metaConfigYaml: '" + pair + "' is not key=value");
-    text += "  " + pair.substr(0, eq) + ": " + pair.substr(eq + 1) + "\n";
-  }
+  const std::string text = m.settingsYaml();
   const ConfigValue meta = parseYaml(text, "META settings");
   ConfigValue root = config_root;
   if (root.type != ConfigValue::Type::kMap) throw std::invalid_argument("metaConfigYaml: the config is not a map");

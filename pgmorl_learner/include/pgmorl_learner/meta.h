@@ -53,6 +53,9 @@ struct MetaConfig {
   void validate() const;
   // One line "key=value ..." of every field; a checkpoint only resumes under the same line.
   std::string identity() const;
+  // The same fields as YAML, a map under `meta:` ("meta:\n  key: value\n..."), whose values read
+  // back with their types: what a META run folder's config.yaml records of the run's settings.
+  std::string settingsYaml() const;
 };
 
 // How the budget is spent (all exact: each batch is fast_batch x rollout_steps env steps).
@@ -185,5 +188,8 @@ MetaDispatchFn inProcessDispatch(const std::string& problem, int threads);
 MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resume,
                    const std::function<void(const std::string&)>& progress = nullptr,
                    const MetaDispatchFn& dispatch = nullptr);
+// runMeta's refusal of a folder, before anything is written there: without `resume`, one that already
+// holds a META run (checkpoint or manifest) throws std::invalid_argument naming it.
+void checkMetaFolder(const std::string& out_dir, bool resume);
 
 }  // namespace pgmorl_learner
