@@ -20,6 +20,9 @@ struct BuildInfo {
 // The build's record (read once from the file the build wrote; fields stay "unknown"/empty and
 // `source` says why when it is missing).
 const BuildInfo& buildInfo();
+// The "key: value" lines of a record (build record, provenance.txt), in order: the value without the
+// spaces after the colon; lines without a colon are skipped.
+std::vector<std::pair<std::string, std::string>> keyValueLines(const std::string& text);
 // Parses "key: value" lines of a build record (unknown keys ignored).
 BuildInfo parseBuildInfo(const std::string& text, const std::string& source);
 

@@ -15,16 +15,23 @@ std::string BuildInfo::codeVersion() const {
   return dirty == "true" ? commit + "-dirty" : commit;
 }
 
-BuildInfo parseBuildInfo(const std::string& text, const std::string& source) {
-  BuildInfo b;
-  b.source = source;
+std::vector<std::pair<std::string, std::string>> keyValueLines(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> out;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) {
     const auto colon = line.find(':');
     if (colon == std::string::npos) continue;
-    const std::string key = line.substr(0, colon);
     std::string value = line.substr(colon + 1);
     value.erase(0, value.find_first_not_of(' '));
+    out.emplace_back(line.substr(0, colon), value);
+  }
+  return out;
+}
+
+BuildInfo parseBuildInfo(const std::string& text, const std::string& source) {
+  BuildInfo b;
+  b.source = source;
+  for (const auto& [key, value] : keyValueLines(text)) {
     if (key == "commit") b.commit = value;
     else if (key == "dirty") b.dirty = value;
     else if (key == "build_type") b.build_type = value;

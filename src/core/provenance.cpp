@@ -82,12 +82,9 @@ void noteResumeProvenance(const std::string& dir, const std::string& config_yaml
 std::map<std::string, std::string> readProvenance(const std::string& dir) {
   std::map<std::string, std::string> kv;
   std::ifstream in(provenancePath(dir));
-  for (std::string line; std::getline(in, line);) {
-    const auto colon = line.find(':');
-    if (colon == std::string::npos) continue;
-    const std::string key = line.substr(0, colon);
-    std::string value = line.substr(colon + 1);
-    value.erase(0, value.find_first_not_of(' '));
+  std::ostringstream text;
+  text << in.rdbuf();
+  for (const auto& [key, value] : keyValueLines(text.str())) {
     if (key == "resumed_by" && kv.count(key)) kv[key] += " " + value;
     else kv[key] = value;
   }

@@ -510,13 +510,10 @@ RunConfig ProblemConfig::run(const std::string& profile, Algorithm algorithm) co
   r.learner = r.budget.sized(learnerOf(algorithm));
   const int starts = algorithm == Algorithm::kPgmorlPlus ? plus_warmup_starts : 1;
   try {
+    // a warm-up that fills the budget exactly is a run of the warm-up only, as PGMORL's is when m_w
+    // reaches T_total; one that needs more is refused
     r.evolution.schedule = makeSchedule(r.budget.env_steps_per_task, r.learner.steps_per_env, r.learner.num_envs,
                                         r.budget.warmup_iterations, r.budget.update_iterations, starts);
-    if (r.evolution.schedule.generation_lengths.empty() && starts > 1)
-      throw std::invalid_argument("the warm-up's " + std::to_string(starts) + " x " +
-                                  std::to_string(r.evolution.schedule.warmup_iters) +
-                                  " iterations leave no generation of the " +
-                                  std::to_string(r.evolution.schedule.total_iters) + " iterations per task");
   } catch (const std::invalid_argument& e) {
     // every profile was checked with one start when the config was read: only several starts fail here
     throw ConfigError(source.name + ": " + source.key_prefix + kPgmorlPlusSection + "/warmup_starts = " +

@@ -132,6 +132,19 @@ std::unique_ptr<LearnerPool> pool(RunLoop& loop, int n, Evaluated& ev, std::vect
   return std::make_unique<LearnerPool>(std::move(clients), poolSettings(loop.params()));
 }
 
+// A loop on `learners` recorded LocalLearners, opened, its folder locked and started.
+struct StartedRun {
+  Logged log;
+  Evaluated ev;
+  RunLoop loop;
+  std::unique_ptr<LearnerPool> learners;
+  explicit StartedRun(const NodeParams& p, int n = 2) : loop(p, observer(log), "test"), learners(pool(loop, n, ev)) {
+    loop.open();
+    loop.lockOutput();
+    loop.start(*learners);
+  }
+};
+
 struct Finished {
   fs::path dir;
   Logged log;
@@ -470,15 +483,9 @@ TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
   EXPECT_EQ(pg.evo.schedule.warmup_starts, 1);
   pgmorl::Front pg_warmup;
   {
-    Logged log;
-    Evaluated ev;
-    RunLoop loop(pg, observer(log), "test");
-    auto p = pool(loop, 2, ev);
-    loop.open();
-    loop.lockOutput();
-    loop.start(*p);
-    ASSERT_TRUE(loop.step());
-    pg_warmup = loop.run().evolution().lastSnapshots();
+    StartedRun r(pg);
+    ASSERT_TRUE(r.loop.step());
+    pg_warmup = r.loop.run().evolution().lastSnapshots();
   }
   ASSERT_EQ(pg_warmup.size(), 6u * kWarmup);
   // pgmorl_plus: 2 x 4 warm-up iterations of the 10, one generation of 2
@@ -489,13 +496,8 @@ TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
   EXPECT_EQ(params.evo.schedule.warmup_starts, 2);
   EXPECT_EQ(params.evo.schedule.generation_lengths, std::vector<int>{kUpdate});
   EXPECT_EQ(params.evo.schedule.lineageIters(), kTotal - kWarmup);
-  Logged log;
-  Evaluated ev;
-  RunLoop loop(params, observer(log), "test");
-  auto p = pool(loop, 2, ev);
-  loop.open();
-  loop.lockOutput();
-  loop.start(*p);
+  StartedRun whole_run(params);
+  RunLoop& loop = whole_run.loop;
   const auto roots = loop.run().evolution().tasks();
   ASSERT_EQ(roots.size(), 12u);
   for (std::size_t k = 0; k < roots.size(); ++k) {
@@ -505,7 +507,7 @@ TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
   }
   EXPECT_NE(loop.run().policy(roots[0].parent_policy).state.actor, loop.run().policy(roots[6].parent_policy).state.actor);
   ASSERT_TRUE(loop.step());
-  EXPECT_TRUE(log.has("(warm-up 4 x 2 starts, 1 generations of 2)"));
+  EXPECT_TRUE(whole_run.log.has("(warm-up 4 x 2 starts, 1 generations of 2)"));
   const pgmorl::Front warmup = loop.run().evolution().lastSnapshots();
   ASSERT_EQ(warmup.size(), 12u * kWarmup);
   // the first start is PGMORL's warm-up, snapshot for snapshot; the second is another one
@@ -527,27 +529,15 @@ TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
   const fs::path parts = scratch("starts_resumed");
   s.output_dir = parts.string();
   {
-    Logged l1;
-    Evaluated e1;
-    RunLoop first(makeNodeParams(c, s), observer(l1), "test");
-    auto p1 = pool(first, 2, e1);
-    first.open();
-    first.lockOutput();
-    first.start(*p1);
-    ASSERT_TRUE(first.step());
+    StartedRun first(makeNodeParams(c, s));
+    ASSERT_TRUE(first.loop.step());
   }
   s.resume = true;
-  Logged l2;
-  Evaluated e2;
-  RunLoop second(makeNodeParams(c, s), observer(l2), "test");
-  auto p2 = pool(second, 2, e2);
-  second.open();
-  second.lockOutput();
-  second.start(*p2);
-  while (second.step()) {
+  StartedRun second(makeNodeParams(c, s));
+  while (second.loop.step()) {
   }
-  second.finish();
-  EXPECT_EQ(e2.results, 6);  // only the generation ran again
+  second.loop.finish();
+  EXPECT_EQ(second.ev.results, 6);  // only the generation ran again
   expectSameRun(whole, parts);
 }
 

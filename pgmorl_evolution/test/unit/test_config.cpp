@@ -503,7 +503,8 @@ TEST(Config, PgmorlPlusWarmupSettingsReplaceThoseOfItsWarmupStageOnly) {
 
 // pgmorl_plus/warmup_starts: several fresh policies per warm-up weight, for pgmorl_plus only, with the
 // budget kept (the schedule's own arithmetic is test_schedule's); a count out of range, or one whose
-// warm-up leaves a profile no generation, is refused naming the key.
+// warm-up needs more than a profile's budget, is refused naming the key; one that fills the budget
+// exactly runs the warm-up only.
 TEST(Config, PgmorlPlusWarmupStartsShortenItsGenerationsOnly) {
   using pgmorl_evolution::Algorithm;
   const std::string base = slurp(kDir + "/half_cheetah_v2.yaml");
@@ -535,6 +536,11 @@ TEST(Config, PgmorlPlusWarmupStartsShortenItsGenerationsOnly) {
   std::remove(tight_path.c_str());
   EXPECT_EQ(tight.run("paper", Algorithm::kPgmorlPlus).evolution.schedule.lineageIters(), 130);
   EXPECT_EQ(tight.run("quick", Algorithm::kPgmorl).evolution.schedule.warmup_starts, 1);
+  // 2 starts fill the quick profile's 60 iterations exactly: the warm-up is the whole run
+  const auto quick2 = c.run("quick", Algorithm::kPgmorlPlus).evolution.schedule;
+  EXPECT_EQ(quick2.warmup_starts, 2);
+  EXPECT_TRUE(quick2.generation_lengths.empty());
+  EXPECT_EQ(quick2.lineageIters(), 30);
   try {
     tight.run("quick", Algorithm::kPgmorlPlus);
     ADD_FAILURE() << "7 warm-up starts fit the quick budget";
