@@ -4,11 +4,13 @@
 // candidate per (member, candidate weight), and refuse bad input with exit status 2. With three
 // objectives (MO-Hopper-v3's settings) the candidates it lists are the ones the run's selection drew
 // from its random stream: the straightforward greedy selection over them, from the listed archive,
-// must pick exactly the run's tasks.
+// must pick exactly the run's tasks. A run with several warm-up starts per weight is rebuilt the same way.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -40,32 +42,30 @@ std::vector<std::vector<double>> readCsv(const std::string& path, std::string* h
   return rows;
 }
 
-}  // namespace
+struct Seen {
+  std::vector<pgmorl::ArchiveEntry> archive;
+  std::vector<Member> population;
+  int graph = 0;
+  std::vector<Task> tasks;
+  std::size_t candidates = 0;
+};
 
-TEST(History, RebuildsEveryStageOfARun) {
-  EvolutionConfig cfg = loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml").evolution;
-  cfg.algorithm = Algorithm::kPgmorl;
-  cfg.seed = 3;
-  cfg.schedule = makeSchedule(12 * 2048 * 4, 2048, 4, 4, 2);  // warm-up 4 + 4 generations of 2
+// The synthetic run of `cfg` (two objectives): warmup_starts roots per grid weight, and policies that
+// move a quarter of the way towards 10 w/|w| per iteration. Fills `ck` (identity, roots, stages, ids,
+// verification) and returns what every stage left.
+std::vector<Seen> synthesise(const EvolutionConfig& cfg, Checkpoint& ck) {
   std::map<int64_t, pgmorl::Objectives> store;
   int64_t next = 0;
-  Checkpoint ck;
   ck.identity = RunIdentity::of(cfg, "MO-Swimmer-v2", 2048, 4, 1);
-  for (int k = 0; k < cfg.num_tasks; ++k) {
-    pgmorl::Objectives f = {0.5 + 0.1 * k, 0.9 - 0.1 * k};
+  for (int k = 0; k < cfg.num_tasks * cfg.schedule.warmup_starts; ++k) {
+    // a further start's root lies a little further out on the first objective
+    pgmorl::Objectives f = {0.5 + 0.1 * (k % cfg.num_tasks) + 0.01 * (k / cfg.num_tasks), 0.9 - 0.1 * (k % cfg.num_tasks)};
     store[next] = f;
     ck.root_ids.push_back(next++);
     ck.root_objectives.push_back(f);
   }
   Evolution evo(cfg);
   std::vector<Task> tasks = evo.start(ck.root_ids, ck.root_objectives);
-  struct Seen {
-    std::vector<pgmorl::ArchiveEntry> archive;
-    std::vector<Member> population;
-    int graph = 0;
-    std::vector<Task> tasks;
-    std::size_t candidates = 0;
-  };
   std::vector<Seen> seen;
   while (!tasks.empty()) {
     std::vector<std::vector<Snapshot>> snaps;
@@ -90,9 +90,21 @@ TEST(History, RebuildsEveryStageOfARun) {
     }
     seen.push_back(s);
   }
-  ASSERT_EQ(seen.size(), 5u);
   ck.next_id = next;
   ck.captureVerification(evo);
+  return seen;
+}
+
+}  // namespace
+
+TEST(History, RebuildsEveryStageOfARun) {
+  EvolutionConfig cfg = loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml").evolution;
+  cfg.algorithm = Algorithm::kPgmorl;
+  cfg.seed = 3;
+  cfg.schedule = makeSchedule(12 * 2048 * 4, 2048, 4, 4, 2);  // warm-up 4 + 4 generations of 2
+  Checkpoint ck;
+  const std::vector<Seen> seen = synthesise(cfg, ck);
+  ASSERT_EQ(seen.size(), 5u);
   const std::string dir = "/tmp/pgmorl_test_history_" + std::to_string(::getpid());
   saveCheckpoint(ck, dir + ".bin");
   const std::string fit =
@@ -162,6 +174,39 @@ TEST(History, RebuildsEveryStageOfARun) {
   EXPECT_NE(bad.output.find("loadCheckpoint"), std::string::npos) << bad.output;
   EXPECT_NE(::access((dir + "_y").c_str(), F_OK), 0);
   pgmorl::test_support::runCommand("rm -rf " + dir + " " + dir + "_w " + dir + ".bin " + dir + "_bad.bin");
+}
+
+// A run whose warm-up has two starts per weight (pgmorl_plus/warmup_starts): the tool takes the starts
+// from the checkpoint's roots (12 for 6 weights), rebuilds the schedule that leaves the generations the
+// rest of the budget, and writes every stage as the run had it.
+TEST(History, RebuildsARunWithSeveralWarmupStarts) {
+  EvolutionConfig cfg = loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml").evolution;
+  cfg.algorithm = Algorithm::kPgmorlPlus;
+  cfg.seed = 3;
+  cfg.schedule = makeSchedule(12 * 2048 * 4, 2048, 4, 4, 2, 2);  // warm-up 2 x 4 + 2 generations of 2
+  Checkpoint ck;
+  const std::vector<Seen> seen = synthesise(cfg, ck);
+  ASSERT_EQ(seen.size(), 3u);
+  ASSERT_EQ(ck.root_ids.size(), 12u);
+  ASSERT_EQ(ck.stages.front().size(), 12u);  // the warm-up ran 12 tasks, each generation 6
+  EXPECT_EQ(seen.front().tasks.size(), 6u);
+  const std::string dir = "/tmp/pgmorl_test_history_starts_" + std::to_string(::getpid());
+  saveCheckpoint(ck, dir + ".bin");
+  const std::string fit =
+      cfg.prediction.fit == FitMethod::kReferenceTrf ? " --fit=reference_trf" : " --fit=multistart";
+  const auto r = pgmorl::test_support::runCommand(std::string(PGMORL_HISTORY_BIN) + " " + dir + ".bin " + dir + fit);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("3 stages of MO-Swimmer-v2 / pgmorl_plus seed 3"), std::string::npos) << r.output;
+  for (std::size_t s = 0; s < seen.size(); ++s) {
+    const auto arch = readCsv(dir + "/" + std::to_string(s) + "/archive.csv");
+    ASSERT_EQ(arch.size(), seen[s].archive.size()) << "stage " << s;
+    for (std::size_t i = 0; i < arch.size(); ++i) EXPECT_EQ(static_cast<int64_t>(arch[i][0]), seen[s].archive[i].id);
+    const auto tk = readCsv(dir + "/" + std::to_string(s) + "/tasks.csv");
+    ASSERT_EQ(tk.size(), seen[s].tasks.size()) << "stage " << s;
+    for (std::size_t i = 0; i < tk.size(); ++i) EXPECT_EQ(static_cast<int64_t>(tk[i][1]), seen[s].tasks[i].parent_policy);
+  }
+  std::filesystem::remove_all(dir);
+  std::remove((dir + ".bin").c_str());
 }
 
 TEST(History, ThreeObjectiveCandidatesAreTheOnesTheRunChoseFrom) {
