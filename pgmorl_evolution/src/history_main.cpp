@@ -18,6 +18,7 @@
 // Exit status 0 on success, 2 on bad input (unreadable or corrupt checkpoint, unwritable folder).
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -86,8 +87,7 @@ EvolutionConfig configOf(const pgmorl_evolution::RunIdentity& id, std::size_t nu
   c.schedule = pgmorl_evolution::makeSchedule(
       static_cast<double>(id.total_iters) * id.steps_per_env * id.num_envs, id.steps_per_env, id.num_envs,
       id.warmup_iters, id.update_iter,
-      id.num_tasks > 0 && num_roots > static_cast<std::size_t>(id.num_tasks) ? static_cast<int>(num_roots / id.num_tasks)
-                                                                              : 1);
+      id.num_tasks > 0 ? std::max(1, static_cast<int>(num_roots / static_cast<std::size_t>(id.num_tasks))) : 1);
   c.selection_threads = 1;
   return c;
 }

@@ -83,6 +83,8 @@ class Evolution {
   // (they become graph roots, not archive/population members).
   // Returns the warm-up tasks. Throws std::invalid_argument on size mismatches or if called twice.
   std::vector<Task> start(const std::vector<int64_t>& root_policies, const pgmorl::Front& root_objectives);
+  // The grid weight of each root start() takes, in its order: the warm-up grid once per start.
+  std::vector<std::vector<double>> rootWeights() const;
 
   // Ends the running stage: snapshots[t] are task t's per-iteration snapshots in order (exactly
   // task.iterations), or empty for a task that failed (it adds nothing; RA/PFA continue it from

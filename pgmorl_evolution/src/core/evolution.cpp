@@ -79,11 +79,18 @@ Evolution::Evolution(const EvolutionConfig& cfg)
   }
 }
 
+std::vector<std::vector<double>> Evolution::rootWeights() const {
+  // warmup_starts roots per grid weight, start by start: root k has grid weight k mod grid size
+  std::vector<std::vector<double>> w;
+  for (int s = 0; s < cfg_.schedule.warmup_starts; ++s) w.insert(w.end(), grid_.begin(), grid_.end());
+  return w;
+}
+
 std::vector<Task> Evolution::start(const std::vector<int64_t>& root_policies,
                                    const pgmorl::Front& root_objectives) {
   if (started_) throw std::invalid_argument("Evolution::start: already started");
-  // warmup_starts roots per grid weight, start by start: root k has grid weight k mod grid size
-  const std::size_t num_roots = grid_.size() * static_cast<std::size_t>(cfg_.schedule.warmup_starts);
+  const std::vector<std::vector<double>> weights = rootWeights();
+  const std::size_t num_roots = weights.size();
   if (root_policies.size() != num_roots || root_objectives.size() != num_roots) {
     throw std::invalid_argument("Evolution::start: " + std::to_string(root_policies.size()) +
                                 " root policies and " + std::to_string(root_objectives.size()) +
@@ -100,7 +107,7 @@ std::vector<Task> Evolution::start(const std::vector<int64_t>& root_policies,
   }
   tasks_.clear();
   for (std::size_t k = 0; k < num_roots; ++k) {
-    const std::vector<double>& w = grid_[k % grid_.size()];
+    const std::vector<double>& w = weights[k];
     Task t;
     t.index = static_cast<int>(k);
     t.parent_policy = root_policies[k];

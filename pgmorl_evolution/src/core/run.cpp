@@ -42,15 +42,14 @@ uint64_t Run::stageIterations(std::size_t stage) const {
 
 std::vector<Task> Run::rootTasks(uint64_t seed) {
   if (!root_ids_.empty() || !policies_.empty()) throw std::logic_error("Run::rootTasks: the run has started already");
-  const auto grid = pgmorl::simplexWeightGrid(s_.evo.obj_dim, s_.evo.delta_weight, s_.evo.min_weight,
-                                              s_.evo.max_weight);
+  // the roots in the order the evolution takes them: the first start's are PGMORL's, each further
+  // start adds one fresh policy per weight
+  const std::vector<std::vector<double>> weights = evo_.rootWeights();
   std::vector<Task> roots;
-  // the first start's roots are PGMORL's; each further start adds one fresh policy per weight
-  const std::size_t num_roots = grid.size() * static_cast<std::size_t>(s_.evo.schedule.warmup_starts);
-  for (std::size_t k = 0; k < num_roots; ++k) {
+  for (std::size_t k = 0; k < weights.size(); ++k) {
     StoredPolicy rec;
     rec.state = pgmorl::PolicyState::fresh(s_.shape, seed * 1000003ULL + k);
-    rec.weight = grid[k % grid.size()];
+    rec.weight = weights[k];
     const int64_t id = next_id_++;
     Task t;
     t.index = static_cast<int>(k);
