@@ -90,7 +90,8 @@ constexpr Limit makeLimit(const char* name, double min, double max, Bounds b, bo
 
 // pgmorl_plus's own settings beside its learner maps (docs/BEYOND.md)
 #define PGMORL_PLUS_SETTINGS(X) \
-  X(warmup_starts, int, 1, 1, 16, kClosed, "policies", "fresh policies per warm-up weight, each trained for m_w iterations; the extra warm-up's env steps are taken from the generations, so the budget is the same")
+  X(warmup_starts, int, 1, 1, 16, kClosed, "policies", "fresh policies per warm-up weight, each trained for m_w iterations; the extra warm-up's env steps are taken from the generations, so the budget is the same") \
+  X(gap_fill_iterations, int, 0, 0, 1000000, kClosed, "iterations", "iterations per task taken from the end of the generations; their env steps evaluate policies blended between neighbouring archive points, largest gaps first, after the last generation (0: none)")
 
 #define PGMORL_PROFILE_OVERRIDES(X) \
   X(steps_per_env) \

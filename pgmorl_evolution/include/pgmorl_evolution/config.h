@@ -14,7 +14,8 @@
 //                              algorithm pgmorl_plus only (any learner key, each optional); the
 //                              other algorithms, and their runs' identity, ignore the section;
 //                              also warmup_learner: {...} (its warm-up stage's settings) and
-//                              warmup_starts: K (fresh policies per warm-up weight)
+//                              warmup_starts: K (fresh policies per warm-up weight) and
+//                              gap_fill_iterations: b (iterations per task spent on gap filling)
 // The keys, types, ranges and defaults are declared once in pgmorl/settings.h; the reader checks
 // each value against its declared range, then the rules across settings (the weight grid's size,
 // min_weight < max_weight, each profile's schedule and learner sizes).
@@ -119,6 +120,7 @@ struct ProblemConfig {
   // `plus_learner` with pgmorl_plus/warmup_learner's values in place, when that section is given
   std::optional<pgmorl_learner::MopgConfig> plus_warmup_learner;
   int plus_warmup_starts = 1;                    // pgmorl_plus/warmup_starts: fresh policies per warm-up weight
+  int plus_gap_fill_iterations = 0;              // pgmorl_plus/gap_fill_iterations: per-task iterations for gap filling
   std::map<std::string, BudgetProfile> profiles; // by <name> of profile_<name>
   ConfigSource source;
 
@@ -128,7 +130,8 @@ struct ProblemConfig {
   // warmup_learner section; nullptr otherwise.
   const pgmorl_learner::MopgConfig* warmupLearnerOf(Algorithm algorithm) const;
   // The run of `profile` for `algorithm`; throws ConfigError naming profile_<name> when it is missing,
-  // or pgmorl_plus/warmup_starts when pgmorl_plus's warm-up starts do not fit the profile's budget.
+  // or pgmorl_plus/warmup_starts (and gap_fill_iterations) when pgmorl_plus's warm-up starts and gap
+  // filling do not fit the profile's budget.
   RunConfig run(const std::string& profile, Algorithm algorithm = Algorithm::kPgmorl) const;
 };
 

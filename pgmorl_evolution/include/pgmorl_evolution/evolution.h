@@ -98,6 +98,10 @@ class Evolution {
   // Throws std::invalid_argument (state unchanged) on a count or size mismatch.
   std::vector<Task> finishStage(const std::vector<std::vector<Snapshot>>& snapshots);
 
+  // Offers evaluated policies to the archive alone (gap filling after the last stage: the population,
+  // graph and tasks are left as they are). Returns how many of them the archive holds afterwards.
+  // Throws std::invalid_argument as the archive does (nothing changed).
+  std::size_t admit(const std::vector<Snapshot>& evaluated);
   int stage() const { return stage_; }  // stages finished so far (0 = warm-up running)
   int iterationsDone() const { return iterations_done_; }
   bool done() const { return started_ && tasks_.empty(); }

@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ struct RunSettings {
   int steps_per_env = 2048;               // rollout length per env per iteration [steps]
   int num_envs = 4;                       // envs per task [-]
   int eval_episodes = 1;                  // evaluation episodes per snapshot [-]
+  int horizon = 0;                        // the problem's time limit: the most steps an evaluation episode takes [steps]
   std::vector<std::string> objective_names;  // for the manifest header
 };
 
@@ -49,6 +51,7 @@ struct TaskResult {
   std::vector<pgmorl::Objectives> objectives;
   std::vector<pgmorl::PolicyState> states;
   uint64_t env_steps = 0;
+  uint64_t eval_steps = 0;  // env steps of the snapshots' evaluation episodes (gap filling counts them)
   TaskTiming timing;  // timing only: nothing of the run depends on it
 };
 
@@ -105,6 +108,29 @@ class Run {
   std::vector<Task> finishStage(const std::vector<Task>& tasks, const std::vector<int64_t>& base,
                                 std::vector<std::optional<TaskResult>> results);
 
+  // Gap filling (schedule.gap_fill_iters > 0), once the last stage is done: the env steps the
+  // generations left of the budget (budgetEnvSteps() - envSteps()) evaluate policies blended between
+  // neighbouring archive points. gapFillTasks takes the front's elements (with 2 objectives the
+  // segments between neighbours along the first objective, with 3 the triangles of its triangulation;
+  // analysis::ContinuousFront, one family) largest first by their size in normalised objective
+  // space, skips those tried before, blends each one's corner policies at its centre
+  // (analysis::blendPolicies), stores the blends under fresh ids (weight: the corners' mean,
+  // generation: stagesDone()) and returns one evaluation task (iterations 0) per blend: at most
+  // max_tasks, and no more than the budget left covers at eval_episodes x horizon steps each. Empty
+  // when nothing is left to try, the budget covers no evaluation, or the run does no gap filling.
+  std::vector<Task> gapFillTasks(int max_tasks);
+  // Takes their results (empty for a failed evaluation; each as checkResult says, else
+  // std::invalid_argument and nothing changed): every evaluation's env steps count against the budget,
+  // the blends enter the archive by its rule, and those it does not keep are dropped.
+  void finishGapFill(const std::vector<Task>& tasks, std::vector<std::optional<TaskResult>> results);
+  struct GapFillCounts {
+    int rounds = 0;          // gapFillTasks calls that returned tasks
+    int candidates = 0;      // blends evaluated
+    int admitted = 0;        // blends in the archive when their round ended
+    uint64_t env_steps = 0;  // env steps of their evaluations
+  };
+  const GapFillCounts& gapFill() const { return gap_; }
+
   // The checkpoint of the state after the last finished stage.
   Checkpoint checkpoint(double elapsed_seconds) const;
   // <dir>/<id>.policy for every archive member and <dir>/manifest.csv (policy_id, obj_<name>..., w1...,
@@ -144,6 +170,8 @@ class Run {
   std::string code_version_;
   bool allow_other_code_ = false;
   std::string resume_note_;
+  GapFillCounts gap_;
+  std::set<std::vector<int64_t>> gap_tried_;  // front elements blended so far, by their sorted corner ids
 };
 
 }  // namespace pgmorl_evolution

@@ -83,7 +83,11 @@ class RunLoop {
   // One stage. false (nothing done) once the run has no tasks left; throws std::runtime_error on a
   // failed stage or I/O error.
   bool step();
-  // The archive's policies and the run summary; the last log line says where they are.
+  // With gap filling (schedule.gap_fill_iters > 0) first the blends of Run::gapFillTasks, evaluated
+  // by the learners round by round (num_tasks per round) until it has none left, and the filled
+  // archive reported as the stage after the last. Then the archive's policies and the run summary;
+  // the last log line says where they are. Gap filling is not checkpointed: it depends only on the
+  // last stage's state, so a resume after it (or during it) does it again and ends with the same files.
   void finish();
   // open, lockOutput, start, step until done, finish.
   void runAll(LearnerPool& pool);
@@ -108,6 +112,7 @@ class RunLoop {
   void writeTiming(const StageTiming& s);
   void report(uint32_t stage, double rl_s, double sel_s, uint32_t num_tasks);
   void logPoolEvent(const PoolEvent& e) const;
+  void fillGaps();
 
   NodeParams p_;
   RunLoopObserver obs_;

@@ -14,6 +14,9 @@ struct Schedule {
   // fresh policies trained per warm-up weight (1: PGMORL's one). The warm-up's tasks cost
   // warmup_starts x warmup_iters iterations of the per-task budget, so the generations get the rest.
   int warmup_starts = 1;
+  // iterations per task left out at the end of the generations: their env steps evaluate blended
+  // policies after the last generation instead (Run::gapFillTasks). 0: PGMORL's schedule.
+  int gap_fill_iters = 0;
   std::vector<int> generation_lengths;  // evolutionary generations, in order [iterations]
 
   int numGenerations() const { return static_cast<int>(generation_lengths.size()); }
@@ -26,9 +29,10 @@ struct Schedule {
 };
 
 // Builds the schedule; throws std::invalid_argument on non-positive sizes or a budget that does
-// not cover one iteration, or (warmup_starts > 1) one that does not cover the whole warm-up.
+// not cover one iteration, or (warmup_starts > 1 or gap_fill_iters > 0) one that does not cover the
+// whole warm-up and the gap filling's iterations; gap_fill_iters < 0 is refused too.
 Schedule makeSchedule(double num_env_steps, int num_steps, int num_processes, int warmup_iter,
-                      int update_iter, int warmup_starts = 1);
+                      int update_iter, int warmup_starts = 1, int gap_fill_iters = 0);
 
 // 1-based iterations (counted within a stage of `length` iterations) whose snapshot is an
 // offspring entering the graph and population: update_iter, 2 update_iter, ... <= length.

@@ -397,9 +397,11 @@ ProblemConfig parseProblemConfig(const ConfigValue& root, const ConfigSource& so
   c.plus_learner = c.learner;
   if (top.optional(kPgmorlPlusSection)) {
     Section plus(top.map(kPgmorlPlusSection), source, std::string(kPgmorlPlusSection) + "/");
-    plus.allow({"learner", "warmup_learner", "warmup_starts"});
+    plus.allow({"learner", "warmup_learner", "warmup_starts", "gap_fill_iterations"});
     if (const ConfigValue* v = plus.optional("warmup_starts"))
       c.plus_warmup_starts = static_cast<int>(plus.declared(pgmorl::settings::plus::warmup_starts, *v));
+    if (const ConfigValue* v = plus.optional("gap_fill_iterations"))
+      c.plus_gap_fill_iterations = static_cast<int>(plus.declared(pgmorl::settings::plus::gap_fill_iterations, *v));
     if (plus.optional("learner")) {
       Section s(plus.map("learner"), source, plus.path() + "learner/");
       readLearner(s, c.plus_learner, false);
@@ -508,17 +510,22 @@ RunConfig ProblemConfig::run(const std::string& profile, Algorithm algorithm) co
   r.budget = it->second;
   r.evolution = evolution;
   r.learner = r.budget.sized(learnerOf(algorithm));
-  const int starts = algorithm == Algorithm::kPgmorlPlus ? plus_warmup_starts : 1;
+  const bool plus = algorithm == Algorithm::kPgmorlPlus;
+  const int starts = plus ? plus_warmup_starts : 1;
+  const int gap_fill = plus ? plus_gap_fill_iterations : 0;
   try {
     // a warm-up that fills the budget exactly is a run of the warm-up only, as PGMORL's is when m_w
     // reaches T_total; one that needs more is refused
     r.evolution.schedule = makeSchedule(r.budget.env_steps_per_task, r.learner.steps_per_env, r.learner.num_envs,
-                                        r.budget.warmup_iterations, r.budget.update_iterations, starts);
+                                        r.budget.warmup_iterations, r.budget.update_iterations, starts, gap_fill);
   } catch (const std::invalid_argument& e) {
-    // every profile was checked with one start when the config was read: only several starts fail here
-    throw ConfigError(source.name + ": " + source.key_prefix + kPgmorlPlusSection + "/warmup_starts = " +
-                      std::to_string(starts) + " does not fit the budget of " + source.key_prefix + "profile_" +
-                      profile + ": " + e.what());
+    // every profile was checked with one start when the config was read: only pgmorl_plus's own
+    // settings fail here
+    const std::string what = gap_fill > 0 ? "/warmup_starts = " + std::to_string(starts) + " with " +
+                                                kPgmorlPlusSection + "/gap_fill_iterations = " + std::to_string(gap_fill)
+                                          : "/warmup_starts = " + std::to_string(starts);
+    throw ConfigError(source.name + ": " + source.key_prefix + kPgmorlPlusSection + what +
+                      " does not fit the budget of " + source.key_prefix + "profile_" + profile + ": " + e.what());
   }
   r.learner.total_iterations = r.evolution.schedule.lineageIters();
   if (const pgmorl_learner::MopgConfig* w = warmupLearnerOf(algorithm)) {

@@ -120,6 +120,16 @@ std::vector<Task> Evolution::start(const std::vector<int64_t>& root_policies,
   return tasks_;
 }
 
+std::size_t Evolution::admit(const std::vector<Snapshot>& evaluated) {
+  pgmorl::Front f;
+  std::vector<int64_t> ids;
+  for (const Snapshot& s : evaluated) {
+    f.push_back(s.objectives);
+    ids.push_back(s.policy_id);
+  }
+  return archive_.update(f, ids);
+}
+
 std::vector<Task> Evolution::finishStage(const std::vector<std::vector<Snapshot>>& snapshots) {
   if (!started_ || tasks_.empty()) throw std::invalid_argument("Evolution::finishStage: no stage is running");
   if (snapshots.size() != tasks_.size()) {

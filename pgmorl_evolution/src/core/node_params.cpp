@@ -132,6 +132,7 @@ RunSettings runSettings(const NodeParams& p) {
   s.steps_per_env = p.learner.steps_per_env;
   s.num_envs = p.learner.num_envs;
   s.eval_episodes = p.learner.eval_episodes;
+  s.horizon = info.horizon;
   s.objective_names = info.objective_names;
   return s;
 }

@@ -154,6 +154,13 @@ void writeRunSummary(const std::string& path, const Run& run, const RunSummaryIn
     << "sparsity " << pgmorl::sparsity(af) << "\n"
     << "failed_tasks " << run.failedTasks() << "\n"
     << "lost_learners " << info.lost_learners << "\n";
+  if (s.evo.schedule.gap_fill_iters > 0) {
+    // what the gap filling did (pgmorl_plus/gap_fill_iterations); env_steps above include its steps
+    const Run::GapFillCounts& g = run.gapFill();
+    f << "gap_fill_candidates " << g.candidates << "\n"
+      << "gap_fill_admitted " << g.admitted << "\n"
+      << "gap_fill_env_steps " << g.env_steps << "\n";
+  }
   f.commit();  // one rename: the summary is complete or absent
 }
 

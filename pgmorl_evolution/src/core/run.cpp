@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "pgmorl/analysis/continuous_front.h"
 #include "pgmorl/atomic_file.h"
 #include "pgmorl/weights.h"
 #include "pgmorl_evolution/config.h"
@@ -238,6 +239,106 @@ void Run::prune(const std::vector<Task>& next) {
   for (auto it = policies_.begin(); it != policies_.end();) it = keep.count(it->first) ? std::next(it) : policies_.erase(it);
 }
 
+std::vector<Task> Run::gapFillTasks(int max_tasks) {
+  std::vector<Task> tasks;
+  if (s_.evo.schedule.gap_fill_iters <= 0 || max_tasks <= 0 || !evo_.done()) return tasks;
+  // the most one evaluation can take: every episode runs to the time limit
+  const uint64_t worst = static_cast<uint64_t>(std::max(1, s_.eval_episodes)) *
+                         static_cast<uint64_t>(std::max(1, s_.horizon));
+  const uint64_t budget = budgetEnvSteps();
+  const uint64_t left = budget > env_steps_ ? budget - env_steps_ : 0;
+  const uint64_t fits = left / worst;
+  if (fits == 0) return tasks;
+  const std::size_t want = std::min<uint64_t>(static_cast<uint64_t>(max_tasks), fits);
+  const auto& entries = evo_.archive().entries();
+  const int m = s_.evo.obj_dim;
+  if (entries.size() < static_cast<std::size_t>(m) || (m != 2 && m != 3)) return tasks;
+  std::vector<std::vector<double>> f;
+  for (const auto& e : entries) f.push_back(e.objectives);
+  std::optional<pgmorl::analysis::ContinuousFront> front;
+  try {
+    front.emplace(f, std::vector<int>(f.size(), 0));
+  } catch (const std::invalid_argument&) {
+    return tasks;  // a front the elements cannot be built on (e.g. three collinear points): nothing to fill
+  }
+  // untried elements, largest first; ties by their corner ids, so the order is the same every time
+  struct Gap {
+    double measure;
+    std::vector<int64_t> ids;
+  };
+  std::vector<Gap> gaps;
+  for (const pgmorl::analysis::FrontElement& el : front->intraElements()) {
+    Gap g{el.measure, {}};
+    for (int v : el.vertices) g.ids.push_back(entries[static_cast<std::size_t>(v)].id);
+    std::sort(g.ids.begin(), g.ids.end());
+    if (!(g.measure > 0) || gap_tried_.count(g.ids)) continue;
+    gaps.push_back(std::move(g));
+  }
+  std::sort(gaps.begin(), gaps.end(), [](const Gap& a, const Gap& b) {
+    return a.measure != b.measure ? a.measure > b.measure : a.ids < b.ids;
+  });
+  if (gaps.size() > want) gaps.resize(want);
+  const uint32_t generation = static_cast<uint32_t>(stage_log_.size());
+  for (const Gap& g : gaps) {
+    gap_tried_.insert(g.ids);
+    std::vector<const pgmorl::PolicyState*> corners;
+    std::vector<double> weight(static_cast<std::size_t>(m), 0.0);
+    for (int64_t id : g.ids) {
+      const StoredPolicy& p = policy(id);
+      corners.push_back(&p.state);
+      for (int k = 0; k < m; ++k) weight[static_cast<std::size_t>(k)] += p.weight.at(static_cast<std::size_t>(k));
+    }
+    double sum = 0.0;
+    for (double w : weight) sum += w;
+    for (double& w : weight) w = sum > 0 ? w / sum : 1.0 / m;
+    const std::vector<double> c(corners.size(), 1.0 / static_cast<double>(corners.size()));
+    const int64_t id = next_id_++;
+    policies_[id] = {pgmorl::analysis::blendPolicies(corners, c), weight, generation};
+    Task t;
+    t.index = static_cast<int>(tasks.size());
+    t.parent_policy = id;
+    t.weight = weight;
+    t.iterations = 0;
+    tasks.push_back(std::move(t));
+  }
+  if (!tasks.empty()) ++gap_.rounds;
+  return tasks;
+}
+
+void Run::finishGapFill(const std::vector<Task>& tasks, std::vector<std::optional<TaskResult>> results) {
+  if (results.size() != tasks.size())
+    throw std::invalid_argument("Run::finishGapFill: " + std::to_string(results.size()) + " results for " +
+                                std::to_string(tasks.size()) + " tasks");
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    if (tasks[t].iterations != 0 || !hasPolicy(tasks[t].parent_policy))
+      throw std::invalid_argument("Run::finishGapFill: task " + std::to_string(t) + " is not a gap-filling evaluation");
+    if (!results[t]) continue;
+    const std::string why = checkResult(tasks[t], *results[t]);
+    if (!why.empty()) throw std::invalid_argument("Run::finishGapFill: task " + std::to_string(t) + ": " + why);
+  }
+  std::vector<Snapshot> evaluated;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    if (!results[t]) {
+      ++failed_tasks_;
+      continue;
+    }
+    env_steps_ += results[t]->eval_steps;
+    gap_.env_steps += results[t]->eval_steps;
+    ++gap_.candidates;
+    evaluated.push_back({tasks[t].parent_policy, results[t]->objectives.front()});
+  }
+  evo_.admit(evaluated);
+  // the blends the archive does not hold are of no further use
+  std::set<int64_t> keep;
+  for (int64_t id : evo_.archive().ids()) keep.insert(id);
+  for (const Task& t : tasks) {
+    if (keep.count(t.parent_policy))
+      ++gap_.admitted;
+    else
+      policies_.erase(t.parent_policy);
+  }
+}
+
 const StoredPolicy& Run::policy(int64_t id) const {
   const auto it = policies_.find(id);
   if (it == policies_.end()) throw std::out_of_range("Run: no stored policy " + std::to_string(id));
@@ -321,6 +422,8 @@ TaskResult taskResultOf(pgmorl_learner::TaskOutcome&& outcome) {
     r.objectives.push_back(std::move(s.objectives));
     r.states.push_back(std::move(s.policy));
   }
+  for (const pgmorl_learner::TaskSnapshot& s : outcome.snapshots)
+    for (uint32_t len : s.episode_lengths) r.eval_steps += len;
   r.env_steps = outcome.env_steps;
   r.timing = outcome.timing;
   return r;

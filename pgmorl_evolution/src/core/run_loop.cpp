@@ -196,6 +196,7 @@ void RunLoop::finish() {
   using L = RunLoopObserver::Level;
   if (!done())
     throw std::logic_error(name_ + ": RunLoop::finish before the last stage (stage " + std::to_string(stage_) + ")");
+  if (p_.evo.schedule.gap_fill_iters > 0) fillGaps();
   const std::string policies = p_.output_dir + "/policies";
   run_.savePolicies(policies);
   try {
@@ -209,6 +210,41 @@ void RunLoop::finish() {
                        secondsSince(t_start_), run_.evolution().archive().size(), last_hv_,
                        static_cast<unsigned long>(run_.envSteps()), run_.failedTasks(), p_.output_dir.c_str(),
                        policies.c_str(), runSummaryPath(p_.output_dir).c_str()));
+}
+
+void RunLoop::fillGaps() {
+  using L = RunLoopObserver::Level;
+  const auto t0 = Clock::now();
+  const uint64_t left = run_.budgetEnvSteps() - std::min(run_.budgetEnvSteps(), run_.envSteps());
+  log(L::kInfo, format("gap filling: %lu env steps of the budget left for evaluating blends of neighbouring "
+                       "archive points",
+                       static_cast<unsigned long>(left)));
+  // rounds of num_tasks evaluations, each round's blends chosen on the archive the last one left;
+  // their goals are numbered as stages after the last
+  uint32_t round_stage = stage_;
+  for (;;) {
+    if (obs_.keep_going && !obs_.keep_going())
+      throw std::runtime_error(name_ + ": shut down during gap filling (stage " + std::to_string(round_stage) + ")");
+    std::vector<Task> tasks = run_.gapFillTasks(std::max(1, p_.evo.num_tasks));
+    if (tasks.empty()) break;
+    const double t_round = secondsSince(t_start_);
+    auto results = runStage(tasks, round_stage, run_.evolution().iterationsDone());
+    StageTiming timing = stageTiming(static_cast<int>(round_stage), t_round, secondsSince(t_start_) - t_round, results);
+    const auto t_sel = Clock::now();
+    try {
+      run_.finishGapFill(tasks, std::move(results));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(name_ + ": " + e.what());
+    }
+    timing.selection = timing.end = secondsSince(t_sel);
+    writeTiming(timing);
+    ++round_stage;
+  }
+  const Run::GapFillCounts& g = run_.gapFill();
+  log(L::kInfo, format("gap filling done in %.1f s: %d blends in %d rounds, %d of them in the archive at their "
+                       "round's end, %lu env steps",
+                       secondsSince(t0), g.candidates, g.rounds, g.admitted, static_cast<unsigned long>(g.env_steps)));
+  report(stage_, secondsSince(t0), 0.0, static_cast<uint32_t>(g.candidates));
 }
 
 void RunLoop::runAll(LearnerPool& pool) {
@@ -234,9 +270,10 @@ std::vector<std::optional<TaskResult>> RunLoop::runStage(const std::vector<Task>
   uint64_t stage_steps = 0;
   std::size_t finished = 0;
   const std::size_t n = tasks.size();
-  const std::string what = stage == 0 && offset == 0 && !tasks.empty() && tasks[0].iterations == 0
-                               ? std::string("root evaluation")
-                               : "task";
+  const bool evaluations = !tasks.empty() && tasks[0].iterations == 0;
+  const std::string what = !evaluations ? std::string("task")
+                           : stage == 0 && offset == 0 ? std::string("root evaluation")
+                                                       : std::string("gap-filling evaluation");
   try {
     return pool_->runStage(
         tasks, stage,
@@ -247,7 +284,9 @@ std::vector<std::optional<TaskResult>> RunLoop::runStage(const std::vector<Task>
           stage_steps += r.env_steps;
           const double s = secondsSince(t0);
           const double eta = s / static_cast<double>(finished) * static_cast<double>(n - finished);
-          log(L::kInfo, format("stage %u: %s %d done (%zu of %zu), env steps %lu/%lu, stage %.0f s, ETA of the "
+          // gap filling evaluates hundreds of blends in a few seconds: a line each is for debugging only
+          log(evaluations && stage > 0 ? L::kDebug : L::kInfo,
+              format("stage %u: %s %d done (%zu of %zu), env steps %lu/%lu, stage %.0f s, ETA of the "
                                "stage %.0f s",
                                stage, what.c_str(), t.index, finished, n,
                                static_cast<unsigned long>(steps_before + stage_steps),
@@ -309,9 +348,12 @@ void RunLoop::report(uint32_t stage, double rl_s, double sel_s, uint32_t num_tas
   const double done = static_cast<double>(run_.envSteps()), total = static_cast<double>(run_.budgetEnvSteps());
   r.eta_seconds = done > 0 ? r.elapsed_seconds / done * std::max(0.0, total - done) : 0.0;
   if (obs_.stage) obs_.stage(run_, r);
+  const char* kind = stage == 0 ? " (warm-up)"
+                     : static_cast<int>(stage) > p_.evo.schedule.numGenerations() ? " (gap filling)"
+                                                                                 : "";
   log(L::kInfo, format("generation %u/%d%s | env steps %lu/%lu | archive %zu | HV %.6g | sparsity %.6g | "
                        "elapsed %.0f s | ETA %.0f s (RL %.1f s, selection %.2f s)",
-                       stage, p_.evo.schedule.numGenerations(), stage == 0 ? " (warm-up)" : "",
+                       stage, p_.evo.schedule.numGenerations(), kind,
                        static_cast<unsigned long>(run_.envSteps()), static_cast<unsigned long>(run_.budgetEnvSteps()),
                        run_.evolution().archive().size(), r.archive.hypervolume, r.archive.sparsity,
                        r.elapsed_seconds, r.eta_seconds, rl_s, sel_s));

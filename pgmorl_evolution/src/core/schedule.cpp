@@ -16,7 +16,7 @@ std::vector<int> Schedule::stageEnds() const {
 int Schedule::lineageIters() const { return stageEnds().back(); }
 
 Schedule makeSchedule(double num_env_steps, int num_steps, int num_processes, int warmup_iter,
-                      int update_iter, int warmup_starts) {
+                      int update_iter, int warmup_starts, int gap_fill_iters) {
   if (!(num_env_steps > 0) || num_steps <= 0 || num_processes <= 0 || warmup_iter <= 0 ||
       update_iter <= 0 || warmup_starts <= 0) {
     throw std::invalid_argument(
@@ -26,6 +26,8 @@ Schedule makeSchedule(double num_env_steps, int num_steps, int num_processes, in
         std::to_string(num_processes) + ", " + std::to_string(warmup_iter) + ", " +
         std::to_string(update_iter) + ", " + std::to_string(warmup_starts) + ")");
   }
+  if (gap_fill_iters < 0)
+    throw std::invalid_argument("makeSchedule: gap_fill_iters must be >= 0, got " + std::to_string(gap_fill_iters));
   Schedule s;
   const double per_process = std::floor(num_env_steps / num_steps);
   s.total_iters = static_cast<int>(std::floor(per_process / num_processes));
@@ -43,9 +45,19 @@ Schedule makeSchedule(double num_env_steps, int num_steps, int num_processes, in
                                 std::to_string(s.total_iters) + " iterations per task");
   }
   s.warmup_iters = std::min(warmup_iter, s.total_iters);
-  // the budget in iterations per task: the warm-up takes warmup_starts x warmup_iters of it
-  for (int done = warmup_starts * s.warmup_iters; done < s.total_iters; done += update_iter) {
-    s.generation_lengths.push_back(std::min(update_iter, s.total_iters - done));
+  if (gap_fill_iters > 0 &&
+      static_cast<long long>(warmup_starts) * s.warmup_iters + gap_fill_iters > s.total_iters) {
+    throw std::invalid_argument("makeSchedule: a warm-up of " + std::to_string(warmup_starts) + " starts x " +
+                                std::to_string(s.warmup_iters) + " iterations and " + std::to_string(gap_fill_iters) +
+                                " iterations of gap filling need more than the budget's " +
+                                std::to_string(s.total_iters) + " iterations per task");
+  }
+  s.gap_fill_iters = gap_fill_iters;
+  // the budget in iterations per task: the warm-up takes warmup_starts x warmup_iters of it, the gap
+  // filling its gap_fill_iters at the end, the generations the rest
+  const int train_iters = s.total_iters - gap_fill_iters;
+  for (int done = warmup_starts * s.warmup_iters; done < train_iters; done += update_iter) {
+    s.generation_lengths.push_back(std::min(update_iter, train_iters - done));
   }
   return s;
 }

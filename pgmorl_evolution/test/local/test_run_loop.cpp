@@ -25,6 +25,8 @@
 #include "pgmorl_evolution/provenance.h"
 #include "pgmorl/build_info.h"
 #include "pgmorl_evolution/run_loop.h"
+#include "pgmorl_sim/env.h"
+#include "pgmorl_sim/rollout.h"
 
 namespace fs = std::filesystem;
 using namespace pgmorl_evolution;
@@ -69,6 +71,7 @@ NodeParams params(const fs::path& dir, int learners, bool resume = false, const 
 // objectives, the env steps), the pool's thread only.
 struct Evaluated {
   pgmorl::Front training;  // snapshots of the training tasks (iterations > 0)
+  pgmorl::Front evaluations;  // results of the evaluation tasks (iterations 0: roots, gap filling), in order
   uint64_t env_steps = 0;
   int results = 0;
 };
@@ -86,7 +89,8 @@ class Recorded : public LearnerClient {
     if (p.state == TaskPoll::State::kSucceeded) {
       ++out_.results;
       out_.env_steps += p.result->env_steps;
-      if (training_) out_.training.insert(out_.training.end(), p.result->objectives.begin(), p.result->objectives.end());
+      pgmorl::Front& into = training_ ? out_.training : out_.evaluations;
+      into.insert(into.end(), p.result->objectives.begin(), p.result->objectives.end());
     }
     return p;
   }
@@ -539,6 +543,88 @@ TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
   second.loop.finish();
   EXPECT_EQ(second.ev.results, 6);  // only the generation ran again
   expectSameRun(whole, parts);
+}
+
+// pgmorl_plus/gap_fill_iterations on real MuJoCo envs: the generations leave 2 of the 10 iterations
+// per task, and after the last one the learners evaluate blends of neighbouring archive points with
+// those env steps (never more than the budget); the archive is then the brute-force Pareto set of the
+// last stage's archive and the blends' evaluations; each blend in the manifest, evaluated again here
+// from its policy file, gives the manifest's objectives; and a resume of the finished run fills the
+// gaps again to the same files.
+TEST(RunLoopLocal, PgmorlPlusGapFillingEvaluatesBlendsWithTheBudgetLeft) {
+  ProblemConfig c = tinyConfig();
+  c.plus_gap_fill_iterations = 2;
+  NodeSettings s;
+  s.profile = "tiny";
+  s.seed = 5;
+  s.server_timeout = 60.0;
+  s.lost_timeout = 0.3;
+  s.algorithm = "pgmorl_plus";
+  for (int k = 0; k < 2; ++k) s.learners.push_back("local_" + std::to_string(k));
+  const fs::path dir = scratch("gap_fill");
+  s.output_dir = dir.string();
+  const NodeParams params = makeNodeParams(c, s);
+  EXPECT_EQ(params.evo.schedule.generation_lengths, (std::vector<int>{kUpdate, kUpdate}));
+  EXPECT_EQ(params.evo.schedule.gap_fill_iters, 2);
+  pgmorl::Front before;
+  uint64_t trained = 0;
+  int stages = 0;
+  uint64_t budget = 0;
+  Evaluated ev;
+  {
+    StartedRun r(params);
+    while (r.loop.step()) {
+    }
+    before = r.loop.run().evolution().archive().objectives();
+    trained = r.loop.run().envSteps();
+    stages = r.loop.run().stagesDone();
+    budget = r.loop.run().budgetEnvSteps();
+    EXPECT_EQ(trained, (6u * kWarmup + 6u * 2 * kUpdate) * kSteps * kEnvs);  // 8 of the 10 iterations
+    r.loop.finish();
+    ev = r.ev;
+    EXPECT_TRUE(r.log.has("gap filling done"));
+    EXPECT_TRUE(r.log.has("(gap filling)"));
+    ASSERT_FALSE(r.log.stages.empty());
+    EXPECT_EQ(r.log.stages.back().stage, static_cast<uint32_t>(stages));  // the filled archive is published
+  }
+  // the six roots' evaluations come first, then one per blend
+  ASSERT_GT(ev.evaluations.size(), 6u);
+  const pgmorl::Front blends(ev.evaluations.begin() + 6, ev.evaluations.end());
+  const uint64_t horizon = static_cast<uint64_t>(pgmorl_sim::problemInfo("MO-Swimmer-v2").horizon);
+  // every blend's episode runs to the time limit on Swimmer; at most the budget left, 2 x 6 x 512 steps
+  EXPECT_LE(blends.size(), (budget - trained) / horizon);
+  const std::string summary = slurp(dir / "run_summary.txt");
+  EXPECT_NE(summary.find("gap_fill_candidates " + std::to_string(blends.size()) + "\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("gap_fill_env_steps " + std::to_string(blends.size() * horizon) + "\n"), std::string::npos);
+  EXPECT_NE(summary.find("env_steps " + std::to_string(trained + blends.size() * horizon) + "\n"), std::string::npos);
+  EXPECT_NE(summary.find("budget_env_steps " + std::to_string(budget) + "\n"), std::string::npos);
+  // the archive: non-dominated of the last stage's archive and the blends
+  std::vector<std::string> files;
+  const pgmorl::Front manifest = manifestObjectives(dir, &files);
+  pgmorl::Front all = before;
+  all.insert(all.end(), blends.begin(), blends.end());
+  EXPECT_EQ(std::set<pgmorl::Objectives>(manifest.begin(), manifest.end()), nondominated(all));
+  // the blends that made it, evaluated again from their files (the learner evaluates with the run's seed)
+  const std::set<pgmorl::Objectives> before_set(before.begin(), before.end());
+  int admitted = 0;
+  for (std::size_t i = 0; i < manifest.size(); ++i) {
+    if (before_set.count(manifest[i])) continue;
+    ++admitted;
+    pgmorl::PolicyState st = pgmorl::PolicyState::load((dir / "policies" / files[i]).string());
+    const pgmorl_sim::EvalResult again = pgmorl_sim::evaluate(st, "MO-Swimmer-v2", 1, 5);
+    EXPECT_EQ(again.mean_objectives, manifest[i]) << files[i];
+  }
+  EXPECT_GT(admitted, 0) << "no blend entered the archive";
+  // a resume of the finished run does the gap filling again, to the same files
+  const std::string manifest_bytes = slurp(dir / "policies" / "manifest.csv");
+  const std::string summary_first = summaryWithout(dir / "run_summary.txt", {"wall_seconds", "lost_learners"});
+  s.resume = true;
+  StartedRun again(makeNodeParams(c, s));
+  EXPECT_FALSE(again.loop.step());
+  again.loop.finish();
+  EXPECT_EQ(slurp(dir / "policies" / "manifest.csv"), manifest_bytes);
+  EXPECT_EQ(summaryWithout(dir / "run_summary.txt", {"wall_seconds", "lost_learners"}), summary_first);
+  EXPECT_EQ(static_cast<std::size_t>(again.ev.results), blends.size());  // only the blends were evaluated again
 }
 
 TEST(RunLoopLocal, ResumedFromACheckpointWritesTheSameFiles) {

@@ -444,7 +444,7 @@ TEST(Config, PgmorlPlusLearnerSettingsReplaceTheLearnersForThatAlgorithmOnly) {
   expectRefused(base + "pgmorl_plus:\n  learner:\n    epochs: 2.5\n", "plus_type",
                 {"pgmorl_plus/learner/epochs", "wrong type", "an integer"});
   expectRefused(base + "pgmorl_plus:\n  evolution:\n    num_tasks: 6\n", "plus_section",
-                {"pgmorl_plus/evolution", "not a known key", "known: learner"});
+                {"pgmorl_plus/evolution", "not a known key", "known: gap_fill_iterations, learner, warmup_learner, warmup_starts"});
   expectRefused(base + "pgmorl_plus: [1]\n", "plus_list", {"pgmorl_plus", "expected a map"});
   // the rules across settings hold for its learner too: 4 x 4 steps hold fewer than 32 minibatches
   expectRefused(base + "pgmorl_plus:\n  learner:\n    steps_per_env: 4\n", "plus_rule",
@@ -498,7 +498,49 @@ TEST(Config, PgmorlPlusWarmupSettingsReplaceThoseOfItsWarmupStageOnly) {
                 {"pgmorl_plus/warmup_learner/eval_episodes", "evaluated alike"});
   expectRefused(base + "pgmorl_plus:\n  warmup_learner: 3\n", "wu_scalar", {"pgmorl_plus/warmup_learner", "expected a map"});
   expectRefused(base + "pgmorl_plus:\n  warmup:\n    gamma: 0.9\n", "wu_section",
-                {"pgmorl_plus/warmup", "not a known key", "known: learner, warmup_learner, warmup_starts"});
+                {"pgmorl_plus/warmup", "not a known key", "known: gap_fill_iterations, learner, warmup_learner, warmup_starts"});
+}
+
+// pgmorl_plus/gap_fill_iterations: iterations per task left for gap filling, for pgmorl_plus only (the
+// schedule's arithmetic is test_schedule's); out of range, or more than a profile's budget holds
+// beside the warm-up, is refused naming the keys and the profile.
+TEST(Config, PgmorlPlusGapFillingShortensItsGenerationsOnly) {
+  using pgmorl_evolution::Algorithm;
+  const std::string base = slurp(kDir + "/half_cheetah_v2.yaml");
+  ASSERT_EQ(base.find("pgmorl_plus:"), std::string::npos) << "the test needs a config without the section";
+  const std::string path = writeTemp(base + "pgmorl_plus:\n  gap_fill_iterations: 5\n", "plus_gap");
+  const auto c = loadProblemConfig(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(c.plus_gap_fill_iterations, 5);
+  EXPECT_EQ(loadProblemConfig(kDir + "/half_cheetah_v2.yaml").plus_gap_fill_iterations, 0);
+  // MO-HalfCheetah-v2's paper budget: T_total 610, m_w 80, m_t 20: 525 iterations of generations
+  const auto plus = c.run("paper", Algorithm::kPgmorlPlus);
+  EXPECT_EQ(plus.evolution.schedule.gap_fill_iters, 5);
+  EXPECT_EQ(plus.evolution.schedule.total_iters, 610);
+  EXPECT_EQ(plus.evolution.schedule.lineageIters(), 605);
+  EXPECT_EQ(plus.learner.total_iterations, 605);
+  EXPECT_EQ(plus.evolution.schedule.numGenerations(), 27);  // 26 of 20 and one of 5
+  for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kRa, Algorithm::kMoead}) {
+    const auto r = c.run("paper", a);
+    EXPECT_EQ(r.evolution.schedule.gap_fill_iters, 0);
+    EXPECT_EQ(r.evolution.schedule.lineageIters(), 610);
+  }
+  expectRefused(base + "pgmorl_plus:\n  gap_fill_iterations: -1\n", "gap_neg", {"pgmorl_plus/gap_fill_iterations", "0"});
+  expectRefused(base + "pgmorl_plus:\n  gap_fill_iterations: 2.5\n", "gap_real", {"pgmorl_plus/gap_fill_iterations"});
+  // the quick profile's 60 iterations (warm-up 30) hold 30 of gap filling, not 31; the paper's hold 31
+  const std::string big_path = writeTemp(base + "pgmorl_plus:\n  gap_fill_iterations: 31\n", "plus_gap_big");
+  const auto big = loadProblemConfig(big_path);
+  std::remove(big_path.c_str());
+  EXPECT_EQ(big.run("paper", Algorithm::kPgmorlPlus).evolution.schedule.gap_fill_iters, 31);
+  EXPECT_EQ(big.run("quick", Algorithm::kPgmorl).evolution.schedule.gap_fill_iters, 0);
+  try {
+    big.run("quick", Algorithm::kPgmorlPlus);
+    ADD_FAILURE() << "31 iterations of gap filling fit the quick budget";
+  } catch (const pgmorl_evolution::ConfigError& e) {
+    const std::string what = e.what();
+    for (const char* want : {"pgmorl_plus/gap_fill_iterations = 31", "profile_quick", "60 iterations per task"})
+      EXPECT_NE(what.find(want), std::string::npos) << what;
+  }
 }
 
 // pgmorl_plus/warmup_starts: several fresh policies per warm-up weight, for pgmorl_plus only, with the

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 
+#include "pgmorl/analysis/continuous_front.h"
 #include "pgmorl/hypervolume.h"
 #include "pgmorl/weights.h"
 #include "pgmorl_evolution/config.h"
@@ -404,6 +405,155 @@ TEST(Run, RootsEvaluatedAsTasksEqualTheInProcessStart) {
       EXPECT_EQ(std::memcmp(&a.root_objectives[k][i], &b.root_objectives[k][i], sizeof(double)), 0) << k;
   }
   EXPECT_EQ(run.selectedEnvSteps(), direct.selectedEnvSteps());
+}
+
+
+// Gap filling after the last stage (schedule.gap_fill_iters > 0), on a real tiny run: the blends are
+// the largest front gaps first (the gaps recomputed here by hand: neighbours along the first
+// objective, |dg1 - dg2| / sqrt(2) in objectives normalised over the archive), each the centre blend
+// of its two corners bit for bit, with their mean weight; no more than the budget left covers at one
+// full-length episode each; the archive afterwards is the brute-force Pareto set of the archive
+// before and the evaluated blends; every evaluation step counts and the budget is never exceeded.
+TEST(Run, GapFillingBlendsTheLargestGapsFirstWithinTheBudgetLeft) {
+  RunSettings settings = tinySettings();
+  // T_total 8: warm-up 2, 2 iterations left for gap filling, the generations get the other 4
+  settings.evo.schedule = makeSchedule(8.0 * kSteps * kEnvs, kSteps, kEnvs, 2, 2, 1, 2);
+  ASSERT_EQ(settings.evo.schedule.generation_lengths, (std::vector<int>{2, 2}));
+  settings.horizon = pgmorl_sim::problemInfo(kProblem).horizon;
+  settings.eval_episodes = 1;
+  pgmorl_evolution::Run run(settings);
+  std::vector<Task> tasks = run.start(evaluateRoot, 3);
+  EXPECT_TRUE(run.gapFillTasks(6).empty());  // not before the last stage
+  while (!tasks.empty()) {
+    const int offset = run.evolution().iterationsDone();
+    const auto base = run.reserveIds(tasks);
+    std::vector<std::optional<TaskResult>> results;
+    for (const Task& t : tasks) results.push_back(train(run, t, offset));
+    tasks = run.finishStage(tasks, base, results);
+  }
+  const uint64_t budget = run.budgetEnvSteps();
+  ASSERT_EQ(budget, 6u * kSteps * kEnvs * 8);
+  // the generations selected at most 6 tasks of 2 iterations each: at least 2 iterations per task are left
+  ASSERT_EQ(run.envSteps(), run.selectedEnvSteps());
+  ASSERT_LE(run.envSteps(), 6u * kSteps * kEnvs * 6);
+  const uint64_t horizon = static_cast<uint64_t>(settings.horizon);
+  const uint64_t evaluations = (budget - run.envSteps()) / horizon;  // >= 1536 / 500 = 3
+  ASSERT_GE(evaluations, 3u);
+  ASSERT_GE(run.evolution().archive().size(), 3u);
+
+  uint64_t evaluated_total = 0;
+  int rounds = 0;
+  std::set<std::pair<int64_t, int64_t>> tried;
+  for (int round = 0;; ++round) {
+    ASSERT_LT(round, 100);
+    // the gaps by hand, on the archive as it stands
+    auto entries = run.evolution().archive().entries();
+    std::sort(entries.begin(), entries.end(),
+              [](const pgmorl::ArchiveEntry& a, const pgmorl::ArchiveEntry& b) { return a.objectives[0] < b.objectives[0]; });
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (const auto& e : entries)
+      for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], e.objectives[k]), hi[k] = std::max(hi[k], e.objectives[k]);
+    std::vector<std::pair<double, std::pair<int64_t, int64_t>>> gaps;
+    for (std::size_t i = 0; i + 1 < entries.size(); ++i) {
+      double d[2];
+      for (int k = 0; k < 2; ++k) {
+        const double span = hi[k] > lo[k] ? hi[k] - lo[k] : 1.0;
+        d[k] = (entries[i + 1].objectives[k] - entries[i].objectives[k]) / span;
+      }
+      gaps.push_back({std::abs(d[0] - d[1]) / std::sqrt(2.0),
+                      {std::min(entries[i].id, entries[i + 1].id), std::max(entries[i].id, entries[i + 1].id)}});
+    }
+    std::sort(gaps.begin(), gaps.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+
+    const pgmorl::Front archive_before = run.evolution().archive().objectives();
+    const std::vector<int64_t> ids_before = run.evolution().archive().ids();
+    const uint64_t steps_before = run.envSteps();
+    std::size_t untried = 0;
+    for (const auto& g : gaps) untried += tried.count(g.second) == 0 && g.first > 0;
+    const std::vector<Task> fill = run.gapFillTasks(2);
+    // two blends (max_tasks) a round, fewer once the budget left or the untried gaps run short
+    const std::size_t expected = std::min<std::size_t>({2, evaluations - evaluated_total, untried});
+    ASSERT_EQ(fill.size(), expected) << "round " << round;
+    if (fill.empty()) break;
+    ++rounds;
+    std::vector<std::optional<TaskResult>> results;
+    pgmorl::Front offered;
+    std::vector<int64_t> offered_ids;
+    for (std::size_t t = 0; t < fill.size(); ++t) {
+      EXPECT_EQ(fill[t].iterations, 0);
+      EXPECT_EQ(fill[t].index, static_cast<int>(t));
+      // the largest gap of the archive as it stands that no earlier blend was made of
+      std::size_t g = 0;
+      while (g < gaps.size() && tried.count(gaps[g].second)) ++g;
+      ASSERT_LT(g, gaps.size());
+      const auto pair = gaps[g].second;
+      tried.insert(pair);
+      const StoredPolicy& a = run.policy(pair.first);
+      const StoredPolicy& b = run.policy(pair.second);
+      const StoredPolicy& blend = run.policy(fill[t].parent_policy);
+      EXPECT_TRUE(blend.state == pgmorl::analysis::blendPolicies({&a.state, &b.state}, {0.5, 0.5}))
+          << "round " << round << " task " << t << " is not the centre blend of gap " << pair.first << "-"
+          << pair.second;
+      for (int k = 0; k < 2; ++k) EXPECT_NEAR(blend.weight[k], 0.5 * (a.weight[k] + b.weight[k]), 1e-12);
+      EXPECT_EQ(blend.generation, static_cast<uint32_t>(run.stagesDone()));
+      const pgmorl_sim::EvalResult ev = pgmorl_sim::evaluate(blend.state, kProblem, 1, 3);
+      TaskResult r;
+      r.objectives.push_back(ev.mean_objectives);
+      r.states.push_back(blend.state);
+      for (uint32_t len : ev.episode_lengths) r.eval_steps += len;
+      EXPECT_EQ(r.eval_steps, horizon);  // Swimmer never ends an episode early
+      offered.push_back(ev.mean_objectives);
+      offered_ids.push_back(fill[t].parent_policy);
+      results.push_back(std::move(r));
+    }
+    if (round == 0) {
+      // a result that does not fit is refused and changes nothing
+      auto bad = results;
+      bad[1]->objectives[0].push_back(1.0);
+      EXPECT_THROW(run.finishGapFill(fill, bad), std::invalid_argument);
+      EXPECT_EQ(run.envSteps(), steps_before);
+      EXPECT_EQ(run.evolution().archive().ids(), ids_before);
+    }
+    run.finishGapFill(fill, results);
+    evaluated_total += fill.size();
+    EXPECT_EQ(run.envSteps(), steps_before + fill.size() * horizon);
+    EXPECT_LE(run.envSteps(), budget);
+    // brute force: the non-dominated points (all objectives >= 0) of before + offered
+    pgmorl::Front all = archive_before;
+    std::vector<int64_t> all_ids = ids_before;
+    all.insert(all.end(), offered.begin(), offered.end());
+    all_ids.insert(all_ids.end(), offered_ids.begin(), offered_ids.end());
+    std::set<int64_t> want;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all[i][0] < 0 || all[i][1] < 0) continue;
+      bool dominated = false;
+      for (std::size_t j = 0; j < all.size() && !dominated; ++j)
+        dominated = j != i && all[j][0] >= all[i][0] && all[j][1] >= all[i][1] &&
+                    (all[j][0] > all[i][0] || all[j][1] > all[i][1]);
+      if (!dominated) want.insert(all_ids[i]);
+    }
+    const std::vector<int64_t> got_ids = run.evolution().archive().ids();
+    EXPECT_EQ(std::set<int64_t>(got_ids.begin(), got_ids.end()), want) << "round " << round;
+    for (int64_t id : offered_ids) EXPECT_EQ(run.hasPolicy(id), want.count(id) == 1) << id;
+  }
+  EXPECT_EQ(evaluated_total, evaluations);  // Swimmer's archive has more gaps than the budget left covers
+  EXPECT_EQ(static_cast<uint64_t>(run.gapFill().candidates), evaluated_total);
+  EXPECT_EQ(run.gapFill().rounds, rounds);
+  EXPECT_EQ(run.gapFill().env_steps, evaluated_total * horizon);
+  EXPECT_GT(budget - run.envSteps(), 0u);
+  EXPECT_LT(budget - run.envSteps(), horizon);
+
+  // a run without gap filling never blends
+  pgmorl_evolution::Run plain(tinySettings());
+  std::vector<Task> t2 = plain.start(evaluateRoot, 3);
+  while (!t2.empty()) {
+    const int offset = plain.evolution().iterationsDone();
+    const auto base = plain.reserveIds(t2);
+    std::vector<std::optional<TaskResult>> results;
+    for (const Task& t : t2) results.push_back(train(plain, t, offset));
+    t2 = plain.finishStage(t2, base, results);
+  }
+  EXPECT_TRUE(plain.gapFillTasks(6).empty());
 }
 
 int main(int argc, char** argv) {

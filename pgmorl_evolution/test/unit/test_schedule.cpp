@@ -135,6 +135,41 @@ TEST(Schedule, SeveralWarmupStartsTakeTheirStepsFromTheGenerations) {
   EXPECT_THROW(makeSchedule(1e6, 2048, 4, 2, 1, 0), std::invalid_argument);
 }
 
+// Gap filling: its iterations come off the end of the generations (the budget, T_total, is the same);
+// a task's lineage, and with it the learning rate's T_total, ends where the generations do.
+TEST(Schedule, GapFillingTakesItsIterationsFromTheEndOfTheGenerations) {
+  // MO-Swimmer-v2's paper budget: T_total 244, m_w 40, m_t 10; PGMORL: 20 generations of 10 and one of 4
+  const auto plain = makeSchedule(2e6, 2048, 4, 40, 10);
+  ASSERT_EQ(plain.numGenerations(), 21);
+  EXPECT_EQ(plain.gap_fill_iters, 0);
+  const auto four = makeSchedule(2e6, 2048, 4, 40, 10, 1, 4);
+  EXPECT_EQ(four.total_iters, 244);
+  EXPECT_EQ(four.gap_fill_iters, 4);
+  EXPECT_EQ(four.generation_lengths, std::vector<int>(20, 10));  // the short last generation is gone
+  EXPECT_EQ(four.lineageIters(), 240);
+  const auto nine = makeSchedule(2e6, 2048, 4, 40, 10, 1, 9);  // 195 iterations: 19 of 10 and one of 5
+  ASSERT_EQ(nine.numGenerations(), 20);
+  EXPECT_EQ(nine.generation_lengths.back(), 5);
+  EXPECT_EQ(nine.lineageIters(), 235);
+  // with two warm-up starts: 244 - 80 - 4 = 160 iterations of generations
+  const auto both = makeSchedule(2e6, 2048, 4, 40, 10, 2, 4);
+  EXPECT_EQ(both.generation_lengths, std::vector<int>(16, 10));
+  EXPECT_EQ(both.lineageIters(), 200);
+  // everything after the warm-up: no generations; one iteration more does not fit, nor does a negative count
+  const auto all = makeSchedule(2e6, 2048, 4, 40, 10, 1, 204);
+  EXPECT_TRUE(all.generation_lengths.empty());
+  EXPECT_EQ(all.lineageIters(), 40);
+  try {
+    makeSchedule(2e6, 2048, 4, 40, 10, 1, 205);
+    ADD_FAILURE() << "205 iterations of gap filling fit";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("205 iterations of gap filling"), std::string::npos) << what;
+    EXPECT_NE(what.find("244 iterations per task"), std::string::npos) << what;
+  }
+  EXPECT_THROW(makeSchedule(2e6, 2048, 4, 40, 10, 1, -1), std::invalid_argument);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
