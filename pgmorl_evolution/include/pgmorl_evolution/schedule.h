@@ -15,7 +15,9 @@ struct Schedule {
   // warmup_starts x warmup_iters iterations of the per-task budget, so the generations get the rest.
   int warmup_starts = 1;
   // iterations per task left out at the end of the generations: their env steps evaluate blended
-  // policies after the last generation instead (Run::gapFillTasks). 0: PGMORL's schedule.
+  // policies after the last generation instead (Run::gapFillTasks). 0: PGMORL's schedule. The
+  // learning rate keeps the schedule of the run without gap filling (lineageIters), so that every
+  // stage up to the last is that run's stage.
   int gap_fill_iters = 0;
   std::vector<int> generation_lengths;  // evolutionary generations, in order [iterations]
 
@@ -23,8 +25,8 @@ struct Schedule {
   // Iteration counter at the end of stage s (s = 0 warm-up, s = g + 1 generation g): the
   // reference's output folder names (e.g. 80, 100, ..., 610).
   std::vector<int> stageEnds() const;
-  // Iterations of a task's lineage from a root to the last stage's end (stageEnds().back()): the
-  // learning-rate schedule's T_total. total_iters when warmup_starts is 1.
+  // Iterations of a task's lineage from a root to the last stage's end (stageEnds().back()) plus
+  // gap_fill_iters: the learning-rate schedule's T_total. total_iters when warmup_starts is 1.
   int lineageIters() const;
 };
 

@@ -13,7 +13,9 @@ std::vector<int> Schedule::stageEnds() const {
   return ends;
 }
 
-int Schedule::lineageIters() const { return stageEnds().back(); }
+// gap filling stops the generations early but keeps the learning rate where the run without it has
+// it, so that the two runs are the same up to the gap filling
+int Schedule::lineageIters() const { return stageEnds().back() + gap_fill_iters; }
 
 Schedule makeSchedule(double num_env_steps, int num_steps, int num_processes, int warmup_iter,
                       int update_iter, int warmup_starts, int gap_fill_iters) {

@@ -546,7 +546,9 @@ TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
 }
 
 // pgmorl_plus/gap_fill_iterations on real MuJoCo envs: the generations leave 2 of the 10 iterations
-// per task, and after the last one the learners evaluate blends of neighbouring archive points with
+// per task, their stages being those of the run without gap filling byte for byte (but for the selection
+// that follows the last of them), and after the last
+// one the learners evaluate blends of neighbouring archive points with
 // those env steps (never more than the budget); the archive is then the brute-force Pareto set of the
 // last stage's archive and the blends' evaluations; each blend in the manifest, evaluated again here
 // from its policy file, gives the manifest's objectives; and a resume of the finished run fills the
@@ -586,6 +588,33 @@ TEST(RunLoopLocal, PgmorlPlusGapFillingEvaluatesBlendsWithTheBudgetLeft) {
     EXPECT_TRUE(r.log.has("(gap filling)"));
     ASSERT_FALSE(r.log.stages.empty());
     EXPECT_EQ(r.log.stages.back().stage, static_cast<uint32_t>(stages));  // the filled archive is published
+  }
+  // up to its last generation the run is the run without gap filling (the learning rate keeps that
+  // run's schedule): its stage folders are byte for byte the same, but for the selection after the last
+  {
+    ProblemConfig plain_c = c;
+    plain_c.plus_gap_fill_iterations = 0;
+    NodeSettings plain_s = s;
+    const fs::path plain_dir = scratch("gap_fill_plain");
+    plain_s.output_dir = plain_dir.string();
+    StartedRun plain(makeNodeParams(plain_c, plain_s));
+    while (plain.loop.step()) {
+    }
+    plain.loop.finish();
+    int compared = 0;
+    for (int stage_end : {kWarmup, kWarmup + kUpdate, kWarmup + 2 * kUpdate}) {
+      const fs::path a = dir / std::to_string(stage_end), b = plain_dir / std::to_string(stage_end);
+      ASSERT_EQ(files(a), files(b)) << stage_end;
+      for (const std::string& f : files(a)) {
+        // the last stage's elites/ are the selection of a next generation, which only the plain run makes
+        if (stage_end == kWarmup + 2 * kUpdate && f.rfind("elites/", 0) == 0) continue;
+        EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << stage_end << "/" << f << " differs";
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 10);
+    EXPECT_TRUE(fs::exists(plain_dir / std::to_string(kTotal)));  // its last generation, which gap filling replaces
+    EXPECT_FALSE(fs::exists(dir / std::to_string(kTotal)));
   }
   // the six roots' evaluations come first, then one per blend
   ASSERT_GT(ev.evaluations.size(), 6u);

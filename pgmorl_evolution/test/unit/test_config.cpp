@@ -501,7 +501,8 @@ TEST(Config, PgmorlPlusWarmupSettingsReplaceThoseOfItsWarmupStageOnly) {
                 {"pgmorl_plus/warmup", "not a known key", "known: gap_fill_iterations, learner, warmup_learner, warmup_starts"});
 }
 
-// pgmorl_plus/gap_fill_iterations: iterations per task left for gap filling, for pgmorl_plus only (the
+// pgmorl_plus/gap_fill_iterations: iterations per task left for gap filling, for pgmorl_plus only, the
+// learning rate's schedule unchanged (the
 // schedule's arithmetic is test_schedule's); out of range, or more than a profile's budget holds
 // beside the warm-up, is refused naming the keys and the profile.
 TEST(Config, PgmorlPlusGapFillingShortensItsGenerationsOnly) {
@@ -517,8 +518,9 @@ TEST(Config, PgmorlPlusGapFillingShortensItsGenerationsOnly) {
   const auto plus = c.run("paper", Algorithm::kPgmorlPlus);
   EXPECT_EQ(plus.evolution.schedule.gap_fill_iters, 5);
   EXPECT_EQ(plus.evolution.schedule.total_iters, 610);
-  EXPECT_EQ(plus.evolution.schedule.lineageIters(), 605);
-  EXPECT_EQ(plus.learner.total_iterations, 605);
+  EXPECT_EQ(plus.evolution.schedule.stageEnds().back(), 605);
+  EXPECT_EQ(plus.evolution.schedule.lineageIters(), 610);  // the learning rate as without gap filling
+  EXPECT_EQ(plus.learner.total_iterations, 610);
   EXPECT_EQ(plus.evolution.schedule.numGenerations(), 27);  // 26 of 20 and one of 5
   for (Algorithm a : {Algorithm::kPgmorl, Algorithm::kRa, Algorithm::kMoead}) {
     const auto r = c.run("paper", a);

@@ -136,7 +136,8 @@ TEST(Schedule, SeveralWarmupStartsTakeTheirStepsFromTheGenerations) {
 }
 
 // Gap filling: its iterations come off the end of the generations (the budget, T_total, is the same);
-// a task's lineage, and with it the learning rate's T_total, ends where the generations do.
+// the learning rate's T_total stays that of the run without gap filling, so that the generations left
+// are that run's own.
 TEST(Schedule, GapFillingTakesItsIterationsFromTheEndOfTheGenerations) {
   // MO-Swimmer-v2's paper budget: T_total 244, m_w 40, m_t 10; PGMORL: 20 generations of 10 and one of 4
   const auto plain = makeSchedule(2e6, 2048, 4, 40, 10);
@@ -146,19 +147,23 @@ TEST(Schedule, GapFillingTakesItsIterationsFromTheEndOfTheGenerations) {
   EXPECT_EQ(four.total_iters, 244);
   EXPECT_EQ(four.gap_fill_iters, 4);
   EXPECT_EQ(four.generation_lengths, std::vector<int>(20, 10));  // the short last generation is gone
-  EXPECT_EQ(four.lineageIters(), 240);
+  EXPECT_EQ(four.stageEnds().back(), 240);
+  EXPECT_EQ(four.lineageIters(), 244);
   const auto nine = makeSchedule(2e6, 2048, 4, 40, 10, 1, 9);  // 195 iterations: 19 of 10 and one of 5
   ASSERT_EQ(nine.numGenerations(), 20);
   EXPECT_EQ(nine.generation_lengths.back(), 5);
-  EXPECT_EQ(nine.lineageIters(), 235);
+  EXPECT_EQ(nine.stageEnds().back(), 235);
+  EXPECT_EQ(nine.lineageIters(), 244);
   // with two warm-up starts: 244 - 80 - 4 = 160 iterations of generations
   const auto both = makeSchedule(2e6, 2048, 4, 40, 10, 2, 4);
   EXPECT_EQ(both.generation_lengths, std::vector<int>(16, 10));
-  EXPECT_EQ(both.lineageIters(), 200);
+  EXPECT_EQ(both.stageEnds().back(), 200);
+  EXPECT_EQ(both.lineageIters(), 204);  // as with two starts alone
   // everything after the warm-up: no generations; one iteration more does not fit, nor does a negative count
   const auto all = makeSchedule(2e6, 2048, 4, 40, 10, 1, 204);
   EXPECT_TRUE(all.generation_lengths.empty());
-  EXPECT_EQ(all.lineageIters(), 40);
+  EXPECT_EQ(all.stageEnds().back(), 40);
+  EXPECT_EQ(all.lineageIters(), 244);
   try {
     makeSchedule(2e6, 2048, 4, 40, 10, 1, 205);
     ADD_FAILURE() << "205 iterations of gap filling fit";
