@@ -556,6 +556,119 @@ TEST(Run, GapFillingBlendsTheLargestGapsFirstWithinTheBudgetLeft) {
   EXPECT_TRUE(plain.gapFillTasks(6).empty());
 }
 
+// Gap filling with three objectives on a real tiny MO-Hopper-v3 run (whose episodes end when the
+// hopper falls, so the steps are counted as they come): the blends are centroid blends of three archive members (found by
+// brute force over every triple), a round never asks more evaluations than the budget left covers at
+// full episode length, the env steps grow by the episodes' actual lengths, the archive after each
+// round is the brute-force Pareto set, and blending stops only when the budget or the untried
+// triangles run out.
+TEST(Run, GapFillingWithThreeObjectivesCountsTheStepsEpisodesTake) {
+  const char* problem = "MO-Hopper-v3";
+  const auto& info = pgmorl_sim::problemInfo(problem);
+  RunSettings st;
+  st.problem = problem;
+  st.evo = pgmorl_evolution::loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/hopper_v3.yaml").evolution;
+  st.evo.algorithm = Algorithm::kPgmorl;
+  st.evo.seed = 3;
+  st.evo.selection_threads = 1;
+  constexpr int kHopperSteps = 512;  // policies that differ enough to leave several archive points
+  st.evo.schedule = makeSchedule(6.0 * kHopperSteps * kEnvs, kHopperSteps, kEnvs, 3, 1, 1, 2);  // warm-up 3, 1 generation, 2 left
+  st.shape = pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64};
+  st.steps_per_env = kHopperSteps;
+  st.num_envs = kEnvs;
+  st.eval_episodes = 1;
+  st.horizon = info.horizon;
+  st.objective_names = info.objective_names;
+  pgmorl_evolution::Run run(st);
+  const auto eval = [&](const pgmorl::PolicyState& p) { return pgmorl_sim::evaluate(p, problem, 1, 3); };
+  std::vector<Task> tasks = run.start([&](const pgmorl::PolicyState& p) { return eval(p).mean_objectives; }, 3);
+  while (!tasks.empty()) {
+    const int offset = run.evolution().iterationsDone();
+    const auto base = run.reserveIds(tasks);
+    std::vector<std::optional<TaskResult>> results;
+    for (const Task& t : tasks) {
+      pgmorl_learner::MopgConfig cfg;
+      cfg.total_iterations = run.settings().evo.schedule.lineageIters();
+      cfg.steps_per_env = kHopperSteps;
+      cfg.num_envs = kEnvs;
+      pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(problem, kEnvs, 3000 + t.index);
+      pgmorl_learner::MopgLearner learner(cfg, run.policy(t.parent_policy).state, t.weight, 3000 + t.index,
+                                          sim.rollout, sim.evaluate);
+      TaskResult r;
+      for (int i = 0; i < t.iterations; ++i) {
+        const auto rep = learner.iterate(static_cast<uint32_t>(offset + i));
+        r.objectives.push_back(rep.objectives);
+        r.states.push_back(learner.state());
+        r.env_steps += rep.env_steps;
+      }
+      results.push_back(std::move(r));
+    }
+    tasks = run.finishStage(tasks, base, results);
+  }
+  const uint64_t budget = run.budgetEnvSteps(), horizon = static_cast<uint64_t>(info.horizon);
+  ASSERT_GE(run.evolution().archive().size(), 4u) << "too few archive points for triangles";
+  int rounds = 0;
+  for (;; ++rounds) {
+    ASSERT_LT(rounds, 1000);
+    const uint64_t left = budget - run.envSteps();
+    const auto entries = run.evolution().archive().entries();
+    const std::vector<Task> fill = run.gapFillTasks(4);
+    EXPECT_LE(fill.size() * horizon, left);
+    if (fill.empty()) break;
+    std::vector<std::optional<TaskResult>> results;
+    pgmorl::Front all = run.evolution().archive().objectives();
+    std::vector<int64_t> all_ids = run.evolution().archive().ids();
+    uint64_t steps = 0;
+    for (const Task& t : fill) {
+      const pgmorl::PolicyState& blend = run.policy(t.parent_policy).state;
+      if (rounds == 0) {
+        bool found = false;  // the centroid of some three archive members
+        for (std::size_t a = 0; a < entries.size() && !found; ++a)
+          for (std::size_t b = a + 1; b < entries.size() && !found; ++b)
+            for (std::size_t c = b + 1; c < entries.size() && !found; ++c)
+            {
+              // corners in ascending id order, as the run blends them (float sums depend on the order)
+              std::vector<int64_t> tri = {entries[a].id, entries[b].id, entries[c].id};
+              std::sort(tri.begin(), tri.end());
+              found = blend == pgmorl::analysis::blendPolicies(
+                                   {&run.policy(tri[0]).state, &run.policy(tri[1]).state, &run.policy(tri[2]).state},
+                                   {1.0 / 3, 1.0 / 3, 1.0 / 3});
+            }
+        EXPECT_TRUE(found) << "blend " << t.parent_policy << " is no centroid of three archive members";
+      }
+      const pgmorl_sim::EvalResult ev = eval(blend);
+      TaskResult r;
+      r.objectives.push_back(ev.mean_objectives);
+      r.states.push_back(blend);
+      for (uint32_t len : ev.episode_lengths) r.eval_steps += len;
+      EXPECT_LE(r.eval_steps, horizon);
+      steps += r.eval_steps;
+      all.push_back(ev.mean_objectives);
+      all_ids.push_back(t.parent_policy);
+      results.push_back(std::move(r));
+    }
+    const uint64_t before = run.envSteps();
+    run.finishGapFill(fill, results);
+    EXPECT_EQ(run.envSteps(), before + steps);
+    std::set<int64_t> want;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (std::any_of(all[i].begin(), all[i].end(), [](double v) { return v < 0; })) continue;
+      bool dominated = false;
+      for (std::size_t j = 0; j < all.size() && !dominated; ++j) {
+        bool ge = true, gt = false;
+        for (int k = 0; k < 3; ++k) ge = ge && all[j][k] >= all[i][k], gt = gt || all[j][k] > all[i][k];
+        dominated = j != i && ge && gt;
+      }
+      if (!dominated) want.insert(all_ids[i]);
+    }
+    const auto ids = run.evolution().archive().ids();
+    EXPECT_EQ(std::set<int64_t>(ids.begin(), ids.end()), want) << "round " << rounds;
+  }
+  EXPECT_GT(rounds, 0);
+  EXPECT_LE(run.envSteps(), budget);
+  EXPECT_EQ(run.gapFill().rounds, rounds);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
