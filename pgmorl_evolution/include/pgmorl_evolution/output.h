@@ -24,6 +24,11 @@ namespace pgmorl_evolution {
 // Returns the stage folder. Throws std::runtime_error naming the path on an I/O failure.
 std::string writeStageFiles(const std::string& root, const Evolution& evo);
 
+// After gap filling: <root>/<stageEnds().back() + gap_fill_iters>/ep/objs.txt, the filled archive (so
+// that learning curves end with it, at the iteration count whose env steps it spent), and
+// gap_fill/blends.txt there, every blend's objectives in evaluation order. Returns the folder.
+std::string writeGapFillFiles(const std::string& root, const Run& run);
+
 // Creates a folder and its parents. Throws std::runtime_error naming it.
 void makeDirs(const std::string& path);
 

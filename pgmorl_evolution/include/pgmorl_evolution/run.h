@@ -128,6 +128,7 @@ class Run {
     int candidates = 0;      // blends evaluated
     int admitted = 0;        // blends in the archive when their round ended
     uint64_t env_steps = 0;  // env steps of their evaluations
+    pgmorl::Front evaluated; // every blend's objectives, in the order they were evaluated
   };
   const GapFillCounts& gapFill() const { return gap_; }
 

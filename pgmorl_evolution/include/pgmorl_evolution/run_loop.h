@@ -85,7 +85,7 @@ class RunLoop {
   bool step();
   // With gap filling (schedule.gap_fill_iters > 0) first the blends of Run::gapFillTasks, evaluated
   // by the learners round by round (num_tasks per round) until it has none left, and the filled
-  // archive reported as the stage after the last. Then the archive's policies and the run summary;
+  // archive written (writeGapFillFiles) and reported as the stage after the last. Then the archive's policies and the run summary;
   // the last log line says where they are. Gap filling is not checkpointed: it depends only on the
   // last stage's state, so a resume after it (or during it) does it again and ends with the same files.
   void finish();

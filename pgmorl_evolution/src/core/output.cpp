@@ -85,6 +85,14 @@ std::string writeStageFiles(const std::string& root, const Evolution& evo) {
   return dir.string();
 }
 
+std::string writeGapFillFiles(const std::string& root, const Run& run) {
+  const Schedule& s = run.settings().evo.schedule;
+  const std::filesystem::path dir = std::filesystem::path(root) / std::to_string(s.stageEnds().back() + s.gap_fill_iters);
+  writeFrontFile(dir / "ep" / "objs.txt", run.evolution().archive().objectives());
+  writeFrontFile(dir / "gap_fill" / "blends.txt", run.gapFill().evaluated);
+  return dir.string();
+}
+
 void makeDirs(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(path, ec);

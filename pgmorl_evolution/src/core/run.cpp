@@ -325,6 +325,7 @@ void Run::finishGapFill(const std::vector<Task>& tasks, std::vector<std::optiona
     env_steps_ += results[t]->eval_steps;
     gap_.env_steps += results[t]->eval_steps;
     ++gap_.candidates;
+    gap_.evaluated.push_back(results[t]->objectives.front());
     evaluated.push_back({tasks[t].parent_policy, results[t]->objectives.front()});
   }
   evo_.admit(evaluated);

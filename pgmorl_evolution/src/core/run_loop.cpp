@@ -241,6 +241,7 @@ void RunLoop::fillGaps() {
     ++round_stage;
   }
   const Run::GapFillCounts& g = run_.gapFill();
+  writeGapFillFiles(p_.output_dir, run_);
   log(L::kInfo, format("gap filling done in %.1f s: %d blends in %d rounds, %d of them in the archive at their "
                        "round's end, %lu env steps",
                        secondsSince(t0), g.candidates, g.rounds, g.admitted, static_cast<unsigned long>(g.env_steps)));

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "pgmorl/front_io.h"
 #include "pgmorl_evolution/checkpoint.h"
 #include "pgmorl_evolution/config.h"
 #include "pgmorl_evolution/local_learner.h"
@@ -613,8 +614,7 @@ TEST(RunLoopLocal, PgmorlPlusGapFillingEvaluatesBlendsWithTheBudgetLeft) {
       }
     }
     EXPECT_GT(compared, 10);
-    EXPECT_TRUE(fs::exists(plain_dir / std::to_string(kTotal)));  // its last generation, which gap filling replaces
-    EXPECT_FALSE(fs::exists(dir / std::to_string(kTotal)));
+    EXPECT_TRUE(fs::exists(plain_dir / std::to_string(kTotal) / "elites"));  // its last generation
   }
   // the six roots' evaluations come first, then one per blend
   ASSERT_GT(ev.evaluations.size(), 6u);
@@ -644,6 +644,34 @@ TEST(RunLoopLocal, PgmorlPlusGapFillingEvaluatesBlendsWithTheBudgetLeft) {
     EXPECT_EQ(again.mean_objectives, manifest[i]) << files[i];
   }
   EXPECT_GT(admitted, 0) << "no blend entered the archive";
+  // the gap filling's folder at the budget's iteration count: the filled archive and every blend, as
+  // six-decimal text (the learning curve's last point)
+  EXPECT_EQ(::files(dir / std::to_string(kTotal)), (std::set<std::string>{"ep/objs.txt", "gap_fill/blends.txt"}));
+  const auto sixDecimals = [](const pgmorl::Front& f) {
+    std::ostringstream o;
+    pgmorl::writeFront(o, f, 6);
+    return o.str();
+  };
+  {
+    // the file is in task order, the recorder's list in the order the learners finished
+    const auto sortedLines = [](const std::string& text) {
+      std::multiset<std::string> out;
+      std::istringstream in(text);
+      for (std::string l; std::getline(in, l);) out.insert(l);
+      return out;
+    };
+    EXPECT_EQ(sortedLines(slurp(dir / std::to_string(kTotal) / "gap_fill" / "blends.txt")), sortedLines(sixDecimals(blends)));
+  }
+  {
+    std::ifstream in(dir / std::to_string(kTotal) / "ep" / "objs.txt");
+    const pgmorl::Front filled = pgmorl::parseFront(in, "objs.txt");
+    std::ostringstream want;
+    pgmorl::writeFront(want, manifest, 6);
+    std::istringstream back(want.str());
+    const pgmorl::Front rounded = pgmorl::parseFront(back, "manifest");
+    EXPECT_EQ(std::set<pgmorl::Objectives>(filled.begin(), filled.end()),
+              std::set<pgmorl::Objectives>(rounded.begin(), rounded.end()));
+  }
   // a resume of the finished run does the gap filling again, to the same files
   const std::string manifest_bytes = slurp(dir / "policies" / "manifest.csv");
   const std::string summary_first = summaryWithout(dir / "run_summary.txt", {"wall_seconds", "lost_learners"});
