@@ -4,6 +4,8 @@
 // refusals of messages that do not fit.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
@@ -147,8 +149,41 @@ TEST(EvolutionConversions, TaskResultRoundTripIsBitExact)
       EXPECT_TRUE(back.states[i] == r.states[i]);
     }
     EXPECT_EQ(back.env_steps, r.env_steps);
+    EXPECT_EQ(back.eval_steps, r.eval_steps);
     // and it still fits its task
     EXPECT_EQ(fixture().run.checkResult(fixture().tasks[2], back), "");
+  }
+}
+
+// A learner's snapshots carry their evaluation episodes' lengths: the result's eval_steps is their sum
+// (gap filling counts them against the budget), and a length that is no step count is refused.
+TEST(EvolutionConversions, EvaluationStepsAreTheSnapshotsEpisodeLengths)
+{
+  pgmorl_msgs::TaskResult msg;
+  toMsg(fixture().results[0], msg);
+  ASSERT_EQ(msg.snapshots.size(), 2u);
+  msg.snapshots[0].episode_lengths = { 500, 123 };
+  msg.snapshots[1].episode_lengths = { 77 };
+  for (const auto& back : { fromMsg(msg), fromMsg(throughWire(msg)) })
+    EXPECT_EQ(back.eval_steps, 700u);
+  TaskResult r = fixture().results[0];
+  r.eval_steps = 1234;
+  pgmorl_msgs::TaskResult again;
+  toMsg(r, again);
+  EXPECT_EQ(fromMsg(again).eval_steps, 1234u);
+  for (double bad_len : { 0.0, -3.0, 2.5, std::nan("") })
+  {
+    auto bad = msg;
+    bad.snapshots[1].episode_lengths = { bad_len };
+    try
+    {
+      fromMsg(bad);
+      ADD_FAILURE() << "accepted an episode length of " << bad_len;
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("iteration 2: episode_lengths[0]"), std::string::npos) << e.what();
+    }
   }
 }
 

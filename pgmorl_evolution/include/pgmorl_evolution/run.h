@@ -123,6 +123,9 @@ class Run {
   // std::invalid_argument and nothing changed): every evaluation's env steps count against the budget,
   // the blends enter the archive by its rule, and those it does not keep are dropped.
   void finishGapFill(const std::vector<Task>& tasks, std::vector<std::optional<TaskResult>> results);
+  // checkResult, and for a gap-filling evaluation also at least one step per evaluation episode (its
+  // steps are counted against the budget, so a result that reports none could never end the gap filling)
+  std::string checkGapFillResult(const Task& t, const TaskResult& r) const;
   struct GapFillCounts {
     int rounds = 0;          // gapFillTasks calls that returned tasks
     int candidates = 0;      // blends evaluated

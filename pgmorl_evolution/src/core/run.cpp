@@ -305,6 +305,17 @@ std::vector<Task> Run::gapFillTasks(int max_tasks) {
   return tasks;
 }
 
+std::string Run::checkGapFillResult(const Task& t, const TaskResult& r) const {
+  std::string why = checkResult(t, r);
+  if (!why.empty()) return why;
+  const uint64_t episodes = static_cast<uint64_t>(std::max(1, s_.eval_episodes));
+  if (r.eval_steps < episodes || r.eval_steps > episodes * static_cast<uint64_t>(std::max(1, s_.horizon)))
+    return "gap-filling evaluation of policy " + std::to_string(t.parent_policy) + " reports " +
+           std::to_string(r.eval_steps) + " evaluation steps for " + std::to_string(episodes) +
+           " episode(s) of at most " + std::to_string(s_.horizon) + " steps";
+  return "";
+}
+
 void Run::finishGapFill(const std::vector<Task>& tasks, std::vector<std::optional<TaskResult>> results) {
   if (results.size() != tasks.size())
     throw std::invalid_argument("Run::finishGapFill: " + std::to_string(results.size()) + " results for " +
@@ -313,7 +324,7 @@ void Run::finishGapFill(const std::vector<Task>& tasks, std::vector<std::optiona
     if (tasks[t].iterations != 0 || !hasPolicy(tasks[t].parent_policy))
       throw std::invalid_argument("Run::finishGapFill: task " + std::to_string(t) + " is not a gap-filling evaluation");
     if (!results[t]) continue;
-    const std::string why = checkResult(tasks[t], *results[t]);
+    const std::string why = checkGapFillResult(tasks[t], *results[t]);
     if (!why.empty()) throw std::invalid_argument("Run::finishGapFill: task " + std::to_string(t) + ": " + why);
   }
   std::vector<Snapshot> evaluated;

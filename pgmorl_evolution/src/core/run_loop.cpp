@@ -279,7 +279,7 @@ std::vector<std::optional<TaskResult>> RunLoop::runStage(const std::vector<Task>
     return pool_->runStage(
         tasks, stage,
         [&](const Task& t, const TaskResult& r) {
-          std::string why = run_.checkResult(t, r);
+          std::string why = evaluations && stage > 0 ? run_.checkGapFillResult(t, r) : run_.checkResult(t, r);
           if (!why.empty()) return name_ + ": " + why;
           ++finished;
           stage_steps += r.env_steps;

@@ -1,5 +1,6 @@
 #include <pgmorl_evolution/ros/conversions.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +32,9 @@ void toMsg(const TaskResult& in, pgmorl_msgs::TaskResult& out, uint32_t first_gl
     pgmorl::toMsg(in.states[i], s.policy);
     out.snapshots.push_back(std::move(s));
   }
+  // the struct keeps only the evaluation steps' sum: it travels as the last snapshot's one length
+  if (in.eval_steps > 0 && !out.snapshots.empty())
+    out.snapshots.back().episode_lengths = { static_cast<double>(in.eval_steps) };
   out.env_steps = in.env_steps;
   pgmorl_learner::toMsg(in.timing, out.timing);
 }
@@ -46,6 +50,15 @@ TaskResult fromMsg(const pgmorl_msgs::TaskResult& in)
       bad("TaskResult snapshot of iteration " + std::to_string(sn.iteration) + " lacks its policy state");
     r.objectives.push_back(sn.objectives);
     r.states.push_back(pgmorl::fromMsg(sn.policy));
+    // gap filling counts these steps against the budget: each must be a whole, positive step count
+    for (std::size_t k = 0; k < sn.episode_lengths.size(); ++k)
+    {
+      const double len = sn.episode_lengths[k];
+      if (!(len >= 1.0 && len <= 1e12 && std::floor(len) == len))
+        bad("TaskResult snapshot of iteration " + std::to_string(sn.iteration) + ": episode_lengths[" +
+            std::to_string(k) + "] = " + std::to_string(len) + " is not a step count");
+      r.eval_steps += static_cast<uint64_t>(len);
+    }
   }
   return r;
 }

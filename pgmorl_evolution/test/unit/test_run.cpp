@@ -511,6 +511,15 @@ TEST(Run, GapFillingBlendsTheLargestGapsFirstWithinTheBudgetLeft) {
       auto bad = results;
       bad[1]->objectives[0].push_back(1.0);
       EXPECT_THROW(run.finishGapFill(fill, bad), std::invalid_argument);
+      // so is one that reports no evaluation steps (it would cost the budget nothing), or more than its
+      // episodes can take
+      for (uint64_t steps : {uint64_t{0}, horizon + 1}) {
+        auto uncounted = results;
+        uncounted[0]->eval_steps = steps;
+        EXPECT_NE(run.checkGapFillResult(fill[0], *uncounted[0]).find("evaluation steps"), std::string::npos);
+        EXPECT_EQ(run.checkResult(fill[0], *uncounted[0]), "");  // a plain evaluation does not count them
+        EXPECT_THROW(run.finishGapFill(fill, uncounted), std::invalid_argument);
+      }
       EXPECT_EQ(run.envSteps(), steps_before);
       EXPECT_EQ(run.evolution().archive().ids(), ids_before);
     }
