@@ -42,3 +42,4 @@ learner:                     # pgmorl_learner::MopgConfig, sent to the learners 
 pgmorl_plus:                 # algorithm:=pgmorl_plus only (docs/BEYOND.md); the other algorithms ignore this section
   learner:                   # settings that replace learner/'s, the rest is learner/'s
     gamma: 0.9999            # a nearly undiscounted return: PPO at 0.995 settles on a slow stroke in some seeds
+  gap_fill_iterations: 4     # the last, 4-iteration generation becomes 393 evaluations of blends that fill the front's gaps

@@ -76,9 +76,17 @@ std::string runLaunch(const std::string& problem, const std::string& algorithm, 
   EXPECT_EQ(kv.at("problem"), registry_name);
   EXPECT_EQ(kv.at("algorithm"), algorithm);
   // every selected task ran to its end; the selection may hand out fewer than num_tasks tasks when
-  // candidates run out (as the reference does), so the budget is an upper bound
-  EXPECT_EQ(kv.at("env_steps"), kv.at("selected_env_steps")) << problem;
+  // candidates run out (as the reference does), so the budget is an upper bound. A run with gap filling
+  // (the shipped swimmer config's pgmorl_plus) adds its blends' evaluations, within what the tasks left.
+  const bool gap_fill = kv.count("gap_fill_env_steps") != 0;
+  const unsigned long long gap_steps = gap_fill ? std::stoull(kv.at("gap_fill_env_steps")) : 0;
+  EXPECT_EQ(std::stoull(kv.at("env_steps")), std::stoull(kv.at("selected_env_steps")) + gap_steps) << problem;
   EXPECT_LE(std::stoull(kv.at("env_steps")), std::stoull(kv.at("budget_env_steps"))) << problem;
+  if (gap_fill)
+  {
+    EXPECT_GT(std::stoi(kv.at("gap_fill_candidates")), 0) << problem << " " << algorithm;
+    EXPECT_GT(gap_steps, 0u);
+  }
   EXPECT_EQ(kv.at("failed_tasks"), "0");
   // Humanoid's and Ant's objectives can be negative for a fresh policy (energy; a velocity term larger
   // than the alive bonus): whether anything is in the first quadrant after this tiny warm-up depends on
@@ -90,7 +98,14 @@ std::string runLaunch(const std::string& problem, const std::string& algorithm, 
   {
     EXPECT_GT(archived, 0) << problem;
   }
-  EXPECT_EQ(std::stoi(kv.at("stages")), archived > 0 ? 3 : 1) << problem << " (archive " << archived << ")";
+  // the tiny profile's 6 iterations: warm-up 2 and 2 generations of 2; the shipped swimmer config's gap
+  // filling (4 iterations) leaves the warm-up alone, and its archive in the folder at iteration 6
+  EXPECT_EQ(std::stoi(kv.at("stages")), archived > 0 && !gap_fill ? 3 : 1) << problem << " (archive " << archived << ")";
+  if (gap_fill)
+  {
+    EXPECT_TRUE(std::ifstream(out + "/6/ep/objs.txt").good()) << out;
+    EXPECT_TRUE(std::ifstream(out + "/6/gap_fill/blends.txt").good()) << out;
+  }
   return out;
 }
 }  // namespace
@@ -114,7 +129,8 @@ TEST(AllLaunchFiles, TheRunLaunchFileTakesTheProblem)
 
 TEST(AllLaunchFiles, EveryOtherAlgorithmRunsAtNodeLevel)
 {
-  // the baselines, and pgmorl_plus with the shipped swimmer config's pgmorl_plus section
+  // the baselines, and pgmorl_plus with the shipped swimmer config's pgmorl_plus section (its discount
+  // and its gap filling, whose blends the learner_nodes evaluate)
   for (const char* a : { "ra", "pfa", "moead", "random", "pgmorl_plus" })
     runLaunch("swimmer_v2", a, "MO-Swimmer-v2");
   // its run folder keeps the config whose pgmorl_plus section its tasks were trained with

@@ -47,6 +47,8 @@ ProblemConfig tinyConfig() {
   b.steps_per_env = kSteps;
   b.num_envs = kEnvs;
   c.profiles["tiny"] = b;
+  // the shipped section's gap filling would take 4 of these 10 iterations; the tests that are about it set it
+  c.plus_gap_fill_iterations = 0;
   return c;
 }
 

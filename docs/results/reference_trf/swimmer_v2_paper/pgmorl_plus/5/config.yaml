@@ -39,3 +39,4 @@ learner:
 pgmorl_plus:
   learner:
     gamma: 0.99990000000000001
+  gap_fill_iterations: 4
