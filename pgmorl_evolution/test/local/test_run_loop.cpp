@@ -52,6 +52,18 @@ ProblemConfig tinyConfig() {
   return c;
 }
 
+// The node settings of the tiny profile, seed 5, on two in-process learners (output folder and algorithm
+// are the test's).
+NodeSettings tinySettings() {
+  NodeSettings s;
+  s.profile = "tiny";
+  s.seed = 5;
+  s.server_timeout = 60.0;
+  s.lost_timeout = 0.3;  // a dead in-process learner is noticed at once
+  for (int k = 0; k < 2; ++k) s.learners.push_back("local_" + std::to_string(k));
+  return s;
+}
+
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("pgmorl_run_loop_" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
@@ -477,12 +489,7 @@ TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
   c.learner.lr_decay_ratio = 0.0;
   c.plus_learner = c.learner;
   c.plus_warmup_starts = 2;
-  NodeSettings s;
-  s.profile = "tiny";
-  s.seed = 5;
-  s.server_timeout = 60.0;
-  s.lost_timeout = 0.3;
-  for (int k = 0; k < 2; ++k) s.learners.push_back("local_" + std::to_string(k));
+  NodeSettings s = tinySettings();
   // PGMORL with this config: one start, whatever the section says
   s.algorithm = "pgmorl";
   s.output_dir = scratch("starts_pgmorl").string();
@@ -559,13 +566,8 @@ TEST(RunLoopLocal, PgmorlPlusWarmupStartsTrainMoreRootsWithinTheBudget) {
 TEST(RunLoopLocal, PgmorlPlusGapFillingEvaluatesBlendsWithTheBudgetLeft) {
   ProblemConfig c = tinyConfig();
   c.plus_gap_fill_iterations = 2;
-  NodeSettings s;
-  s.profile = "tiny";
-  s.seed = 5;
-  s.server_timeout = 60.0;
-  s.lost_timeout = 0.3;
+  NodeSettings s = tinySettings();
   s.algorithm = "pgmorl_plus";
-  for (int k = 0; k < 2; ++k) s.learners.push_back("local_" + std::to_string(k));
   const fs::path dir = scratch("gap_fill");
   s.output_dir = dir.string();
   const NodeParams params = makeNodeParams(c, s);

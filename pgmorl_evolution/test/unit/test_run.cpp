@@ -75,6 +75,17 @@ TaskResult train(const pgmorl_evolution::Run& run, const Task& t, int offset) {
   return r;
 }
 
+// Every stage of `run` from `tasks` on, each task trained by the real learner.
+void trainToTheEnd(pgmorl_evolution::Run& run, std::vector<Task> tasks) {
+  while (!tasks.empty()) {
+    const int offset = run.evolution().iterationsDone();
+    const auto base = run.reserveIds(tasks);
+    std::vector<std::optional<TaskResult>> results;
+    for (const Task& t : tasks) results.push_back(train(run, t, offset));
+    tasks = run.finishStage(tasks, base, results);
+  }
+}
+
 void expectPrunedExactly(const pgmorl_evolution::Run& run, const std::vector<Task>& next) {
   std::set<int64_t> keep;
   for (int64_t id : run.evolution().archive().ids()) keep.insert(id);
@@ -424,13 +435,7 @@ TEST(Run, GapFillingBlendsTheLargestGapsFirstWithinTheBudgetLeft) {
   pgmorl_evolution::Run run(settings);
   std::vector<Task> tasks = run.start(evaluateRoot, 3);
   EXPECT_TRUE(run.gapFillTasks(6).empty());  // not before the last stage
-  while (!tasks.empty()) {
-    const int offset = run.evolution().iterationsDone();
-    const auto base = run.reserveIds(tasks);
-    std::vector<std::optional<TaskResult>> results;
-    for (const Task& t : tasks) results.push_back(train(run, t, offset));
-    tasks = run.finishStage(tasks, base, results);
-  }
+  trainToTheEnd(run, tasks);
   const uint64_t budget = run.budgetEnvSteps();
   ASSERT_EQ(budget, 6u * kSteps * kEnvs * 8);
   // the generations selected at most 6 tasks of 2 iterations each: at least 2 iterations per task are left
@@ -554,14 +559,7 @@ TEST(Run, GapFillingBlendsTheLargestGapsFirstWithinTheBudgetLeft) {
 
   // a run without gap filling never blends
   pgmorl_evolution::Run plain(tinySettings());
-  std::vector<Task> t2 = plain.start(evaluateRoot, 3);
-  while (!t2.empty()) {
-    const int offset = plain.evolution().iterationsDone();
-    const auto base = plain.reserveIds(t2);
-    std::vector<std::optional<TaskResult>> results;
-    for (const Task& t : t2) results.push_back(train(plain, t, offset));
-    t2 = plain.finishStage(t2, base, results);
-  }
+  trainToTheEnd(plain, plain.start(evaluateRoot, 3));
   EXPECT_TRUE(plain.gapFillTasks(6).empty());
 }
 
