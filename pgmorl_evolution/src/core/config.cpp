@@ -521,9 +521,8 @@ RunConfig ProblemConfig::run(const std::string& profile, Algorithm algorithm) co
   } catch (const std::invalid_argument& e) {
     // every profile was checked with one start when the config was read: only pgmorl_plus's own
     // settings fail here
-    const std::string what = gap_fill > 0 ? "/warmup_starts = " + std::to_string(starts) + " with " +
-                                                kPgmorlPlusSection + "/gap_fill_iterations = " + std::to_string(gap_fill)
-                                          : "/warmup_starts = " + std::to_string(starts);
+    std::string what = "/warmup_starts = " + std::to_string(starts);
+    if (gap_fill > 0) what += std::string(" with ") + kPgmorlPlusSection + "/gap_fill_iterations = " + std::to_string(gap_fill);
     throw ConfigError(source.name + ": " + source.key_prefix + kPgmorlPlusSection + what +
                       " does not fit the budget of " + source.key_prefix + "profile_" + profile + ": " + e.what());
   }

@@ -272,6 +272,7 @@ std::vector<std::optional<TaskResult>> RunLoop::runStage(const std::vector<Task>
   std::size_t finished = 0;
   const std::size_t n = tasks.size();
   const bool evaluations = !tasks.empty() && tasks[0].iterations == 0;
+  const bool gap_fill = evaluations && stage > 0;  // the roots are stage 0's evaluations
   const std::string what = !evaluations ? std::string("task")
                            : stage == 0 && offset == 0 ? std::string("root evaluation")
                                                        : std::string("gap-filling evaluation");
@@ -279,14 +280,14 @@ std::vector<std::optional<TaskResult>> RunLoop::runStage(const std::vector<Task>
     return pool_->runStage(
         tasks, stage,
         [&](const Task& t, const TaskResult& r) {
-          std::string why = evaluations && stage > 0 ? run_.checkGapFillResult(t, r) : run_.checkResult(t, r);
+          std::string why = gap_fill ? run_.checkGapFillResult(t, r) : run_.checkResult(t, r);
           if (!why.empty()) return name_ + ": " + why;
           ++finished;
           stage_steps += r.env_steps;
           const double s = secondsSince(t0);
           const double eta = s / static_cast<double>(finished) * static_cast<double>(n - finished);
           // gap filling evaluates hundreds of blends in a few seconds: a line each is for debugging only
-          log(evaluations && stage > 0 ? L::kDebug : L::kInfo,
+          log(gap_fill ? L::kDebug : L::kInfo,
               format("stage %u: %s %d done (%zu of %zu), env steps %lu/%lu, stage %.0f s, ETA of the "
                                "stage %.0f s",
                                stage, what.c_str(), t.index, finished, n,

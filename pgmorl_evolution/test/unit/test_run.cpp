@@ -36,18 +36,26 @@ namespace {
 const char* kProblem = "MO-Swimmer-v2";
 constexpr int kSteps = 64, kEnvs = 2;
 
-RunSettings tinySettings() {
-  const auto& info = pgmorl_sim::problemInfo(kProblem);
+// A PGMORL run of `problem` with the evolution settings of config/<config>, seed 3, rollouts of
+// steps x kEnvs (the schedule is the caller's).
+RunSettings settingsOf(const char* problem, const std::string& config, int steps) {
+  const auto& info = pgmorl_sim::problemInfo(problem);
   RunSettings s;
-  s.problem = kProblem;
-  s.evo = pgmorl_evolution::loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/swimmer_v2.yaml").evolution;
+  s.problem = problem;
+  s.evo = pgmorl_evolution::loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/" + config).evolution;
   s.evo.algorithm = Algorithm::kPgmorl;
   s.evo.seed = 3;
-  s.evo.schedule = makeSchedule(6.0 * kSteps * kEnvs, kSteps, kEnvs, 2, 2);  // warm-up 2 + 2 generations of 2
   s.shape = pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64};
-  s.steps_per_env = kSteps;
+  s.steps_per_env = steps;
   s.num_envs = kEnvs;
+  s.horizon = info.horizon;
   s.objective_names = info.objective_names;
+  return s;
+}
+
+RunSettings tinySettings() {
+  RunSettings s = settingsOf(kProblem, "swimmer_v2.yaml", kSteps);
+  s.evo.schedule = makeSchedule(6.0 * kSteps * kEnvs, kSteps, kEnvs, 2, 2);  // warm-up 2 + 2 generations of 2
   return s;
 }
 
@@ -55,14 +63,15 @@ pgmorl::Objectives evaluateRoot(const pgmorl::PolicyState& st) {
   return pgmorl_sim::evaluate(st, kProblem, 1, 3).mean_objectives;
 }
 
-// A task trained by the real learner, as learner_node does for a goal.
+// A task trained by the real learner, as learner_node does for a goal (the run's problem and rollout size).
 TaskResult train(const pgmorl_evolution::Run& run, const Task& t, int offset) {
+  const RunSettings& s = run.settings();
   pgmorl_learner::MopgConfig cfg;
-  cfg.total_iterations = run.settings().evo.schedule.total_iters;
-  cfg.steps_per_env = kSteps;
-  cfg.num_envs = kEnvs;
+  cfg.total_iterations = s.evo.schedule.lineageIters();
+  cfg.steps_per_env = s.steps_per_env;
+  cfg.num_envs = s.num_envs;
   const uint64_t env_seed = 3 * 1000 + static_cast<uint64_t>(t.index);
-  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(kProblem, kEnvs, env_seed);
+  pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(s.problem, s.num_envs, env_seed);
   pgmorl_learner::MopgLearner learner(cfg, run.policy(t.parent_policy).state, t.weight, env_seed, sim.rollout,
                                       sim.evaluate);
   TaskResult r;
@@ -430,7 +439,6 @@ TEST(Run, GapFillingBlendsTheLargestGapsFirstWithinTheBudgetLeft) {
   // T_total 8: warm-up 2, 2 iterations left for gap filling, the generations get the other 4
   settings.evo.schedule = makeSchedule(8.0 * kSteps * kEnvs, kSteps, kEnvs, 2, 2, 1, 2);
   ASSERT_EQ(settings.evo.schedule.generation_lengths, (std::vector<int>{2, 2}));
-  settings.horizon = pgmorl_sim::problemInfo(kProblem).horizon;
   settings.eval_episodes = 1;
   pgmorl_evolution::Run run(settings);
   std::vector<Task> tasks = run.start(evaluateRoot, 3);
@@ -572,46 +580,14 @@ TEST(Run, GapFillingBlendsTheLargestGapsFirstWithinTheBudgetLeft) {
 TEST(Run, GapFillingWithThreeObjectivesCountsTheStepsEpisodesTake) {
   const char* problem = "MO-Hopper-v3";
   const auto& info = pgmorl_sim::problemInfo(problem);
-  RunSettings st;
-  st.problem = problem;
-  st.evo = pgmorl_evolution::loadProblemConfig(std::string(PGMORL_CONFIG_DIR) + "/hopper_v3.yaml").evolution;
-  st.evo.algorithm = Algorithm::kPgmorl;
-  st.evo.seed = 3;
-  st.evo.selection_threads = 1;
   constexpr int kHopperSteps = 512;  // policies that differ enough to leave several archive points
+  RunSettings st = settingsOf(problem, "hopper_v3.yaml", kHopperSteps);
+  st.evo.selection_threads = 1;
   st.evo.schedule = makeSchedule(6.0 * kHopperSteps * kEnvs, kHopperSteps, kEnvs, 3, 1, 1, 2);  // warm-up 3, 1 generation, 2 left
-  st.shape = pgmorl::NetShape{info.obs_dim, info.act_dim, info.obj_dim, 64};
-  st.steps_per_env = kHopperSteps;
-  st.num_envs = kEnvs;
   st.eval_episodes = 1;
-  st.horizon = info.horizon;
-  st.objective_names = info.objective_names;
   pgmorl_evolution::Run run(st);
   const auto eval = [&](const pgmorl::PolicyState& p) { return pgmorl_sim::evaluate(p, problem, 1, 3); };
-  std::vector<Task> tasks = run.start([&](const pgmorl::PolicyState& p) { return eval(p).mean_objectives; }, 3);
-  while (!tasks.empty()) {
-    const int offset = run.evolution().iterationsDone();
-    const auto base = run.reserveIds(tasks);
-    std::vector<std::optional<TaskResult>> results;
-    for (const Task& t : tasks) {
-      pgmorl_learner::MopgConfig cfg;
-      cfg.total_iterations = run.settings().evo.schedule.lineageIters();
-      cfg.steps_per_env = kHopperSteps;
-      cfg.num_envs = kEnvs;
-      pgmorl_sim::InProcessSim sim = pgmorl_sim::inProcessSim(problem, kEnvs, 3000 + t.index);
-      pgmorl_learner::MopgLearner learner(cfg, run.policy(t.parent_policy).state, t.weight, 3000 + t.index,
-                                          sim.rollout, sim.evaluate);
-      TaskResult r;
-      for (int i = 0; i < t.iterations; ++i) {
-        const auto rep = learner.iterate(static_cast<uint32_t>(offset + i));
-        r.objectives.push_back(rep.objectives);
-        r.states.push_back(learner.state());
-        r.env_steps += rep.env_steps;
-      }
-      results.push_back(std::move(r));
-    }
-    tasks = run.finishStage(tasks, base, results);
-  }
+  trainToTheEnd(run, run.start([&](const pgmorl::PolicyState& p) { return eval(p).mean_objectives; }, 3));
   const uint64_t budget = run.budgetEnvSteps(), horizon = static_cast<uint64_t>(info.horizon);
   ASSERT_GE(run.evolution().archive().size(), 4u) << "too few archive points for triangles";
   int rounds = 0;
