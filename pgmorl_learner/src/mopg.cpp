@@ -293,6 +293,24 @@ MopgLearner::MopgLearner(const MopgConfig& cfg, pgmorl::PolicyState state, std::
 MopgLearner::~MopgLearner() = default;
 
 IterationReport MopgLearner::iterate(uint32_t j) {
+  IterationReport rep = collect(j);
+  auto t0 = Clock::now();
+  update(rep);
+  rep.update_seconds += secondsSince(t0);
+
+  t0 = Clock::now();
+  pgmorl_sim::EvalResult ev = evaluate();
+  rep.objectives = ev.mean_objectives;
+  rep.eval_lengths = ev.episode_lengths;
+  rep.eval_seconds = secondsSince(t0);
+  rep.sim_eval_seconds = ev.sim_seconds;
+  for (uint32_t len : ev.episode_lengths) rep.eval_steps += len;
+  const double total = rep.rollout_seconds + rep.update_seconds + rep.eval_seconds;
+  rep.env_steps_per_sec = total > 0 ? rep.env_steps / total : 0.0;
+  return rep;
+}
+
+IterationReport MopgLearner::collect(uint32_t j) {
   IterationReport rep;
   rep.global_iteration = j;
   const double lr = cfg_.lr * (1.0 - static_cast<double>(j) * cfg_.lr_decay_ratio / cfg_.total_iterations);
@@ -316,30 +334,18 @@ IterationReport MopgLearner::iterate(uint32_t j) {
   rep.rollout_threads = traj_.threads;
   rep.env_steps = static_cast<uint64_t>(traj_.num_envs) * traj_.steps_per_env;
   rep.train_episode_objectives = traj_.episode_objectives;
-
   t0 = Clock::now();
-  update(rep, j);
+  prepare(j);
   rep.update_seconds = secondsSince(t0);
-
-  t0 = Clock::now();
-  pgmorl_sim::EvalResult ev = evaluate();
-  rep.objectives = ev.mean_objectives;
-  rep.eval_lengths = ev.episode_lengths;
-  rep.eval_seconds = secondsSince(t0);
-  rep.sim_eval_seconds = ev.sim_seconds;
-  for (uint32_t len : ev.episode_lengths) rep.eval_steps += len;
-  const double total = rep.rollout_seconds + rep.update_seconds + rep.eval_seconds;
-  rep.env_steps_per_sec = total > 0 ? rep.env_steps / total : 0.0;
   return rep;
 }
 
 pgmorl_sim::EvalResult MopgLearner::evaluate() { return eval_(state_, cfg_.eval_episodes, env_seed_); }
 
-void MopgLearner::update(IterationReport& rep, uint32_t j) {
+void MopgLearner::prepare(uint32_t j) {
   const pgmorl::NetShape& s = state_.shape;
-  const int E = cfg_.num_envs, T = cfg_.steps_per_env, m = s.obj_dim, od = s.obs_dim, ad = s.act_dim;
+  const int E = cfg_.num_envs, T = cfg_.steps_per_env, m = s.obj_dim;
   const int N = E * T;
-  const int mb = N / cfg_.minibatches;
 
   // 1. per-objective reward scaling (post hoc, step order; G persists across iterations)
   scaler_.scale(traj_, state_.obj_rms, norm_rewards_);
@@ -379,41 +385,56 @@ void MopgLearner::update(IterationReport& rep, uint32_t j) {
   }
   for (size_t i = 0; i < returns_.size(); ++i) ret_f_[i] = static_cast<float>(returns_[i]);
 
-  // 5. epochs of minibatches
-  const size_t na = state_.actor.size(), nc = state_.critic.size();
   rng_.seed(static_cast<uint64_t>(j) * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL);
   std::iota(perm_.begin(), perm_.end(), 0);
+}
+
+void MopgLearner::beginEpoch() {
+  std::iota(perm_.begin(), perm_.end(), 0);
+  rng_.shuffle(perm_);
+}
+
+double MopgLearner::minibatchGradient(int b, float* grad, ActorStats* stats, double* value_loss) {
+  const pgmorl::NetShape& s = state_.shape;
+  const int m = s.obj_dim, od = s.obs_dim, ad = s.act_dim;
+  const int mb = static_cast<int>(perm_.size()) / cfg_.minibatches;
+  const size_t na = state_.actor.size(), nc = state_.critic.size();
+  for (int r = 0; r < mb; ++r) {
+    const int i = perm_[static_cast<size_t>(b) * mb + r];
+    std::copy_n(&traj_.observations[static_cast<size_t>(i) * od], od, &mb_obs_[static_cast<size_t>(r) * od]);
+    std::copy_n(&traj_.actions[static_cast<size_t>(i) * ad], ad, &mb_act_[static_cast<size_t>(r) * ad]);
+    mb_logp_[r] = traj_.log_probs[i];
+    mb_adv_[r] = adv_f_[i];
+    std::copy_n(&ret_f_[static_cast<size_t>(i) * m], m, &mb_ret_[static_cast<size_t>(r) * m]);
+    std::copy_n(&vals_f_[static_cast<size_t>(i) * m], m, &mb_vold_[static_cast<size_t>(r) * m]);
+  }
+  std::fill(grad, grad + na + nc, 0.0f);
+  actorLoss(s, state_.actor.data(), mb_obs_.data(), mb_act_.data(), mb_logp_.data(), mb_adv_.data(), mb,
+            cfg_.clip_coef, cfg_.entropy_coef, cache_a_, scratch_a_, grad, stats);
+  criticLoss(s, state_.critic.data(), mb_obs_.data(), mb_ret_.data(), mb_vold_.data(), mb, cfg_.clip_coef,
+             cfg_.value_loss_coef, cache_c_, scratch_c_, grad + na, value_loss);
+  double sq = 0.0;
+  for (size_t k = 0; k < na + nc; ++k) sq += static_cast<double>(grad[k]) * grad[k];
+  const double gn = std::sqrt(sq);
+  const double coef = cfg_.max_grad_norm / (gn + 1e-6);
+  if (coef < 1.0) {
+    const float c = static_cast<float>(coef);
+    for (size_t k = 0; k < na + nc; ++k) grad[k] *= c;
+  }
+  return gn;
+}
+
+void MopgLearner::update(IterationReport& rep) {
+  const size_t na = state_.actor.size(), nc = state_.critic.size();
   double pl = 0, vl = 0, kl = 0, cf = 0, gnsum = 0;
   int count = 0;
   for (int ep = 0; ep < cfg_.epochs; ++ep) {
-    std::iota(perm_.begin(), perm_.end(), 0);
-    rng_.shuffle(perm_);
+    beginEpoch();
     const bool last = ep == cfg_.epochs - 1;
     for (int b = 0; b < cfg_.minibatches; ++b) {
-      for (int r = 0; r < mb; ++r) {
-        const int i = perm_[static_cast<size_t>(b) * mb + r];
-        std::copy_n(&traj_.observations[static_cast<size_t>(i) * od], od, &mb_obs_[static_cast<size_t>(r) * od]);
-        std::copy_n(&traj_.actions[static_cast<size_t>(i) * ad], ad, &mb_act_[static_cast<size_t>(r) * ad]);
-        mb_logp_[r] = traj_.log_probs[i];
-        mb_adv_[r] = adv_f_[i];
-        std::copy_n(&ret_f_[static_cast<size_t>(i) * m], m, &mb_ret_[static_cast<size_t>(r) * m]);
-        std::copy_n(&vals_f_[static_cast<size_t>(i) * m], m, &mb_vold_[static_cast<size_t>(r) * m]);
-      }
-      std::fill(grad_.begin(), grad_.end(), 0.0f);
       ActorStats st;
-      actorLoss(s, state_.actor.data(), mb_obs_.data(), mb_act_.data(), mb_logp_.data(), mb_adv_.data(), mb,
-                cfg_.clip_coef, cfg_.entropy_coef, cache_a_, scratch_a_, grad_.data(), &st);
       double vloss = 0;
-      criticLoss(s, state_.critic.data(), mb_obs_.data(), mb_ret_.data(), mb_vold_.data(), mb, cfg_.clip_coef,
-                 cfg_.value_loss_coef, cache_c_, scratch_c_, grad_.data() + na, &vloss);
-      double sq = 0.0;
-      for (float g : grad_) sq += static_cast<double>(g) * g;
-      const double gn = std::sqrt(sq);
-      const double coef = cfg_.max_grad_norm / (gn + 1e-6);
-      if (coef < 1.0) {
-        const float c = static_cast<float>(coef);
-        for (float& g : grad_) g *= c;
-      }
+      const double gn = minibatchGradient(b, grad_.data(), &st, &vloss);
       ++state_.adam_step;
       adamStep(state_.actor.data(), grad_.data(), state_.adam_m.data(), state_.adam_v.data(), na, state_.adam_step,
                state_.learning_rate, cfg_.adam_beta1, cfg_.adam_beta2, cfg_.adam_eps);

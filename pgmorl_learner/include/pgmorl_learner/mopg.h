@@ -137,6 +137,17 @@ class MopgLearner {
   // The evaluation that ends every iteration, of the state as it is (no training): what a task of
   // 0 iterations returns, e.g. for the warm-up roots. Learner thread only.
   pgmorl_sim::EvalResult evaluate();
+  // iterate() in parts, for a caller that applies the gradients itself (the hypernetwork learner,
+  // hyper.h): collect(j) takes the rollout with the state's actor and prepares the update (reward
+  // scaling, the critic's values, GAE, the scalarised advantages; the rollout fields of the report);
+  // each epoch then starts with beginEpoch() (the minibatch order) and minibatchGradient(b, grad)
+  // writes into grad (actor then critic, the state's sizes) the norm-clipped gradient of minibatch b
+  // at the state's current parameters, returning the norm before clipping. Learner thread only.
+  IterationReport collect(uint32_t global_iteration);
+  void beginEpoch();
+  double minibatchGradient(int b, float* grad, ActorStats* stats = nullptr, double* value_loss = nullptr);
+  // The state as it is, for a caller that sets its parameters between minibatches.
+  pgmorl::PolicyState& mutableState() { return state_; }
   const pgmorl::PolicyState& state() const { return state_; }
   const std::vector<double>& weight() const { return weight_; }
   const MopgConfig& config() const { return cfg_; }
@@ -147,7 +158,8 @@ class MopgLearner {
   const std::vector<double>& lastAdvantages() const { return scalar_adv_; }
 
  private:
-  void update(IterationReport& rep, uint32_t j);
+  void prepare(uint32_t j);
+  void update(IterationReport& rep);
   MopgConfig cfg_;
   pgmorl::PolicyState state_;
   std::vector<double> weight_;
