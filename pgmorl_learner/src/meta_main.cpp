@@ -16,6 +16,7 @@
 #include "pgmorl/pareto.h"
 #include "pgmorl/provenance.h"
 #include "pgmorl_learner/meta.h"
+#include "cli_args.h"
 
 namespace {
 
@@ -35,31 +36,10 @@ void usage(FILE* to) {
                "build, machine and settings of the run).\n");
 }
 
-struct BadArg : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
-
-uint64_t parseU64(const std::string& opt, const std::string& s) {
-  errno = 0;
-  char* e = nullptr;
-  if (s.empty() || s[0] == '-') throw BadArg(opt + ": '" + s + "' is not a non-negative integer");
-  const unsigned long long v = std::strtoull(s.c_str(), &e, 10);
-  if (*e != '\0' || errno == ERANGE) throw BadArg(opt + ": '" + s + "' is not a non-negative integer");
-  return v;
-}
-
-int parseInt(const std::string& opt, const std::string& s) {
-  const uint64_t v = parseU64(opt, s);
-  if (v > 1000000000ULL) throw BadArg(opt + ": " + s + " is too large");
-  return static_cast<int>(v);
-}
-
-double parseDouble(const std::string& opt, const std::string& s) {
-  char* e = nullptr;
-  const double v = std::strtod(s.c_str(), &e);
-  if (s.empty() || *e != '\0' || !std::isfinite(v)) throw BadArg(opt + ": '" + s + "' is not a finite number");
-  return v;
-}
+using pgmorl_learner::cli::BadArg;
+using pgmorl_learner::cli::parseDouble;
+using pgmorl_learner::cli::parseInt;
+using pgmorl_learner::cli::parseU64;
 
 }  // namespace
 

@@ -1,0 +1,41 @@
+#pragma once
+// Number parsing of the learner package's command-line tools (pgmorl_meta, pgmorl_hyper): each
+// refuses anything that is not wholly a number of its kind, naming the option.
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace pgmorl_learner {
+namespace cli {
+
+struct BadArg : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+inline uint64_t parseU64(const std::string& opt, const std::string& s) {
+  errno = 0;
+  char* e = nullptr;
+  if (s.empty() || s[0] == '-') throw BadArg(opt + ": '" + s + "' is not a non-negative integer");
+  const unsigned long long v = std::strtoull(s.c_str(), &e, 10);
+  if (*e != '\0' || errno == ERANGE) throw BadArg(opt + ": '" + s + "' is not a non-negative integer");
+  return v;
+}
+
+inline int parseInt(const std::string& opt, const std::string& s) {
+  const uint64_t v = parseU64(opt, s);
+  if (v > 1000000000ULL) throw BadArg(opt + ": " + s + " is too large");
+  return static_cast<int>(v);
+}
+
+inline double parseDouble(const std::string& opt, const std::string& s) {
+  char* e = nullptr;
+  const double v = std::strtod(s.c_str(), &e);
+  if (s.empty() || *e != '\0' || !std::isfinite(v)) throw BadArg(opt + ": '" + s + "' is not a finite number");
+  return v;
+}
+
+}  // namespace cli
+}  // namespace pgmorl_learner
