@@ -5,7 +5,7 @@ project(pgmorl_learner)
 find_package(catkin REQUIRED COMPONENTS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pgmorl_mopg pgmorl_meta_tasks pgmorl_meta_core pgmorl_learner_goals
+  LIBRARIES pgmorl_mopg pgmorl_meta_tasks pgmorl_meta_core pgmorl_hyper_core pgmorl_learner_goals
   CATKIN_DEPENDS pgmorl pgmorl_msgs pgmorl_sim roscpp actionlib)
 include_directories(include ${catkin_INCLUDE_DIRS})
 
@@ -30,6 +30,13 @@ target_link_libraries(pgmorl_meta_core PUBLIC pgmorl_meta_tasks pgmorl_mopg ${pg
 add_executable(pgmorl_meta src/meta_main.cpp)
 target_link_libraries(pgmorl_meta pgmorl_meta_core)
 
+# ---- pgmorl_hyper: a hypernetwork over preferences trained by MOPG iterations, ROS-free ----
+add_library(pgmorl_hyper_core src/hyper.cpp)
+target_include_directories(pgmorl_hyper_core PUBLIC include)
+target_link_libraries(pgmorl_hyper_core PUBLIC pgmorl_mopg ${pgmorl_sim_LIBRARIES})
+add_executable(pgmorl_hyper src/hyper_main.cpp)
+target_link_libraries(pgmorl_hyper pgmorl_hyper_core)
+
 # ---- benchmark program (bench/bench_mopg.cpp) ----
 # The PyTorch reference trainer is not part of this repository: PGMORL_TORCH_REF_DIR names its
 # folder (cmake -DPGMORL_TORCH_REF_DIR=...); unset, the benches run our learner alone.
@@ -40,7 +47,7 @@ target_compile_definitions(bench_mopg PRIVATE PGMORL_TORCH_REF_DIR="${PGMORL_TOR
 # bench_parity (learning parity against the same trainer) lives in pgmorl_evolution: it takes its
 # settings from config/<problem>.yaml through that package's loader
 
-install(TARGETS pgmorl_mopg pgmorl_meta_tasks pgmorl_meta_core pgmorl_meta bench_mopg
+install(TARGETS pgmorl_mopg pgmorl_meta_tasks pgmorl_meta_core pgmorl_meta pgmorl_hyper_core pgmorl_hyper bench_mopg
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -53,6 +60,7 @@ if(CATKIN_ENABLE_TESTING)
   pgmorl_add_gtest(test_mopg_memory test/test_mopg_memory.cpp LIBS pgmorl_mopg ${pgmorl_sim_LIBRARIES})
   pgmorl_add_gtest(test_mopg_task test/test_mopg_task.cpp LIBS pgmorl_mopg ${pgmorl_sim_LIBRARIES})
   pgmorl_add_gtest(test_meta_math test/test_meta_math.cpp LIBS pgmorl_meta_core)
+  pgmorl_add_gtest(test_hyper test/test_hyper.cpp LIBS pgmorl_hyper_core)
   # (the Task messages' META modes too: roscpp serialisation and pgmorl's message conversions)
   pgmorl_add_gtest(test_meta_run test/test_meta_run.cpp LIBS pgmorl_meta_core ${catkin_LIBRARIES})
   if(TARGET test_meta_run)
