@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -35,6 +37,27 @@ inline double parseDouble(const std::string& opt, const std::string& s) {
   const double v = std::strtod(s.c_str(), &e);
   if (s.empty() || *e != '\0' || !std::isfinite(v)) throw BadArg(opt + ": '" + s + "' is not a finite number");
   return v;
+}
+
+// Walks argv: a name in `flags` calls its function, a name in `valued` calls its function with the
+// argument after it. Returns false when -h or --help is given (the caller prints its usage), true
+// otherwise. Throws BadArg on an unknown name or a value missing at the end.
+inline bool parseArgs(int argc, char** argv,
+                      const std::map<std::string, std::function<void(const std::string&)>>& valued,
+                      const std::map<std::string, std::function<void()>>& flags = {}) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") return false;
+    if (const auto f = flags.find(a); f != flags.end()) {
+      f->second();
+    } else if (const auto v = valued.find(a); v != valued.end()) {
+      if (i + 1 >= argc) throw BadArg(a + " needs a value");
+      v->second(argv[++i]);
+    } else {
+      throw BadArg("unknown argument '" + a + "'");
+    }
+  }
+  return true;
 }
 
 }  // namespace cli

@@ -61,17 +61,9 @@ int main(int argc, char** argv) {
         {"--lr", [&](const std::string& v) { cfg.learner.lr = parseDouble("--lr", v); }},
         {"--eval-episodes", [&](const std::string& v) { cfg.learner.eval_episodes = parseInt("--eval-episodes", v); }},
     };
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        usage(stdout);
-        return 0;
-      } else if (valued.count(a)) {
-        if (i + 1 >= argc) throw BadArg(a + " needs a value");
-        valued[a](argv[++i]);
-      } else {
-        throw BadArg("unknown argument '" + a + "'");
-      }
+    if (!pgmorl_learner::cli::parseArgs(argc, argv, valued)) {
+      usage(stdout);
+      return 0;
     }
     if (cfg.problem.empty()) throw BadArg("--problem is required (e.g. MO-Swimmer-v2)");
     if (!have_steps) throw BadArg("--env-steps is required");

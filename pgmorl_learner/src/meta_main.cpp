@@ -81,23 +81,14 @@ int main(int argc, char** argv) {
         {"--hidden", [&](const std::string& v) { cfg.hidden = parseInt("--hidden", v); }},
         {"--eval-episodes", [&](const std::string& v) { cfg.eval_episodes = parseInt("--eval-episodes", v); }},
     };
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        usage(stdout);
-        return 0;
-      } else if (a == "--resume") {
-        resume = true;
-      } else if (a == "--plan") {
-        plan_only = true;
-      } else if (a == "--first-order") {
-        cfg.first_order = true;
-      } else if (valued.count(a)) {
-        if (i + 1 >= argc) throw BadArg(a + " needs a value");
-        valued[a](argv[++i]);
-      } else {
-        throw BadArg("unknown argument '" + a + "'");
-      }
+    const std::map<std::string, std::function<void()>> flags = {
+        {"--resume", [&] { resume = true; }},
+        {"--plan", [&] { plan_only = true; }},
+        {"--first-order", [&] { cfg.first_order = true; }},
+    };
+    if (!pgmorl_learner::cli::parseArgs(argc, argv, valued, flags)) {
+      usage(stdout);
+      return 0;
     }
     if (cfg.problem.empty()) throw BadArg("--problem is required (e.g. MO-Swimmer-v2)");
     if (!have_steps) throw BadArg("--env-steps is required");

@@ -3,7 +3,10 @@
 // statistics, the strata of the preference draws, and a short real MO-Swimmer-v2 run whose step
 // count is worked out by hand and whose saved front is evaluated again from its policy files.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 #include <cmath>
 #include <filesystem>
@@ -30,6 +33,22 @@ double dotOut(const HyperNet& net, const std::vector<double>& pref, const std::v
   double s = 0;
   for (size_t i = 0; i < theta.size(); ++i) s += g[i] * theta[i];
   return s;
+}
+
+struct Cmd {
+  int status = -1;
+  std::string output;
+};
+Cmd runTool(const std::string& args) {
+  Cmd c;
+  const std::string cmd = std::string(PGMORL_HYPER_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return c;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) c.output += buf;
+  const int st = pclose(p);
+  c.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return c;
 }
 
 }  // namespace
@@ -213,6 +232,31 @@ TEST(HyperRun, RefusesABudgetWithoutAnIteration) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("holds no hypernetwork iteration"), std::string::npos) << e.what();
   }
+}
+
+TEST(HyperTool, BadArgumentsAreNamedAndExitTwo) {
+  const fs::path dir = fs::temp_directory_path() / ("pgmorl_test_hyper_cli_" + std::to_string(::getpid()));
+  const std::string out = " --out " + dir.string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--problem MO-Swimmer-v2 --env-steps 1000", "--out is required"},
+      {"--problem MO-Nope --env-steps 100000000" + out, "MO-Nope"},
+      {"--problem MO-Swimmer-v2 --env-steps 12abc" + out, "--env-steps: '12abc'"},
+      {"--problem MO-Swimmer-v2 --env-steps 1000" + out + " --hyper-lr nan", "--hyper-lr: 'nan'"},
+      {"--problem MO-Swimmer-v2 --env-steps 1000" + out + " --fit sideways", "fit must be gradient or distill"},
+      {"--problem MO-Swimmer-v2 --env-steps 1000" + out + " --warmup none", "warmup must be single or grid"},
+      {"--problem MO-Swimmer-v2 --env-steps 1000" + out + " --bogus 1", "unknown argument '--bogus'"},
+      {"--problem MO-Swimmer-v2 --env-steps 1000" + out + " --seed", "--seed needs a value"},
+      {"--problem MO-Swimmer-v2 --env-steps 1000" + out, "holds no hypernetwork iteration"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Cmd c = runTool(args);
+    EXPECT_EQ(c.status, 2) << args << "\n" << c.output;
+    EXPECT_NE(c.output.find(message), std::string::npos) << args << "\n" << c.output;
+  }
+  EXPECT_FALSE(fs::exists(dir)) << "a refused run wrote its folder";
+  const Cmd help = runTool("--help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.output.find("usage: pgmorl_hyper"), std::string::npos);
 }
 
 int main(int argc, char** argv) {
