@@ -245,6 +245,24 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
     say(o.str());
   }
 
+  // the code, build, machine and settings of the run, recorded before it computes anything (the
+  // build's record can change while a long run goes on)
+  if (!out_dir.empty()) {
+    fs::create_directories(out_dir);
+    std::ostringstream cy;
+    cy.precision(17);
+    cy << "method: hyper\nproblem: " << info.name << "\nenv_steps: " << cfg.env_steps << "\nseed: " << cfg.seed
+       << "\ntasks: " << cfg.tasks << "\nwarmup: " << cfg.warmup << "\nwarmup_fraction: " << cfg.warmup_fraction
+       << "\ninit_fit_steps: " << cfg.init_fit_steps << "\nhidden: " << cfg.hidden
+       << "\nembed: " << cfg.embed << "\nout_init: " << cfg.out_init << "\nfit: " << cfg.fit
+       << "\nhyper_lr: " << cfg.hyper_lr << "\nfit_lr: " << cfg.fit_lr
+       << "\nfit_steps: " << cfg.fit_steps << "\nfinal_prefs: " << cfg.final_prefs << "\nlearner:\n";
+#define PGMORL_HYPER_YAML(name, ...) cy << "  " #name ": " << cfg.learner.name << '\n';
+    PGMORL_LEARNER_SETTINGS(PGMORL_HYPER_YAML)
+#undef PGMORL_HYPER_YAML
+    pgmorl::writeProvenance(out_dir, cy.str());
+  }
+
   // one simulator per task slot; slot 0 also runs the warm-up
   std::vector<pgmorl_sim::InProcessSim> sims;
   for (int k = 0; k < K; ++k)
@@ -564,18 +582,6 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
   // 4. outputs
   const std::string pol_dir = out_dir + "/policies";
   fs::create_directories(pol_dir);
-  std::ostringstream cy;
-  cy.precision(17);
-  cy << "method: hyper\nproblem: " << info.name << "\nenv_steps: " << cfg.env_steps << "\nseed: " << cfg.seed
-     << "\ntasks: " << cfg.tasks << "\nwarmup: " << cfg.warmup << "\nwarmup_fraction: " << cfg.warmup_fraction
-     << "\ninit_fit_steps: " << cfg.init_fit_steps << "\nhidden: " << cfg.hidden
-     << "\nembed: " << cfg.embed << "\nout_init: " << cfg.out_init << "\nfit: " << cfg.fit
-     << "\nhyper_lr: " << cfg.hyper_lr << "\nfit_lr: " << cfg.fit_lr
-     << "\nfit_steps: " << cfg.fit_steps << "\nfinal_prefs: " << cfg.final_prefs << "\nlearner:\n";
-#define PGMORL_HYPER_YAML(name, ...) cy << "  " #name ": " << cfg.learner.name << '\n';
-  PGMORL_LEARNER_SETTINGS(PGMORL_HYPER_YAML)
-#undef PGMORL_HYPER_YAML
-  pgmorl::writeProvenance(out_dir, cy.str());
   pgmorl::writeFileAtomic(out_dir + "/log.csv", log.str());
   {
     std::ostringstream nf;

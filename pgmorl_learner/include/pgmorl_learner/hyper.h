@@ -96,9 +96,11 @@ struct HyperResult {
   double hypervolume = 0, sparsity = 0;
 };
 
-// Runs the method on cfg.problem in process and, with a non-empty out_dir, writes there
-// policies/manifest.csv and policies/<id>.policy (the front), front.txt, log.csv (one row per
-// iteration) and hyper.net (the last hypernetwork's floats). `progress` receives one line per report.
+// Runs the method on cfg.problem in process. With a non-empty out_dir it writes provenance.txt and
+// config.yaml there before it computes anything, and at the end policies/manifest.csv and
+// policies/<id>.policy (the front), front.txt, log.csv (one row per iteration), run_summary.txt and
+// hyper.net (the last hypernetwork's floats). Settings and budgets it refuses write nothing.
+// `progress` receives one line per report.
 HyperResult runHyper(const HyperConfig& cfg, const std::string& out_dir,
                      const std::function<void(const std::string&)>& progress = {});
 
