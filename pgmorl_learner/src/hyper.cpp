@@ -213,6 +213,7 @@ pgmorl::RunningMeanStd mergeIncrements(const pgmorl::RunningMeanStd& base,
 // ---------------- runHyper ----------------
 HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
                      const std::function<void(const std::string&)>& progress) {
+  const auto t0 = Clock::now();
   HyperConfig cfg = cfg_in;
   cfg.validate();
   const auto say = [&](const std::string& s) {
@@ -412,7 +413,6 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
   };
 
   // 2. hypernetwork iterations
-  const auto t0 = Clock::now();
   for (int it = 1; it <= res.iterations; ++it) {
     const uint32_t j = static_cast<uint32_t>(root_iters + it - 1);
     const std::vector<std::vector<double>> prefs = drawPreferences(m, K, pref_rng);
