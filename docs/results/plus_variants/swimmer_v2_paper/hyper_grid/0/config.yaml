@@ -1,0 +1,34 @@
+method: hyper
+problem: MO-Swimmer-v2
+env_steps: 11992980
+seed: 0
+tasks: 6
+warmup: grid
+warmup_fraction: 0.14999999999999999
+init_fit_steps: 2000
+hidden: 128
+embed: 10
+out_init: 0.001
+fit: gradient
+hyper_lr: 0.00029999999999999997
+fit_lr: 0.001
+fit_steps: 50
+final_prefs: 51
+learner:
+  num_envs: 4
+  steps_per_env: 2048
+  minibatches: 32
+  epochs: 10
+  eval_episodes: 1
+  lr: 0.00029999999999999997
+  lr_decay_ratio: 1
+  gamma: 0.995
+  gae_lambda: 0.94999999999999996
+  clip_coef: 0.20000000000000001
+  value_loss_coef: 0.5
+  entropy_coef: 0
+  max_grad_norm: 0.5
+  reward_clip: 10
+  adam_beta1: 0.90000000000000002
+  adam_beta2: 0.999
+  adam_eps: 1.0000000000000001e-05
