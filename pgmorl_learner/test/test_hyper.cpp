@@ -3,7 +3,6 @@
 // statistics, the strata of the preference draws, and a short real MO-Swimmer-v2 run whose step
 // count is worked out by hand and whose saved front is evaluated again from its policy files.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -17,6 +16,7 @@
 
 #include "pgmorl/pareto.h"
 #include "pgmorl/rng.h"
+#include "pgmorl/test_support/run_command.h"
 #include "pgmorl_learner/hyper.h"
 #include "pgmorl_sim/env.h"
 #include "pgmorl_sim/rollout.h"
@@ -35,20 +35,8 @@ double dotOut(const HyperNet& net, const std::vector<double>& pref, const std::v
   return s;
 }
 
-struct Cmd {
-  int status = -1;
-  std::string output;
-};
-Cmd runTool(const std::string& args) {
-  Cmd c;
-  const std::string cmd = std::string(PGMORL_HYPER_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return c;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) c.output += buf;
-  const int st = pclose(p);
-  c.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return c;
+pgmorl::test_support::CommandResult runTool(const std::string& args) {
+  return pgmorl::test_support::runCommand(std::string(PGMORL_HYPER_BIN) + " " + args);
 }
 
 }  // namespace
@@ -249,12 +237,12 @@ TEST(HyperTool, BadArgumentsAreNamedAndExitTwo) {
       {"--problem MO-Swimmer-v2 --env-steps 1000" + out, "holds no hypernetwork iteration"},
   };
   for (const auto& [args, message] : cases) {
-    const Cmd c = runTool(args);
+    const auto c = runTool(args);
     EXPECT_EQ(c.status, 2) << args << "\n" << c.output;
     EXPECT_NE(c.output.find(message), std::string::npos) << args << "\n" << c.output;
   }
   EXPECT_FALSE(fs::exists(dir)) << "a refused run wrote its folder";
-  const Cmd help = runTool("--help");
+  const auto help = runTool("--help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.output.find("usage: pgmorl_hyper"), std::string::npos);
 }

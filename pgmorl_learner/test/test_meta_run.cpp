@@ -20,6 +20,7 @@
 #include "pgmorl/policy_pick.h"
 #include "pgmorl/policy_state.h"
 #include "pgmorl/provenance.h"
+#include "pgmorl/test_support/run_command.h"
 #include "pgmorl_learner/meta.h"
 #include "pgmorl_learner/meta_msg.h"
 #include "pgmorl_sim/rollout.h"
@@ -79,20 +80,8 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-struct Cmd {
-  int status = -1;
-  std::string output;
-};
-Cmd run(const std::string& args) {
-  Cmd c;
-  const std::string cmd = std::string(PGMORL_META_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return c;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) c.output += buf;
-  const int st = pclose(p);
-  c.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return c;
+pgmorl::test_support::CommandResult run(const std::string& args) {
+  return pgmorl::test_support::runCommand(std::string(PGMORL_META_BIN) + " " + args);
 }
 
 }  // namespace
@@ -391,7 +380,7 @@ TEST(MetaRun, BadTasksAndOutcomesAreNamed) {
 }
 
 TEST(MetaRun, CommandLine) {
-  Cmd c = run("--problem MO-Swimmer-v2 --env-steps 1000");
+  auto c = run("--problem MO-Swimmer-v2 --env-steps 1000");
   EXPECT_EQ(c.status, 2) << c.output;
   EXPECT_NE(c.output.find("--out is required"), std::string::npos) << c.output;
   c = run("--problem MO-Nope --env-steps 1000 --out /tmp/x");
