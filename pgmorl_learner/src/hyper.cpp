@@ -412,6 +412,26 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
     return s;
   };
 
+  // an iteration's K evaluated policies into the archive, their rollouts' statistics into the shared normalisers
+  const auto record = [&](int it, const std::vector<std::vector<double>>& prefs,
+                          const std::vector<pgmorl::PolicyState>& states,
+                          const std::vector<std::vector<double>>& objectives) {
+    std::vector<pgmorl::RunningMeanStd> obs_after, obj_after;
+    for (size_t k = 0; k < states.size(); ++k) {
+      obs_after.push_back(states[k].obs_rms);
+      obj_after.push_back(states[k].obj_rms);
+      HyperPolicy p;
+      p.iteration = it;
+      p.preference = prefs[k];
+      p.objectives = objectives[k];
+      p.state = states[k];
+      offer(std::move(p));
+    }
+    drop_dominated();
+    obs_rms = mergeIncrements(obs_rms, obs_after);
+    obj_rms = mergeIncrements(obj_rms, obj_after);
+  };
+
   // 2. hypernetwork iterations
   for (int it = 1; it <= res.iterations; ++it) {
     const uint32_t j = static_cast<uint32_t>(root_iters + it - 1);
@@ -468,25 +488,17 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
         regenerate(k);
         evs[k] = learners[k]->evaluate();
       });
-      std::vector<pgmorl::RunningMeanStd> obs_after, obj_after;
+      std::vector<pgmorl::PolicyState> states;
+      std::vector<std::vector<double>> objectives;
       for (int k = 0; k < K; ++k) {
         uint64_t steps = 0;
         for (uint32_t len : evs[k].episode_lengths) steps += len;
         res.env_steps += reps[k].env_steps + steps;
         res.eval_steps += steps;
-        const pgmorl::PolicyState& st = learners[k]->state();
-        obs_after.push_back(st.obs_rms);
-        obj_after.push_back(st.obj_rms);
-        HyperPolicy p;
-        p.iteration = it;
-        p.preference = prefs[k];
-        p.objectives = evs[k].mean_objectives;
-        p.state = st;
-        offer(std::move(p));
+        states.push_back(learners[k]->state());
+        objectives.push_back(evs[k].mean_objectives);
       }
-      drop_dominated();
-      obs_rms = mergeIncrements(obs_rms, obs_after);
-      obj_rms = mergeIncrements(obj_rms, obj_after);
+      record(it, prefs, states, objectives);
     } else {
       std::vector<pgmorl::PolicyState> improved(K);
       std::vector<IterationReport> reps(K);
@@ -497,22 +509,13 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
         reps[k] = learner.iterate(j);
         improved[k] = learner.state();
       });
-      std::vector<pgmorl::RunningMeanStd> obs_after, obj_after;
+      std::vector<std::vector<double>> objectives;
       for (int k = 0; k < K; ++k) {
         res.env_steps += reps[k].env_steps + reps[k].eval_steps;
         res.eval_steps += reps[k].eval_steps;
-        obs_after.push_back(improved[k].obs_rms);
-        obj_after.push_back(improved[k].obj_rms);
-        HyperPolicy p;
-        p.iteration = it;
-        p.preference = prefs[k];
-        p.objectives = reps[k].objectives;
-        p.state = improved[k];
-        offer(std::move(p));
+        objectives.push_back(reps[k].objectives);
       }
-      drop_dominated();
-      obs_rms = mergeIncrements(obs_rms, obs_after);
-      obj_rms = mergeIncrements(obj_rms, obj_after);
+      record(it, prefs, improved, objectives);
       // fit H to the improved parameters
       std::vector<std::vector<float>> target;
       for (int k = 0; k < K; ++k) target.push_back(params_of(improved[k]));
