@@ -25,6 +25,18 @@ struct Manifest {
   std::vector<ManifestEntry> entries;        // archive members in file order
 };
 
+// The leading columns every manifest-like table of a run shares: "policy_id,obj_<name>...,w1..wm",
+// m = objective_names.size(). Spaces and commas of a name become '_' so that the header stays one
+// CSV cell per column ("Running Speed" -> obj_Running_Speed).
+std::string manifestLeadingColumns(const std::vector<std::string>& objective_names);
+
+// The whole text of a manifest.csv, header and one row per entry in the given order, in the format
+// readManifest reads. Each entry's `file` is written as given (the writers give the name inside the
+// policies folder); numbers carry 17 significant digits, so every objective and weight reads back
+// exactly. Throws std::invalid_argument("formatManifest: ...") when an entry's objectives or weight
+// do not have one value per objective name.
+std::string formatManifest(const std::vector<std::string>& objective_names, const std::vector<ManifestEntry>& entries);
+
 // Reads the manifest of `location`: an output folder (uses <dir>/policies/manifest.csv), a
 // policies folder (<dir>/manifest.csv) or the manifest file itself. Throws std::runtime_error
 // naming the paths tried when none exists, std::invalid_argument("readManifest: ...") naming the

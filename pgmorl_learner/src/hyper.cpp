@@ -13,6 +13,7 @@
 #include "pgmorl/front_io.h"
 #include "pgmorl/hypervolume.h"
 #include "pgmorl/pareto.h"
+#include "pgmorl/policy_pick.h"
 #include "pgmorl/provenance.h"
 #include "pgmorl_sim/env.h"
 #include "pgmorl_sim/rollout.h"
@@ -35,12 +36,6 @@ uint64_t streamSeed(uint64_t seed, uint64_t stream) {
   return z ^ (z >> 31);
 }
 enum Stream : uint64_t { kInit = 1, kNet = 2, kPrefs = 3 };
-
-std::string csvName(std::string n) {
-  for (char& c : n)
-    if (c == ' ' || c == ',') c = '_';
-  return n;
-}
 
 }  // namespace
 
@@ -592,20 +587,18 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
     for (float x : net.params()) nf << x << '\n';
     pgmorl::writeFileAtomic(out_dir + "/hyper.net", nf.str());
   }
-  std::ostringstream mf, fr;
-  mf.precision(17);
-  mf << "policy_id";
-  for (const std::string& n : info.objective_names) mf << ",obj_" << csvName(n);
-  for (int k = 0; k < m; ++k) mf << ",w" << k + 1;
-  mf << ",generation,file\n";
+  std::vector<pgmorl::ManifestEntry> rows;
   for (const HyperPolicy& p : res.front) {
-    const std::string file = std::to_string(p.id) + ".policy";
-    p.state.save(pol_dir + "/" + file);
-    mf << p.id;
-    for (double f : p.objectives) mf << ',' << f;
-    for (double w : p.preference) mf << ',' << w;
-    mf << ',' << p.iteration << ',' << file << '\n';
+    pgmorl::ManifestEntry row;
+    row.policy_id = p.id;
+    row.objectives = p.objectives;
+    row.weight = p.preference;
+    row.generation = p.iteration;
+    row.file = std::to_string(p.id) + ".policy";
+    p.state.save(pol_dir + "/" + row.file);
+    rows.push_back(std::move(row));
   }
+  std::ostringstream fr;
   pgmorl::writeFront(fr, archive.objectives());
   pgmorl::writeFileAtomic(out_dir + "/front.txt", fr.str());
   std::ostringstream su;
@@ -616,7 +609,8 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
      << "\nhypervolume " << res.hypervolume << "\nsparsity " << res.sparsity << "\nwall_seconds "
      << std::chrono::duration<double>(Clock::now() - t0).count() << '\n';
   pgmorl::writeFileAtomic(out_dir + "/run_summary.txt", su.str());
-  pgmorl::writeFileAtomic(pol_dir + "/manifest.csv", mf.str());  // last: it marks a finished run
+  // last: it marks a finished run
+  pgmorl::writeFileAtomic(pol_dir + "/manifest.csv", pgmorl::formatManifest(info.objective_names, rows));
   return res;
 }
 

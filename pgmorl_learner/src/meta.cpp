@@ -13,8 +13,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pgmorl/atomic_file.h"
 #include "pgmorl/front_io.h"
 #include "pgmorl/pareto.h"
+#include "pgmorl/policy_pick.h"
 #include "pgmorl/rng.h"
 #include "pgmorl_learner/meta_math.h"
 #include "pgmorl_learner/mopg.h"
@@ -130,29 +132,6 @@ struct TaskData {
   double pre_return = 0.0, post_return = 0.0;
 };
 
-std::string csvName(std::string n) {
-  for (char& ch : n) ch = ch == ' ' ? '_' : ch;
-  return n;
-}
-
-void writeAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("runMeta: cannot write " + tmp);
-    f << text;
-    f.close();
-    if (!f) throw std::runtime_error("runMeta: write error on " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("runMeta: cannot rename " + tmp);
-}
-
-void savePolicyAtomically(const pgmorl::PolicyState& p, const std::string& path) {
-  p.save(path + ".tmp");
-  if (std::rename((path + ".tmp").c_str(), path.c_str()) != 0)
-    throw std::runtime_error("runMeta: cannot rename " + path + ".tmp");
-}
-
 std::string logHeader() {
   return "iteration,env_steps,pre_adapt_return,post_adapt_return,loss_before,loss_after,kl_after,ls_tries,accepted,"
          "seconds,rollout_seconds\n";
@@ -179,12 +158,12 @@ struct Checkpoint {
 void saveCheckpoint(const std::string& dir, const Checkpoint& c, const pgmorl::PolicyState& p) {
   fs::create_directories(dir);
   const std::string file = "meta_" + std::to_string(c.iterations) + ".policy";
-  savePolicyAtomically(p, dir + "/" + file);
+  p.save(dir + "/" + file);
   std::ostringstream o;
   o << "identity " << c.identity << "\niterations " << c.iterations << "\nenv_steps " << c.env_steps << "\npolicy "
     << file << "\n";
   for (const std::string& r : c.log_rows) o << "log " << r;
-  writeAtomically(dir + "/state.txt", o.str());
+  pgmorl::writeFileAtomic(dir + "/state.txt", o.str());
   for (const auto& e : fs::directory_iterator(dir)) {  // older policies are no longer referenced
     const std::string n = e.path().filename().string();
     if (n != file && n.rfind("meta_", 0) == 0 && e.path().extension() == ".policy") fs::remove(e.path());
@@ -635,40 +614,38 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
   if (!out_dir.empty()) {
     const std::string pol_dir = out_dir + "/policies";
     fs::create_directories(pol_dir);
-    savePolicyAtomically(res.meta_policy, out_dir + "/meta.policy");
+    res.meta_policy.save(out_dir + "/meta.policy");
     std::ostringstream log;
     log << logHeader();
     for (const std::string& r : ck.log_rows) log << r;
-    writeAtomically(out_dir + "/meta_log.csv", log.str());
-    std::ostringstream ad, mf;
+    pgmorl::writeFileAtomic(out_dir + "/meta_log.csv", log.str());
+    std::ostringstream ad;
     ad.precision(17);
-    mf.precision(17);
-    ad << "policy_id";
-    mf << "policy_id";
-    for (const std::string& n : info.objective_names) ad << ",obj_" << csvName(n), mf << ",obj_" << csvName(n);
-    for (int k = 0; k < m; ++k) ad << ",w" << k + 1, mf << ",w" << k + 1;
-    ad << ",on_front\n";
-    mf << ",generation,file\n";
+    ad << pgmorl::manifestLeadingColumns(info.objective_names) << ",on_front\n";
     for (const AdaptedPolicy& a : res.adapted) {
       ad << a.id;
       for (double f : a.objectives) ad << ',' << f;
       for (double w : a.weight) ad << ',' << w;
       ad << ',' << (a.on_front ? 1 : 0) << '\n';
     }
+    std::vector<pgmorl::ManifestEntry> rows;
     for (const pgmorl::ArchiveEntry& e : front.entries()) {  // archive order: objective 1 ascending
       const AdaptedPolicy& a = res.adapted[static_cast<size_t>(e.id)];
-      const std::string file = std::to_string(a.id) + ".policy";
-      savePolicyAtomically(a.state, pol_dir + "/" + file);
-      mf << a.id;
-      for (double f : a.objectives) mf << ',' << f;
-      for (double w : a.weight) mf << ',' << w;
-      mf << ',' << plan.meta_iterations << ',' << file << '\n';
+      pgmorl::ManifestEntry row;
+      row.policy_id = a.id;
+      row.objectives = a.objectives;
+      row.weight = a.weight;
+      row.generation = plan.meta_iterations;
+      row.file = std::to_string(a.id) + ".policy";
+      a.state.save(pol_dir + "/" + row.file);  // PolicyState::save writes whole and renames
+      rows.push_back(std::move(row));
     }
-    writeAtomically(out_dir + "/adapted.csv", ad.str());
+    pgmorl::writeFileAtomic(out_dir + "/adapted.csv", ad.str());
     std::ostringstream fr;
     pgmorl::writeFront(fr, front.objectives());
-    writeAtomically(out_dir + "/front.txt", fr.str());
-    writeAtomically(pol_dir + "/manifest.csv", mf.str());  // last: its presence marks a finished run
+    pgmorl::writeFileAtomic(out_dir + "/front.txt", fr.str());
+    // last: its presence marks a finished run
+    pgmorl::writeFileAtomic(pol_dir + "/manifest.csv", pgmorl::formatManifest(info.objective_names, rows));
   }
   return res;
 }

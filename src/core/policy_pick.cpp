@@ -44,6 +44,35 @@ void ranges(const Manifest& m, std::vector<double>& lo, std::vector<double>& spa
 
 }  // namespace
 
+std::string manifestLeadingColumns(const std::vector<std::string>& objective_names) {
+  std::string h = "policy_id";
+  for (std::string n : objective_names) {
+    for (char& c : n)
+      if (c == ' ' || c == ',') c = '_';
+    h += ",obj_" + n;
+  }
+  for (size_t k = 0; k < objective_names.size(); ++k) h += ",w" + std::to_string(k + 1);
+  return h;
+}
+
+std::string formatManifest(const std::vector<std::string>& objective_names, const std::vector<ManifestEntry>& entries) {
+  const size_t m = objective_names.size();
+  std::ostringstream o;
+  o.precision(17);
+  o << manifestLeadingColumns(objective_names) << ",generation,file\n";
+  for (const ManifestEntry& e : entries) {
+    if (e.objectives.size() != m || e.weight.size() != m)
+      throw std::invalid_argument("formatManifest: policy " + std::to_string(e.policy_id) + " has " +
+                                  std::to_string(e.objectives.size()) + " objectives and " +
+                                  std::to_string(e.weight.size()) + " weight entries, expected " + std::to_string(m));
+    o << e.policy_id;
+    for (double f : e.objectives) o << ',' << f;
+    for (double w : e.weight) o << ',' << w;
+    o << ',' << e.generation << ',' << e.file << '\n';
+  }
+  return o.str();
+}
+
 Manifest readManifest(const std::string& location) {
   namespace fs = std::filesystem;
   const std::vector<fs::path> tries = {fs::path(location) / "policies" / "manifest.csv",

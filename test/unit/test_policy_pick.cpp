@@ -48,6 +48,37 @@ TEST_F(PolicyPick, ReadsTheEvolutionNodeFormat) {
   }
 }
 
+TEST_F(PolicyPick, FormatManifestWritesWhatReadManifestReadsBackExactly) {
+  // awkward doubles (thirds, a denormal-free tiny value, a large value, negatives) must read back bit for bit
+  std::vector<pgmorl::ManifestEntry> rows(3);
+  rows[0] = {7, {1.0 / 3.0, -2.5e-9}, {0.1, 0.9}, 0, "7.policy"};
+  rows[1] = {12, {123456789.123456789, 2.0}, {0.5, 0.5}, 3, "12.policy"};
+  rows[2] = {40, {-0.0, 1e300}, {1.0, 0.0}, 11, "40.policy"};
+  const std::string text = pgmorl::formatManifest({"Running Speed", "a,b"}, rows);
+  // the header by hand: spaces and commas of a name become '_'
+  EXPECT_EQ(text.substr(0, text.find('\n')), "policy_id,obj_Running_Speed,obj_a_b,w1,w2,generation,file");
+  EXPECT_EQ(pgmorl::manifestLeadingColumns({"x y", "z"}), "policy_id,obj_x_y,obj_z,w1,w2");
+  write(text);
+  const auto m = pgmorl::readManifest(dir_.string());
+  EXPECT_EQ(m.objective_names, (std::vector<std::string>{"Running_Speed", "a_b"}));
+  ASSERT_EQ(m.entries.size(), rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(m.entries[i].policy_id, rows[i].policy_id);
+    EXPECT_EQ(m.entries[i].objectives, rows[i].objectives);
+    EXPECT_EQ(m.entries[i].weight, rows[i].weight);
+    EXPECT_EQ(m.entries[i].generation, rows[i].generation);
+    EXPECT_EQ(m.entries[i].file, (fs::absolute(dir_) / "policies" / rows[i].file).lexically_normal().string());
+  }
+  // one value too few is refused, naming the policy
+  rows[1].weight = {1.0};
+  try {
+    pgmorl::formatManifest({"a", "b"}, rows);
+    FAIL() << "a short weight was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("policy 12"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(PolicyPick, HandComputedPicks) {
   write(kManifest);
   const auto m = pgmorl::readManifest(dir_.string());

@@ -379,26 +379,20 @@ void Run::savePolicies(const std::string& dir) const {
   if (ec) throw std::runtime_error("Run::savePolicies: cannot create " + dir + ": " + ec.message());
   // Each policy file, then the manifest, is written whole and renamed into place
   // (pgmorl::writeFileAtomic); the manifest comes last, so every file it names is complete.
-  pgmorl::AtomicFile mf(dir + "/manifest.csv");
-  mf << "policy_id";
-  for (std::string n : s_.objective_names) {  // "Running Speed" -> obj_Running_Speed
-    for (char& ch : n) ch = ch == ' ' ? '_' : ch;
-    mf << ",obj_" << n;
-  }
-  for (int k = 0; k < s_.evo.obj_dim; ++k) mf << ",w" << k + 1;
-  mf << ",generation,file\n";
-  mf.precision(17);
+  std::vector<pgmorl::ManifestEntry> rows;
   try {
     for (const auto& e : evo_.archive().entries()) {
       const StoredPolicy& rec = policy(e.id);
-      const std::string file = std::to_string(e.id) + ".policy";
-      rec.state.save(dir + "/" + file);
-      mf << e.id;
-      for (double f : e.objectives) mf << "," << f;
-      for (double w : rec.weight) mf << "," << w;
-      mf << "," << rec.generation << "," << file << "\n";
+      pgmorl::ManifestEntry row;
+      row.policy_id = e.id;
+      row.objectives = e.objectives;
+      row.weight = rec.weight;
+      row.generation = rec.generation;
+      row.file = std::to_string(e.id) + ".policy";
+      rec.state.save(dir + "/" + row.file);
+      rows.push_back(std::move(row));
     }
-    mf.commit();
+    pgmorl::writeFileAtomic(dir + "/manifest.csv", pgmorl::formatManifest(s_.objective_names, rows));
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string("Run::savePolicies: ") + e.what());
   }
