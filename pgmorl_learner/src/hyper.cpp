@@ -589,14 +589,9 @@ HyperResult runHyper(const HyperConfig& cfg_in, const std::string& out_dir,
   }
   std::vector<pgmorl::ManifestEntry> rows;
   for (const HyperPolicy& p : res.front) {
-    pgmorl::ManifestEntry row;
-    row.policy_id = p.id;
-    row.objectives = p.objectives;
-    row.weight = p.preference;
-    row.generation = p.iteration;
-    row.file = std::to_string(p.id) + ".policy";
-    p.state.save(pol_dir + "/" + row.file);
-    rows.push_back(std::move(row));
+    const std::string file = std::to_string(p.id) + ".policy";
+    p.state.save(pol_dir + "/" + file);
+    rows.push_back({static_cast<int64_t>(p.id), p.objectives, p.preference, static_cast<int64_t>(p.iteration), file});
   }
   std::ostringstream fr;
   pgmorl::writeFront(fr, archive.objectives());

@@ -631,14 +631,10 @@ MetaResult runMeta(const MetaConfig& cfg, const std::string& out_dir, bool resum
     std::vector<pgmorl::ManifestEntry> rows;
     for (const pgmorl::ArchiveEntry& e : front.entries()) {  // archive order: objective 1 ascending
       const AdaptedPolicy& a = res.adapted[static_cast<size_t>(e.id)];
-      pgmorl::ManifestEntry row;
-      row.policy_id = a.id;
-      row.objectives = a.objectives;
-      row.weight = a.weight;
-      row.generation = plan.meta_iterations;
-      row.file = std::to_string(a.id) + ".policy";
-      a.state.save(pol_dir + "/" + row.file);  // PolicyState::save writes whole and renames
-      rows.push_back(std::move(row));
+      const std::string file = std::to_string(a.id) + ".policy";
+      a.state.save(pol_dir + "/" + file);  // PolicyState::save writes whole and renames
+      rows.push_back(
+          {static_cast<int64_t>(a.id), a.objectives, a.weight, static_cast<int64_t>(plan.meta_iterations), file});
     }
     pgmorl::writeFileAtomic(out_dir + "/adapted.csv", ad.str());
     std::ostringstream fr;

@@ -383,14 +383,9 @@ void Run::savePolicies(const std::string& dir) const {
   try {
     for (const auto& e : evo_.archive().entries()) {
       const StoredPolicy& rec = policy(e.id);
-      pgmorl::ManifestEntry row;
-      row.policy_id = e.id;
-      row.objectives = e.objectives;
-      row.weight = rec.weight;
-      row.generation = rec.generation;
-      row.file = std::to_string(e.id) + ".policy";
-      rec.state.save(dir + "/" + row.file);
-      rows.push_back(std::move(row));
+      const std::string file = std::to_string(e.id) + ".policy";
+      rec.state.save(dir + "/" + file);
+      rows.push_back({static_cast<int64_t>(e.id), e.objectives, rec.weight, rec.generation, file});
     }
     pgmorl::writeFileAtomic(dir + "/manifest.csv", pgmorl::formatManifest(s_.objective_names, rows));
   } catch (const std::runtime_error& e) {
