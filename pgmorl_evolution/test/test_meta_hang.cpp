@@ -26,6 +26,7 @@
 #include <pgmorl_msgs/ParetoFront.h>
 #include <pgmorl_msgs/TaskActionFeedback.h>
 
+#include "meta_test_support.h"
 #include "pgmorl/test_support/wait_for.h"
 
 namespace
@@ -33,13 +34,7 @@ namespace
 namespace fs = std::filesystem;
 using pgmorl::test_support::waitFor;
 
-std::string readFile(const std::string& p)
-{
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using pgmorl::test_support::readFile;
 
 std::mutex mtx;
 std::vector<std::string> messages;  // meta_node's WARN and ERROR lines
@@ -108,20 +103,9 @@ TEST(MetaHang, StoppedLearnerLosesItsTaskWithinTheHangDeadlineAndTheRunCompletes
   EXPECT_LT(finished_at - stopped_at.load(), 60.0);
   // the run's outputs are the in-process run's
   ASSERT_TRUE(waitFor([&] { return fs::exists(out_dir + "/run_summary.txt"); }, 10.0));
-  pgmorl_learner::MetaConfig cfg;
-  cfg.problem = "MO-Swimmer-v2";
-  cfg.seed = 3;
-  cfg.env_steps = 1600;
-  cfg.meta_batch = 3;
-  cfg.fast_batch = 2;
-  cfg.rollout_steps = 50;
-  cfg.adapt_weights = 4;
-  cfg.adapt_steps = 1;
-  cfg.eval_episodes = 1;
   fs::remove_all(compare_dir);
-  pgmorl_learner::runMeta(cfg, compare_dir, false);
-  for (const char* f : { "policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy" })
-    EXPECT_EQ(readFile(out_dir + "/" + f), readFile(compare_dir + "/" + f)) << f;
+  pgmorl_learner::runMeta(pgmorl::test_support::tinyMetaConfig(), compare_dir, false);
+  pgmorl::test_support::expectSameMetaResults(out_dir, compare_dir);
   EXPECT_NE(readFile(out_dir + "/run_summary.txt").find("lost_learners 1\n"), std::string::npos);
   fs::remove_all(compare_dir);
 }

@@ -24,6 +24,7 @@
 #include <pgmorl_learner/meta.h>
 #include <pgmorl_msgs/ParetoFront.h>
 
+#include "meta_test_support.h"
 #include "pgmorl/test_support/run_command.h"
 #include "pgmorl/test_support/brute_force.h"
 #include "pgmorl/test_support/wait_for.h"
@@ -106,20 +107,9 @@ TEST(MetaNode, TinyRunThroughTheGraphPublishesAndEqualsTheInProcessRun)
     EXPECT_NE(config.find(line), std::string::npos) << line << " not in\n" << config;
 
   // the in-process run of the same settings (the node's config: eval_episodes 1 of swimmer_v2.yaml)
-  pgmorl_learner::MetaConfig cfg;
-  cfg.problem = "MO-Swimmer-v2";
-  cfg.seed = 3;
-  cfg.env_steps = 1600;
-  cfg.meta_batch = 3;
-  cfg.fast_batch = 2;
-  cfg.rollout_steps = 50;
-  cfg.adapt_weights = 4;
-  cfg.adapt_steps = 1;
-  cfg.eval_episodes = 1;
   fs::remove_all(compare_dir);
-  pgmorl_learner::runMeta(cfg, compare_dir, false);
-  for (const char* f : { "policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy" })
-    EXPECT_EQ(readFile(out_dir + "/" + f), readFile(compare_dir + "/" + f)) << f;
+  pgmorl_learner::runMeta(pgmorl::test_support::tinyMetaConfig(), compare_dir, false);
+  pgmorl::test_support::expectSameMetaResults(out_dir, compare_dir);
   fs::remove_all(compare_dir);
 }
 

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../meta_test_support.h"
 #include "pgmorl_evolution/config.h"
 #include "pgmorl/build_info.h"
 #include "pgmorl_evolution/meta_run.h"
@@ -327,24 +328,11 @@ class InProcessMetaLearner : public MetaLearnerClient {
   uint64_t heard_ = 0;
 };
 
-pgmorl_learner::MetaConfig tinyMeta() {
-  pgmorl_learner::MetaConfig cfg;
-  cfg.problem = "MO-Swimmer-v2";
-  cfg.seed = 3;
-  cfg.env_steps = 1600;
-  cfg.meta_batch = 3;
-  cfg.fast_batch = 2;
-  cfg.rollout_steps = 50;
-  cfg.adapt_weights = 4;
-  cfg.adapt_steps = 1;
-  cfg.eval_episodes = 1;
-  return cfg;
-}
 
 }  // namespace
 
 TEST(MetaPoolDispatch, RunThroughThePoolEqualsTheInProcessRunAndEndsOnATaskNoLearnerCanRun) {
-  const pgmorl_learner::MetaConfig cfg = tinyMeta();
+  const pgmorl_learner::MetaConfig cfg = pgmorl::test_support::tinyMetaConfig();
   const std::string ref = tmpDir("in_process"), pooled = tmpDir("pooled");
   pgmorl_learner::runMeta(cfg, ref, false);
   // learner "broken" fails every task and is set aside after three; "a" and "b" do the rest
@@ -360,10 +348,7 @@ TEST(MetaPoolDispatch, RunThroughThePoolEqualsTheInProcessRunAndEndsOnATaskNoLea
   pool.onEvent([&](const PoolEvent& e) { events.push_back(e); });
   const pgmorl_learner::MetaResult r = pgmorl_learner::runMeta(cfg, pooled, false, nullptr, poolDispatch(pool));
   // (meta_log.csv holds wall times besides the numbers)
-  for (const char* f : {"policies/manifest.csv", "adapted.csv", "front.txt", "meta.policy"}) {
-    EXPECT_EQ(readFile(pooled + "/" + f), readFile(ref + "/" + f)) << f;
-    EXPECT_FALSE(readFile(ref + "/" + f).empty()) << f;
-  }
+  pgmorl::test_support::expectSameMetaResults(pooled, ref);
   EXPECT_TRUE(pool.isSetAside("broken"));
   EXPECT_EQ(std::count(ran.begin(), ran.end(), "broken"), 3);
   int counted = 0;
