@@ -39,11 +39,39 @@ inline double parseDouble(const std::string& opt, const std::string& s) {
   return v;
 }
 
+using ValuedOptions = std::map<std::string, std::function<void(const std::string&)>>;
+
+// The options every learner tool takes, for a Config with problem, env_steps, seed and num_threads:
+// --problem, --env-steps, --seed, --out (into `out`) and --threads. `have_steps` is set when
+// --env-steps is given, since 0 is a value and cannot mark its absence. The references must outlive
+// the map.
+template <class Config>
+ValuedOptions commonOptions(Config& cfg, std::string& out, bool& have_steps) {
+  return {
+      {"--problem", [&cfg](const std::string& v) { cfg.problem = v; }},
+      {"--env-steps",
+       [&cfg, &have_steps](const std::string& v) {
+         cfg.env_steps = parseU64("--env-steps", v);
+         have_steps = true;
+       }},
+      {"--seed", [&cfg](const std::string& v) { cfg.seed = parseU64("--seed", v); }},
+      {"--out", [&out](const std::string& v) { out = v; }},
+      {"--threads", [&cfg](const std::string& v) { cfg.num_threads = parseInt("--threads", v); }},
+  };
+}
+
+// Throws BadArg naming --problem or --env-steps when the command line left it out.
+template <class Config>
+void requireProblemAndSteps(const Config& cfg, bool have_steps) {
+  if (cfg.problem.empty()) throw BadArg("--problem is required (e.g. MO-Swimmer-v2)");
+  if (!have_steps) throw BadArg("--env-steps is required");
+}
+
 // Walks argv: a name in `flags` calls its function, a name in `valued` calls its function with the
 // argument after it. Returns false when -h or --help is given (the caller prints its usage), true
 // otherwise. Throws BadArg on an unknown name or a value missing at the end.
 inline bool parseArgs(int argc, char** argv,
-                      const std::map<std::string, std::function<void(const std::string&)>>& valued,
+                      const ValuedOptions& valued,
                       const std::map<std::string, std::function<void()>>& flags = {}) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

@@ -38,12 +38,8 @@ int main(int argc, char** argv) {
   std::string out;
   bool have_steps = false;
   try {
-    std::map<std::string, std::function<void(const std::string&)>> valued = {
-        {"--problem", [&](const std::string& v) { cfg.problem = v; }},
-        {"--env-steps", [&](const std::string& v) { cfg.env_steps = parseU64("--env-steps", v); have_steps = true; }},
-        {"--seed", [&](const std::string& v) { cfg.seed = parseU64("--seed", v); }},
-        {"--out", [&](const std::string& v) { out = v; }},
-        {"--threads", [&](const std::string& v) { cfg.num_threads = parseInt("--threads", v); }},
+    pgmorl_learner::cli::ValuedOptions valued = pgmorl_learner::cli::commonOptions(cfg, out, have_steps);
+    valued.insert({
         {"--tasks", [&](const std::string& v) { cfg.tasks = parseInt("--tasks", v); }},
         {"--warmup", [&](const std::string& v) { cfg.warmup = v; }},
         {"--init-fit-steps", [&](const std::string& v) { cfg.init_fit_steps = parseInt("--init-fit-steps", v); }},
@@ -60,13 +56,12 @@ int main(int argc, char** argv) {
         {"--gae-lambda", [&](const std::string& v) { cfg.learner.gae_lambda = parseDouble("--gae-lambda", v); }},
         {"--lr", [&](const std::string& v) { cfg.learner.lr = parseDouble("--lr", v); }},
         {"--eval-episodes", [&](const std::string& v) { cfg.learner.eval_episodes = parseInt("--eval-episodes", v); }},
-    };
+    });
     if (!pgmorl_learner::cli::parseArgs(argc, argv, valued)) {
       usage(stdout);
       return 0;
     }
-    if (cfg.problem.empty()) throw BadArg("--problem is required (e.g. MO-Swimmer-v2)");
-    if (!have_steps) throw BadArg("--env-steps is required");
+    pgmorl_learner::cli::requireProblemAndSteps(cfg, have_steps);
     if (out.empty()) throw BadArg("--out is required");
     try {
       cfg.validate();

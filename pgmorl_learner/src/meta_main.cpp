@@ -49,12 +49,8 @@ int main(int argc, char** argv) {
   bool resume = false, plan_only = false, have_steps = false;
   pgmorl_learner::MetaFixed fixed;  // batch sizes given on the command line are not fitted to the budget
   try {
-    std::map<std::string, std::function<void(const std::string&)>> valued = {
-        {"--problem", [&](const std::string& v) { cfg.problem = v; }},
-        {"--env-steps", [&](const std::string& v) { cfg.env_steps = parseU64("--env-steps", v); have_steps = true; }},
-        {"--seed", [&](const std::string& v) { cfg.seed = parseU64("--seed", v); }},
-        {"--out", [&](const std::string& v) { out = v; }},
-        {"--threads", [&](const std::string& v) { cfg.num_threads = parseInt("--threads", v); }},
+    pgmorl_learner::cli::ValuedOptions valued = pgmorl_learner::cli::commonOptions(cfg, out, have_steps);
+    valued.insert({
         {"--meta-batch",
          [&](const std::string& v) {
            cfg.meta_batch = parseInt("--meta-batch", v);
@@ -80,7 +76,7 @@ int main(int argc, char** argv) {
         {"--gae-lambda", [&](const std::string& v) { cfg.gae_lambda = parseDouble("--gae-lambda", v); }},
         {"--hidden", [&](const std::string& v) { cfg.hidden = parseInt("--hidden", v); }},
         {"--eval-episodes", [&](const std::string& v) { cfg.eval_episodes = parseInt("--eval-episodes", v); }},
-    };
+    });
     const std::map<std::string, std::function<void()>> flags = {
         {"--resume", [&] { resume = true; }},
         {"--plan", [&] { plan_only = true; }},
@@ -90,8 +86,7 @@ int main(int argc, char** argv) {
       usage(stdout);
       return 0;
     }
-    if (cfg.problem.empty()) throw BadArg("--problem is required (e.g. MO-Swimmer-v2)");
-    if (!have_steps) throw BadArg("--env-steps is required");
+    pgmorl_learner::cli::requireProblemAndSteps(cfg, have_steps);
     if (out.empty() && !plan_only) throw BadArg("--out is required");
     pgmorl_learner::MetaPlan p;
     try {
