@@ -1,8 +1,9 @@
 #pragma once
-// Choosing an archived policy of a finished (or running) evolution run from its output folder
-// alone: reads <output_dir>/policies/manifest.csv (written by evolution_node: header
-// "policy_id,obj_<name>...,w1..wm,generation,file", one row per archive member) and picks the
-// member nearest a requested objective vector or best under a preference weight. ROS-free.
+// Choosing an archived policy of a finished (or running) run from its output folder alone: reads
+// <output_dir>/policies/manifest.csv (header "policy_id,obj_<name>...,w1..wm,generation,file", one
+// row per archive member; every run writes it through formatManifest below: evolution runs, META
+// and pgmorl_hyper) and picks the member nearest a requested objective vector or best under a
+// preference weight. ROS-free.
 #include <cstdint>
 #include <string>
 #include <vector>
