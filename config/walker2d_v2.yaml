@@ -39,3 +39,6 @@ learner:                     # pgmorl_learner::MopgConfig, sent to the learners 
   epochs: 10                 # PPO epochs per iteration
   minibatches: 32            # minibatches per epoch
   eval_episodes: 1           # deterministic evaluation episodes per snapshot (and per warm-up root)
+pgmorl_plus:                 # algorithm:=pgmorl_plus only (docs/BEYOND.md); the other algorithms ignore this section
+  learner:                   # settings that replace learner/'s, the rest is learner/'s
+    gae_lambda: 0.99         # advantages over a longer horizon: every seed's fastest gait gets faster (docs/RESULTS.md)
