@@ -41,4 +41,4 @@ learner:                     # pgmorl_learner::MopgConfig, sent to the learners 
   eval_episodes: 1           # deterministic evaluation episodes per snapshot (and per warm-up root)
 pgmorl_plus:                 # algorithm:=pgmorl_plus only (docs/BEYOND.md); the other algorithms ignore this section
   learner:                   # settings that replace learner/'s, the rest is learner/'s
-    gae_lambda: 0.99         # advantages over a longer horizon: every seed's fastest gait gets faster (docs/RESULTS.md)
+    gae_lambda: 0.99         # advantages over a longer horizon: +5.7 % HV over six seeds, five up (docs/RESULTS.md)
