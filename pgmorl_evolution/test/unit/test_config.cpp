@@ -451,6 +451,37 @@ TEST(Config, PgmorlPlusLearnerSettingsReplaceTheLearnersForThatAlgorithmOnly) {
                 {"pgmorl_plus/learner", "smaller than minibatches 32"});
 }
 
+// The two shipped pgmorl_plus sections (docs/BEYOND.md) reach pgmorl_plus's tasks and nothing else: each
+// names its settings in the file's text, every other learner setting is the learner section's, and a pgmorl
+// run of the same config trains with the learner section alone.
+TEST(Config, ShippedPgmorlPlusSectionsChangeOnlyTheSettingsTheyName) {
+  using pgmorl_evolution::Algorithm;
+  const auto walker = loadProblemConfig(kDir + "/walker2d_v2.yaml");
+  EXPECT_NE(slurp(kDir + "/walker2d_v2.yaml").find("\npgmorl_plus:"), std::string::npos);
+  EXPECT_DOUBLE_EQ(walker.learner.gae_lambda, 0.95);
+  EXPECT_DOUBLE_EQ(walker.plus_learner.gae_lambda, 0.99);
+  auto back = walker.plus_learner;
+  back.gae_lambda = walker.learner.gae_lambda;
+  EXPECT_EQ(learnerText(back), learnerText(walker.learner));
+  EXPECT_FALSE(walker.plus_warmup_learner.has_value());
+  EXPECT_EQ(walker.plus_gap_fill_iterations, 0);
+  EXPECT_DOUBLE_EQ(walker.run("paper", Algorithm::kPgmorlPlus).learner.gae_lambda, 0.99);
+  EXPECT_DOUBLE_EQ(walker.run("paper", Algorithm::kPgmorl).learner.gae_lambda, 0.95);
+  const auto swimmer = loadProblemConfig(kDir + "/swimmer_v2.yaml");
+  EXPECT_DOUBLE_EQ(swimmer.plus_learner.gamma, 0.9999);
+  back = swimmer.plus_learner;
+  back.gamma = swimmer.learner.gamma;
+  EXPECT_EQ(learnerText(back), learnerText(swimmer.learner));
+  EXPECT_EQ(swimmer.plus_gap_fill_iterations, 4);
+  EXPECT_DOUBLE_EQ(swimmer.run("paper", Algorithm::kPgmorl).learner.gamma, 0.995);
+  // the other five problems have no section: their pgmorl_plus learner is the learner section
+  for (const char* f : {"half_cheetah_v2.yaml", "hopper_v2.yaml", "hopper_v3.yaml", "ant_v2.yaml", "humanoid_v2.yaml"}) {
+    const auto c = loadProblemConfig(kDir + "/" + f);
+    EXPECT_EQ(learnerText(c.plus_learner), learnerText(c.learner)) << f;
+    EXPECT_EQ(c.plus_gap_fill_iterations, 0) << f;
+  }
+}
+
 // pgmorl_plus/warmup_learner: settings the warm-up stage's tasks carry, on top of pgmorl_plus/learner's.
 TEST(Config, PgmorlPlusWarmupSettingsReplaceThoseOfItsWarmupStageOnly) {
   using pgmorl_evolution::Algorithm;
