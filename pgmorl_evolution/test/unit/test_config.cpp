@@ -475,7 +475,8 @@ TEST(Config, ShippedPgmorlPlusSectionsChangeOnlyTheSettingsTheyName) {
   EXPECT_EQ(swimmer.plus_gap_fill_iterations, 4);
   EXPECT_DOUBLE_EQ(swimmer.run("paper", Algorithm::kPgmorl).learner.gamma, 0.995);
   // the other five problems have no section: their pgmorl_plus learner is the learner section
-  for (const char* f : {"half_cheetah_v2.yaml", "hopper_v2.yaml", "hopper_v3.yaml", "ant_v2.yaml", "humanoid_v2.yaml"}) {
+  for (const char* f :
+       {"half_cheetah_v2.yaml", "hopper_v2.yaml", "hopper_v3.yaml", "ant_v2.yaml", "humanoid_v2.yaml"}) {
     const auto c = loadProblemConfig(kDir + "/" + f);
     EXPECT_EQ(learnerText(c.plus_learner), learnerText(c.learner)) << f;
     EXPECT_EQ(c.plus_gap_fill_iterations, 0) << f;
